@@ -1,0 +1,148 @@
+//! What a run is judged by: errors against the analytic profile, particle disorder, FPM
+//! conditioning, and the drift detector. All are computed from a [`System`] at sample times.
+
+pub mod drift;
+
+use crate::system::System;
+use serde::Serialize;
+
+pub use drift::{assess, DriftCriterion, DriftStatus, DriftVerdict};
+
+/// One diagnostic sample at time t.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Sample {
+    /// Time (s).
+    pub t: f64,
+    /// max_i |v_x,i - v_x(y_i, t)| / v0 over fluid particles.
+    pub linf_rel: f64,
+    /// RMS of (v_x,i - v_x(y_i, t)) / v0.
+    pub rms_rel: f64,
+    /// max_i v_x,i (m/s).
+    pub vmax: f64,
+    /// RMS of v_y,i / v0.
+    pub vy_rms_rel: f64,
+    /// Density range over fluid particles (kg/m^3).
+    pub rho_min: f64,
+    pub rho_max: f64,
+    /// Disorder: standard deviation of the nearest-neighbour distances, over dx (0 on the lattice).
+    pub disorder: f64,
+    /// Smallest nearest-neighbour distance over dx.
+    pub nn_min_rel: f64,
+    /// FPM: largest scaled moment-matrix condition number over fluid rows at the last step.
+    pub fpm_cond_max: f64,
+    /// FPM: fluid particle-steps that fell back to SPH so far.
+    pub fpm_fallbacks: u64,
+}
+
+/// Take a sample of the current state.
+pub fn sample(sys: &System) -> Sample {
+    let p = &sys.p;
+    let nf = p.n_fluid;
+    let scene = &sys.cfg.scene;
+    let t = sys.time();
+    let v0 = scene.v0();
+    let (mut linf, mut sq, mut vmax, mut vy2) = (0.0_f64, 0.0, f64::NEG_INFINITY, 0.0);
+    let (mut rho_min, mut rho_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    for i in 0..nf {
+        let e = p.vx[i] - scene.vx(p.y[i], t);
+        linf = linf.max(e.abs());
+        sq += e * e;
+        vmax = vmax.max(p.vx[i]);
+        vy2 += p.vy[i] * p.vy[i];
+        rho_min = rho_min.min(p.rho[i]);
+        rho_max = rho_max.max(p.rho[i]);
+    }
+    let n = nf as f64;
+    let nn = nearest_neighbour_distances(sys);
+    let dx = scene.dx();
+    let mean = nn.iter().sum::<f64>() / n;
+    let var = nn.iter().map(|d| (d - mean) * (d - mean)).sum::<f64>() / n;
+    let cond_max = if sys.cfg.scheme == crate::config::Scheme::Fpm {
+        sys.fpm_cond[..nf].iter().cloned().fold(0.0, f64::max)
+    } else {
+        0.0
+    };
+    // A NaN anywhere must show as NaN, not vanish in a max().
+    let any_nan = p.vx[..nf].iter().any(|v| !v.is_finite());
+    Sample {
+        t,
+        linf_rel: if any_nan { f64::NAN } else { linf / v0 },
+        rms_rel: (sq / n).sqrt() / v0,
+        vmax,
+        vy_rms_rel: (vy2 / n).sqrt() / v0,
+        rho_min,
+        rho_max,
+        disorder: var.sqrt() / dx,
+        nn_min_rel: nn.iter().cloned().fold(f64::INFINITY, f64::min) / dx,
+        fpm_cond_max: cond_max,
+        fpm_fallbacks: sys.counters.fpm_fallbacks,
+    }
+}
+
+/// Distance from each fluid particle to its nearest fluid neighbour (m), at the current
+/// positions, from the neighbour list (its radius far exceeds any nearest-neighbour distance).
+pub fn nearest_neighbour_distances(sys: &System) -> Vec<f64> {
+    let p = &sys.p;
+    (0..p.n_fluid)
+        .map(|i| {
+            let (fluid, _) = sys.nl.row_split(i);
+            fluid
+                .map(|e| {
+                    let j = sys.nl.j[e] as usize;
+                    let dx = sys.domain.wrap_dx(p.x[i] - p.x[j]);
+                    let dy = p.y[i] - p.y[j];
+                    (dx * dx + dy * dy).sqrt()
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect()
+}
+
+/// A velocity profile at one time: every fluid particle's height, v_x and the analytic v_x.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Profile {
+    pub t: f64,
+    pub y: Vec<f64>,
+    pub vx: Vec<f64>,
+    pub vx_exact: Vec<f64>,
+}
+
+/// The current profile.
+pub fn profile(sys: &System) -> Profile {
+    let p = &sys.p;
+    let nf = p.n_fluid;
+    let t = sys.time();
+    Profile {
+        t,
+        y: p.y[..nf].to_vec(),
+        vx: p.vx[..nf].to_vec(),
+        vx_exact: p.y[..nf].iter().map(|&y| sys.cfg.scene.vx(y, t)).collect(),
+    }
+}
+
+/// Particle positions at one time, fluid and wall apart.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Snapshot {
+    pub t: f64,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    pub vx: Vec<f64>,
+    pub vy: Vec<f64>,
+    pub wall_x: Vec<f64>,
+    pub wall_y: Vec<f64>,
+}
+
+/// The current positions.
+pub fn snapshot(sys: &System) -> Snapshot {
+    let p = &sys.p;
+    let nf = p.n_fluid;
+    Snapshot {
+        t: sys.time(),
+        x: p.x[..nf].to_vec(),
+        y: p.y[..nf].to_vec(),
+        vx: p.vx[..nf].to_vec(),
+        vy: p.vy[..nf].to_vec(),
+        wall_x: p.x[nf..].to_vec(),
+        wall_y: p.y[nf..].to_vec(),
+    }
+}

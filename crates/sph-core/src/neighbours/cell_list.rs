@@ -1,0 +1,85 @@
+//! Cell-list build of the CSR neighbour list (Hockney & Eastwood 1988, linked cells), with the
+//! cells periodic in x. Cells are at least as wide as the largest listing radius, so the 3 x 3
+//! block of cells around a particle holds all its neighbours.
+
+use super::{within, NeighbourList};
+use crate::domain::Domain;
+use crate::particles::Particles;
+
+/// Build (or rebuild in place, reusing allocations) the list for rows 0..n_rows.
+pub fn build_cell_list(list: &mut NeighbourList, p: &Particles, domain: &Domain, n_rows: usize, kappa: f64, skin: f64) {
+    let n = p.len();
+    list.skin = skin;
+    list.kappa = kappa;
+    let h_max = p.h.iter().cloned().fold(0.0_f64, f64::max);
+    let rc = kappa * h_max + skin;
+    let ncx = ((domain.width / rc).floor() as usize).max(1);
+    let cell_w = domain.width / ncx as f64;
+    let (mut y_min, mut y_max) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &y in &p.y {
+        if y.is_finite() {
+            y_min = y_min.min(y);
+            y_max = y_max.max(y);
+        }
+    }
+    if !y_min.is_finite() {
+        y_min = 0.0;
+        y_max = 0.0;
+    }
+    let ncy = (((y_max - y_min) / rc).floor() as usize) + 1;
+    let cell_of = |i: usize| -> (usize, usize) {
+        // Saturating float-to-int casts: NaN and out-of-range coordinates land in an edge cell
+        // instead of panicking; the run's own checks report them.
+        let cx = ((domain.wrap_x(p.x[i]) / cell_w) as usize).min(ncx - 1);
+        let cy = (((p.y[i] - y_min) / rc) as usize).min(ncy - 1);
+        (cx, cy)
+    };
+    // Counting sort of particles into cells.
+    let n_cells = ncx * ncy;
+    let mut start = vec![0u32; n_cells + 1];
+    let mut cell = Vec::with_capacity(n);
+    for i in 0..n {
+        let (cx, cy) = cell_of(i);
+        let c = cy * ncx + cx;
+        cell.push(c);
+        start[c + 1] += 1;
+    }
+    for c in 0..n_cells {
+        start[c + 1] += start[c];
+    }
+    let mut fill = start.clone();
+    let mut sorted = vec![0u32; n];
+    for (i, &c) in cell.iter().enumerate() {
+        sorted[fill[c] as usize] = i as u32;
+        fill[c] += 1;
+    }
+    // Columns of cells to visit: three neighbours in x, or all when the period is narrow.
+    let x_cols = |cx: usize| -> Vec<usize> {
+        if ncx >= 3 {
+            vec![(cx + ncx - 1) % ncx, cx, (cx + 1) % ncx]
+        } else {
+            (0..ncx).collect()
+        }
+    };
+    list.offsets.clear();
+    list.j.clear();
+    list.offsets.push(0);
+    for i in 0..n_rows {
+        let row_start = list.j.len();
+        let (cx, cy) = cell_of(i);
+        for cyy in cy.saturating_sub(1)..=(cy + 1).min(ncy - 1) {
+            for cxx in x_cols(cx) {
+                let c = cyy * ncx + cxx;
+                for &j in &sorted[start[c] as usize..start[c + 1] as usize] {
+                    let j = j as usize;
+                    if j != i && within(p, domain, i, j, kappa, skin) {
+                        list.j.push(j as u32);
+                    }
+                }
+            }
+        }
+        list.j[row_start..].sort_unstable();
+        list.offsets.push(list.j.len() as u32);
+    }
+    list.finish(p);
+}

@@ -1,0 +1,71 @@
+//! Structure-of-arrays particle storage: fluid particles first (indices 0..n_fluid), then wall
+//! particles. Wall particles never move.
+
+use serde::Serialize;
+
+/// Which wall a wall particle belongs to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+pub enum Side {
+    Bottom,
+    Top,
+}
+
+/// All particles of a run.
+#[derive(Clone, Debug, Default)]
+pub struct Particles {
+    pub n_fluid: usize,
+    pub x: Vec<f64>,
+    pub y: Vec<f64>,
+    /// Velocity at the current synchronised time level (m/s).
+    pub vx: Vec<f64>,
+    pub vy: Vec<f64>,
+    /// Density at the current synchronised time level (kg/m^3).
+    pub rho: Vec<f64>,
+    /// Mass per unit depth (kg/m).
+    pub mass: Vec<f64>,
+    /// Smoothing length (m).
+    pub h: Vec<f64>,
+    /// For wall particles: the distance beyond the wall plane (m, >= 0), used by the Morris
+    /// velocity extrapolation; 0 for fluid particles.
+    pub wall_depth: Vec<f64>,
+    /// For wall particles: which wall; `None` for fluid.
+    pub side: Vec<Option<Side>>,
+}
+
+impl Particles {
+    pub fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.x.is_empty()
+    }
+
+    pub fn n_wall(&self) -> usize {
+        self.len() - self.n_fluid
+    }
+
+    /// Append one particle; fluid particles must all be pushed before any wall particle.
+    #[allow(clippy::too_many_arguments)]
+    pub fn push(&mut self, x: f64, y: f64, rho: f64, mass: f64, h: f64, wall: Option<(Side, f64)>) {
+        match wall {
+            None => {
+                assert_eq!(self.n_fluid, self.len(), "fluid particles must precede wall particles");
+                self.n_fluid += 1;
+                self.wall_depth.push(0.0);
+                self.side.push(None);
+            }
+            Some((side, depth)) => {
+                self.wall_depth.push(depth);
+                self.side.push(Some(side));
+            }
+        }
+        self.x.push(x);
+        self.y.push(y);
+        self.vx.push(0.0);
+        self.vy.push(0.0);
+        self.rho.push(rho);
+        self.mass.push(mass);
+        self.h.push(h);
+    }
+}

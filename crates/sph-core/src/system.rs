@@ -1,0 +1,352 @@
+//! The particle system of one run and its time step.
+//!
+//! One step (leap-frog, one rate evaluation):
+//! 1. rebuild the neighbour list if any particle moved more than skin / 2 since the last build;
+//! 2. evaluate the kernel once per listed pair ([`Pairs::update`], monomorphised per kernel);
+//! 3. pass 1, per row: velocity gradient and density rate (SPH eq. 14, or FPM eq. 22 after
+//!    inverting the particle's moment matrix);
+//! 4. stress per particle (eq. 12-13) from the equation of state and the velocity gradient;
+//! 5. pass 2, per fluid particle: div sigma / rho (SPH eq. 14 or FPM eq. 22), the repulsive
+//!    wall force, and the body force;
+//! 6. leap-frog update of densities, velocities and positions, with a health check.
+
+use crate::approx::{fpm, sph, Pairs, WallView};
+use crate::boundary::WallTreatment;
+use crate::config::{ConfigError, RunConfig, Scheme};
+use crate::domain::Domain;
+use crate::integrate::leapfrog::{kick, HalfStep};
+use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
+use crate::neighbours::{build_cell_list, NeighbourList};
+use crate::particles::Particles;
+use crate::physics::stress::{newtonian, Stress, VelocityGradient};
+use crate::physics::wall_force;
+use crate::scene::poiseuille::fluid_layout;
+
+/// Whether the run is still physical.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Health {
+    Ok,
+    /// A position, velocity or density became NaN or infinite (fluid particle index).
+    NonFinite { particle: usize },
+    /// A fluid particle crossed a wall plane.
+    Escaped { particle: usize, y: f64 },
+}
+
+/// Running totals of the work done, for the performance report.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Counters {
+    /// Neighbour-list entries processed by the pair passes (directed pairs, skin included).
+    pub pair_evals: u64,
+    pub neighbour_builds: u64,
+    /// FPM particle-steps that fell back to conventional SPH.
+    pub fpm_fallbacks: u64,
+}
+
+/// One run's particles and solver state.
+pub struct System {
+    pub cfg: RunConfig,
+    pub domain: Domain,
+    pub p: Particles,
+    pub nl: NeighbourList,
+    pub pairs: Pairs,
+    pub step: u64,
+    pub health: Health,
+    pub counters: Counters,
+    /// FPM: the scaled moment-matrix condition number of each row at the last step (0 for SPH
+    /// and for rows that fell back: see `fpm_fell_back`).
+    pub fpm_cond: Vec<f64>,
+    pub fpm_fell_back: Vec<bool>,
+    half: HalfStep,
+    vol: Vec<f64>,
+    grad: Vec<VelocityGradient>,
+    stress: Vec<Stress>,
+    s_rho2: Vec<Stress>,
+    inv: Vec<fpm::Inverse>,
+    ax: Vec<f64>,
+    ay: Vec<f64>,
+    drho: Vec<f64>,
+    n_rows: usize,
+    c2: f64,
+    mu: f64,
+    skin: f64,
+    r0: f64,
+    w0: Vec<f64>,
+}
+
+impl System {
+    /// Validate `cfg` and lay out the particles.
+    pub fn new(cfg: RunConfig) -> Result<System, ConfigError> {
+        cfg.validate()?;
+        let scene = cfg.scene;
+        let h = cfg.h();
+        let kappa = kernel_support(cfg.kernel);
+        let mut p = Particles::default();
+        for (x, y, vol) in fluid_layout(&scene, cfg.layout) {
+            p.push(x, y, scene.rho0, scene.rho0 * vol, h, None);
+        }
+        cfg.wall.build(&scene, &mut p, h, kappa * h);
+        let domain = Domain { width: scene.width, gap: scene.gap };
+        let n_rows = if cfg.wall.own_stress() { p.len() } else { p.n_fluid };
+        let nf = p.n_fluid;
+        let n = p.len();
+        let c = cfg.sound_speed();
+        // Repulsion cut-off: the initial distance between the first fluid row and the wall.
+        let r0 = cfg.wall.repulsion.r0.unwrap_or_else(|| {
+            let (lo, hi) = p.y[..nf].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+            lo.min(scene.gap - hi)
+        });
+        let w0 = p.h.iter().map(|&h| kernel_w0(cfg.kernel, h)).collect();
+        let mut sys = System {
+            cfg,
+            domain,
+            nl: NeighbourList::default(),
+            pairs: Pairs::default(),
+            step: 0,
+            health: Health::Ok,
+            counters: Counters::default(),
+            fpm_cond: vec![0.0; n_rows],
+            fpm_fell_back: vec![false; n_rows],
+            half: HalfStep { vx: vec![0.0; nf], vy: vec![0.0; nf], rho: p.rho[..nf].to_vec() },
+            vol: vec![0.0; n],
+            grad: vec![VelocityGradient::default(); n_rows],
+            stress: vec![Stress::default(); n],
+            s_rho2: vec![Stress::default(); n],
+            inv: vec![[0.0; 9]; n_rows],
+            ax: vec![0.0; nf],
+            ay: vec![0.0; nf],
+            drho: vec![0.0; nf],
+            n_rows,
+            c2: c * c,
+            mu: scene.mu(),
+            skin: cfg.skin_ratio * h,
+            r0,
+            w0,
+            p,
+        };
+        // Walls are at rest with density rho0: their pressure never changes.
+        for j in nf..n {
+            let pw = sys.cfg.eos.pressure(scene.rho0, sys.c2, scene.rho0);
+            sys.stress[j] = Stress { xx: -pw, xy: 0.0, yy: -pw };
+        }
+        sys.rebuild_neighbours();
+        Ok(sys)
+    }
+
+    /// Simulated time t = step dt (s).
+    pub fn time(&self) -> f64 {
+        self.step as f64 * self.cfg.dt
+    }
+
+    /// Kernel support in units of h.
+    pub fn kappa(&self) -> f64 {
+        kernel_support(self.cfg.kernel)
+    }
+
+    /// The repulsion cut-off r0 in force (m).
+    pub fn repulsion_r0(&self) -> f64 {
+        self.r0
+    }
+
+    fn rebuild_neighbours(&mut self) {
+        let kappa = self.kappa();
+        build_cell_list(&mut self.nl, &self.p, &self.domain, self.n_rows, kappa, self.skin);
+        self.counters.neighbour_builds += 1;
+    }
+
+    /// Advance one time step. Does nothing once the run is unhealthy.
+    pub fn advance(&mut self) {
+        if self.health != Health::Ok {
+            return;
+        }
+        if self.nl.needs_rebuild(&self.p, &self.domain) {
+            self.rebuild_neighbours();
+        }
+        match self.cfg.kernel {
+            KernelKind::CubicSpline => self.pairs.update(CubicSpline, &self.nl, &self.p, &self.domain),
+            KernelKind::WendlandC2 => self.pairs.update(WendlandC2, &self.nl, &self.p, &self.domain),
+        }
+        self.counters.pair_evals += self.nl.n_entries() as u64;
+        self.rates();
+        self.integrate();
+        self.step += 1;
+    }
+
+    /// Rates of change at the current whole step: drho, a.
+    fn rates(&mut self) {
+        let p = &self.p;
+        let nf = p.n_fluid;
+        for (v, (m, r)) in self.vol.iter_mut().zip(p.mass.iter().zip(&p.rho)) {
+            *v = m / r;
+        }
+        let wall = WallView { treatment: self.cfg.wall.treatment, beta_max: self.cfg.wall.beta_max, gap: self.domain.gap };
+        let (nl, pairs, vol) = (&self.nl, &self.pairs, &self.vol[..]);
+        let fpm = self.cfg.scheme == Scheme::Fpm;
+        let limit = self.cfg.fpm_cond_limit;
+        // Pass 1: velocity gradients and density rates.
+        for i in 0..self.n_rows {
+            let mut use_sph = !fpm;
+            if fpm {
+                match fpm::invert3(&fpm::moment_matrix(i, p, vol, self.w0[i], nl, pairs)) {
+                    Some((inv, cond)) if cond <= limit => {
+                        self.inv[i] = inv;
+                        self.fpm_cond[i] = cond;
+                        self.fpm_fell_back[i] = false;
+                    }
+                    _ => {
+                        use_sph = true;
+                        self.fpm_cond[i] = f64::INFINITY;
+                        self.fpm_fell_back[i] = true;
+                        if i < nf {
+                            self.counters.fpm_fallbacks += 1;
+                        }
+                    }
+                }
+            }
+            let (g, dr) = if use_sph {
+                sph::gradient_row(i, p, vol, nl, pairs, &wall)
+            } else {
+                fpm::gradient_row(i, &self.inv[i], p, vol, self.w0[i], nl, pairs, &wall)
+            };
+            self.grad[i] = g;
+            if i < nf {
+                self.drho[i] = dr;
+            }
+        }
+        // Stress, eq. 12-13; wall rows keep density rho0.
+        let rho0 = self.cfg.scene.rho0;
+        for i in 0..self.n_rows {
+            let rho = if i < nf { p.rho[i] } else { rho0 };
+            let pr = self.cfg.eos.pressure(rho, self.c2, rho0);
+            let s = newtonian(&self.grad[i], pr, self.mu);
+            self.stress[i] = s;
+            let r2 = 1.0 / (rho * rho);
+            self.s_rho2[i] = Stress { xx: s.xx * r2, xy: s.xy * r2, yy: s.yy * r2 };
+        }
+        // Pass 2: momentum. Mirrored (Morris) walls take the stress of the particle that sees
+        // them, so only repulsive walls read their own stored stress.
+        let own = self.cfg.wall.own_stress();
+        let repulsion = (self.cfg.wall.treatment == WallTreatment::Repulsive).then_some(self.cfg.wall.repulsion);
+        let f = self.cfg.scene.body_force;
+        for i in 0..nf {
+            let (sx, sy) = if fpm && !self.fpm_fell_back[i] {
+                fpm::momentum_row(i, &self.inv[i], p, vol, self.w0[i], &self.stress, nl, pairs, own)
+            } else {
+                sph::momentum_row(i, p, &self.s_rho2, nl, pairs, own)
+            };
+            let (rx, ry) = repulsion.map_or((0.0, 0.0), |rep| wall_force::row_acceleration(i, nl, pairs, &rep, self.r0));
+            self.ax[i] = sx + rx + f; // body force F along x, eq. 11
+            self.ay[i] = sy + ry;
+        }
+    }
+
+    /// Leap-frog update and health check.
+    fn integrate(&mut self) {
+        let dt = self.cfg.dt;
+        let first = self.step == 0;
+        let gap = self.domain.gap;
+        let p = &mut self.p;
+        let h = &mut self.half;
+        let mut bad: Option<Health> = None;
+        for i in 0..p.n_fluid {
+            kick(&mut h.rho[i], &mut p.rho[i], self.drho[i], dt, first);
+            kick(&mut h.vx[i], &mut p.vx[i], self.ax[i], dt, first);
+            kick(&mut h.vy[i], &mut p.vy[i], self.ay[i], dt, first);
+            let x = self.domain.wrap_x(p.x[i] + dt * h.vx[i]);
+            let y = p.y[i] + dt * h.vy[i];
+            p.x[i] = x;
+            p.y[i] = y;
+            if bad.is_none() {
+                if !(x.is_finite() && y.is_finite() && p.vx[i].is_finite() && p.vy[i].is_finite() && p.rho[i].is_finite()) {
+                    bad = Some(Health::NonFinite { particle: i });
+                } else if !(0.0..=gap).contains(&y) {
+                    bad = Some(Health::Escaped { particle: i, y });
+                }
+            }
+        }
+        if let Some(b) = bad {
+            self.health = b;
+        }
+    }
+
+    /// The last computed acceleration of the fluid particles (m/s^2).
+    pub fn acceleration(&self) -> (&[f64], &[f64]) {
+        (&self.ax, &self.ay)
+    }
+
+    /// The last computed velocity gradient of each row.
+    pub fn velocity_gradients(&self) -> &[VelocityGradient] {
+        &self.grad
+    }
+}
+
+/// Kernel support in units of h for a kernel choice.
+pub fn kernel_support(kind: KernelKind) -> f64 {
+    match kind {
+        KernelKind::CubicSpline => CubicSpline.support(),
+        KernelKind::WendlandC2 => WendlandC2.support(),
+    }
+}
+
+/// W(0, h) for a kernel choice (the FPM self term).
+fn kernel_w0(kind: KernelKind, h: f64) -> f64 {
+    match kind {
+        KernelKind::CubicSpline => CubicSpline.w(0.0, h),
+        KernelKind::WendlandC2 => WendlandC2.w(0.0, h),
+    }
+}
+
+/// A field's particle approximation at every row: (value, d/dx, d/dy).
+pub type FieldApprox = Vec<(f64, f64, f64)>;
+
+impl System {
+    /// Recompute the per-pair kernel values for the current positions (what a step does first).
+    pub fn refresh_pairs(&mut self) {
+        if self.nl.needs_rebuild(&self.p, &self.domain) {
+            self.rebuild_neighbours();
+        }
+        match self.cfg.kernel {
+            KernelKind::CubicSpline => self.pairs.update(CubicSpline, &self.nl, &self.p, &self.domain),
+            KernelKind::WendlandC2 => self.pairs.update(WendlandC2, &self.nl, &self.p, &self.domain),
+        }
+    }
+
+    /// The particle approximation of a field given at every particle, at every row, by the
+    /// plain SPH sums (eq. 6 and 8, self term included) or by FPM (eq. 22). Used by the
+    /// consistency diagnostics and tests. Call [`System::refresh_pairs`] first.
+    pub fn approximate(&self, f: &[f64], scheme: Scheme) -> FieldApprox {
+        let p = &self.p;
+        let vol: Vec<f64> = p.mass.iter().zip(&p.rho).map(|(m, r)| m / r).collect();
+        (0..self.n_rows)
+            .map(|i| {
+                let h = p.h[i];
+                let mut b = [f[i] * self.w0[i] * vol[i], 0.0, 0.0];
+                for e in self.nl.row(i) {
+                    let j = self.nl.j[e] as usize;
+                    let v = vol[j];
+                    b[0] += f[j] * self.pairs.w[e] * v;
+                    b[1] += f[j] * self.pairs.gx[e] * v;
+                    b[2] += f[j] * self.pairs.gy[e] * v;
+                }
+                match scheme {
+                    Scheme::Sph => (b[0], b[1], b[2]),
+                    Scheme::Fpm => {
+                        let m = fpm::moment_matrix(i, p, &vol, self.w0[i], &self.nl, &self.pairs);
+                        match fpm::invert3(&m) {
+                            Some((inv, _)) => {
+                                let bs = [b[0], b[1] * h, b[2] * h];
+                                let dot = |r: usize| inv[3 * r] * bs[0] + inv[3 * r + 1] * bs[1] + inv[3 * r + 2] * bs[2];
+                                (dot(0), dot(1) / h, dot(2) / h)
+                            }
+                            None => (f64::NAN, f64::NAN, f64::NAN),
+                        }
+                    }
+                }
+            })
+            .collect()
+    }
+
+    /// Rows whose sums the solver evaluates (fluid, then walls with their own stress).
+    pub fn n_rows(&self) -> usize {
+        self.n_rows
+    }
+}

@@ -1,0 +1,7 @@
+//! # sph-experiments
+//!
+//! Everything around the solver: reproductions of the paper's figures and table, the benchmark,
+//! SVG plots, JSON reports and progress display. Knows nothing of SPH sums; drives
+//! [`sph_core`] through its run loop and observers.
+
+pub mod plot;
