@@ -4,4 +4,10 @@
 //! SVG plots, JSON reports and progress display. Knows nothing of SPH sums; drives
 //! [`sph_core`] through its run loop and observers.
 
+pub mod bench;
+pub mod cli;
 pub mod plot;
+pub mod progress;
+pub mod report;
+pub mod reproduce;
+pub mod runner;

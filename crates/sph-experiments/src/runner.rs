@@ -1,0 +1,171 @@
+//! Running cases: one run with its recorder and progress bar, and ensembles of runs in
+//! parallel (rayon, one run per task, each run single-threaded and so bit-identical whatever
+//! the thread count). A run that panics or blows up is recorded as diverged; the rest of the
+//! ensemble keeps its finished work.
+
+use crate::progress::Progress;
+use crate::report::{Case, Perf, Provenance, RunReport, SCHEMA_VERSION};
+use rayon::prelude::*;
+use sph_core::diagnostics::{self, assess, DriftCriterion, Profile, Sample, Snapshot};
+use sph_core::run::{run, Control, Observer, Schedule};
+use sph_core::system::Health;
+use sph_core::{ConfigError, RunConfig, System};
+use std::time::Instant;
+
+/// What to run and what to record.
+#[derive(Clone, Debug)]
+pub struct CaseSpec {
+    pub name: String,
+    pub config: RunConfig,
+    pub t_end: f64,
+    pub sample_interval: f64,
+    /// Times at which whole velocity profiles are kept.
+    pub profile_times: Vec<f64>,
+    /// Times at which particle positions are kept.
+    pub snapshot_times: Vec<f64>,
+    pub drift: DriftCriterion,
+}
+
+impl CaseSpec {
+    pub fn new(name: impl Into<String>, config: RunConfig, t_end: f64) -> Self {
+        CaseSpec {
+            name: name.into(),
+            config,
+            t_end,
+            sample_interval: 0.1,
+            profile_times: Vec::new(),
+            snapshot_times: Vec::new(),
+            drift: DriftCriterion::default(),
+        }
+    }
+
+    /// Check the configuration and the run's own parameters.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        self.config.validate()?;
+        let bad = |field, value: f64, allowed| ConfigError { field, value: value.to_string(), allowed };
+        if !(self.t_end.is_finite() && self.t_end > 0.0 && self.t_end <= 1e4) {
+            return Err(bad("t_end", self.t_end, "0 < t_end <= 10000 s"));
+        }
+        if !(self.sample_interval.is_finite() && self.sample_interval >= self.config.dt && self.sample_interval <= self.t_end.max(self.config.dt)) {
+            return Err(bad("sample_interval", self.sample_interval, "dt <= sample_interval <= t_end"));
+        }
+        Ok(())
+    }
+}
+
+/// Collects samples, profiles and snapshots at their times.
+struct Recorder<'a> {
+    spec: &'a CaseSpec,
+    samples: Vec<Sample>,
+    profiles: Vec<Profile>,
+    snapshots: Vec<Snapshot>,
+    sample_every: u64,
+}
+
+fn at(times: &[f64], step: u64, dt: f64) -> bool {
+    times.iter().any(|&t| (t / dt).round() as u64 == step)
+}
+
+impl Observer for Recorder<'_> {
+    fn observe(&mut self, sys: &System) -> Control {
+        let dt = sys.cfg.dt;
+        if sys.step % self.sample_every == 0 || sys.health != Health::Ok || at(&[self.spec.t_end], sys.step, dt) {
+            self.samples.push(diagnostics::sample(sys));
+        }
+        if at(&self.spec.profile_times, sys.step, dt) {
+            self.profiles.push(diagnostics::profile(sys));
+        }
+        if at(&self.spec.snapshot_times, sys.step, dt) {
+            self.snapshots.push(diagnostics::snapshot(sys));
+        }
+        Control::Continue
+    }
+}
+
+fn describe(h: Health) -> String {
+    match h {
+        Health::Ok => "ok".into(),
+        Health::NonFinite { particle } => format!("non-finite state at fluid particle {particle}"),
+        Health::Escaped { particle, y } => format!("fluid particle {particle} crossed a wall (y = {y:.6e} m)"),
+    }
+}
+
+/// Run one case to its end (or its divergence). Panics inside the solver are caught and
+/// reported as a diverged run. The configuration must have been validated.
+pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, ConfigError> {
+    spec.validate()?;
+    let cfg = spec.config;
+    let mut sys = System::new(cfg)?;
+    let limits = cfg.step_limits();
+    let case = Case {
+        config: cfg,
+        t_end: spec.t_end,
+        sample_interval: spec.sample_interval,
+        sound_speed: cfg.sound_speed(),
+        dt_limits: limits,
+        dt_exceeds: limits.exceeded(cfg.dt),
+        v0: cfg.scene.v0(),
+        reynolds: cfg.scene.reynolds(),
+        dx: cfg.scene.dx(),
+        h: cfg.h(),
+        n_fluid: sys.p.n_fluid,
+        n_wall: sys.p.n_wall(),
+        repulsion_r0: sys.repulsion_r0(),
+    };
+    let mut extra: Vec<f64> = spec.profile_times.iter().chain(&spec.snapshot_times).cloned().collect();
+    extra.push(spec.t_end);
+    let schedule = Schedule::new(cfg.dt, spec.t_end, spec.sample_interval, &extra);
+    let bar = progress.bar(&spec.name, schedule.end_step);
+    let mut rec = Recorder {
+        spec,
+        samples: Vec::new(),
+        profiles: Vec::new(),
+        snapshots: Vec::new(),
+        sample_every: ((spec.sample_interval / cfg.dt).round() as u64).max(1),
+    };
+    let mut tick = bar.observer();
+    let start = Instant::now();
+    let ended = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&mut sys, &schedule, &mut [&mut rec, &mut tick])));
+    let wall_s = start.elapsed().as_secs_f64();
+    bar.finish();
+    let (outcome, diverged_at) = match &ended {
+        Ok(end) if end.health == Health::Ok => ("ok".to_string(), None),
+        Ok(end) => (describe(end.health), Some(sys.time())),
+        Err(panic) => {
+            let msg = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
+            (format!("solver panicked: {}", msg.unwrap_or_default()), Some(sys.time()))
+        }
+    };
+    let series: Vec<(f64, f64)> = rec.samples.iter().map(|s| (s.t, s.linf_rel)).collect();
+    let drift = assess(&series, &spec.drift, diverged_at);
+    let steps = sys.step;
+    let perf = Perf {
+        wall_s,
+        steps,
+        particle_steps_per_s: (steps as f64 * sys.p.n_fluid as f64) / wall_s.max(1e-12),
+        pair_evals_per_s: sys.counters.pair_evals as f64 / wall_s.max(1e-12),
+        neighbour_builds: sys.counters.neighbour_builds,
+        threads: 1,
+    };
+    Ok(RunReport {
+        schema_version: SCHEMA_VERSION,
+        name: spec.name.clone(),
+        provenance: Provenance::current(),
+        case,
+        outcome,
+        samples: rec.samples,
+        profiles: rec.profiles,
+        snapshots: rec.snapshots,
+        drift,
+        perf,
+    })
+}
+
+/// Run every case, in parallel across cases; results in the order of `specs`. All specs are
+/// validated before any runs.
+pub fn run_ensemble(specs: &[CaseSpec], progress: &Progress) -> Result<Vec<RunReport>, ConfigError> {
+    for s in specs {
+        s.validate()?;
+    }
+    specs.par_iter().map(|s| run_case(s, progress)).collect()
+}
