@@ -15,7 +15,11 @@ fn main() {
         .ok()
         .map(|o| !o.stdout.is_empty())
         .unwrap_or(false);
-    println!("cargo:rustc-env=SPHX_GIT_COMMIT={}{}", commit, if dirty { "-dirty" } else { "" });
+    println!(
+        "cargo:rustc-env=SPHX_GIT_COMMIT={}{}",
+        commit,
+        if dirty { "-dirty" } else { "" }
+    );
     for p in ["../../.git/HEAD", "../../.git/index"] {
         println!("cargo:rerun-if-changed={p}");
     }

@@ -84,11 +84,20 @@ pub struct ConfigError {
     pub allowed: &'static str,
 }
 
-fn check(ok: bool, field: &'static str, value: impl ToString, allowed: &'static str) -> Result<(), ConfigError> {
+fn check(
+    ok: bool,
+    field: &'static str,
+    value: impl ToString,
+    allowed: &'static str,
+) -> Result<(), ConfigError> {
     if ok {
         Ok(())
     } else {
-        Err(ConfigError { field, value: value.to_string(), allowed })
+        Err(ConfigError {
+            field,
+            value: value.to_string(),
+            allowed,
+        })
     }
 }
 
@@ -101,38 +110,133 @@ impl RunConfig {
     pub fn validate(&self) -> Result<(), ConfigError> {
         let s = &self.scene;
         check(positive(s.gap), "scene.gap", s.gap, "a finite length > 0 m")?;
-        check(positive(s.width), "scene.width", s.width, "a finite length > 0 m")?;
-        check(positive(s.rho0), "scene.rho0", s.rho0, "a finite density > 0 kg/m^3")?;
-        check(positive(s.nu), "scene.nu", s.nu, "a finite viscosity > 0 m^2/s")?;
-        check(s.body_force.is_finite() && s.body_force >= 0.0, "scene.body_force", s.body_force, "a finite value >= 0 m/s^2")?;
-        check((2..=4096).contains(&s.nx), "scene.nx", s.nx, "2..=4096 columns")?;
-        check((2..=4096).contains(&s.ny), "scene.ny", s.ny, "2..=4096 rows")?;
+        check(
+            positive(s.width),
+            "scene.width",
+            s.width,
+            "a finite length > 0 m",
+        )?;
+        check(
+            positive(s.rho0),
+            "scene.rho0",
+            s.rho0,
+            "a finite density > 0 kg/m^3",
+        )?;
+        check(
+            positive(s.nu),
+            "scene.nu",
+            s.nu,
+            "a finite viscosity > 0 m^2/s",
+        )?;
+        check(
+            s.body_force.is_finite() && s.body_force >= 0.0,
+            "scene.body_force",
+            s.body_force,
+            "a finite value >= 0 m/s^2",
+        )?;
+        check(
+            (2..=4096).contains(&s.nx),
+            "scene.nx",
+            s.nx,
+            "2..=4096 columns",
+        )?;
+        check(
+            (2..=4096).contains(&s.ny),
+            "scene.ny",
+            s.ny,
+            "2..=4096 rows",
+        )?;
         let aspect = (s.width / s.nx as f64) / s.dx();
-        check((aspect - 1.0).abs() < 1e-9, "scene.nx", s.nx, "width / nx equal to gap / ny (a square lattice)")?;
+        check(
+            (aspect - 1.0).abs() < 1e-9,
+            "scene.nx",
+            s.nx,
+            "width / nx equal to gap / ny (a square lattice)",
+        )?;
         if let Layout::Jittered { amplitude, .. } = self.layout {
-            check(amplitude.is_finite() && (0.0..=0.5).contains(&amplitude), "layout.amplitude", amplitude, "0..=0.5 (in units of dx)")?;
+            check(
+                amplitude.is_finite() && (0.0..=0.5).contains(&amplitude),
+                "layout.amplitude",
+                amplitude,
+                "0..=0.5 (in units of dx)",
+            )?;
         }
-        check(self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio), "h_ratio", self.h_ratio, "0.5..=3.0 (h / dx)")?;
+        check(
+            self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),
+            "h_ratio",
+            self.h_ratio,
+            "0.5..=3.0 (h / dx)",
+        )?;
         if let Some(c) = self.sound_speed {
             check(positive(c), "sound_speed", c, "a finite speed > 0 m/s")?;
         }
-        check(self.delta.is_finite() && self.delta > 0.0 && self.delta < 1.0, "delta", self.delta, "0 < delta < 1")?;
+        check(
+            self.delta.is_finite() && self.delta > 0.0 && self.delta < 1.0,
+            "delta",
+            self.delta,
+            "0 < delta < 1",
+        )?;
         check(positive(self.dt), "dt", self.dt, "a finite time step > 0 s")?;
-        check(self.skin_ratio.is_finite() && (0.0..=2.0).contains(&self.skin_ratio), "skin_ratio", self.skin_ratio, "0..=2 (in units of h)")?;
-        check(self.fpm_cond_limit.is_finite() && self.fpm_cond_limit >= 1.0, "fpm_cond_limit", self.fpm_cond_limit, ">= 1")?;
+        check(
+            self.skin_ratio.is_finite() && (0.0..=2.0).contains(&self.skin_ratio),
+            "skin_ratio",
+            self.skin_ratio,
+            "0..=2 (in units of h)",
+        )?;
+        check(
+            self.fpm_cond_limit.is_finite() && self.fpm_cond_limit >= 1.0,
+            "fpm_cond_limit",
+            self.fpm_cond_limit,
+            ">= 1",
+        )?;
         let w = &self.wall;
-        check(w.x_offset.is_finite() && (-1.0..=1.0).contains(&w.x_offset), "wall.x_offset", w.x_offset, "-1..=1 (in units of dx)")?;
-        check(w.spacing.is_finite() && (0.1..=4.0).contains(&w.spacing), "wall.spacing", w.spacing, "0.1..=4 (in units of dx)")?;
+        check(
+            w.x_offset.is_finite() && (-1.0..=1.0).contains(&w.x_offset),
+            "wall.x_offset",
+            w.x_offset,
+            "-1..=1 (in units of dx)",
+        )?;
+        check(
+            w.spacing.is_finite() && (0.1..=4.0).contains(&w.spacing),
+            "wall.spacing",
+            w.spacing,
+            "0.1..=4 (in units of dx)",
+        )?;
         if let Some(rows) = w.rows {
             check((1..=16).contains(&rows), "wall.rows", rows, "1..=16")?;
         }
-        check(w.beta_max.is_finite() && w.beta_max >= 1.0 && w.beta_max <= 10.0, "wall.beta_max", w.beta_max, "1..=10")?;
+        check(
+            w.beta_max.is_finite() && w.beta_max >= 1.0 && w.beta_max <= 10.0,
+            "wall.beta_max",
+            w.beta_max,
+            "1..=10",
+        )?;
         let r = &w.repulsion;
-        check(r.d.is_finite() && r.d >= 0.0, "wall.repulsion.d", r.d, "a finite value >= 0 m^2/s^2")?;
-        check((1..=24).contains(&r.n1), "wall.repulsion.n1", r.n1, "1..=24")?;
-        check((0..r.n1).contains(&r.n2), "wall.repulsion.n2", r.n2, "0..n1")?;
+        check(
+            r.d.is_finite() && r.d >= 0.0,
+            "wall.repulsion.d",
+            r.d,
+            "a finite value >= 0 m^2/s^2",
+        )?;
+        check(
+            (1..=24).contains(&r.n1),
+            "wall.repulsion.n1",
+            r.n1,
+            "1..=24",
+        )?;
+        check(
+            (0..r.n1).contains(&r.n2),
+            "wall.repulsion.n2",
+            r.n2,
+            "0..n1",
+        )?;
         if let Some(r0) = r.r0 {
-            check(positive(r0), "wall.repulsion.r0", r0, "a finite length > 0 m")?;
+            check(
+                positive(r0),
+                "wall.repulsion.r0",
+                r0,
+                "a finite length > 0 m",
+            )?;
         }
         if w.treatment == WallTreatment::Morris {
             // nothing beyond the checks above
@@ -155,6 +259,11 @@ impl RunConfig {
 
     /// The explicit time-step limits for this configuration.
     pub fn step_limits(&self) -> StepLimits {
-        StepLimits::new(self.h(), self.sound_speed(), self.scene.nu, self.scene.body_force)
+        StepLimits::new(
+            self.h(),
+            self.sound_speed(),
+            self.scene.nu,
+            self.scene.body_force,
+        )
     }
 }

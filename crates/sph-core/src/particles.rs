@@ -50,7 +50,11 @@ impl Particles {
     pub fn push(&mut self, x: f64, y: f64, rho: f64, mass: f64, h: f64, wall: Option<(Side, f64)>) {
         match wall {
             None => {
-                assert_eq!(self.n_fluid, self.len(), "fluid particles must precede wall particles");
+                assert_eq!(
+                    self.n_fluid,
+                    self.len(),
+                    "fluid particles must precede wall particles"
+                );
                 self.n_fluid += 1;
                 self.wall_depth.push(0.0);
                 self.side.push(None);

@@ -56,14 +56,26 @@ pub struct RunEnd {
 /// Advance `sys` through `schedule`, calling every observer at each scheduled step. An
 /// unhealthy step ends the run after one last round of observers.
 pub fn run(sys: &mut System, schedule: &Schedule, observers: &mut [&mut dyn Observer]) -> RunEnd {
-    let mut notify = |sys: &System| observers.iter_mut().fold(Control::Continue, |c, o| if o.observe(sys) == Control::Stop { Control::Stop } else { c });
+    let mut notify = |sys: &System| {
+        observers.iter_mut().fold(Control::Continue, |c, o| {
+            if o.observe(sys) == Control::Stop {
+                Control::Stop
+            } else {
+                c
+            }
+        })
+    };
     let start = sys.step;
     let mut next = schedule.steps.range(start..).copied().peekable();
     loop {
         if next.peek() == Some(&sys.step) {
             next.next();
             if notify(sys) == Control::Stop {
-                return RunEnd { steps: sys.step, health: sys.health, stopped_early: sys.step < schedule.end_step };
+                return RunEnd {
+                    steps: sys.step,
+                    health: sys.health,
+                    stopped_early: sys.step < schedule.end_step,
+                };
             }
         }
         if sys.step >= schedule.end_step {
@@ -75,5 +87,9 @@ pub fn run(sys: &mut System, schedule: &Schedule, observers: &mut [&mut dyn Obse
             break;
         }
     }
-    RunEnd { steps: sys.step, health: sys.health, stopped_early: false }
+    RunEnd {
+        steps: sys.step,
+        health: sys.health,
+        stopped_early: false,
+    }
 }

@@ -27,9 +27,14 @@ use crate::scene::poiseuille::fluid_layout;
 pub enum Health {
     Ok,
     /// A position, velocity or density became NaN or infinite (fluid particle index).
-    NonFinite { particle: usize },
+    NonFinite {
+        particle: usize,
+    },
     /// A fluid particle crossed a wall plane.
-    Escaped { particle: usize, y: f64 },
+    Escaped {
+        particle: usize,
+        y: f64,
+    },
 }
 
 /// Running totals of the work done, for the performance report.
@@ -85,14 +90,25 @@ impl System {
             p.push(x, y, scene.rho0, scene.rho0 * vol, h, None);
         }
         cfg.wall.build(&scene, &mut p, h, kappa * h);
-        let domain = Domain { width: scene.width, gap: scene.gap };
-        let n_rows = if cfg.wall.own_stress() { p.len() } else { p.n_fluid };
+        let domain = Domain {
+            width: scene.width,
+            gap: scene.gap,
+        };
+        let n_rows = if cfg.wall.own_stress() {
+            p.len()
+        } else {
+            p.n_fluid
+        };
         let nf = p.n_fluid;
         let n = p.len();
         let c = cfg.sound_speed();
         // Repulsion cut-off: the initial distance between the first fluid row and the wall.
         let r0 = cfg.wall.repulsion.r0.unwrap_or_else(|| {
-            let (lo, hi) = p.y[..nf].iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+            let (lo, hi) = p.y[..nf]
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| {
+                    (a.min(y), b.max(y))
+                });
             lo.min(scene.gap - hi)
         });
         let w0 = p.h.iter().map(|&h| kernel_w0(cfg.kernel, h)).collect();
@@ -106,7 +122,11 @@ impl System {
             counters: Counters::default(),
             fpm_cond: vec![0.0; n_rows],
             fpm_fell_back: vec![false; n_rows],
-            half: HalfStep { vx: vec![0.0; nf], vy: vec![0.0; nf], rho: p.rho[..nf].to_vec() },
+            half: HalfStep {
+                vx: vec![0.0; nf],
+                vy: vec![0.0; nf],
+                rho: p.rho[..nf].to_vec(),
+            },
             vol: vec![0.0; n],
             grad: vec![VelocityGradient::default(); n_rows],
             stress: vec![Stress::default(); n],
@@ -126,7 +146,11 @@ impl System {
         // Walls are at rest with density rho0: their pressure never changes.
         for j in nf..n {
             let pw = sys.cfg.eos.pressure(scene.rho0, sys.c2, scene.rho0);
-            sys.stress[j] = Stress { xx: -pw, xy: 0.0, yy: -pw };
+            sys.stress[j] = Stress {
+                xx: -pw,
+                xy: 0.0,
+                yy: -pw,
+            };
         }
         sys.rebuild_neighbours();
         Ok(sys)
@@ -149,7 +173,14 @@ impl System {
 
     fn rebuild_neighbours(&mut self) {
         let kappa = self.kappa();
-        build_cell_list(&mut self.nl, &self.p, &self.domain, self.n_rows, kappa, self.skin);
+        build_cell_list(
+            &mut self.nl,
+            &self.p,
+            &self.domain,
+            self.n_rows,
+            kappa,
+            self.skin,
+        );
         self.counters.neighbour_builds += 1;
     }
 
@@ -162,8 +193,14 @@ impl System {
             self.rebuild_neighbours();
         }
         match self.cfg.kernel {
-            KernelKind::CubicSpline => self.pairs.update(CubicSpline, &self.nl, &self.p, &self.domain),
-            KernelKind::WendlandC2 => self.pairs.update(WendlandC2, &self.nl, &self.p, &self.domain),
+            KernelKind::CubicSpline => {
+                self.pairs
+                    .update(CubicSpline, &self.nl, &self.p, &self.domain)
+            }
+            KernelKind::WendlandC2 => {
+                self.pairs
+                    .update(WendlandC2, &self.nl, &self.p, &self.domain)
+            }
         }
         self.counters.pair_evals += self.nl.n_entries() as u64;
         self.rates();
@@ -178,34 +215,39 @@ impl System {
         for (v, (m, r)) in self.vol.iter_mut().zip(p.mass.iter().zip(&p.rho)) {
             *v = m / r;
         }
-        let wall = WallView { treatment: self.cfg.wall.treatment, beta_max: self.cfg.wall.beta_max, gap: self.domain.gap };
+        let wall = WallView {
+            treatment: self.cfg.wall.treatment,
+            beta_max: self.cfg.wall.beta_max,
+            gap: self.domain.gap,
+        };
         let (nl, pairs, vol) = (&self.nl, &self.pairs, &self.vol[..]);
         let fpm = self.cfg.scheme == Scheme::Fpm;
         let limit = self.cfg.fpm_cond_limit;
         // Pass 1: velocity gradients and density rates.
         for i in 0..self.n_rows {
-            let mut use_sph = !fpm;
-            if fpm {
-                match fpm::invert3(&fpm::moment_matrix(i, p, vol, self.w0[i], nl, pairs)) {
-                    Some((inv, cond)) if cond <= limit => {
-                        self.inv[i] = inv;
-                        self.fpm_cond[i] = cond;
-                        self.fpm_fell_back[i] = false;
-                    }
-                    _ => {
-                        use_sph = true;
+            let fpm_row = if fpm {
+                fpm::gradient_row(i, p, vol, self.w0[i], nl, pairs, &wall, limit)
+            } else {
+                None
+            };
+            let (g, dr) = match fpm_row {
+                Some((inv, cond, g, dr)) => {
+                    self.inv[i] = inv;
+                    self.fpm_cond[i] = cond;
+                    self.fpm_fell_back[i] = false;
+                    (g, dr)
+                }
+                None => {
+                    if fpm {
+                        // Documented fallback: conventional SPH for this particle and step.
                         self.fpm_cond[i] = f64::INFINITY;
                         self.fpm_fell_back[i] = true;
                         if i < nf {
                             self.counters.fpm_fallbacks += 1;
                         }
                     }
+                    sph::gradient_row(i, p, vol, nl, pairs, &wall)
                 }
-            }
-            let (g, dr) = if use_sph {
-                sph::gradient_row(i, p, vol, nl, pairs, &wall)
-            } else {
-                fpm::gradient_row(i, &self.inv[i], p, vol, self.w0[i], nl, pairs, &wall)
             };
             self.grad[i] = g;
             if i < nf {
@@ -220,20 +262,37 @@ impl System {
             let s = newtonian(&self.grad[i], pr, self.mu);
             self.stress[i] = s;
             let r2 = 1.0 / (rho * rho);
-            self.s_rho2[i] = Stress { xx: s.xx * r2, xy: s.xy * r2, yy: s.yy * r2 };
+            self.s_rho2[i] = Stress {
+                xx: s.xx * r2,
+                xy: s.xy * r2,
+                yy: s.yy * r2,
+            };
         }
         // Pass 2: momentum. Mirrored (Morris) walls take the stress of the particle that sees
         // them, so only repulsive walls read their own stored stress.
         let own = self.cfg.wall.own_stress();
-        let repulsion = (self.cfg.wall.treatment == WallTreatment::Repulsive).then_some(self.cfg.wall.repulsion);
+        let repulsion = (self.cfg.wall.treatment == WallTreatment::Repulsive)
+            .then_some(self.cfg.wall.repulsion);
         let f = self.cfg.scene.body_force;
         for i in 0..nf {
             let (sx, sy) = if fpm && !self.fpm_fell_back[i] {
-                fpm::momentum_row(i, &self.inv[i], p, vol, self.w0[i], &self.stress, nl, pairs, own)
+                fpm::momentum_row(
+                    i,
+                    &self.inv[i],
+                    p,
+                    vol,
+                    self.w0[i],
+                    &self.stress,
+                    nl,
+                    pairs,
+                    own,
+                )
             } else {
                 sph::momentum_row(i, p, &self.s_rho2, nl, pairs, own)
             };
-            let (rx, ry) = repulsion.map_or((0.0, 0.0), |rep| wall_force::row_acceleration(i, nl, pairs, &rep, self.r0));
+            let (rx, ry) = repulsion.map_or((0.0, 0.0), |rep| {
+                wall_force::row_acceleration(i, nl, pairs, &rep, self.r0)
+            });
             self.ax[i] = sx + rx + f; // body force F along x, eq. 11
             self.ay[i] = sy + ry;
         }
@@ -256,7 +315,12 @@ impl System {
             p.x[i] = x;
             p.y[i] = y;
             if bad.is_none() {
-                if !(x.is_finite() && y.is_finite() && p.vx[i].is_finite() && p.vy[i].is_finite() && p.rho[i].is_finite()) {
+                if !(x.is_finite()
+                    && y.is_finite()
+                    && p.vx[i].is_finite()
+                    && p.vy[i].is_finite()
+                    && p.rho[i].is_finite())
+                {
                     bad = Some(Health::NonFinite { particle: i });
                 } else if !(0.0..=gap).contains(&y) {
                     bad = Some(Health::Escaped { particle: i, y });
@@ -305,8 +369,14 @@ impl System {
             self.rebuild_neighbours();
         }
         match self.cfg.kernel {
-            KernelKind::CubicSpline => self.pairs.update(CubicSpline, &self.nl, &self.p, &self.domain),
-            KernelKind::WendlandC2 => self.pairs.update(WendlandC2, &self.nl, &self.p, &self.domain),
+            KernelKind::CubicSpline => {
+                self.pairs
+                    .update(CubicSpline, &self.nl, &self.p, &self.domain)
+            }
+            KernelKind::WendlandC2 => {
+                self.pairs
+                    .update(WendlandC2, &self.nl, &self.p, &self.domain)
+            }
         }
     }
 
@@ -334,7 +404,11 @@ impl System {
                         match fpm::invert3(&m) {
                             Some((inv, _)) => {
                                 let bs = [b[0], b[1] * h, b[2] * h];
-                                let dot = |r: usize| inv[3 * r] * bs[0] + inv[3 * r + 1] * bs[1] + inv[3 * r + 2] * bs[2];
+                                let dot = |r: usize| {
+                                    inv[3 * r] * bs[0]
+                                        + inv[3 * r + 1] * bs[1]
+                                        + inv[3 * r + 2] * bs[2]
+                                };
                                 (dot(0), dot(1) / h, dot(2) / h)
                             }
                             None => (f64::NAN, f64::NAN, f64::NAN),

@@ -58,7 +58,21 @@ pub fn measure(cfg: RunConfig, steps: u64, repeats: usize) -> anyhow::Result<Spe
 /// Both schemes on the fig3 case (`base` with the scheme swapped).
 pub fn bench(base: RunConfig, steps: u64, repeats: usize) -> anyhow::Result<BenchReport> {
     Ok(BenchReport {
-        sph: measure(RunConfig { scheme: Scheme::Sph, ..base }, steps, repeats)?,
-        fpm: measure(RunConfig { scheme: Scheme::Fpm, ..base }, steps, repeats)?,
+        sph: measure(
+            RunConfig {
+                scheme: Scheme::Sph,
+                ..base
+            },
+            steps,
+            repeats,
+        )?,
+        fpm: measure(
+            RunConfig {
+                scheme: Scheme::Fpm,
+                ..base
+            },
+            steps,
+            repeats,
+        )?,
     })
 }

@@ -15,7 +15,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser, Debug)]
-#[command(name = "sphx", version, about = "Reproduce Liu & Chang (2010): SPH and FPM on periodic Poiseuille flow")]
+#[command(
+    name = "sphx",
+    version,
+    about = "Reproduce Liu & Chang (2010): SPH and FPM on periodic Poiseuille flow"
+)]
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -161,7 +165,11 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
         Ok(c) => c,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() { ExitCode::from(2) } else { ExitCode::SUCCESS };
+            return if e.use_stderr() {
+                ExitCode::from(2)
+            } else {
+                ExitCode::SUCCESS
+            };
         }
     };
     match execute(cli) {
@@ -209,9 +217,18 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             );
             Ok(())
         }
-        Command::Bench { json, steps, repeats } => {
+        Command::Bench {
+            json,
+            steps,
+            repeats,
+        } => {
             if steps == 0 || steps > 10_000_000 {
-                return Err(ConfigError { field: "steps", value: steps.to_string(), allowed: "1..=10000000" }.into());
+                return Err(ConfigError {
+                    field: "steps",
+                    value: steps.to_string(),
+                    allowed: "1..=10000000",
+                }
+                .into());
             }
             let r = bench(RunConfig::default(), steps, repeats)?;
             for (name, s) in [("sph", r.sph), ("fpm", r.fpm)] {

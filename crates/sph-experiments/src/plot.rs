@@ -1,0 +1,847 @@
+//! SVG figures: velocity profiles (the paper's Fig. 3), particle positions with optional
+//! velocity vectors (Figs. 4 and 8) and errors against time.
+//!
+//! Plotters runs without a font engine: the SVG backend writes `<text>` elements and leaves the
+//! glyphs to the viewer, so no system fonts are needed. Non-finite data are skipped, never
+//! drawn; a series with no finite point at all is named in the caption.
+
+use anyhow::{Context, Result};
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use sph_core::diagnostics::{Profile, Sample, Snapshot};
+use std::path::Path;
+
+const FONT: &str = "sans-serif";
+const TITLE_SIZE: u32 = 22;
+const CAPTION_SIZE: u32 = 18;
+const LABEL_SIZE: u32 = 15;
+
+/// Colour-blind-friendly categorical colours (matplotlib's "tab10").
+const PALETTE: [RGBColor; 10] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(127, 127, 127),
+    RGBColor(188, 189, 34),
+    RGBColor(23, 190, 207),
+];
+
+/// The i-th categorical colour, cycling.
+fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+type Svg<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// A point in data coordinates.
+type Pt = (f64, f64);
+
+/// Running bounds of the finite values seen; empty until the first one.
+#[derive(Clone, Copy, Debug)]
+struct Extent {
+    lo: f64,
+    hi: f64,
+}
+
+impl Extent {
+    const EMPTY: Extent = Extent {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+    };
+
+    fn add(&mut self, v: f64) {
+        if v.is_finite() {
+            self.lo = self.lo.min(v);
+            self.hi = self.hi.max(v);
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.lo > self.hi
+    }
+
+    /// `[lo - pad*span, hi + pad*span]`, always finite and of positive length (`fallback` if
+    /// nothing was seen).
+    fn range(&self, pad: f64, fallback: (f64, f64)) -> (f64, f64) {
+        // Far beyond any physical value, yet spans and paddings cannot overflow.
+        const BIG: f64 = 1e300;
+        let (lo, hi) = if self.is_empty() {
+            fallback
+        } else {
+            (self.lo.clamp(-BIG, BIG), self.hi.clamp(-BIG, BIG))
+        };
+        let span = hi - lo;
+        if span > 0.0 {
+            (lo - pad * span, hi + pad * span)
+        } else {
+            let d = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+            (lo - d, hi + d)
+        }
+    }
+}
+
+/// The finite `(x, y)` pairs of two parallel slices.
+fn finite_pairs(x: &[f64], y: &[f64]) -> Vec<Pt> {
+    x.iter()
+        .zip(y)
+        .map(|(&a, &b)| (a, b))
+        .filter(|(a, b)| a.is_finite() && b.is_finite())
+        .collect()
+}
+
+/// `title`, followed by the names of the series that had nothing finite to draw.
+fn caption(title: &str, missing: &[String]) -> String {
+    if missing.is_empty() {
+        title.to_owned()
+    } else {
+        format!("{title} (no finite data: {})", missing.join(", "))
+    }
+}
+
+/// Drops trailing zeros (and a trailing point) from a decimal mantissa.
+fn trim_decimal(s: &str) -> &str {
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        s
+    }
+}
+
+/// A number to 4 significant figures, plainly in [1e-2, 1e4) and as `1.25e-5` outside.
+fn fmt_sig(v: f64) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return format!("{v}");
+    }
+    let a = v.abs();
+    if (1e-2..1e4).contains(&a) {
+        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
+        trim_decimal(&format!("{v:.decimals$}")).to_owned()
+    } else {
+        let s = format!("{v:.3e}");
+        let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
+        format!("{}e{exp}", trim_decimal(mantissa))
+    }
+}
+
+/// Tick labels for a linear axis over `[lo, hi]`: one notation along the whole axis,
+/// scientific for very small or large magnitudes, and round-off near zero shown as "0".
+fn tick_labels(lo: f64, hi: f64) -> impl Fn(&f64) -> String {
+    let span = hi - lo;
+    let magnitude = lo.abs().max(hi.abs());
+    let scientific = !(1e-2..1e4).contains(&magnitude);
+    let decimals = (2 - span.log10().floor() as i32).clamp(0, 12) as usize;
+    move |&v| {
+        if v.abs() < 1e-9 * span {
+            "0".to_owned()
+        } else if scientific {
+            let s = format!("{v:.3e}");
+            let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
+            format!("{}e{exp}", trim_decimal(mantissa))
+        } else {
+            trim_decimal(&format!("{v:.decimals$}")).to_owned()
+        }
+    }
+}
+
+/// A white SVG canvas of `size` pixels writing to `path`.
+fn canvas(path: &Path, size: (u32, u32)) -> Result<Svg<'_>> {
+    let root = SVGBackend::new(path, size).into_drawing_area();
+    root.fill(&WHITE)?;
+    Ok(root)
+}
+
+/// Writes the finished canvas to its file.
+fn finish(root: Svg<'_>, path: &Path) -> Result<()> {
+    root.present()
+        .with_context(|| format!("writing {}", path.display()))
+}
+
+/// Velocity profiles across the channel, after the paper's Fig. 3.
+///
+/// x axis: height y (m) over `[0, gap]`; y axis: v_x (m/s). For each profile, every fluid
+/// particle is a small filled dot (particles at the same height scatter; nothing is
+/// averaged) and the analytic profile `exact(y, t)` is drawn as open circles at 21 evenly
+/// spaced heights, both in one colour per time, with one legend entry "t = … s" per time.
+/// The v_x range spans `[min(0, data), max(1.15 v0, 1.05 data)]`, so a drifting run
+/// (even far beyond v0) stays entirely in view.
+pub fn profiles_svg(
+    path: &Path,
+    title: &str,
+    profiles: &[Profile],
+    v0: f64,
+    gap: f64,
+    exact: &dyn Fn(f64, f64) -> f64,
+) -> Result<()> {
+    const N_EXACT: usize = 21;
+    let sim: Vec<Vec<Pt>> = profiles.iter().map(|p| finite_pairs(&p.y, &p.vx)).collect();
+    let analytic: Vec<Vec<Pt>> = profiles
+        .iter()
+        .map(|p| {
+            let ys: Vec<f64> = (0..N_EXACT)
+                .map(|k| gap * k as f64 / (N_EXACT - 1) as f64)
+                .collect();
+            let vs: Vec<f64> = ys.iter().map(|&y| exact(y, p.t)).collect();
+            finite_pairs(&ys, &vs)
+        })
+        .collect();
+
+    let (mut ys, mut vs) = (Extent::EMPTY, Extent::EMPTY);
+    ys.add(0.0);
+    ys.add(gap);
+    for &(y, v) in sim.iter().chain(&analytic).flatten() {
+        ys.add(y);
+        vs.add(v);
+    }
+    let (x0, x1) = ys.range(0.02, (0.0, 1.0));
+    let top = if v0.is_finite() && v0 > 0.0 {
+        1.15 * v0
+    } else {
+        0.0
+    };
+    let (v_lo, v_hi) = if vs.is_empty() {
+        (0.0, if top > 0.0 { top } else { 1.0 })
+    } else {
+        let hi = top.max(1.05 * vs.hi);
+        let lo = if vs.lo < 0.0 {
+            vs.lo - 0.05 * (hi - vs.lo)
+        } else {
+            0.0
+        };
+        (lo, hi)
+    };
+    let mut vr = Extent::EMPTY;
+    vr.add(v_lo);
+    vr.add(v_hi);
+    let (y0, y1) = vr.range(0.0, (0.0, 1.0));
+
+    let labels: Vec<String> = profiles
+        .iter()
+        .map(|p| format!("t = {} s", fmt_sig(p.t)))
+        .collect();
+    let mut missing: Vec<String> = labels
+        .iter()
+        .zip(&sim)
+        .filter(|(_, pts)| pts.is_empty())
+        .map(|(l, _)| l.clone())
+        .collect();
+    if profiles.is_empty() {
+        missing.push("no profiles".to_owned());
+    }
+
+    let root = canvas(path, (900, 620))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption(title, &missing), (FONT, TITLE_SIZE))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(80)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
+    let (xf, yf) = (tick_labels(x0, x1), tick_labels(y0, y1));
+    chart
+        .configure_mesh()
+        .x_desc("y (m)")
+        .y_desc("v_x (m/s)")
+        .x_label_formatter(&xf)
+        .y_label_formatter(&yf)
+        .label_style((FONT, LABEL_SIZE))
+        .light_line_style(BLACK.mix(0.04))
+        .draw()?;
+
+    for (i, label) in labels.iter().enumerate() {
+        let c = colour(i);
+        chart
+            .draw_series(sim[i].iter().map(|&p| Circle::new(p, 2, c.filled())))?
+            .label(label.as_str())
+            .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
+        chart.draw_series(
+            analytic[i]
+                .iter()
+                .map(|&p| Circle::new(p, 5, c.stroke_width(1))),
+        )?;
+    }
+    if !profiles.is_empty() {
+        chart
+            .draw_series(std::iter::empty::<Circle<Pt, i32>>())?
+            .label("analytic")
+            .legend(|(x, y)| Circle::new((x + 10, y), 5, BLACK.stroke_width(1)));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font((FONT, LABEL_SIZE))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    finish(root, path)
+}
+
+/// Particle positions, one panel per snapshot in a row, after the paper's Fig. 4 (and Fig. 8
+/// with `arrows`).
+///
+/// Each panel shows x in `[0, width]` and y over `[0, gap]` widened to take in every wall
+/// particle, at the physical aspect ratio (equal metres per pixel on both axes). Fluid
+/// particles are filled circles, wall particles open squares in another colour; the panel
+/// caption is "t = … s". With `arrows`, every fluid particle also carries its velocity
+/// (vx, vy) as a short arrow; one scale serves all panels, the largest speed drawn 1.5
+/// particle spacings (spacing taken as width/20) long, and the caption states it.
+pub fn positions_svg(
+    path: &Path,
+    title: &str,
+    snaps: &[Snapshot],
+    width: f64,
+    gap: f64,
+    arrows: bool,
+) -> Result<()> {
+    const PLOT_H: u32 = 560;
+    const MARGIN: u32 = 10;
+    const X_LAB: u32 = 40;
+    const Y_LAB: u32 = 75;
+    const PANEL_CAP: u32 = 30;
+    const TITLE_H: u32 = 40;
+    const LEGEND_H: u32 = 30;
+
+    let spacing = if width.is_finite() && width > 0.0 {
+        width / 20.0
+    } else {
+        1.0
+    };
+    let vmax = snaps
+        .iter()
+        .flat_map(|s| s.vx.iter().zip(&s.vy))
+        .map(|(vx, vy)| vx.hypot(*vy))
+        .filter(|v| v.is_finite())
+        .fold(0.0, f64::max);
+    let scale = if arrows && vmax > 0.0 {
+        1.5 * spacing / vmax
+    } else {
+        0.0
+    };
+    // Each fluid particle with its velocity vector (already scaled to metres).
+    let fluid: Vec<Vec<(Pt, Pt)>> = snaps
+        .iter()
+        .map(|s| {
+            s.x.iter()
+                .zip(&s.y)
+                .enumerate()
+                .filter(|(_, (x, y))| x.is_finite() && y.is_finite())
+                .map(|(i, (&x, &y))| {
+                    let v = (s.vx.get(i), s.vy.get(i));
+                    let (dx, dy) = match v {
+                        (Some(vx), Some(vy)) if vx.is_finite() && vy.is_finite() => {
+                            (scale * vx, scale * vy)
+                        }
+                        _ => (0.0, 0.0),
+                    };
+                    ((x, y), (dx, dy))
+                })
+                .collect()
+        })
+        .collect();
+    let walls: Vec<Vec<Pt>> = snaps
+        .iter()
+        .map(|s| finite_pairs(&s.wall_x, &s.wall_y))
+        .collect();
+
+    let (mut xs, mut ys) = (Extent::EMPTY, Extent::EMPTY);
+    for (x, y) in [(0.0, 0.0), (width, gap)] {
+        xs.add(x);
+        ys.add(y);
+    }
+    for &((x, y), (dx, dy)) in fluid.iter().flatten() {
+        xs.add(x);
+        xs.add(x + dx);
+        ys.add(y);
+        ys.add(y + dy);
+    }
+    for &(x, y) in walls.iter().flatten() {
+        xs.add(x);
+        ys.add(y);
+    }
+    let xr = xs.range(0.0, (0.0, 1.0));
+    let yr = ys.range(0.0, (0.0, 2.0));
+    let (xr, yr) = (
+        (xr.0 - 0.5 * spacing, xr.1 + 0.5 * spacing),
+        (yr.0 - 0.5 * spacing, yr.1 + 0.5 * spacing),
+    );
+
+    let mut missing: Vec<String> = snaps
+        .iter()
+        .zip(&fluid)
+        .filter(|(_, f)| f.is_empty())
+        .map(|(s, _)| format!("t = {} s", fmt_sig(s.t)))
+        .collect();
+    if snaps.is_empty() {
+        missing.push("no snapshots".to_owned());
+    }
+
+    let aspect = (xr.1 - xr.0) / (yr.1 - yr.0);
+    let plot_w = (PLOT_H as f64 * aspect).round().clamp(80.0, 2000.0) as u32;
+    let panel_w = plot_w + Y_LAB + 2 * MARGIN;
+    let panel_h = PLOT_H + X_LAB + PANEL_CAP + 2 * MARGIN;
+    let n = snaps.len().max(1);
+    let size = ((n as u32 * panel_w).max(420), TITLE_H + panel_h + LEGEND_H);
+
+    let root = canvas(path, size)?;
+    let body = root.titled(&caption(title, &missing), (FONT, TITLE_SIZE))?;
+    let (body, strip) = body.split_vertically(body.dim_in_pixel().1.saturating_sub(LEGEND_H));
+    let fluid_colour = colour(0);
+    let wall_colour = colour(1);
+    for (((snap, fl), wl), panel) in snaps
+        .iter()
+        .zip(&fluid)
+        .zip(&walls)
+        .zip(body.split_evenly((1, n)))
+    {
+        let area = panel
+            .margin(MARGIN, MARGIN, MARGIN, MARGIN)
+            .titled(&format!("t = {} s", fmt_sig(snap.t)), (FONT, CAPTION_SIZE))?;
+        // Widen one range so that metres per pixel are the same on both axes.
+        let (w, h) = area.dim_in_pixel();
+        let pw = w.saturating_sub(Y_LAB).max(1) as f64;
+        let ph = h.saturating_sub(X_LAB).max(1) as f64;
+        let px_per_m = (pw / (xr.1 - xr.0)).min(ph / (yr.1 - yr.0));
+        let widen = |(lo, hi): (f64, f64), pixels: f64| {
+            let (mid, half) = (0.5 * (lo + hi), 0.5 * pixels / px_per_m);
+            (mid - half, mid + half)
+        };
+        let (cx, cy) = (widen(xr, pw), widen(yr, ph));
+        let mut chart = ChartBuilder::on(&area)
+            .x_label_area_size(X_LAB)
+            .y_label_area_size(Y_LAB)
+            .build_cartesian_2d(cx.0..cx.1, cy.0..cy.1)?;
+        let (xf, yf) = (tick_labels(cx.0, cx.1), tick_labels(cy.0, cy.1));
+        chart
+            .configure_mesh()
+            .disable_mesh()
+            .x_labels(3)
+            .y_labels(8)
+            .x_desc("x (m)")
+            .y_desc("y (m)")
+            .x_label_formatter(&xf)
+            .y_label_formatter(&yf)
+            .label_style((FONT, LABEL_SIZE))
+            .draw()?;
+
+        // Dots about 0.6 spacings across; smaller under arrows so these stay visible.
+        let r_max = if arrows { 3.0 } else { 5.0 };
+        let r = (0.3 * spacing * px_per_m).clamp(1.0, r_max).round() as i32;
+        chart.draw_series(std::iter::once(Rectangle::new(
+            [(0.0, 0.0), (width, gap)],
+            colour(7).mix(0.6).stroke_width(1),
+        )))?;
+        chart.draw_series(wl.iter().map(|&p| {
+            EmptyElement::at(p) + Rectangle::new([(-r, -r), (r, r)], wall_colour.stroke_width(1))
+        }))?;
+        chart.draw_series(
+            fl.iter()
+                .map(|&(p, _)| Circle::new(p, r, fluid_colour.filled())),
+        )?;
+        if arrows {
+            chart.draw_series(
+                fl.iter()
+                    .filter_map(|&(p, d)| arrow(p, d))
+                    .flatten()
+                    .map(|pts| PathElement::new(pts, BLACK.stroke_width(1))),
+            )?;
+        }
+    }
+
+    // Shared legend below the panels.
+    let text =
+        TextStyle::from((FONT, LABEL_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let y = (LEGEND_H / 2) as i32;
+    let mut x = (MARGIN + Y_LAB) as i32;
+    strip.draw(&Circle::new((x, y), 4, fluid_colour.filled()))?;
+    strip.draw(&Text::new("fluid", (x + 10, y), text.clone()))?;
+    x += 80;
+    strip.draw(&Rectangle::new(
+        [(x - 4, y - 4), (x + 4, y + 4)],
+        wall_colour.stroke_width(1),
+    ))?;
+    strip.draw(&Text::new("wall", (x + 10, y), text.clone()))?;
+    if arrows {
+        x += 80;
+        strip.draw(&PathElement::new(
+            vec![(x - 4, y), (x + 16, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        strip.draw(&PathElement::new(
+            vec![(x + 11, y - 3), (x + 16, y), (x + 11, y + 3)],
+            BLACK.stroke_width(1),
+        ))?;
+        let note = if vmax > 0.0 {
+            format!(
+                "velocity (longest = {} m/s, drawn 1.5 spacings)",
+                fmt_sig(vmax)
+            )
+        } else {
+            "velocity (all zero)".to_owned()
+        };
+        strip.draw(&Text::new(note, (x + 24, y), text))?;
+    }
+    finish(root, path)
+}
+
+/// The shaft and head of an arrow from `p` along `d` (data coordinates at equal scale on both
+/// axes), or `None` for a zero vector.
+fn arrow(p: Pt, d: Pt) -> Option<[Vec<Pt>; 2]> {
+    let len = d.0.hypot(d.1);
+    if len == 0.0 || !len.is_finite() {
+        return None;
+    }
+    let tip = (p.0 + d.0, p.1 + d.1);
+    let (ux, uy) = (-d.0 / len, -d.1 / len);
+    let head = 0.3 * len;
+    let (s, c) = 25f64.to_radians().sin_cos();
+    let barb = |s: f64| {
+        (
+            tip.0 + head * (c * ux - s * uy),
+            tip.1 + head * (s * ux + c * uy),
+        )
+    };
+    Some([vec![p, tip], vec![barb(s), tip, barb(-s)]])
+}
+
+/// Errors against time on a logarithmic axis.
+///
+/// Lines for `linf_rel` ("L∞ error / v0"), `rms_rel` ("RMS error / v0"), `vy_rms_rel`
+/// ("RMS v_y / v0") and `disorder` ("NN-distance spread / dx"). Values that are zero,
+/// negative or non-finite cannot sit on a log axis and break the line instead (the t = 0
+/// sample is exactly 0). The range covers the data in whole decades, its lower end no
+/// lower than 1e-8. `onset` adds a vertical dashed line "drift onset", `threshold` a
+/// horizontal dotted line "threshold".
+pub fn errors_svg(
+    path: &Path,
+    title: &str,
+    samples: &[Sample],
+    onset: Option<f64>,
+    threshold: Option<f64>,
+) -> Result<()> {
+    type Field = fn(&Sample) -> f64;
+    let series: [(&str, Field); 4] = [
+        ("L∞ error / v0", |s| s.linf_rel),
+        ("RMS error / v0", |s| s.rms_rel),
+        ("RMS v_y / v0", |s| s.vy_rms_rel),
+        ("NN-distance spread / dx", |s| s.disorder),
+    ];
+    let onset = onset.filter(|t| t.is_finite());
+    let threshold = threshold.filter(|v| v.is_finite() && *v > 0.0);
+
+    let (mut ts, mut vs) = (Extent::EMPTY, Extent::EMPTY);
+    for s in samples {
+        ts.add(s.t);
+        for (_, f) in &series {
+            let v = f(s);
+            if v > 0.0 && s.t.is_finite() {
+                vs.add(v);
+            }
+        }
+    }
+    if let Some(t) = onset {
+        ts.add(t);
+    }
+    if let Some(v) = threshold {
+        vs.add(v);
+    }
+    let (t0, t1) = ts.range(0.0, (0.0, 1.0));
+    let (lo, hi) = if vs.is_empty() {
+        (1e-8, 1.0)
+    } else {
+        let lo = 10f64.powf(vs.lo.log10().floor()).max(1e-8);
+        let hi = 10f64.powf(vs.hi.log10().ceil().min(300.0));
+        (lo, hi.max(10.0 * lo))
+    };
+
+    // Consecutive samples drawable on the axes, one run per unbroken stretch.
+    let runs = |f: Field| {
+        let mut runs: Vec<Vec<Pt>> = vec![Vec::new()];
+        for s in samples {
+            let v = f(s);
+            if s.t.is_finite() && (lo..=hi).contains(&v) {
+                runs.last_mut().unwrap().push((s.t, v));
+            } else if !runs.last().unwrap().is_empty() {
+                runs.push(Vec::new());
+            }
+        }
+        runs.retain(|r| !r.is_empty());
+        runs
+    };
+    let runs: Vec<Vec<Vec<Pt>>> = series.iter().map(|(_, f)| runs(*f)).collect();
+    let mut missing: Vec<String> = series
+        .iter()
+        .zip(&runs)
+        .filter(|(_, r)| r.is_empty())
+        .map(|((name, _), _)| (*name).to_owned())
+        .collect();
+    if samples.is_empty() {
+        missing = vec!["no samples".to_owned()];
+    }
+
+    let root = canvas(path, (900, 560))?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption(title, &missing), (FONT, TITLE_SIZE))
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .build_cartesian_2d(t0..t1, (lo..hi).log_scale())?;
+    let tf = tick_labels(t0, t1);
+    let vf = |v: &f64| fmt_sig(*v);
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc("relative error")
+        .x_label_formatter(&tf)
+        .y_label_formatter(&vf)
+        .label_style((FONT, LABEL_SIZE))
+        .light_line_style(BLACK.mix(0.04))
+        .draw()?;
+
+    for (i, ((name, _), runs)) in series.iter().zip(&runs).enumerate() {
+        let style = colour(i).stroke_width(2);
+        chart
+            .draw_series(runs.iter().map(|r| PathElement::new(r.clone(), style)))?
+            .label(*name)
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        // A lone sample makes no line: mark it.
+        chart.draw_series(
+            runs.iter()
+                .filter(|r| r.len() == 1)
+                .map(|r| Circle::new(r[0], 3, colour(i).filled())),
+        )?;
+    }
+    let dashed = |len: i32, gap: i32| {
+        let style = BLACK.stroke_width(1);
+        move |(x, y): (i32, i32)| DashedPathElement::new(vec![(x, y), (x + 20, y)], len, gap, style)
+    };
+    if let Some(t) = onset {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(t, lo), (t, hi)],
+                8,
+                5,
+                BLACK.stroke_width(1),
+            ))?
+            .label(format!("drift onset (t = {} s)", fmt_sig(t)))
+            .legend(dashed(8, 5));
+    }
+    if let Some(v) = threshold {
+        chart
+            .draw_series(DashedLineSeries::new(
+                vec![(t0, v), (t1, v)],
+                2,
+                4,
+                BLACK.stroke_width(1),
+            ))?
+            .label(format!("threshold ({})", fmt_sig(v)))
+            .legend(dashed(2, 4));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font((FONT, LABEL_SIZE))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    finish(root, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GAP: f64 = 1e-3;
+    const WIDTH: f64 = 0.5e-3;
+    const V0: f64 = 1.25e-5;
+
+    /// Steady Poiseuille profile, growing in time like 1 - exp(-t).
+    fn exact(y: f64, t: f64) -> f64 {
+        4.0 * V0 * y * (GAP - y) / (GAP * GAP) * (1.0 - (-t).exp())
+    }
+
+    fn read_svg(path: &Path) -> String {
+        let s = std::fs::read_to_string(path).expect("svg written");
+        assert!(
+            s.starts_with("<svg") || s.starts_with("<?xml"),
+            "{}",
+            &s[..80]
+        );
+        assert!(s.trim_end().ends_with("</svg>"));
+        s
+    }
+
+    fn profile(t: f64) -> Profile {
+        let y: Vec<f64> = (0..40).map(|k| (k as f64 + 0.5) * GAP / 40.0).collect();
+        let vx_exact: Vec<f64> = y.iter().map(|&y| exact(y, t)).collect();
+        // Particles at the same height scatter a little.
+        let vx = vx_exact
+            .iter()
+            .enumerate()
+            .map(|(k, v)| v * (1.0 + 0.02 * (k as f64).sin()))
+            .collect();
+        Profile { t, y, vx, vx_exact }
+    }
+
+    fn snapshot(t: f64) -> Snapshot {
+        let dx = WIDTH / 20.0;
+        let mut s = Snapshot {
+            t,
+            x: vec![],
+            y: vec![],
+            vx: vec![],
+            vy: vec![],
+            wall_x: vec![],
+            wall_y: vec![],
+        };
+        for i in 0..20 {
+            let x = (i as f64 + 0.5) * dx;
+            for j in 0..40 {
+                let y = (j as f64 + 0.5) * dx;
+                s.x.push(x);
+                s.y.push(y);
+                s.vx.push(exact(y, t));
+                s.vy.push(0.05 * V0 * (i as f64).cos());
+            }
+            for j in 1..=3 {
+                s.wall_x.push(x);
+                s.wall_y.push(-(j as f64 - 0.5) * dx);
+                s.wall_x.push(x);
+                s.wall_y.push(GAP + (j as f64 - 0.5) * dx);
+            }
+        }
+        s
+    }
+
+    fn sample(t: f64, e: f64) -> Sample {
+        Sample {
+            t,
+            linf_rel: 3.0 * e,
+            rms_rel: e,
+            vmax: V0,
+            vy_rms_rel: 0.1 * e,
+            rho_min: 999.0,
+            rho_max: 1001.0,
+            disorder: 0.5 * e,
+            nn_min_rel: 0.9,
+            fpm_cond_max: 0.0,
+            fpm_fallbacks: 0,
+        }
+    }
+
+    #[test]
+    fn profiles_plot() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("profiles.svg");
+        let mut bad = profile(0.5);
+        bad.vx[3] = f64::NAN;
+        bad.y[5] = f64::INFINITY;
+        let mut nan = profile(2.0);
+        nan.vx.iter_mut().for_each(|v| *v = f64::NAN);
+        let profiles = [profile(0.01), bad, profile(1.0), nan];
+        profiles_svg(&path, "Poiseuille profiles", &profiles, V0, GAP, &exact).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("Poiseuille profiles"));
+        assert!(s.contains("t = 0.01 s"));
+        assert!(s.contains("no finite data: t = 2 s"));
+        assert!(s.contains("v_x (m/s)"));
+    }
+
+    #[test]
+    fn profiles_plot_drifting_and_empty() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("drift.svg");
+        let mut p = profile(1.0);
+        p.vx.iter_mut().for_each(|v| *v *= 40.0);
+        profiles_svg(&path, "drift", &[p], V0, GAP, &exact).unwrap();
+        assert!(read_svg(&path).contains("drift"));
+        let path = dir.path().join("empty.svg");
+        profiles_svg(&path, "empty", &[], f64::NAN, GAP, &|_, _| f64::NAN).unwrap();
+        assert!(read_svg(&path).contains("no profiles"));
+    }
+
+    #[test]
+    fn positions_plot() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("positions.svg");
+        let mut bad = snapshot(5.0);
+        bad.x[0] = f64::NAN;
+        bad.vx[7] = f64::INFINITY;
+        let snaps = [snapshot(1.0), bad];
+        positions_svg(&path, "Particle positions", &snaps, WIDTH, GAP, false).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("Particle positions"));
+        assert!(s.contains("t = 1 s"));
+        assert!(s.contains("wall"));
+
+        let path = dir.path().join("arrows.svg");
+        positions_svg(&path, "Velocity vectors", &snaps, WIDTH, GAP, true).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("Velocity vectors"));
+        assert!(s.contains("velocity (longest"));
+    }
+
+    #[test]
+    fn positions_plot_all_nan_and_empty() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("nan.svg");
+        let mut s = snapshot(1.0);
+        s.x.iter_mut().for_each(|v| *v = f64::NAN);
+        s.vx.iter_mut().for_each(|v| *v = f64::NAN);
+        positions_svg(&path, "blown up", &[s], WIDTH, GAP, true).unwrap();
+        assert!(read_svg(&path).contains("no finite data: t = 1 s"));
+        let path = dir.path().join("empty.svg");
+        positions_svg(&path, "none", &[], WIDTH, GAP, true).unwrap();
+        assert!(read_svg(&path).contains("no snapshots"));
+    }
+
+    #[test]
+    fn errors_plot() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("errors.svg");
+        let mut samples: Vec<Sample> = (0..50)
+            .map(|k| sample(0.2 * k as f64, 1e-4 * (0.3 * k as f64).exp()))
+            .collect();
+        samples[10].rms_rel = f64::NAN;
+        samples[20].linf_rel = f64::INFINITY;
+        samples[30].disorder = -1.0;
+        errors_svg(&path, "Error history", &samples, Some(6.0), Some(0.05)).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("Error history"));
+        assert!(s.contains("L∞ error / v0"));
+        assert!(s.contains("drift onset"));
+        assert!(s.contains("threshold"));
+        assert!(s.contains("t (s)"));
+    }
+
+    #[test]
+    fn errors_plot_all_nan_and_empty() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("nan.svg");
+        let samples: Vec<Sample> = (0..5).map(|k| sample(k as f64, f64::NAN)).collect();
+        errors_svg(&path, "NaN run", &samples, Some(f64::NAN), Some(0.1)).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("no finite data: L∞ error / v0"));
+        let path = dir.path().join("empty.svg");
+        errors_svg(&path, "nothing", &[], None, None).unwrap();
+        assert!(read_svg(&path).contains("no samples"));
+    }
+
+    #[test]
+    fn number_formats() {
+        assert_eq!(fmt_sig(0.01), "0.01");
+        assert_eq!(fmt_sig(0.010000000000000002), "0.01");
+        assert_eq!(fmt_sig(1.0), "1");
+        assert_eq!(fmt_sig(22.5), "22.5");
+        assert_eq!(fmt_sig(1.25e-5), "1.25e-5");
+        assert_eq!(fmt_sig(0.0), "0");
+        let f = tick_labels(0.0, 1e-3);
+        assert_eq!(f(&2e-4), "2e-4");
+        assert_eq!(f(&1e-25), "0");
+        let f = tick_labels(0.0, 10.0);
+        assert_eq!(f(&2.5), "2.5");
+    }
+}

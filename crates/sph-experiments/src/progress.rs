@@ -15,18 +15,32 @@ impl Progress {
     /// Bars on stderr if it is a terminal and `quiet` is false; hidden otherwise.
     pub fn new(quiet: bool) -> Self {
         let enabled = !quiet && std::io::stderr().is_terminal();
-        let target = if enabled { ProgressDrawTarget::stderr() } else { ProgressDrawTarget::hidden() };
-        Progress { multi: MultiProgress::with_draw_target(target), enabled }
+        let target = if enabled {
+            ProgressDrawTarget::stderr()
+        } else {
+            ProgressDrawTarget::hidden()
+        };
+        Progress {
+            multi: MultiProgress::with_draw_target(target),
+            enabled,
+        }
     }
 
     /// A hidden display (for tests and libraries).
     pub fn hidden() -> Self {
-        Progress { multi: MultiProgress::with_draw_target(ProgressDrawTarget::hidden()), enabled: false }
+        Progress {
+            multi: MultiProgress::with_draw_target(ProgressDrawTarget::hidden()),
+            enabled: false,
+        }
     }
 
     /// A bar over `steps` time steps.
     pub fn bar(&self, name: &str, steps: u64) -> Bar {
-        let pb = if self.enabled { self.multi.add(ProgressBar::new(steps)) } else { ProgressBar::hidden() };
+        let pb = if self.enabled {
+            self.multi.add(ProgressBar::new(steps))
+        } else {
+            ProgressBar::hidden()
+        };
         pb.set_style(
             ProgressStyle::with_template("{prefix:>24} [{bar:30}] {percent:>3}% t={msg} eta {eta}")
                 .unwrap_or_else(|_| ProgressStyle::default_bar())
@@ -54,7 +68,9 @@ pub struct Bar {
 impl Bar {
     /// An observer that moves the bar to the run's step.
     pub fn observer(&self) -> BarObserver {
-        BarObserver { pb: self.pb.clone() }
+        BarObserver {
+            pb: self.pb.clone(),
+        }
     }
 
     pub fn finish(&self) {

@@ -18,7 +18,10 @@ pub struct Provenance {
 
 impl Provenance {
     pub fn current() -> Self {
-        Provenance { crate_version: env!("CARGO_PKG_VERSION"), git_commit: env!("SPHX_GIT_COMMIT") }
+        Provenance {
+            crate_version: env!("CARGO_PKG_VERSION"),
+            git_commit: env!("SPHX_GIT_COMMIT"),
+        }
     }
 }
 
@@ -100,7 +103,10 @@ pub struct Table1 {
 /// Write `contents` to `path` through a temporary file and a rename, so that an interrupted
 /// write never leaves a truncated file behind.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    let tmp = path.with_extension(format!("{}.tmp", path.extension().and_then(|e| e.to_str()).unwrap_or("")));
+    let tmp = path.with_extension(format!(
+        "{}.tmp",
+        path.extension().and_then(|e| e.to_str()).unwrap_or("")
+    ));
     std::fs::write(&tmp, contents)?;
     std::fs::rename(&tmp, path)
 }

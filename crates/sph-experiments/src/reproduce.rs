@@ -8,7 +8,9 @@
 
 use crate::plot;
 use crate::progress::Progress;
-use crate::report::{write_atomic, write_json, RunReport, Table1, Table1Row, Provenance, SCHEMA_VERSION};
+use crate::report::{
+    write_atomic, write_json, Provenance, RunReport, Table1, Table1Row, SCHEMA_VERSION,
+};
 use crate::runner::{run_case, CaseSpec};
 use anyhow::Context;
 use sph_core::{RunConfig, Scheme};
@@ -22,7 +24,11 @@ pub const FIG4_TIMES: [f64; 3] = [1.0, 10.0, 11.5];
 pub const FIG6_TIMES: [f64; 3] = [0.01, 0.1, 1.0];
 
 /// The paper's Table 1, regular rows: (t, vmax in m/s, error %).
-pub const TABLE1_REGULAR: [(f64, f64, f64); 3] = [(10.0, 2.501360e-5, 0.0544), (20.0, 2.501400e-5, 0.0560), (30.0, 2.501320e-5, 0.0528)];
+pub const TABLE1_REGULAR: [(f64, f64, f64); 3] = [
+    (10.0, 2.501360e-5, 0.0544),
+    (20.0, 2.501400e-5, 0.0560),
+    (30.0, 2.501320e-5, 0.0528),
+];
 
 /// A reproduction's name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -45,7 +51,10 @@ impl Which {
     pub fn default_config(self) -> RunConfig {
         match self {
             Which::Fig3 => RunConfig::default(),
-            Which::Fig6 | Which::Table1 => RunConfig { scheme: Scheme::Fpm, ..RunConfig::default() },
+            Which::Fig6 | Which::Table1 => RunConfig {
+                scheme: Scheme::Fpm,
+                ..RunConfig::default()
+            },
         }
     }
 
@@ -56,7 +65,13 @@ impl Which {
 }
 
 /// Run reproduction `which` with `config` to `t_end` and write its files into `out`.
-pub fn reproduce(which: Which, config: RunConfig, t_end: f64, out: &Path, progress: &Progress) -> anyhow::Result<RunReport> {
+pub fn reproduce(
+    which: Which,
+    config: RunConfig,
+    t_end: f64,
+    out: &Path,
+    progress: &Progress,
+) -> anyhow::Result<RunReport> {
     let mut spec = CaseSpec::new(which.name(), config, t_end);
     match which {
         Which::Fig3 => {
@@ -72,7 +87,8 @@ pub fn reproduce(which: Which, config: RunConfig, t_end: f64, out: &Path, progre
         }
     }
     spec.validate()?;
-    std::fs::create_dir_all(out).with_context(|| format!("creating output directory {}", out.display()))?;
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("creating output directory {}", out.display()))?;
     let report = run_case(&spec, progress)?;
     write_run(which, &report, out)?;
     Ok(report)
@@ -80,7 +96,13 @@ pub fn reproduce(which: Which, config: RunConfig, t_end: f64, out: &Path, progre
 
 fn label(r: &RunReport) -> String {
     let c = &r.case.config;
-    format!("{} {}, {} wall, {} EOS", r.name, c.scheme.name().to_uppercase(), c.wall.treatment.name(), c.eos.name())
+    format!(
+        "{} {}, {} wall, {} EOS",
+        r.name,
+        c.scheme.name().to_uppercase(),
+        c.wall.treatment.name(),
+        c.eos.name()
+    )
 }
 
 /// Write a finished run's JSON and figures.
@@ -92,10 +114,34 @@ pub fn write_run(which: Which, r: &RunReport, out: &Path) -> anyhow::Result<()> 
         Which::Fig3 | Which::Fig6 => {
             let stem = which.name();
             write_json(&out.join(format!("{stem}.json")), r)?;
-            plot::profiles_svg(&out.join(format!("{stem}.svg")), &format!("{title}: v_x across the channel"), &r.profiles, r.case.v0, scene.gap, &exact)?;
-            let pos = if which == Which::Fig3 { "fig4.svg".to_string() } else { format!("{stem}-positions.svg") };
-            plot::positions_svg(&out.join(pos), &format!("{title}: particle positions"), &r.snapshots, scene.width, scene.gap, false)?;
-            plot::errors_svg(&out.join("error.svg"), &format!("{title}: error against time"), &r.samples, r.drift.onset_s, r.drift.threshold)?;
+            plot::profiles_svg(
+                &out.join(format!("{stem}.svg")),
+                &format!("{title}: v_x across the channel"),
+                &r.profiles,
+                r.case.v0,
+                scene.gap,
+                &exact,
+            )?;
+            let pos = if which == Which::Fig3 {
+                "fig4.svg".to_string()
+            } else {
+                format!("{stem}-positions.svg")
+            };
+            plot::positions_svg(
+                &out.join(pos),
+                &format!("{title}: particle positions"),
+                &r.snapshots,
+                scene.width,
+                scene.gap,
+                false,
+            )?;
+            plot::errors_svg(
+                &out.join("error.svg"),
+                &format!("{title}: error against time"),
+                &r.samples,
+                r.drift.onset_s,
+                r.drift.threshold,
+            )?;
         }
         Which::Table1 => {
             write_json(&out.join("table1-run.json"), r)?;
@@ -114,9 +160,19 @@ pub fn table1(r: &RunReport) -> Table1 {
     let rows = TABLE1_REGULAR
         .iter()
         .map(|&(t, paper_vmax, paper_error_pct)| {
-            let s = r.samples.iter().find(|s| (s.t / dt).round() == (t / dt).round());
+            let s = r
+                .samples
+                .iter()
+                .find(|s| (s.t / dt).round() == (t / dt).round());
             let vmax = s.map(|s| s.vmax).filter(|v| v.is_finite());
-            Table1Row { t, layout: "regular", vmax, error_pct: vmax.map(|v| 100.0 * (v - v0) / v0), paper_vmax, paper_error_pct }
+            Table1Row {
+                t,
+                layout: "regular",
+                vmax,
+                error_pct: vmax.map(|v| 100.0 * (v - v0) / v0),
+                paper_vmax,
+                paper_error_pct,
+            }
         })
         .collect();
     Table1 {
@@ -133,7 +189,9 @@ pub fn table1(r: &RunReport) -> Table1 {
 fn table1_markdown(t: &Table1) -> String {
     let mut s = String::from("| t (s) | layout | vmax (1e-5 m/s) | error (%) | paper vmax (1e-5 m/s) | paper error (%) |\n|---|---|---|---|---|---|\n");
     for r in &t.rows {
-        let f = |v: Option<f64>, scale: f64, d: usize| v.map_or("n/a".to_string(), |v| format!("{:.*}", d, v * scale));
+        let f = |v: Option<f64>, scale: f64, d: usize| {
+            v.map_or("n/a".to_string(), |v| format!("{:.*}", d, v * scale))
+        };
         s += &format!(
             "| {} | {} | {} | {} | {:.6} | {:.4} |\n",
             r.t,

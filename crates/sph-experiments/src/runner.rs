@@ -42,12 +42,23 @@ impl CaseSpec {
     /// Check the configuration and the run's own parameters.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.config.validate()?;
-        let bad = |field, value: f64, allowed| ConfigError { field, value: value.to_string(), allowed };
+        let bad = |field, value: f64, allowed| ConfigError {
+            field,
+            value: value.to_string(),
+            allowed,
+        };
         if !(self.t_end.is_finite() && self.t_end > 0.0 && self.t_end <= 1e4) {
             return Err(bad("t_end", self.t_end, "0 < t_end <= 10000 s"));
         }
-        if !(self.sample_interval.is_finite() && self.sample_interval >= self.config.dt && self.sample_interval <= self.t_end.max(self.config.dt)) {
-            return Err(bad("sample_interval", self.sample_interval, "dt <= sample_interval <= t_end"));
+        if !(self.sample_interval.is_finite()
+            && self.sample_interval >= self.config.dt
+            && self.sample_interval <= self.t_end.max(self.config.dt))
+        {
+            return Err(bad(
+                "sample_interval",
+                self.sample_interval,
+                "dt <= sample_interval <= t_end",
+            ));
         }
         Ok(())
     }
@@ -69,7 +80,10 @@ fn at(times: &[f64], step: u64, dt: f64) -> bool {
 impl Observer for Recorder<'_> {
     fn observe(&mut self, sys: &System) -> Control {
         let dt = sys.cfg.dt;
-        if sys.step % self.sample_every == 0 || sys.health != Health::Ok || at(&[self.spec.t_end], sys.step, dt) {
+        if sys.step.is_multiple_of(self.sample_every)
+            || sys.health != Health::Ok
+            || at(&[self.spec.t_end], sys.step, dt)
+        {
             self.samples.push(diagnostics::sample(sys));
         }
         if at(&self.spec.profile_times, sys.step, dt) {
@@ -86,7 +100,9 @@ fn describe(h: Health) -> String {
     match h {
         Health::Ok => "ok".into(),
         Health::NonFinite { particle } => format!("non-finite state at fluid particle {particle}"),
-        Health::Escaped { particle, y } => format!("fluid particle {particle} crossed a wall (y = {y:.6e} m)"),
+        Health::Escaped { particle, y } => {
+            format!("fluid particle {particle} crossed a wall (y = {y:.6e} m)")
+        }
     }
 }
 
@@ -112,7 +128,12 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         n_wall: sys.p.n_wall(),
         repulsion_r0: sys.repulsion_r0(),
     };
-    let mut extra: Vec<f64> = spec.profile_times.iter().chain(&spec.snapshot_times).cloned().collect();
+    let mut extra: Vec<f64> = spec
+        .profile_times
+        .iter()
+        .chain(&spec.snapshot_times)
+        .cloned()
+        .collect();
     extra.push(spec.t_end);
     let schedule = Schedule::new(cfg.dt, spec.t_end, spec.sample_interval, &extra);
     let bar = progress.bar(&spec.name, schedule.end_step);
@@ -125,15 +146,23 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
     };
     let mut tick = bar.observer();
     let start = Instant::now();
-    let ended = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(&mut sys, &schedule, &mut [&mut rec, &mut tick])));
+    let ended = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+        run(&mut sys, &schedule, &mut [&mut rec, &mut tick])
+    }));
     let wall_s = start.elapsed().as_secs_f64();
     bar.finish();
     let (outcome, diverged_at) = match &ended {
         Ok(end) if end.health == Health::Ok => ("ok".to_string(), None),
         Ok(end) => (describe(end.health), Some(sys.time())),
         Err(panic) => {
-            let msg = panic.downcast_ref::<String>().cloned().or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-            (format!("solver panicked: {}", msg.unwrap_or_default()), Some(sys.time()))
+            let msg = panic
+                .downcast_ref::<String>()
+                .cloned()
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
+            (
+                format!("solver panicked: {}", msg.unwrap_or_default()),
+                Some(sys.time()),
+            )
         }
     };
     let series: Vec<(f64, f64)> = rec.samples.iter().map(|s| (s.t, s.linf_rel)).collect();
@@ -163,7 +192,10 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
 
 /// Run every case, in parallel across cases; results in the order of `specs`. All specs are
 /// validated before any runs.
-pub fn run_ensemble(specs: &[CaseSpec], progress: &Progress) -> Result<Vec<RunReport>, ConfigError> {
+pub fn run_ensemble(
+    specs: &[CaseSpec],
+    progress: &Progress,
+) -> Result<Vec<RunReport>, ConfigError> {
     for s in specs {
         s.validate()?;
     }

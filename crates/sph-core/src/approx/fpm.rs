@@ -51,7 +51,9 @@ pub fn invert3(m: &[f64; 9]) -> Option<(Inverse, f64)> {
         (m[0] * m[4] - m[1] * m[3]) * r,
     ];
     let norm1 = |a: &[f64; 9]| -> f64 {
-        (0..3).map(|c| a[c].abs() + a[3 + c].abs() + a[6 + c].abs()).fold(0.0, f64::max)
+        (0..3)
+            .map(|c| a[c].abs() + a[3 + c].abs() + a[6 + c].abs())
+            .fold(0.0, f64::max)
     };
     let cond = norm1(m) * norm1(&inv);
     cond.is_finite().then_some((inv, cond))
@@ -59,7 +61,14 @@ pub fn invert3(m: &[f64; 9]) -> Option<(Inverse, f64)> {
 
 /// The scaled moment matrix of row `i` (eq. 22, left-hand side).
 #[inline(always)]
-pub(crate) fn moment_matrix(i: usize, p: &Particles, vol: &[f64], w0: f64, nl: &NeighbourList, pairs: &Pairs) -> [f64; 9] {
+pub(crate) fn moment_matrix(
+    i: usize,
+    p: &Particles,
+    vol: &[f64],
+    w0: f64,
+    nl: &NeighbourList,
+    pairs: &Pairs,
+) -> [f64; 9] {
     let h = p.h[i];
     let inv_h = 1.0 / h;
     let mut m = [0.0; 9];
@@ -91,48 +100,67 @@ fn derivatives(inv: &Inverse, b: [f64; 3], h: f64) -> (f64, f64) {
     (fx / h, fy / h)
 }
 
-/// Pass 1: velocity gradient and density rate of row `i` from its inverse (eq. 22 applied to
-/// v_x and v_y; continuity D rho / Dt = -rho div v, eq. 11).
+/// Pass 1 of row `i` in one sweep over its neighbours: the scaled moment matrix and the
+/// right-hand sides for v_x and v_y (eq. 22), then the inverse, the velocity gradient and the
+/// density rate (continuity D rho / Dt = -rho div v, eq. 11). `None` when the matrix is
+/// singular or its condition number exceeds `cond_limit`: the caller falls back to SPH.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn gradient_row(
     i: usize,
-    inv: &Inverse,
     p: &Particles,
     vol: &[f64],
     w0: f64,
     nl: &NeighbourList,
     pairs: &Pairs,
     wall: &WallView,
-) -> (VelocityGradient, f64) {
+    cond_limit: f64,
+) -> Option<(Inverse, f64, VelocityGradient, f64)> {
     let h = p.h[i];
+    let inv_h = 1.0 / h;
     let (vxi, vyi) = (p.vx[i], p.vy[i]);
-    let s = w0 * vol[i];
+    let s = w0 * vol[i]; // self term: x_ii = 0, grad W_ii = 0
+    let mut m = [0.0; 9];
+    m[0] = s;
     let mut bx = [vxi * s, 0.0, 0.0];
     let mut by = [vyi * s, 0.0, 0.0];
-    let (fluid, walls) = nl.row_split(i);
-    let mut acc = |e: usize, v: f64, vxj: f64, vyj: f64| {
+    let wall_start = nl.wall_start[i] as usize;
+    for e in nl.row(i) {
+        let j = nl.j[e] as usize;
+        let (vxj, vyj) = if e < wall_start {
+            (p.vx[j], p.vy[j])
+        } else {
+            wall.velocity(p, i, j, vxi, vyi)
+        };
+        let v = vol[j];
         let (wv, gxv, gyv) = (pairs.w[e] * v, pairs.gx[e] * v * h, pairs.gy[e] * v * h);
+        let (xr, yr) = (-pairs.dx[e] * inv_h, -pairs.dy[e] * inv_h);
+        m[0] += wv;
+        m[1] += xr * wv;
+        m[2] += yr * wv;
+        m[3] += gxv;
+        m[4] += xr * gxv;
+        m[5] += yr * gxv;
+        m[6] += gyv;
+        m[7] += xr * gyv;
+        m[8] += yr * gyv;
         bx[0] += vxj * wv;
         bx[1] += vxj * gxv;
         bx[2] += vxj * gyv;
         by[0] += vyj * wv;
         by[1] += vyj * gxv;
         by[2] += vyj * gyv;
+    }
+    let (inv, cond) = invert3(&m).filter(|&(_, c)| c <= cond_limit)?;
+    let (dvx_dx, dvx_dy) = derivatives(&inv, bx, h);
+    let (dvy_dx, dvy_dy) = derivatives(&inv, by, h);
+    let g = VelocityGradient {
+        dvx_dx,
+        dvx_dy,
+        dvy_dx,
+        dvy_dy,
     };
-    for e in fluid {
-        let j = nl.j[e] as usize;
-        acc(e, vol[j], p.vx[j], p.vy[j]);
-    }
-    for e in walls {
-        let j = nl.j[e] as usize;
-        let (vxj, vyj) = wall.velocity(p, i, j, vxi, vyi);
-        acc(e, vol[j], vxj, vyj);
-    }
-    let (dvx_dx, dvx_dy) = derivatives(inv, bx, h);
-    let (dvy_dx, dvy_dy) = derivatives(inv, by, h);
-    let g = VelocityGradient { dvx_dx, dvx_dy, dvy_dx, dvy_dy };
-    (g, -p.rho[i] * g.div())
+    Some((inv, cond, g, -p.rho[i] * g.div()))
 }
 
 /// Pass 2: div sigma / rho of fluid row `i` (eq. 22 applied to the stress components).
@@ -155,8 +183,15 @@ pub(crate) fn momentum_row(
     let mut bxx = [si.xx * s, 0.0, 0.0];
     let mut bxy = [si.xy * s, 0.0, 0.0];
     let mut byy = [si.yy * s, 0.0, 0.0];
-    let (fluid, walls) = nl.row_split(i);
-    let mut acc = |e: usize, v: f64, sj: Stress| {
+    let wall_start = nl.wall_start[i] as usize;
+    for e in nl.row(i) {
+        let j = nl.j[e] as usize;
+        let sj = if e < wall_start || wall_own_stress {
+            stress[j]
+        } else {
+            si
+        };
+        let v = vol[j];
         let (wv, gxv, gyv) = (pairs.w[e] * v, pairs.gx[e] * v * h, pairs.gy[e] * v * h);
         bxx[0] += sj.xx * wv;
         bxx[1] += sj.xx * gxv;
@@ -167,14 +202,6 @@ pub(crate) fn momentum_row(
         byy[0] += sj.yy * wv;
         byy[1] += sj.yy * gxv;
         byy[2] += sj.yy * gyv;
-    };
-    for e in fluid {
-        let j = nl.j[e] as usize;
-        acc(e, vol[j], stress[j]);
-    }
-    for e in walls {
-        let j = nl.j[e] as usize;
-        acc(e, vol[j], if wall_own_stress { stress[j] } else { si });
     }
     let (dxx_dx, _) = derivatives(inv, bxx, h);
     let (dxy_dx, dxy_dy) = derivatives(inv, bxy, h);

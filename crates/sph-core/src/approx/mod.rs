@@ -30,12 +30,26 @@ pub struct Pairs {
 impl Pairs {
     /// Evaluate the kernel for every entry; each unordered pair is evaluated once and copied to
     /// its mirror entry with the antisymmetric parts negated.
-    pub fn update<K: Kernel>(&mut self, kernel: K, nl: &NeighbourList, p: &Particles, domain: &Domain) {
+    pub fn update<K: Kernel>(
+        &mut self,
+        kernel: K,
+        nl: &NeighbourList,
+        p: &Particles,
+        domain: &Domain,
+    ) {
         let m = nl.n_entries();
-        for v in [&mut self.dx, &mut self.dy, &mut self.w, &mut self.gx, &mut self.gy] {
+        for v in [
+            &mut self.dx,
+            &mut self.dy,
+            &mut self.w,
+            &mut self.gx,
+            &mut self.gy,
+        ] {
             v.resize(m, 0.0);
         }
         let (x, y, h) = (&p.x[..], &p.y[..], &p.h[..]);
+        // With one smoothing length for all (the lattice), 1/h_ij is a constant.
+        let uniform = h.iter().all(|&v| v == h[0]).then(|| 1.0 / h[0]);
         for i in 0..nl.n_rows() {
             let (xi, yi, hi) = (x[i], y[i], h[i]);
             for e in nl.row(i) {
@@ -47,7 +61,8 @@ impl Pairs {
                 let dx = domain.wrap_dx(xi - x[j]);
                 let dy = yi - y[j];
                 let r = (dx * dx + dy * dy).sqrt();
-                let (w, f) = kernel.w_and_grad_factor(r, 0.5 * (hi + h[j]));
+                let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + h[j]));
+                let (w, f) = kernel.pair(r, inv_h);
                 let (gx, gy) = (dx * f, dy * f);
                 self.dx[e] = dx;
                 self.dy[e] = dy;
@@ -90,7 +105,11 @@ impl WallView {
                     Some(Side::Bottom) => p.y[i],
                     _ => self.gap - p.y[i],
                 };
-                let beta = if di > 0.0 { (1.0 + p.wall_depth[j] / di).min(self.beta_max) } else { self.beta_max };
+                let beta = if di > 0.0 {
+                    (1.0 + p.wall_depth[j] / di).min(self.beta_max)
+                } else {
+                    self.beta_max
+                };
                 ((1.0 - beta) * vxi, (1.0 - beta) * vyi)
             }
         }

@@ -23,9 +23,16 @@ pub(crate) fn gradient_row(
     wall: &WallView,
 ) -> (VelocityGradient, f64) {
     let (vxi, vyi) = (p.vx[i], p.vy[i]);
-    let (fluid, walls) = nl.row_split(i);
+    let wall_start = nl.wall_start[i] as usize;
     let (mut a, mut b, mut c, mut d, mut drho) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    let mut acc = |e: usize, j: usize, vxj: f64, vyj: f64| {
+    for e in nl.row(i) {
+        let j = nl.j[e] as usize;
+        // Fluid neighbours first, then walls (rows are sorted by j): a predictable branch.
+        let (vxj, vyj) = if e < wall_start {
+            (p.vx[j], p.vy[j])
+        } else {
+            wall.velocity(p, i, j, vxi, vyi)
+        };
         let (dvx, dvy) = (vxj - vxi, vyj - vyi);
         let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
         let v = vol[j];
@@ -34,17 +41,16 @@ pub(crate) fn gradient_row(
         c += dvy * gx * v;
         d += dvy * gy * v;
         drho -= p.mass[j] * (dvx * gx + dvy * gy);
-    };
-    for e in fluid {
-        let j = nl.j[e] as usize;
-        acc(e, j, p.vx[j], p.vy[j]);
     }
-    for e in walls {
-        let j = nl.j[e] as usize;
-        let (vxj, vyj) = wall.velocity(p, i, j, vxi, vyi);
-        acc(e, j, vxj, vyj);
-    }
-    (VelocityGradient { dvx_dx: a, dvx_dy: b, dvy_dx: c, dvy_dy: d }, drho)
+    (
+        VelocityGradient {
+            dvx_dx: a,
+            dvx_dy: b,
+            dvy_dx: c,
+            dvy_dy: d,
+        },
+        drho,
+    )
 }
 
 /// Acceleration of fluid row `i` from the stress divergence (without the body force).
@@ -58,21 +64,20 @@ pub(crate) fn momentum_row(
     wall_own_stress: bool,
 ) -> (f64, f64) {
     let si = s_rho2[i];
-    let (fluid, walls) = nl.row_split(i);
+    let wall_start = nl.wall_start[i] as usize;
     let (mut ax, mut ay) = (0.0, 0.0);
-    let mut acc = |e: usize, m: f64, sj: Stress| {
+    for e in nl.row(i) {
+        let j = nl.j[e] as usize;
+        let sj = if e < wall_start || wall_own_stress {
+            s_rho2[j]
+        } else {
+            si
+        };
         let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
+        let m = p.mass[j];
         let (xx, xy, yy) = (si.xx + sj.xx, si.xy + sj.xy, si.yy + sj.yy);
         ax += m * (xx * gx + xy * gy);
         ay += m * (xy * gx + yy * gy);
-    };
-    for e in fluid {
-        let j = nl.j[e] as usize;
-        acc(e, p.mass[j], s_rho2[j]);
-    }
-    for e in walls {
-        let j = nl.j[e] as usize;
-        acc(e, p.mass[j], if wall_own_stress { s_rho2[j] } else { si });
     }
     (ax, ay)
 }

@@ -25,7 +25,14 @@ pub struct DriftCriterion {
 
 impl Default for DriftCriterion {
     fn default() -> Self {
-        DriftCriterion { developed_s: 2.0, baseline_from_s: 2.0, baseline_to_s: 5.0, floor: 0.05, factor: 3.0, persist_s: 0.5 }
+        DriftCriterion {
+            developed_s: 2.0,
+            baseline_from_s: 2.0,
+            baseline_to_s: 5.0,
+            floor: 0.05,
+            factor: 3.0,
+            persist_s: 0.5,
+        }
     }
 }
 
@@ -63,23 +70,43 @@ pub struct DriftVerdict {
     pub assessed_until_s: f64,
 }
 
+/// Strictly above the threshold (a NaN error is not).
+fn exceeds(e: f64, th: f64) -> bool {
+    e > th
+}
+
 fn median(mut v: Vec<f64>) -> Option<f64> {
     if v.is_empty() {
         return None;
     }
     v.sort_by(f64::total_cmp);
     let n = v.len();
-    Some(if n % 2 == 1 { v[n / 2] } else { 0.5 * (v[n / 2 - 1] + v[n / 2]) })
+    Some(if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    })
 }
 
 /// Judge a run from its (t, linf_rel) samples, in time order. `diverged_at` is the time the
 /// run stopped unhealthy, if it did.
-pub fn assess(samples: &[(f64, f64)], c: &DriftCriterion, diverged_at: Option<f64>) -> DriftVerdict {
+pub fn assess(
+    samples: &[(f64, f64)],
+    c: &DriftCriterion,
+    diverged_at: Option<f64>,
+) -> DriftVerdict {
     let until = samples.last().map_or(0.0, |s| s.0);
     let eps = 1e-9;
-    let developed: Vec<(f64, f64)> = samples.iter().cloned().filter(|s| s.0 >= c.developed_s - eps).collect();
-    let mut base: Vec<f64> =
-        developed.iter().filter(|s| s.0 <= c.baseline_to_s + eps && s.0 >= c.baseline_from_s - eps).map(|s| s.1).collect();
+    let developed: Vec<(f64, f64)> = samples
+        .iter()
+        .cloned()
+        .filter(|s| s.0 >= c.developed_s - eps)
+        .collect();
+    let mut base: Vec<f64> = developed
+        .iter()
+        .filter(|s| s.0 <= c.baseline_to_s + eps && s.0 >= c.baseline_from_s - eps)
+        .map(|s| s.1)
+        .collect();
     if base.is_empty() {
         base = developed.iter().map(|s| s.1).collect();
     }
@@ -96,18 +123,18 @@ pub fn assess(samples: &[(f64, f64)], c: &DriftCriterion, diverged_at: Option<f6
     };
     if let Some(th) = threshold {
         'outer: for (k, &(t, e)) in developed.iter().enumerate() {
-            if !(e > th) {
+            if !exceeds(e, th) {
                 continue;
             }
             // The error must stay above for persist_s, within the samples we have.
-            if developed.last().map_or(true, |l| l.0 < t + c.persist_s - eps) {
+            if developed.last().is_none_or(|l| l.0 < t + c.persist_s - eps) {
                 break;
             }
             for &(t2, e2) in &developed[k..] {
                 if t2 > t + c.persist_s + eps {
                     break;
                 }
-                if !(e2 > th) {
+                if !exceeds(e2, th) {
                     continue 'outer;
                 }
             }

@@ -16,7 +16,11 @@ impl StepLimits {
         StepLimits {
             acoustic: 0.25 * h / c,
             viscous: 0.125 * h * h / nu,
-            force: if body_force > 0.0 { 0.25 * (h / body_force).sqrt() } else { f64::INFINITY },
+            force: if body_force > 0.0 {
+                0.25 * (h / body_force).sqrt()
+            } else {
+                f64::INFINITY
+            },
         }
     }
 

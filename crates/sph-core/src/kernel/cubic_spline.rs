@@ -48,22 +48,22 @@ impl Kernel for CubicSpline {
     }
 
     #[inline(always)]
-    fn w_and_grad_factor(&self, r: f64, h: f64) -> (f64, f64) {
-        let inv_h = 1.0 / h;
+    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
+        // Both pieces are computed and one is selected, so the compiler emits no branch on q
+        // (q falls on either side of 1 at random along a neighbour list).
         let q = r * inv_h;
         let s = SIGMA_2D * inv_h * inv_h;
+        let t = (2.0 - q).max(0.0);
+        let inner_w = s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
+        let outer_w = s * 0.25 * t * t * t;
+        // (1/r) dW/dr: inner piece s / h^2 (-3 + 9/4 q), finite at r = 0; outer piece
+        // -3/4 s t^2 / (h r), only used for q >= 1 (r > 0).
+        let inner_f = s * inv_h * inv_h * (-3.0 + 2.25 * q);
+        let outer_f = -0.75 * s * inv_h * t * t / r.max(f64::MIN_POSITIVE);
         if q < 1.0 {
-            // (1/r) dW/dr = s / h^2 (-3 + 9/4 q), finite at r = 0.
-            let w = s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-            let f = s * inv_h * inv_h * (-3.0 + 2.25 * q);
-            (w, f)
-        } else if q < 2.0 {
-            let t = 2.0 - q;
-            let w = s * 0.25 * t * t * t;
-            let f = -s * inv_h * 0.75 * t * t / r;
-            (w, f)
+            (inner_w, inner_f)
         } else {
-            (0.0, 0.0)
+            (outer_w, outer_f)
         }
     }
 }

@@ -23,7 +23,12 @@ pub trait Kernel: Copy + Send + Sync + 'static {
     fn dw_dr(&self, r: f64, h: f64) -> f64;
     /// W and (1/r) dW/dr together (the latter finite at r = 0), for the pair loop:
     /// grad_i W_ij = (x_i - x_j) (1/r) dW/dr.
-    fn w_and_grad_factor(&self, r: f64, h: f64) -> (f64, f64);
+    fn w_and_grad_factor(&self, r: f64, h: f64) -> (f64, f64) {
+        self.pair(r, 1.0 / h)
+    }
+    /// The same as [`Kernel::w_and_grad_factor`] from 1/h: the pair loop's form, which keeps
+    /// divisions out of the hot loop.
+    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64);
 }
 
 /// The run-time choice of kernel.

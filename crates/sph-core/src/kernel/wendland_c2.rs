@@ -40,8 +40,7 @@ impl Kernel for WendlandC2 {
     }
 
     #[inline(always)]
-    fn w_and_grad_factor(&self, r: f64, h: f64) -> (f64, f64) {
-        let inv_h = 1.0 / h;
+    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
         let q = r * inv_h;
         if q >= 2.0 {
             return (0.0, 0.0);
@@ -49,6 +48,9 @@ impl Kernel for WendlandC2 {
         let t = 1.0 - 0.5 * q;
         let s = SIGMA_2D * inv_h * inv_h;
         let t3 = t * t * t;
-        (s * t3 * t * (1.0 + 2.0 * q), s * inv_h * inv_h * (-5.0 * t3))
+        (
+            s * t3 * t * (1.0 + 2.0 * q),
+            s * inv_h * inv_h * (-5.0 * t3),
+        )
     }
 }

@@ -7,7 +7,14 @@ use crate::domain::Domain;
 use crate::particles::Particles;
 
 /// Build (or rebuild in place, reusing allocations) the list for rows 0..n_rows.
-pub fn build_cell_list(list: &mut NeighbourList, p: &Particles, domain: &Domain, n_rows: usize, kappa: f64, skin: f64) {
+pub fn build_cell_list(
+    list: &mut NeighbourList,
+    p: &Particles,
+    domain: &Domain,
+    n_rows: usize,
+    kappa: f64,
+    skin: f64,
+) {
     let n = p.len();
     list.skin = skin;
     list.kappa = kappa;
@@ -54,11 +61,11 @@ pub fn build_cell_list(list: &mut NeighbourList, p: &Particles, domain: &Domain,
         fill[c] += 1;
     }
     // Columns of cells to visit: three neighbours in x, or all when the period is narrow.
-    let x_cols = |cx: usize| -> Vec<usize> {
+    let x_cols = |cx: usize| -> ([usize; 3], usize) {
         if ncx >= 3 {
-            vec![(cx + ncx - 1) % ncx, cx, (cx + 1) % ncx]
+            ([(cx + ncx - 1) % ncx, cx, (cx + 1) % ncx], 3)
         } else {
-            (0..ncx).collect()
+            ([0, 1, 2], ncx)
         }
     };
     list.offsets.clear();
@@ -68,7 +75,8 @@ pub fn build_cell_list(list: &mut NeighbourList, p: &Particles, domain: &Domain,
         let row_start = list.j.len();
         let (cx, cy) = cell_of(i);
         for cyy in cy.saturating_sub(1)..=(cy + 1).min(ncy - 1) {
-            for cxx in x_cols(cx) {
+            let (cols, ncols) = x_cols(cx);
+            for &cxx in &cols[..ncols] {
                 let c = cyy * ncx + cxx;
                 for &j in &sorted[start[c] as usize..start[c + 1] as usize] {
                     let j = j as usize;

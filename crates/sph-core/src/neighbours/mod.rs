@@ -60,7 +60,11 @@ impl NeighbourList {
     /// Row i split into its fluid-neighbour and wall-neighbour entries.
     #[inline(always)]
     pub fn row_split(&self, i: usize) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
-        let (a, b, c) = (self.offsets[i] as usize, self.wall_start[i] as usize, self.offsets[i + 1] as usize);
+        let (a, b, c) = (
+            self.offsets[i] as usize,
+            self.wall_start[i] as usize,
+            self.offsets[i + 1] as usize,
+        );
         (a..b, b..c)
     }
 
@@ -79,7 +83,8 @@ impl NeighbourList {
         (0..p.n_fluid).any(|i| {
             let dx = domain.wrap_dx(p.x[i] - self.x0[i]);
             let dy = p.y[i] - self.y0[i];
-            !(dx * dx + dy * dy <= lim2) // NaN counts as moved
+            let d2 = dx * dx + dy * dy;
+            d2.is_nan() || d2 > lim2 // NaN counts as moved
         })
     }
 
@@ -114,7 +119,14 @@ impl NeighbourList {
 
 /// Is the pair (i, j) within the listing radius?
 #[inline(always)]
-pub(crate) fn within(p: &Particles, domain: &Domain, i: usize, j: usize, kappa: f64, skin: f64) -> bool {
+pub(crate) fn within(
+    p: &Particles,
+    domain: &Domain,
+    i: usize,
+    j: usize,
+    kappa: f64,
+    skin: f64,
+) -> bool {
     let dx = domain.wrap_dx(p.x[i] - p.x[j]);
     let dy = p.y[i] - p.y[j];
     let rc = kappa * 0.5 * (p.h[i] + p.h[j]) + skin;
@@ -122,8 +134,18 @@ pub(crate) fn within(p: &Particles, domain: &Domain, i: usize, j: usize, kappa: 
 }
 
 /// O(N^2) search, the oracle for tests: same rows, same criterion, same order.
-pub fn brute_force(p: &Particles, domain: &Domain, n_rows: usize, kappa: f64, skin: f64) -> NeighbourList {
-    let mut list = NeighbourList { skin, kappa, ..Default::default() };
+pub fn brute_force(
+    p: &Particles,
+    domain: &Domain,
+    n_rows: usize,
+    kappa: f64,
+    skin: f64,
+) -> NeighbourList {
+    let mut list = NeighbourList {
+        skin,
+        kappa,
+        ..Default::default()
+    };
     list.offsets.push(0);
     for i in 0..n_rows {
         for j in 0..p.len() {

@@ -35,6 +35,8 @@ impl Eos {
 /// Morris et al. (1997) sound-speed estimate, paper eq. 17:
 /// c^2 = max(V0^2 / delta, nu V0 / (delta L), F L / delta).
 pub fn morris_sound_speed(v0: f64, nu: f64, length: f64, body_force: f64, delta: f64) -> f64 {
-    let c2 = (v0 * v0 / delta).max(nu * v0 / (delta * length)).max(body_force * length / delta);
+    let c2 = (v0 * v0 / delta)
+        .max(nu * v0 / (delta * length))
+        .max(body_force * length / delta);
     c2.sqrt()
 }

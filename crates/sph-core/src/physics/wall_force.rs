@@ -21,7 +21,12 @@ pub struct Repulsion {
 
 impl Default for Repulsion {
     fn default() -> Self {
-        Repulsion { d: 1e-2, n1: 12, n2: 4, r0: None }
+        Repulsion {
+            d: 1e-2,
+            n1: 12,
+            n2: 4,
+            r0: None,
+        }
     }
 }
 
@@ -38,7 +43,13 @@ pub fn factor(r: f64, r0: f64, d: f64, n1: i32, n2: i32) -> f64 {
 
 /// The repulsive acceleration on fluid row `i` from its wall neighbours, for cut-off `r0`.
 #[inline(always)]
-pub(crate) fn row_acceleration(i: usize, nl: &NeighbourList, pairs: &Pairs, rep: &Repulsion, r0: f64) -> (f64, f64) {
+pub(crate) fn row_acceleration(
+    i: usize,
+    nl: &NeighbourList,
+    pairs: &Pairs,
+    rep: &Repulsion,
+    r0: f64,
+) -> (f64, f64) {
     let (_, walls) = nl.row_split(i);
     let (mut ax, mut ay) = (0.0, 0.0);
     for e in walls {

@@ -27,7 +27,15 @@ pub struct Poiseuille {
 
 impl Default for Poiseuille {
     fn default() -> Self {
-        Poiseuille { gap: 1e-3, width: 5e-4, rho0: 1e3, nu: 1e-6, body_force: 2e-4, nx: 20, ny: 40 }
+        Poiseuille {
+            gap: 1e-3,
+            width: 5e-4,
+            rho0: 1e3,
+            nu: 1e-6,
+            body_force: 2e-4,
+            nx: 20,
+            ny: 40,
+        }
     }
 }
 

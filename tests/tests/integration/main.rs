@@ -1,0 +1,1 @@
+// modules are added per area
