@@ -47,7 +47,10 @@ pub struct RunConfig {
     pub integrator: TimeIntegrator,
     /// Time step (s); the paper: 1e-4.
     pub dt: f64,
-    /// Neighbour-list skin, in units of h.
+    /// Neighbour-list skin, in units of h. Small by default: on the lattice with h = 1.1 dx the
+    /// sqrt(5) dx ring of neighbours lies just beyond the support (2.2 dx), and a skin that
+    /// reaches it carries 8 dead entries per particle through every pass; particles move about
+    /// 1e-4 dx per step, so a 0.02 h skin is rebuilt only every ~100 steps.
     pub skin_ratio: f64,
     /// FPM: a particle whose scaled moment matrix has a 1-norm condition number above this
     /// falls back to conventional SPH for that step.
@@ -68,7 +71,7 @@ impl Default for RunConfig {
             wall: WallConfig::default(),
             integrator: TimeIntegrator::LeapFrog,
             dt: 1e-4,
-            skin_ratio: 0.1,
+            skin_ratio: 0.02,
             fpm_cond_limit: 1e8,
         }
     }

@@ -70,6 +70,9 @@ pub struct System {
     ax: Vec<f64>,
     ay: Vec<f64>,
     drho: Vec<f64>,
+    /// SPH pair-sweep accumulators (per row; per fluid particle).
+    acc1: Vec<[f64; 5]>,
+    acc2: Vec<[f64; 2]>,
     n_rows: usize,
     c2: f64,
     mu: f64,
@@ -135,6 +138,8 @@ impl System {
             ax: vec![0.0; nf],
             ay: vec![0.0; nf],
             drho: vec![0.0; nf],
+            acc1: vec![[0.0; 5]; n_rows],
+            acc2: vec![[0.0; 2]; nf],
             n_rows,
             c2: c * c,
             mu: scene.mu(),
@@ -192,16 +197,7 @@ impl System {
         if self.nl.needs_rebuild(&self.p, &self.domain) {
             self.rebuild_neighbours();
         }
-        match self.cfg.kernel {
-            KernelKind::CubicSpline => {
-                self.pairs
-                    .update(CubicSpline, &self.nl, &self.p, &self.domain)
-            }
-            KernelKind::WendlandC2 => {
-                self.pairs
-                    .update(WendlandC2, &self.nl, &self.p, &self.domain)
-            }
-        }
+        self.update_pairs(self.cfg.scheme == Scheme::Fpm);
         self.counters.pair_evals += self.nl.n_entries() as u64;
         self.rates();
         self.integrate();
@@ -223,8 +219,23 @@ impl System {
         let (nl, pairs, vol) = (&self.nl, &self.pairs, &self.vol[..]);
         let fpm = self.cfg.scheme == Scheme::Fpm;
         let limit = self.cfg.fpm_cond_limit;
-        // Pass 1: velocity gradients and density rates.
-        for i in 0..self.n_rows {
+        // Pass 1: velocity gradients and density rates. SPH sweeps the unordered pairs once;
+        // FPM gathers per row (its moment matrix is per row).
+        if !fpm {
+            sph::gradients_by_pairs(p, vol, nl, pairs, &wall, &mut self.acc1);
+            for (i, a) in self.acc1.iter().enumerate() {
+                self.grad[i] = VelocityGradient {
+                    dvx_dx: a[0],
+                    dvx_dy: a[1],
+                    dvy_dx: a[2],
+                    dvy_dy: a[3],
+                };
+                if i < nf {
+                    self.drho[i] = a[4];
+                }
+            }
+        }
+        for i in (0..self.n_rows).filter(|_| fpm) {
             let fpm_row = if fpm {
                 fpm::gradient_row(i, p, vol, self.w0[i], nl, pairs, &wall, limit)
             } else {
@@ -274,8 +285,13 @@ impl System {
         let repulsion = (self.cfg.wall.treatment == WallTreatment::Repulsive)
             .then_some(self.cfg.wall.repulsion);
         let f = self.cfg.scene.body_force;
+        if !fpm {
+            sph::momentum_by_pairs(p, &self.s_rho2, nl, pairs, own, &mut self.acc2);
+        }
         for i in 0..nf {
-            let (sx, sy) = if fpm && !self.fpm_fell_back[i] {
+            let (sx, sy) = if !fpm {
+                (self.acc2[i][0], self.acc2[i][1])
+            } else if !self.fpm_fell_back[i] {
                 fpm::momentum_row(
                     i,
                     &self.inv[i],
@@ -291,7 +307,7 @@ impl System {
                 sph::momentum_row(i, p, &self.s_rho2, nl, pairs, own)
             };
             let (rx, ry) = repulsion.map_or((0.0, 0.0), |rep| {
-                wall_force::row_acceleration(i, nl, pairs, &rep, self.r0)
+                wall_force::row_acceleration(i, p, &self.domain, nl, &rep, self.r0)
             });
             self.ax[i] = sx + rx + f; // body force F along x, eq. 11
             self.ay[i] = sy + ry;
@@ -368,15 +384,20 @@ impl System {
         if self.nl.needs_rebuild(&self.p, &self.domain) {
             self.rebuild_neighbours();
         }
-        match self.cfg.kernel {
-            KernelKind::CubicSpline => {
-                self.pairs
-                    .update(CubicSpline, &self.nl, &self.p, &self.domain)
+        self.update_pairs(true);
+    }
+
+    /// The kernel choice is matched here, once per step; the pair loop is monomorphised.
+    /// `full` also stores dx, dy and W per entry (FPM needs them; SPH only the gradient).
+    fn update_pairs(&mut self, full: bool) {
+        let (nl, p, d) = (&self.nl, &self.p, &self.domain);
+        match (self.cfg.kernel, full) {
+            (KernelKind::CubicSpline, true) => self.pairs.update::<_, true>(CubicSpline, nl, p, d),
+            (KernelKind::CubicSpline, false) => {
+                self.pairs.update::<_, false>(CubicSpline, nl, p, d)
             }
-            KernelKind::WendlandC2 => {
-                self.pairs
-                    .update(WendlandC2, &self.nl, &self.p, &self.domain)
-            }
+            (KernelKind::WendlandC2, true) => self.pairs.update::<_, true>(WendlandC2, nl, p, d),
+            (KernelKind::WendlandC2, false) => self.pairs.update::<_, false>(WendlandC2, nl, p, d),
         }
     }
 

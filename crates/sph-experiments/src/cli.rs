@@ -203,7 +203,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             let r = reproduce(which, cfg, t_end, &out, &progress)?;
             let last = r.samples.last();
             println!(
-                "{}: {} to t = {:.2} s in {:.1} s ({:.2e} particle-steps/s); drift: {:?}{}; final L-inf error {:.3} %, vmax {:.6e} m/s; wrote {}",
+                "{}: {} to t = {:.2} s in {:.1} s ({:.2e} particle-steps/s); drift: {:?}{}{}; final L-inf error {:.3} %, vmax {:.6e} m/s; wrote {}",
                 r.name,
                 r.outcome,
                 last.map_or(0.0, |s| s.t),
@@ -211,6 +211,10 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 r.perf.particle_steps_per_s,
                 r.drift.status,
                 r.drift.onset_s.map_or(String::new(), |t| format!(" at {t:.1} s")),
+                match r.drift.accurate_when_developed {
+                    Some(false) => format!(" (about a wrong state: median L-inf error {:.1} % in the developed flow)", 100.0 * r.drift.baseline_median.unwrap_or(f64::NAN)),
+                    _ => String::new(),
+                },
                 last.map_or(f64::NAN, |s| 100.0 * s.linf_rel),
                 last.map_or(f64::NAN, |s| s.vmax),
                 out.display()

@@ -17,10 +17,11 @@ use crate::particles::{Particles, Side};
 /// Per-entry kernel data of the neighbour list, refreshed every step.
 #[derive(Clone, Debug, Default)]
 pub struct Pairs {
-    /// x_i - x_j (minimum image) and y_i - y_j (m).
+    /// x_i - x_j (minimum image) and y_i - y_j (m). Filled only when the update was asked for
+    /// the full set (FPM and the consistency probe); SPH needs the gradient alone.
     pub dx: Vec<f64>,
     pub dy: Vec<f64>,
-    /// W_ij with h_ij = (h_i + h_j) / 2.
+    /// W_ij with h_ij = (h_i + h_j) / 2 (full set only).
     pub w: Vec<f64>,
     /// grad_i W_ij = (x_i - x_j) (1/r) dW/dr.
     pub gx: Vec<f64>,
@@ -28,9 +29,9 @@ pub struct Pairs {
 }
 
 impl Pairs {
-    /// Evaluate the kernel for every entry; each unordered pair is evaluated once and copied to
-    /// its mirror entry with the antisymmetric parts negated.
-    pub fn update<K: Kernel>(
+    /// Evaluate the kernel for every entry: each unordered pair once, copied to its mirror
+    /// entry with the antisymmetric parts negated. `FULL` also stores dx, dy and W.
+    pub fn update<K: Kernel, const FULL: bool>(
         &mut self,
         kernel: K,
         nl: &NeighbourList,
@@ -38,44 +39,47 @@ impl Pairs {
         domain: &Domain,
     ) {
         let m = nl.n_entries();
-        for v in [
-            &mut self.dx,
-            &mut self.dy,
-            &mut self.w,
-            &mut self.gx,
-            &mut self.gy,
-        ] {
-            v.resize(m, 0.0);
+        self.gx.resize(m, 0.0);
+        self.gy.resize(m, 0.0);
+        if FULL {
+            for v in [&mut self.dx, &mut self.dy, &mut self.w] {
+                v.resize(m, 0.0);
+            }
         }
         let (x, y, h) = (&p.x[..], &p.y[..], &p.h[..]);
         // With one smoothing length for all (the lattice), 1/h_ij is a constant.
         let uniform = h.iter().all(|&v| v == h[0]).then(|| 1.0 / h[0]);
-        for i in 0..nl.n_rows() {
-            let (xi, yi, hi) = (x[i], y[i], h[i]);
-            for e in nl.row(i) {
-                let j = nl.j[e] as usize;
-                let mirror = nl.mirror[e];
-                if j < i && mirror != NO_MIRROR {
-                    continue; // filled from row j
-                }
-                let dx = domain.wrap_dx(xi - x[j]);
-                let dy = yi - y[j];
-                let r = (dx * dx + dy * dy).sqrt();
-                let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + h[j]));
-                let (w, f) = kernel.pair(r, inv_h);
-                let (gx, gy) = (dx * f, dy * f);
+        let kappa2 = kernel.support() * kernel.support();
+        for k in 0..nl.pair_i.len() {
+            let (i, j) = (nl.pair_i[k] as usize, nl.pair_j[k] as usize);
+            let dx = domain.wrap_dx(x[i] - x[j]);
+            let dy = y[i] - y[j];
+            let r2 = dx * dx + dy * dy;
+            let inv_h = uniform.unwrap_or_else(|| 2.0 / (h[i] + h[j]));
+            // Entries in the skin, beyond the support, cost no square root.
+            let (w, f) = if r2 * inv_h * inv_h < kappa2 {
+                kernel.pair(r2.sqrt(), inv_h)
+            } else {
+                (0.0, 0.0)
+            };
+            let (gx, gy) = (dx * f, dy * f);
+            let e = nl.pair_fwd[k] as usize;
+            self.gx[e] = gx;
+            self.gy[e] = gy;
+            if FULL {
                 self.dx[e] = dx;
                 self.dy[e] = dy;
                 self.w[e] = w;
-                self.gx[e] = gx;
-                self.gy[e] = gy;
-                if mirror != NO_MIRROR {
-                    let me = mirror as usize;
+            }
+            let me = nl.pair_rev[k];
+            if me != NO_MIRROR {
+                let me = me as usize;
+                self.gx[me] = -gx;
+                self.gy[me] = -gy;
+                if FULL {
                     self.dx[me] = -dx;
                     self.dy[me] = -dy;
                     self.w[me] = w;
-                    self.gx[me] = -gx;
-                    self.gy[me] = -gy;
                 }
             }
         }

@@ -81,3 +81,90 @@ pub(crate) fn momentum_row(
     }
     (ax, ay)
 }
+
+/// Pass 1 for every row at once, over the unordered pairs: each pair's velocity difference
+/// and kernel gradient are loaded once and added to both rows (grad_j W_ji = -grad_i W_ij).
+/// The same sums as [`gradient_row`], in another fixed order. `acc` holds per row
+/// [dvx/dx, dvx/dy, dvy/dx, dvy/dy, drho/dt].
+pub(crate) fn gradients_by_pairs(
+    p: &Particles,
+    vol: &[f64],
+    nl: &NeighbourList,
+    pairs: &Pairs,
+    wall: &WallView,
+    acc: &mut [[f64; 5]],
+) {
+    let nf = p.n_fluid;
+    acc.fill([0.0; 5]);
+    for k in 0..nl.pair_i.len() {
+        let (i, j) = (nl.pair_i[k] as usize, nl.pair_j[k] as usize);
+        let e = nl.pair_fwd[k] as usize;
+        let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
+        let (vxi, vyi) = (p.vx[i], p.vy[i]);
+        // v_j as particle i sees it (a wall's depends on the treatment).
+        let (vxj, vyj) = if j < nf {
+            (p.vx[j], p.vy[j])
+        } else {
+            wall.velocity(p, i, j, vxi, vyi)
+        };
+        let (dvx, dvy) = (vxj - vxi, vyj - vyi);
+        let (vj, mj) = (vol[j], p.mass[j]);
+        let a = &mut acc[i];
+        a[0] += dvx * gx * vj;
+        a[1] += dvx * gy * vj;
+        a[2] += dvy * gx * vj;
+        a[3] += dvy * gy * vj;
+        a[4] -= mj * (dvx * gx + dvy * gy);
+        if nl.pair_rev[k] != super::NO_MIRROR {
+            // Row j sees particle i as it is, and itself at rest if it is a wall.
+            let (dvx, dvy) = if j < nf { (dvx, dvy) } else { (-vxi, -vyi) };
+            let (vi, mi) = (vol[i], p.mass[i]);
+            let b = &mut acc[j];
+            // (v_i - v_j) grad_j W = (v_j - v_i) grad_i W: the same products, weighed by V_i, m_i.
+            b[0] += dvx * gx * vi;
+            b[1] += dvx * gy * vi;
+            b[2] += dvy * gx * vi;
+            b[3] += dvy * gy * vi;
+            b[4] -= mi * (dvx * gx + dvy * gy);
+        }
+    }
+}
+
+/// Pass 2 for every fluid particle at once, over the unordered pairs (momentum of eq. 14,
+/// without the body force): the pair term m (s_i + s_j) . grad W is formed once and added to
+/// i and, with the opposite gradient, to j. Walls do not move and take nothing.
+pub(crate) fn momentum_by_pairs(
+    p: &Particles,
+    s_rho2: &[Stress],
+    nl: &NeighbourList,
+    pairs: &Pairs,
+    wall_own_stress: bool,
+    acc: &mut [[f64; 2]],
+) {
+    let nf = p.n_fluid;
+    acc.fill([0.0; 2]);
+    for k in 0..nl.pair_i.len() {
+        let (i, j) = (nl.pair_i[k] as usize, nl.pair_j[k] as usize);
+        if i >= nf {
+            continue; // wall-wall pair
+        }
+        let e = nl.pair_fwd[k] as usize;
+        let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
+        let si = s_rho2[i];
+        let sj = if j < nf || wall_own_stress {
+            s_rho2[j]
+        } else {
+            si
+        };
+        let (xx, xy, yy) = (si.xx + sj.xx, si.xy + sj.xy, si.yy + sj.yy);
+        let (tx, ty) = (xx * gx + xy * gy, xy * gx + yy * gy);
+        let mj = p.mass[j];
+        acc[i][0] += mj * tx;
+        acc[i][1] += mj * ty;
+        if j < nf {
+            let mi = p.mass[i];
+            acc[j][0] -= mi * tx;
+            acc[j][1] -= mi * ty;
+        }
+    }
+}

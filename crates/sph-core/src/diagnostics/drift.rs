@@ -1,9 +1,12 @@
 //! The drift detector: when does a developed flow leave its steady state?
 //!
-//! Criterion (defaults): once the flow has developed (t >= 2 s, two viscous times l^2/nu), the
-//! threshold is max(5 %, 3 x the median L-infinity error over 2-5 s); onset is the first sample
-//! time at which the L-infinity error exceeds the threshold and stays above it for 0.5 s. A run
-//! that stopped unhealthy (NaN, a particle through a wall) is "diverged" at its last time.
+//! Criterion (defaults): the flow has developed by t = 1 s (one viscous time l^2/nu: the slowest
+//! transient mode has decayed to exp(-pi^2) = 5e-5 of its start). The threshold is
+//! max(5 %, 3 x the median L-infinity error over 1-2 s), the developed state's own level; onset
+//! is the first sample time t >= 1 s at which the L-infinity error exceeds the threshold and
+//! stays above it for 0.5 s. A run that stopped unhealthy (NaN, a particle through a wall) is
+//! "diverged" at its last time. A run can be stable about a wrong state (a flow that froze):
+//! `accurate_when_developed` says whether the baseline itself is within the 5 % floor.
 
 use serde::{Deserialize, Serialize};
 
@@ -63,6 +66,9 @@ pub struct DriftVerdict {
     pub threshold: Option<f64>,
     /// Median L-infinity error over the baseline window.
     pub baseline_median: Option<f64>,
+    /// Did the developed flow agree with the analytic one (baseline median <= floor)? A run can
+    /// be "stable" about a wrong state: this says whether the state it holds is right.
+    pub accurate_when_developed: Option<bool>,
     pub criterion: String,
     /// Time the run stopped unhealthy (s), if it did.
     pub diverged_at_s: Option<f64>,
@@ -117,6 +123,7 @@ pub fn assess(
         onset_s: None,
         threshold,
         baseline_median: baseline,
+        accurate_when_developed: baseline.map(|m| m <= c.floor),
         criterion: c.describe(),
         diverged_at_s: diverged_at,
         assessed_until_s: until,

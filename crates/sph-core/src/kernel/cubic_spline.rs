@@ -59,11 +59,13 @@ impl Kernel for CubicSpline {
         // (1/r) dW/dr: inner piece s / h^2 (-3 + 9/4 q), finite at r = 0; outer piece
         // -3/4 s t^2 / (h r), only used for q >= 1 (r > 0).
         let inner_f = s * inv_h * inv_h * (-3.0 + 2.25 * q);
-        let outer_f = -0.75 * s * inv_h * t * t / r.max(f64::MIN_POSITIVE);
-        if q < 1.0 {
-            (inner_w, inner_f)
-        } else {
-            (outer_w, outer_f)
-        }
+        // (At r = 0 this is 0/0, never selected; a select, not a branch, keeps the loop
+        // vectorisable.)
+        let outer_f = -0.75 * s * inv_h * t * t / r;
+        let inner = q < 1.0;
+        (
+            if inner { inner_w } else { outer_w },
+            if inner { inner_f } else { outer_f },
+        )
     }
 }

@@ -41,11 +41,9 @@ impl Kernel for WendlandC2 {
 
     #[inline(always)]
     fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
+        // Branch-free: t = 0 beyond the support.
         let q = r * inv_h;
-        if q >= 2.0 {
-            return (0.0, 0.0);
-        }
-        let t = 1.0 - 0.5 * q;
+        let t = (1.0 - 0.5 * q).max(0.0);
         let s = SIGMA_2D * inv_h * inv_h;
         let t3 = t * t * t;
         (

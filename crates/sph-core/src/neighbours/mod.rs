@@ -35,6 +35,12 @@ pub struct NeighbourList {
     pub skin: f64,
     /// Kernel support in units of h.
     pub kappa: f64,
+    /// The unordered pairs, each once: (i, j, entry (i, j), entry (j, i) or [`NO_MIRROR`]).
+    /// The kernel is evaluated over these in one branch-free sweep.
+    pub pair_i: Vec<u32>,
+    pub pair_j: Vec<u32>,
+    pub pair_fwd: Vec<u32>,
+    pub pair_rev: Vec<u32>,
     /// Positions at the last build.
     x0: Vec<f64>,
     y0: Vec<f64>,
@@ -108,6 +114,21 @@ impl NeighbourList {
                         .binary_search(&(i as u32))
                         .expect("neighbour relation must be symmetric");
                     self.mirror[e] = (r.start + pos) as u32;
+                }
+            }
+        }
+        self.pair_i.clear();
+        self.pair_j.clear();
+        self.pair_fwd.clear();
+        self.pair_rev.clear();
+        for i in 0..n_rows {
+            for e in self.row(i) {
+                let (j, m) = (self.j[e], self.mirror[e]);
+                if m == NO_MIRROR || (i as u32) < j {
+                    self.pair_i.push(i as u32);
+                    self.pair_j.push(j);
+                    self.pair_fwd.push(e as u32);
+                    self.pair_rev.push(m);
                 }
             }
         }

@@ -2,8 +2,9 @@
 //! eq. 4.93), PAPER.md note 3:
 //! a_i += D ((r0/r)^n1 - (r0/r)^n2) (x_i - x_j) / r^2 for r < r0, and 0 otherwise.
 
-use crate::approx::Pairs;
+use crate::domain::Domain;
 use crate::neighbours::NeighbourList;
+use crate::particles::Particles;
 use serde::{Deserialize, Serialize};
 
 /// Parameters of the Lennard-Jones-like wall force.
@@ -45,15 +46,17 @@ pub fn factor(r: f64, r0: f64, d: f64, n1: i32, n2: i32) -> f64 {
 #[inline(always)]
 pub(crate) fn row_acceleration(
     i: usize,
+    p: &Particles,
+    domain: &Domain,
     nl: &NeighbourList,
-    pairs: &Pairs,
     rep: &Repulsion,
     r0: f64,
 ) -> (f64, f64) {
     let (_, walls) = nl.row_split(i);
     let (mut ax, mut ay) = (0.0, 0.0);
     for e in walls {
-        let (dx, dy) = (pairs.dx[e], pairs.dy[e]);
+        let j = nl.j[e] as usize;
+        let (dx, dy) = (domain.wrap_dx(p.x[i] - p.x[j]), p.y[i] - p.y[j]);
         let f = factor((dx * dx + dy * dy).sqrt(), r0, rep.d, rep.n1, rep.n2);
         ax += f * dx;
         ay += f * dy;
