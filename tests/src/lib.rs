@@ -1,1 +1,55 @@
 //! Shared helpers for the integration tests.
+
+use sph_core::diagnostics::Sample;
+use sph_core::scene::Layout;
+use sph_core::RunConfig;
+
+/// The paper's configuration on a jittered lattice.
+pub fn jittered(amplitude: f64, seed: u64) -> RunConfig {
+    RunConfig {
+        layout: Layout::Jittered { amplitude, seed },
+        ..RunConfig::default()
+    }
+}
+
+/// Composite Simpson rule of `f` over `[a, b]` with `n` (even) intervals.
+pub fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    assert!(
+        n >= 2 && n.is_multiple_of(2),
+        "Simpson needs an even number of intervals"
+    );
+    let step = (b - a) / n as f64;
+    let mut s = f(a) + f(b);
+    for k in 1..n {
+        let x = a + k as f64 * step;
+        s += if k % 2 == 1 { 4.0 * f(x) } else { 2.0 * f(x) };
+    }
+    s * step / 3.0
+}
+
+/// Every field of a diagnostic sample as raw bits, for bit-for-bit comparisons.
+pub fn sample_bits(s: &Sample) -> Vec<u64> {
+    vec![
+        s.t.to_bits(),
+        s.linf_rel.to_bits(),
+        s.rms_rel.to_bits(),
+        s.vmax.to_bits(),
+        s.vy_rms_rel.to_bits(),
+        s.rho_min.to_bits(),
+        s.rho_max.to_bits(),
+        s.disorder.to_bits(),
+        s.nn_min_rel.to_bits(),
+        s.fpm_cond_max.to_bits(),
+        s.fpm_fallbacks,
+    ]
+}
+
+/// A slice of floats as raw bits.
+pub fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+/// Is `y` within `reach` of either wall of a channel of height `gap`?
+pub fn near_wall(y: f64, reach: f64, gap: f64) -> bool {
+    y < reach || y > gap - reach
+}

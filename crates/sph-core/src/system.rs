@@ -10,7 +10,7 @@
 //!    wall force, and the body force;
 //! 6. leap-frog update of densities, velocities and positions, with a health check.
 
-use crate::approx::{fpm, sph, Pairs, WallView};
+use crate::approx::{fpm, sph, Pairs, StressFields, WallView};
 use crate::boundary::WallTreatment;
 use crate::config::{ConfigError, RunConfig, Scheme};
 use crate::domain::Domain;
@@ -66,6 +66,7 @@ pub struct System {
     grad: Vec<VelocityGradient>,
     stress: Vec<Stress>,
     s_rho2: Vec<Stress>,
+    pres: Vec<f64>,
     inv: Vec<fpm::Inverse>,
     ax: Vec<f64>,
     ay: Vec<f64>,
@@ -134,6 +135,7 @@ impl System {
             grad: vec![VelocityGradient::default(); n_rows],
             stress: vec![Stress::default(); n],
             s_rho2: vec![Stress::default(); n],
+            pres: vec![0.0; n],
             inv: vec![[0.0; 9]; n_rows],
             ax: vec![0.0; nf],
             ay: vec![0.0; nf],
@@ -213,8 +215,10 @@ impl System {
         }
         let wall = WallView {
             treatment: self.cfg.wall.treatment,
+            stress: self.cfg.wall.stress_model(),
             beta_max: self.cfg.wall.beta_max,
             gap: self.domain.gap,
+            mu: self.mu,
         };
         let (nl, pairs, vol) = (&self.nl, &self.pairs, &self.vol[..]);
         let fpm = self.cfg.scheme == Scheme::Fpm;
@@ -271,6 +275,7 @@ impl System {
             let rho = if i < nf { p.rho[i] } else { rho0 };
             let pr = self.cfg.eos.pressure(rho, self.c2, rho0);
             let s = newtonian(&self.grad[i], pr, self.mu);
+            self.pres[i] = pr;
             self.stress[i] = s;
             let r2 = 1.0 / (rho * rho);
             self.s_rho2[i] = Stress {
@@ -279,32 +284,26 @@ impl System {
                 yy: s.yy * r2,
             };
         }
-        // Pass 2: momentum. Mirrored (Morris) walls take the stress of the particle that sees
-        // them, so only repulsive walls read their own stored stress.
-        let own = self.cfg.wall.own_stress();
+        // Pass 2: momentum. Walls with their own stress read it; Morris ghosts take theirs from
+        // the particle that sees them (boundary::WallStress).
+        let sf = StressFields {
+            stress: &self.stress,
+            s_rho2: &self.s_rho2,
+            pres: &self.pres,
+        };
         let repulsion = (self.cfg.wall.treatment == WallTreatment::Repulsive)
             .then_some(self.cfg.wall.repulsion);
         let f = self.cfg.scene.body_force;
         if !fpm {
-            sph::momentum_by_pairs(p, &self.s_rho2, nl, pairs, own, &mut self.acc2);
+            sph::momentum_by_pairs(p, &sf, nl, pairs, &wall, &mut self.acc2);
         }
         for i in 0..nf {
             let (sx, sy) = if !fpm {
                 (self.acc2[i][0], self.acc2[i][1])
             } else if !self.fpm_fell_back[i] {
-                fpm::momentum_row(
-                    i,
-                    &self.inv[i],
-                    p,
-                    vol,
-                    self.w0[i],
-                    &self.stress,
-                    nl,
-                    pairs,
-                    own,
-                )
+                fpm::momentum_row(i, &self.inv[i], p, vol, self.w0[i], &sf, nl, pairs, &wall)
             } else {
-                sph::momentum_row(i, p, &self.s_rho2, nl, pairs, own)
+                sph::momentum_row(i, p, &sf, nl, pairs, &wall)
             };
             let (rx, ry) = repulsion.map_or((0.0, 0.0), |rep| {
                 wall_force::row_acceleration(i, p, &self.domain, nl, &rep, self.r0)

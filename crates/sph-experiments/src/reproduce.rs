@@ -73,6 +73,8 @@ pub fn reproduce(
     progress: &Progress,
 ) -> anyhow::Result<RunReport> {
     let mut spec = CaseSpec::new(which.name(), config, t_end);
+    // Sample every 0.1 s, or at the end of a shorter run.
+    spec.sample_interval = spec.sample_interval.min(t_end);
     match which {
         Which::Fig3 => {
             spec.profile_times = FIG3_TIMES.to_vec();

@@ -1,1 +1,12 @@
-// modules are added per area
+//! Integration tests of the workspace, one module per area.
+
+mod analytic;
+mod cli;
+mod config;
+mod consistency;
+mod determinism;
+mod divergence;
+mod drift;
+mod kernel;
+mod neighbours;
+mod transient;

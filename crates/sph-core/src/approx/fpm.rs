@@ -19,10 +19,10 @@
 //! whose scaled matrix is singular or has a condition number above the configured limit uses
 //! conventional SPH for that step, and is counted.
 
-use super::{Pairs, WallView};
+use super::{Pairs, StressFields, WallView};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
-use crate::physics::stress::{Stress, VelocityGradient};
+use crate::physics::stress::VelocityGradient;
 
 /// The inverse of a particle's scaled moment matrix, row-major.
 pub(crate) type Inverse = [f64; 9];
@@ -172,12 +172,13 @@ pub(crate) fn momentum_row(
     p: &Particles,
     vol: &[f64],
     w0: f64,
-    stress: &[Stress],
+    f: &StressFields,
     nl: &NeighbourList,
     pairs: &Pairs,
-    wall_own_stress: bool,
+    wall: &WallView,
 ) -> (f64, f64) {
     let h = p.h[i];
+    let stress = f.stress;
     let si = stress[i];
     let s = w0 * vol[i];
     let mut bxx = [si.xx * s, 0.0, 0.0];
@@ -186,10 +187,10 @@ pub(crate) fn momentum_row(
     let wall_start = nl.wall_start[i] as usize;
     for e in nl.row(i) {
         let j = nl.j[e] as usize;
-        let sj = if e < wall_start || wall_own_stress {
+        let sj = if e < wall_start {
             stress[j]
         } else {
-            si
+            wall.wall_stress(p, i, j, stress, f.pres)
         };
         let v = vol[j];
         let (wv, gxv, gyv) = (pairs.w[e] * v, pairs.gx[e] * v * h, pairs.gy[e] * v * h);

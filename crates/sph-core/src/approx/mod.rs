@@ -8,11 +8,12 @@
 pub mod fpm;
 pub mod sph;
 
-use crate::boundary::WallTreatment;
+use crate::boundary::{WallStress, WallTreatment};
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::neighbours::{NeighbourList, NO_MIRROR};
 use crate::particles::{Particles, Side};
+use crate::physics::stress::{newtonian, Stress, VelocityGradient};
 
 /// Per-entry kernel data of the neighbour list, refreshed every step.
 #[derive(Clone, Debug, Default)]
@@ -23,14 +24,19 @@ pub struct Pairs {
     pub dy: Vec<f64>,
     /// W_ij with h_ij = (h_i + h_j) / 2 (full set only).
     pub w: Vec<f64>,
-    /// grad_i W_ij = (x_i - x_j) (1/r) dW/dr.
+    /// grad_i W_ij = (x_i - x_j) (1/r) dW/dr (full set only).
     pub gx: Vec<f64>,
     pub gy: Vec<f64>,
+    /// grad_i W_ij per unordered pair k = (pair_i[k], pair_j[k]), in pair order: what the SPH
+    /// pair sweeps read, sequentially.
+    pub pgx: Vec<f64>,
+    pub pgy: Vec<f64>,
 }
 
 impl Pairs {
-    /// Evaluate the kernel for every entry: each unordered pair once, copied to its mirror
-    /// entry with the antisymmetric parts negated. `FULL` also stores dx, dy and W.
+    /// Evaluate the kernel once per unordered pair. `FULL` (FPM, the consistency probe) also
+    /// fills the per-entry arrays, each pair copied to its mirror entry with the antisymmetric
+    /// parts negated; otherwise (SPH) only the pair-order gradient is stored.
     pub fn update<K: Kernel, const FULL: bool>(
         &mut self,
         kernel: K,
@@ -39,10 +45,16 @@ impl Pairs {
         domain: &Domain,
     ) {
         let m = nl.n_entries();
-        self.gx.resize(m, 0.0);
-        self.gy.resize(m, 0.0);
+        self.pgx.resize(nl.pair_i.len(), 0.0);
+        self.pgy.resize(nl.pair_i.len(), 0.0);
         if FULL {
-            for v in [&mut self.dx, &mut self.dy, &mut self.w] {
+            for v in [
+                &mut self.dx,
+                &mut self.dy,
+                &mut self.w,
+                &mut self.gx,
+                &mut self.gy,
+            ] {
                 v.resize(m, 0.0);
             }
         }
@@ -63,20 +75,20 @@ impl Pairs {
                 (0.0, 0.0)
             };
             let (gx, gy) = (dx * f, dy * f);
-            let e = nl.pair_fwd[k] as usize;
-            self.gx[e] = gx;
-            self.gy[e] = gy;
+            self.pgx[k] = gx;
+            self.pgy[k] = gy;
             if FULL {
+                let e = nl.pair_fwd[k] as usize;
+                self.gx[e] = gx;
+                self.gy[e] = gy;
                 self.dx[e] = dx;
                 self.dy[e] = dy;
                 self.w[e] = w;
-            }
-            let me = nl.pair_rev[k];
-            if me != NO_MIRROR {
-                let me = me as usize;
-                self.gx[me] = -gx;
-                self.gy[me] = -gy;
-                if FULL {
+                let me = nl.pair_rev[k];
+                if me != NO_MIRROR {
+                    let me = me as usize;
+                    self.gx[me] = -gx;
+                    self.gy[me] = -gy;
                     self.dx[me] = -dx;
                     self.dy[me] = -dy;
                     self.w[me] = w;
@@ -86,15 +98,104 @@ impl Pairs {
     }
 }
 
+/// The per-particle stress of the current step: sigma, sigma / rho^2 and the pressure.
+pub(crate) struct StressFields<'a> {
+    pub stress: &'a [Stress],
+    pub s_rho2: &'a [Stress],
+    pub pres: &'a [f64],
+}
+
 /// How wall particles appear to a fluid particle in the sums.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct WallView {
     pub treatment: WallTreatment,
+    pub stress: WallStress,
     pub beta_max: f64,
     pub gap: f64,
+    /// Dynamic viscosity (Pa s), for the extrapolated wall stress.
+    pub mu: f64,
 }
 
 impl WallView {
+    /// Morris's beta for fluid particle i and wall particle j, and the normal sign (+1 for the
+    /// bottom wall, whose normal into the fluid is +y; -1 for the top).
+    #[inline(always)]
+    fn beta(&self, p: &Particles, i: usize, j: usize) -> (f64, f64, f64) {
+        let (di, sign) = match p.side[j] {
+            Some(Side::Bottom) => (p.y[i], 1.0),
+            _ => (self.gap - p.y[i], -1.0),
+        };
+        let dj = p.wall_depth[j];
+        let beta = if di > 0.0 {
+            (1.0 + dj / di).min(self.beta_max)
+        } else {
+            self.beta_max
+        };
+        (beta, di.max(0.0) + dj, sign)
+    }
+
+    /// Stress of wall particle j as fluid particle i (stress `si`, pressure `pi`) sees it, for
+    /// the models other than [`WallStress::Own`].
+    #[inline(always)]
+    pub fn ghost_stress(&self, p: &Particles, i: usize, j: usize, si: Stress, pi: f64) -> Stress {
+        match self.stress {
+            WallStress::Own | WallStress::Mirror => si,
+            WallStress::Extrapolated => {
+                let (beta, span, sign) = self.beta(p, i, j);
+                let k = if span > 0.0 { sign * beta / span } else { 0.0 };
+                let g = VelocityGradient {
+                    dvx_dx: 0.0,
+                    dvx_dy: k * p.vx[i],
+                    dvy_dx: 0.0,
+                    dvy_dy: k * p.vy[i],
+                };
+                newtonian(&g, pi, self.mu)
+            }
+        }
+    }
+
+    /// sigma_j of wall particle j as fluid particle i sees it (`stress` and `pres` per particle).
+    #[inline(always)]
+    pub fn wall_stress(
+        &self,
+        p: &Particles,
+        i: usize,
+        j: usize,
+        stress: &[Stress],
+        pres: &[f64],
+    ) -> Stress {
+        if self.stress == WallStress::Own {
+            stress[j]
+        } else {
+            self.ghost_stress(p, i, j, stress[i], pres[i])
+        }
+    }
+
+    /// sigma_j / rho_j^2 of wall particle j as fluid particle i sees it (the SPH form); ghosts
+    /// take particle i's density.
+    #[inline(always)]
+    pub fn wall_s_rho2(
+        &self,
+        p: &Particles,
+        i: usize,
+        j: usize,
+        stress: &[Stress],
+        s_rho2: &[Stress],
+        pres: &[f64],
+    ) -> Stress {
+        if self.stress == WallStress::Own {
+            s_rho2[j]
+        } else {
+            let s = self.ghost_stress(p, i, j, stress[i], pres[i]);
+            let r2 = 1.0 / (p.rho[i] * p.rho[i]);
+            Stress {
+                xx: s.xx * r2,
+                xy: s.xy * r2,
+                yy: s.yy * r2,
+            }
+        }
+    }
+
     /// Velocity of wall particle j as seen from particle i with velocity (vxi, vyi) at height yi.
     /// Repulsive walls are at rest; Morris walls carry v_j = (1 - beta) v_i (Morris eq. 27-28).
     #[inline(always)]
@@ -105,15 +206,7 @@ impl WallView {
                 if i >= p.n_fluid {
                     return (0.0, 0.0);
                 }
-                let di = match p.side[j] {
-                    Some(Side::Bottom) => p.y[i],
-                    _ => self.gap - p.y[i],
-                };
-                let beta = if di > 0.0 {
-                    (1.0 + p.wall_depth[j] / di).min(self.beta_max)
-                } else {
-                    self.beta_max
-                };
+                let (beta, _, _) = self.beta(p, i, j);
                 ((1.0 - beta) * vxi, (1.0 - beta) * vyi)
             }
         }

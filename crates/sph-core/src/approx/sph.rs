@@ -7,10 +7,10 @@
 //!
 //! (PAPER.md: the seed's leading minus sign and its sigma_j / rho_j are print errors.)
 
-use super::{Pairs, WallView};
+use super::{Pairs, StressFields, WallView};
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
-use crate::physics::stress::{Stress, VelocityGradient};
+use crate::physics::stress::VelocityGradient;
 
 /// Velocity gradient and density rate of row `i`.
 #[inline(always)]
@@ -58,20 +58,20 @@ pub(crate) fn gradient_row(
 pub(crate) fn momentum_row(
     i: usize,
     p: &Particles,
-    s_rho2: &[Stress],
+    f: &StressFields,
     nl: &NeighbourList,
     pairs: &Pairs,
-    wall_own_stress: bool,
+    wall: &WallView,
 ) -> (f64, f64) {
-    let si = s_rho2[i];
+    let si = f.s_rho2[i];
     let wall_start = nl.wall_start[i] as usize;
     let (mut ax, mut ay) = (0.0, 0.0);
     for e in nl.row(i) {
         let j = nl.j[e] as usize;
-        let sj = if e < wall_start || wall_own_stress {
-            s_rho2[j]
+        let sj = if e < wall_start {
+            f.s_rho2[j]
         } else {
-            si
+            wall.wall_s_rho2(p, i, j, f.stress, f.s_rho2, f.pres)
         };
         let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
         let m = p.mass[j];
@@ -96,10 +96,14 @@ pub(crate) fn gradients_by_pairs(
 ) {
     let nf = p.n_fluid;
     acc.fill([0.0; 5]);
-    for k in 0..nl.pair_i.len() {
-        let (i, j) = (nl.pair_i[k] as usize, nl.pair_j[k] as usize);
-        let e = nl.pair_fwd[k] as usize;
-        let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
+    let sweep = nl
+        .pair_i
+        .iter()
+        .zip(&nl.pair_j)
+        .zip(&nl.pair_rev)
+        .zip(pairs.pgx.iter().zip(&pairs.pgy));
+    for (((&i, &j), &rev), (&gx, &gy)) in sweep {
+        let (i, j) = (i as usize, j as usize);
         let (vxi, vyi) = (p.vx[i], p.vy[i]);
         // v_j as particle i sees it (a wall's depends on the treatment).
         let (vxj, vyj) = if j < nf {
@@ -115,7 +119,7 @@ pub(crate) fn gradients_by_pairs(
         a[2] += dvy * gx * vj;
         a[3] += dvy * gy * vj;
         a[4] -= mj * (dvx * gx + dvy * gy);
-        if nl.pair_rev[k] != super::NO_MIRROR {
+        if rev != super::NO_MIRROR {
             // Row j sees particle i as it is, and itself at rest if it is a wall.
             let (dvx, dvy) = if j < nf { (dvx, dvy) } else { (-vxi, -vyi) };
             let (vi, mi) = (vol[i], p.mass[i]);
@@ -135,26 +139,30 @@ pub(crate) fn gradients_by_pairs(
 /// i and, with the opposite gradient, to j. Walls do not move and take nothing.
 pub(crate) fn momentum_by_pairs(
     p: &Particles,
-    s_rho2: &[Stress],
+    f: &StressFields,
     nl: &NeighbourList,
     pairs: &Pairs,
-    wall_own_stress: bool,
+    wall: &WallView,
     acc: &mut [[f64; 2]],
 ) {
+    let s_rho2 = f.s_rho2;
     let nf = p.n_fluid;
     acc.fill([0.0; 2]);
-    for k in 0..nl.pair_i.len() {
-        let (i, j) = (nl.pair_i[k] as usize, nl.pair_j[k] as usize);
+    let sweep = nl
+        .pair_i
+        .iter()
+        .zip(&nl.pair_j)
+        .zip(pairs.pgx.iter().zip(&pairs.pgy));
+    for ((&i, &j), (&gx, &gy)) in sweep {
+        let (i, j) = (i as usize, j as usize);
         if i >= nf {
             continue; // wall-wall pair
         }
-        let e = nl.pair_fwd[k] as usize;
-        let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
         let si = s_rho2[i];
-        let sj = if j < nf || wall_own_stress {
+        let sj = if j < nf {
             s_rho2[j]
         } else {
-            si
+            wall.wall_s_rho2(p, i, j, f.stress, s_rho2, f.pres)
         };
         let (xx, xy, yy) = (si.xx + sj.xx, si.xy + sj.xy, si.yy + sj.yy);
         let (tx, ty) = (xx * gx + xy * gy, xy * gx + yy * gy);

@@ -8,9 +8,12 @@
 //!   beyond each wall, enough to fill the kernel support. Seen from fluid particle i at distance
 //!   d_i from the wall, boundary particle j at depth d_j carries the extrapolated velocity
 //!   v_j = -(d_j / d_i) v_i, i.e. v_i - v_j = beta v_i with beta = min(beta_max, 1 + d_j / d_i)
-//!   (Morris eq. 27-28), so the velocity vanishes on the wall plane. Their stress and density
-//!   mirror particle i's (a zero-normal-gradient ghost: sigma_j / rho_j^2 = sigma_i / rho_i^2),
-//!   which completes the truncated kernel sums without a separate repulsive force.
+//!   (Morris eq. 27-28), so the velocity vanishes on the wall plane. In the stress form of the
+//!   momentum equation (eq. 14) a boundary particle also needs a stress: by default the stress
+//!   of that same extrapolated velocity field ([`WallStress::Extrapolated`]), with particle i's
+//!   pressure and density, which completes the truncated kernel sums without a separate
+//!   repulsive force. [`WallStress::Mirror`] (sigma_j = sigma_i) is the zero-gradient
+//!   alternative; it halves the shear-stress gradient the first rows see.
 
 use crate::particles::{Particles, Side};
 use crate::physics::wall_force::Repulsion;
@@ -40,7 +43,7 @@ impl WallTreatment {
     pub fn default_stress(self) -> WallStress {
         match self {
             WallTreatment::Repulsive => WallStress::Own,
-            WallTreatment::Morris => WallStress::Mirror,
+            WallTreatment::Morris => WallStress::Extrapolated,
         }
     }
 }
@@ -51,8 +54,13 @@ impl WallTreatment {
 pub enum WallStress {
     /// Its own: pressure from rho0, viscous stress from its own velocity-gradient sums.
     Own,
-    /// The fluid particle's that sees it (sigma_j / rho_j^2 = sigma_i / rho_i^2).
+    /// The fluid particle's that sees it (sigma_j / rho_j^2 = sigma_i / rho_i^2): a zero normal
+    /// gradient of stress across the wall.
     Mirror,
+    /// The stress of the extrapolated (ghost) velocity field seen from fluid particle i: the
+    /// straight line through v_i at d_i and v_j = (1 - beta) v_i at depth d_j, whose only
+    /// gradient is d v / d n = beta v_i / (d_i + d_j) along the wall normal; pressure p_i.
+    Extrapolated,
 }
 
 /// Wall parameters; every open choice of the paper is a field.
@@ -71,7 +79,7 @@ pub struct WallConfig {
     pub beta_max: f64,
     /// The repulsive force of [`WallTreatment::Repulsive`].
     pub repulsion: Repulsion,
-    /// Wall stress model; `None`: the treatment's default (repulsive: own, Morris: mirror).
+    /// Wall stress model; `None`: the treatment's default (repulsive: own, Morris: extrapolated).
     pub stress: Option<WallStress>,
 }
 
@@ -90,9 +98,14 @@ impl Default for WallConfig {
 }
 
 impl WallConfig {
+    /// The wall stress model in force.
+    pub fn stress_model(&self) -> WallStress {
+        self.stress.unwrap_or(self.treatment.default_stress())
+    }
+
     /// Do wall particles carry the stress of their own sums?
     pub fn own_stress(&self) -> bool {
-        self.stress.unwrap_or(self.treatment.default_stress()) == WallStress::Own
+        self.stress_model() == WallStress::Own
     }
 
     /// The number of rows per wall this config produces, for a kernel reach `reach` (m).

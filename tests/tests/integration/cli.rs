@@ -1,0 +1,242 @@
+//! The `sphx` command line, in process: exit codes, refusal before any output, the report
+//! files of a short reproduction, and the benchmark's JSON.
+
+use serde_json::Value;
+use sph_experiments::cli::main_with;
+use sph_experiments::reproduce::FIG6_TIMES;
+use std::ffi::OsString;
+use std::path::Path;
+use std::process::ExitCode;
+
+fn sphx(args: &[&str]) -> ExitCode {
+    main_with(
+        std::iter::once("sphx")
+            .chain(args.iter().copied())
+            .map(OsString::from),
+    )
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().expect("temp paths are UTF-8")
+}
+
+/// Nothing at all under `dir` (it may not even exist).
+fn assert_no_output(dir: &Path, what: &str) {
+    if dir.exists() {
+        let files: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        assert!(files.is_empty(), "{what}: files written: {files:?}");
+    }
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON: {e}", path.display()))
+}
+
+fn finite_positive(v: &Value, what: &str) -> f64 {
+    let x = v
+        .as_f64()
+        .unwrap_or_else(|| panic!("{what}: not a number: {v}"));
+    assert!(x.is_finite() && x > 0.0, "{what} = {x}");
+    x
+}
+
+#[test]
+fn negative_end_time_is_refused_with_code_2_and_no_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    // `--t-end=-1` (with `=`) is unambiguously the value -1 to the parser, so the refusal is
+    // the validation's (t_end must be > 0), not a parse error.
+    assert_eq!(
+        sphx(&["reproduce", "fig3", "--t-end=-1", "--out", s(&out)]),
+        ExitCode::from(2)
+    );
+    assert_no_output(&out, "--t-end=-1");
+    // Into an existing directory as well.
+    assert_eq!(
+        sphx(&["reproduce", "fig3", "--t-end=-1", "--out", s(tmp.path())]),
+        ExitCode::from(2)
+    );
+    assert_no_output(tmp.path(), "--t-end=-1 into an existing directory");
+    // Written with a space, clap may read -1 as a flag; either way it is invalid input.
+    assert_eq!(
+        sphx(&["reproduce", "fig3", "--t-end", "-1", "--out", s(&out)]),
+        ExitCode::from(2)
+    );
+    assert_no_output(&out, "--t-end -1");
+}
+
+#[test]
+fn zero_time_step_is_refused_with_code_2_and_no_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    assert_eq!(
+        sphx(&["reproduce", "fig3", "--dt", "0", "--out", s(&out)]),
+        ExitCode::from(2)
+    );
+    assert_no_output(&out, "--dt 0");
+    assert_eq!(
+        sphx(&[
+            "reproduce",
+            "fig6",
+            "--h-ratio",
+            "10",
+            "--t-end",
+            "0.1",
+            "--out",
+            s(&out)
+        ]),
+        ExitCode::from(2)
+    );
+    assert_no_output(&out, "--h-ratio 10");
+}
+
+#[test]
+fn bad_arguments_are_code_2() {
+    assert_eq!(sphx(&["reproduce", "fig99"]), ExitCode::from(2));
+    assert_eq!(sphx(&["frobnicate"]), ExitCode::from(2));
+    assert_eq!(
+        sphx(&["reproduce", "fig3", "--dt", "abc"]),
+        ExitCode::from(2)
+    );
+    assert_eq!(sphx(&["bench", "--steps", "0"]), ExitCode::from(2));
+}
+
+/// Run `sphx reproduce fig6 --t-end <t_end> --out <tmp> --quiet` and check everything it writes.
+fn check_fig6(t_end: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("fig6");
+    let code = sphx(&[
+        "reproduce",
+        "fig6",
+        "--t-end",
+        t_end,
+        "--out",
+        s(&out),
+        "--quiet",
+    ]);
+    assert_eq!(
+        code,
+        ExitCode::SUCCESS,
+        "sphx reproduce fig6 --t-end {t_end}"
+    );
+    let t_end: f64 = t_end.parse().unwrap();
+    let r = read_json(&out.join("fig6.json"));
+    assert_eq!(r["schema_version"], 1);
+    assert_eq!(r["name"], "fig6");
+    assert_eq!(r["outcome"], "ok");
+    for key in ["git_commit", "crate_version"] {
+        assert!(
+            r[key].as_str().is_some_and(|v| !v.is_empty()),
+            "{key}: {}",
+            r[key]
+        );
+    }
+    // The case records the configuration actually run.
+    let case = &r["case"];
+    assert_eq!(case["config"]["scheme"], "fpm");
+    assert_eq!(case["t_end"], t_end);
+    assert_eq!(case["n_fluid"], 800);
+    assert!(case["dt_limits"]["viscous"].is_number());
+    // Samples: t, errors, vmax, v_y and disorder, from t = 0 to t_end.
+    let samples = r["samples"].as_array().expect("samples");
+    assert!(samples.len() >= 2, "{} samples", samples.len());
+    for smp in samples {
+        for key in ["t", "linf_rel", "rms_rel", "vmax", "vy_rms_rel", "disorder"] {
+            assert!(smp[key].is_number(), "sample key {key}: {smp}");
+        }
+    }
+    assert_eq!(samples[0]["t"], 0.0);
+    let last = samples.last().unwrap();
+    let last_t = last["t"].as_f64().unwrap();
+    assert!((last_t - t_end).abs() < 1e-12, "last sample at {last_t}");
+    // FPM on the lattice tracks the start-up to 1 % (see transient.rs).
+    assert!(last["linf_rel"].as_f64().unwrap() < 0.01, "{last}");
+    // Fig. 6 profiles at 0.01, 0.1, 1 s: those within the run, each with every fluid particle.
+    let profiles = r["profiles"].as_array().expect("profiles");
+    let expect: Vec<f64> = FIG6_TIMES
+        .iter()
+        .copied()
+        .filter(|&t| t <= t_end + 1e-12)
+        .collect();
+    assert_eq!(profiles.len(), expect.len(), "profiles");
+    for (p, t) in profiles.iter().zip(expect) {
+        assert!(
+            (p["t"].as_f64().unwrap() - t).abs() < 1e-12,
+            "profile at {} instead of {t}",
+            p["t"]
+        );
+        assert_eq!(p["vx"].as_array().unwrap().len(), 800);
+        assert_eq!(p["y"].as_array().unwrap().len(), 800);
+    }
+    assert_eq!(r["drift"]["status"], "stable");
+    finite_positive(
+        &r["perf"]["particle_steps_per_s"],
+        "perf.particle_steps_per_s",
+    );
+    // The figures (plot.rs): SVG documents.
+    for f in ["fig6.svg", "fig6-positions.svg", "error.svg"] {
+        let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
+        assert!(
+            text.contains("<svg") && text.trim_end().ends_with("</svg>"),
+            "{f} is not an SVG document"
+        );
+    }
+    // Nothing left behind by the atomic writes.
+    let stray: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .filter(|n| n.to_string_lossy().contains(".tmp"))
+        .collect();
+    assert!(stray.is_empty(), "temporary files left: {stray:?}");
+}
+
+#[test]
+fn short_fig6_run_writes_its_report() {
+    // The requirement: a 0.02 s run (shorter than the default 0.1 s sample interval) works.
+    check_fig6("0.02");
+}
+
+#[test]
+fn fig6_run_to_0_1_s_writes_its_report() {
+    check_fig6("0.1");
+}
+
+#[test]
+fn bench_writes_both_schemes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let path = tmp.path().join("b.json");
+    assert_eq!(
+        sphx(&[
+            "bench",
+            "--steps",
+            "200",
+            "--repeats",
+            "1",
+            "--json",
+            s(&path)
+        ]),
+        ExitCode::SUCCESS
+    );
+    let b = read_json(&path);
+    for scheme in ["sph", "fpm"] {
+        let ps = finite_positive(
+            &b[scheme]["particle_steps_per_s"],
+            &format!("{scheme}.particle_steps_per_s"),
+        );
+        let pe = finite_positive(
+            &b[scheme]["pair_evals_per_s"],
+            &format!("{scheme}.pair_evals_per_s"),
+        );
+        // Every fluid particle has ~20-30 listed neighbours: pair rate > particle rate.
+        assert!(
+            pe > 5.0 * ps,
+            "{scheme}: {pe} pair evaluations/s vs {ps} particle-steps/s"
+        );
+        assert_eq!(b[scheme]["steps"], 200);
+        assert_eq!(b[scheme]["n_fluid"], 800);
+    }
+}
