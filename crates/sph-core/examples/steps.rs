@@ -11,7 +11,7 @@ fn main() {
     let skin: f64 = std::env::var("SKIN")
         .ok()
         .map(|s| s.parse().unwrap())
-        .unwrap_or(0.1);
+        .unwrap_or(RunConfig::default().skin_ratio);
     let mut sys = System::new(RunConfig {
         scheme,
         skin_ratio: skin,

@@ -199,7 +199,10 @@ impl System {
         if self.nl.needs_rebuild(&self.p, &self.domain) {
             self.rebuild_neighbours();
         }
-        self.update_pairs(self.cfg.scheme == Scheme::Fpm);
+        if self.cfg.scheme == Scheme::Fpm {
+            // SPH evaluates its kernel inside its first pair sweep.
+            self.update_pairs(true);
+        }
         self.counters.pair_evals += self.nl.n_entries() as u64;
         self.rates();
         self.integrate();
@@ -220,13 +223,21 @@ impl System {
             gap: self.domain.gap,
             mu: self.mu,
         };
-        let (nl, pairs, vol) = (&self.nl, &self.pairs, &self.vol[..]);
         let fpm = self.cfg.scheme == Scheme::Fpm;
         let limit = self.cfg.fpm_cond_limit;
         // Pass 1: velocity gradients and density rates. SPH sweeps the unordered pairs once;
         // FPM gathers per row (its moment matrix is per row).
         if !fpm {
-            sph::gradients_by_pairs(p, vol, nl, pairs, &wall, &mut self.acc1);
+            let (nl, vol, d) = (&self.nl, &self.vol[..], &self.domain);
+            let (pairs, acc) = (&mut self.pairs, &mut self.acc1);
+            match self.cfg.kernel {
+                KernelKind::CubicSpline => {
+                    sph::gradients_by_pairs(CubicSpline, p, d, vol, nl, pairs, &wall, acc)
+                }
+                KernelKind::WendlandC2 => {
+                    sph::gradients_by_pairs(WendlandC2, p, d, vol, nl, pairs, &wall, acc)
+                }
+            }
             for (i, a) in self.acc1.iter().enumerate() {
                 self.grad[i] = VelocityGradient {
                     dvx_dx: a[0],
@@ -239,6 +250,7 @@ impl System {
                 }
             }
         }
+        let (nl, pairs, vol) = (&self.nl, &self.pairs, &self.vol[..]);
         for i in (0..self.n_rows).filter(|_| fpm) {
             let fpm_row = if fpm {
                 fpm::gradient_row(i, p, vol, self.w0[i], nl, pairs, &wall, limit)

@@ -61,19 +61,15 @@ impl Pairs {
         let (x, y, h) = (&p.x[..], &p.y[..], &p.h[..]);
         // With one smoothing length for all (the lattice), 1/h_ij is a constant.
         let uniform = h.iter().all(|&v| v == h[0]).then(|| 1.0 / h[0]);
-        let kappa2 = kernel.support() * kernel.support();
         for k in 0..nl.pair_i.len() {
             let (i, j) = (nl.pair_i[k] as usize, nl.pair_j[k] as usize);
             let dx = domain.wrap_dx(x[i] - x[j]);
             let dy = y[i] - y[j];
             let r2 = dx * dx + dy * dy;
             let inv_h = uniform.unwrap_or_else(|| 2.0 / (h[i] + h[j]));
-            // Entries in the skin, beyond the support, cost no square root.
-            let (w, f) = if r2 * inv_h * inv_h < kappa2 {
-                kernel.pair(r2.sqrt(), inv_h)
-            } else {
-                (0.0, 0.0)
-            };
+            // Branch-free (the kernels are zero beyond their support): whether a pair in the
+            // skin is inside the support is a coin toss the branch predictor would lose.
+            let (w, f) = kernel.pair(r2.sqrt(), inv_h);
             let (gx, gy) = (dx * f, dy * f);
             self.pgx[k] = gx;
             self.pgy[k] = gy;

@@ -8,6 +8,8 @@
 //! (PAPER.md: the seed's leading minus sign and its sigma_j / rho_j are print errors.)
 
 use super::{Pairs, StressFields, WallView};
+use crate::domain::Domain;
+use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::physics::stress::VelocityGradient;
@@ -85,51 +87,69 @@ pub(crate) fn momentum_row(
 /// Pass 1 for every row at once, over the unordered pairs: each pair's velocity difference
 /// and kernel gradient are loaded once and added to both rows (grad_j W_ji = -grad_i W_ij).
 /// The same sums as [`gradient_row`], in another fixed order. `acc` holds per row
-/// [dvx/dx, dvx/dy, dvy/dx, dvy/dy, drho/dt].
-pub(crate) fn gradients_by_pairs(
+/// [dvx/dx, dvx/dy, dvy/dx, dvy/dy, drho/dt]. Pairs come grouped by their first particle i,
+/// whose sums stay in registers while its group is swept.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn gradients_by_pairs<K: Kernel>(
+    kernel: K,
     p: &Particles,
+    domain: &Domain,
     vol: &[f64],
     nl: &NeighbourList,
-    pairs: &Pairs,
+    pairs: &mut Pairs,
     wall: &WallView,
     acc: &mut [[f64; 5]],
 ) {
+    // The kernel is evaluated in this sweep (SPH needs nothing else of a pair than grad W),
+    // and its gradient kept in pair order for the momentum sweep.
+    let np = nl.pair_i.len();
+    pairs.pgx.resize(np, 0.0);
+    pairs.pgy.resize(np, 0.0);
+    let uniform = p.h.iter().all(|&v| v == p.h[0]).then(|| 1.0 / p.h[0]);
     let nf = p.n_fluid;
     acc.fill([0.0; 5]);
-    let sweep = nl
-        .pair_i
-        .iter()
-        .zip(&nl.pair_j)
-        .zip(&nl.pair_rev)
-        .zip(pairs.pgx.iter().zip(&pairs.pgy));
-    for (((&i, &j), &rev), (&gx, &gy)) in sweep {
-        let (i, j) = (i as usize, j as usize);
-        let (vxi, vyi) = (p.vx[i], p.vy[i]);
-        // v_j as particle i sees it (a wall's depends on the treatment).
-        let (vxj, vyj) = if j < nf {
-            (p.vx[j], p.vy[j])
-        } else {
-            wall.velocity(p, i, j, vxi, vyi)
-        };
-        let (dvx, dvy) = (vxj - vxi, vyj - vyi);
-        let (vj, mj) = (vol[j], p.mass[j]);
-        let a = &mut acc[i];
-        a[0] += dvx * gx * vj;
-        a[1] += dvx * gy * vj;
-        a[2] += dvy * gx * vj;
-        a[3] += dvy * gy * vj;
-        a[4] -= mj * (dvx * gx + dvy * gy);
-        if rev != super::NO_MIRROR {
-            // Row j sees particle i as it is, and itself at rest if it is a wall.
-            let (dvx, dvy) = if j < nf { (dvx, dvy) } else { (-vxi, -vyi) };
-            let (vi, mi) = (vol[i], p.mass[i]);
-            let b = &mut acc[j];
-            // (v_i - v_j) grad_j W = (v_j - v_i) grad_i W: the same products, weighed by V_i, m_i.
-            b[0] += dvx * gx * vi;
-            b[1] += dvx * gy * vi;
-            b[2] += dvy * gx * vi;
-            b[3] += dvy * gy * vi;
-            b[4] -= mi * (dvx * gx + dvy * gy);
+    for i in 0..nl.n_rows() {
+        let ks = nl.pair_offsets[i] as usize..nl.pair_offsets[i + 1] as usize;
+        let (vxi, vyi, vi, mi) = (p.vx[i], p.vy[i], vol[i], p.mass[i]);
+        let (xi, yi, hi) = (p.x[i], p.y[i], p.h[i]);
+        let mut a = [0.0; 5];
+        let group = nl.pair_j[ks.clone()].iter().zip(&nl.pair_rev[ks.clone()]);
+        let out = pairs.pgx[ks.clone()].iter_mut().zip(&mut pairs.pgy[ks]);
+        for ((&j, &rev), (pgx, pgy)) in group.zip(out) {
+            let j = j as usize;
+            let dx = domain.wrap_dx(xi - p.x[j]);
+            let dy = yi - p.y[j];
+            let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + p.h[j]));
+            let (_, fr) = kernel.pair((dx * dx + dy * dy).sqrt(), inv_h);
+            let (gx, gy) = (dx * fr, dy * fr);
+            (*pgx, *pgy) = (gx, gy);
+            // v_j as particle i sees it (a wall's depends on the treatment).
+            let (vxj, vyj) = if j < nf {
+                (p.vx[j], p.vy[j])
+            } else {
+                wall.velocity(p, i, j, vxi, vyi)
+            };
+            let (dvx, dvy) = (vxj - vxi, vyj - vyi);
+            let (vj, mj) = (vol[j], p.mass[j]);
+            a[0] += dvx * gx * vj;
+            a[1] += dvx * gy * vj;
+            a[2] += dvy * gx * vj;
+            a[3] += dvy * gy * vj;
+            a[4] -= mj * (dvx * gx + dvy * gy);
+            if rev != super::NO_MIRROR {
+                // Row j sees particle i as it is, and itself at rest if it is a wall.
+                let (dvx, dvy) = if j < nf { (dvx, dvy) } else { (-vxi, -vyi) };
+                let b = &mut acc[j];
+                // (v_i - v_j) grad_j W = (v_j - v_i) grad_i W: the same products, weighed by V_i, m_i.
+                b[0] += dvx * gx * vi;
+                b[1] += dvx * gy * vi;
+                b[2] += dvy * gx * vi;
+                b[3] += dvy * gy * vi;
+                b[4] -= mi * (dvx * gx + dvy * gy);
+            }
+        }
+        for (t, v) in acc[i].iter_mut().zip(a) {
+            *t += v;
         }
     }
 }
@@ -145,34 +165,35 @@ pub(crate) fn momentum_by_pairs(
     wall: &WallView,
     acc: &mut [[f64; 2]],
 ) {
-    let s_rho2 = f.s_rho2;
     let nf = p.n_fluid;
+    let s_rho2 = f.s_rho2;
     acc.fill([0.0; 2]);
-    let sweep = nl
-        .pair_i
-        .iter()
-        .zip(&nl.pair_j)
-        .zip(pairs.pgx.iter().zip(&pairs.pgy));
-    for ((&i, &j), (&gx, &gy)) in sweep {
-        let (i, j) = (i as usize, j as usize);
-        if i >= nf {
-            continue; // wall-wall pair
+    // Pairs whose first particle is a wall are wall-wall pairs: nothing moves.
+    for i in 0..nf.min(nl.n_rows()) {
+        let ks = nl.pair_offsets[i] as usize..nl.pair_offsets[i + 1] as usize;
+        let (si, mi) = (s_rho2[i], p.mass[i]);
+        let (mut ax, mut ay) = (0.0, 0.0);
+        for (&j, (&gx, &gy)) in nl.pair_j[ks.clone()]
+            .iter()
+            .zip(pairs.pgx[ks.clone()].iter().zip(&pairs.pgy[ks]))
+        {
+            let j = j as usize;
+            let sj = if j < nf {
+                s_rho2[j]
+            } else {
+                wall.wall_s_rho2(p, i, j, f.stress, s_rho2, f.pres)
+            };
+            let (xx, xy, yy) = (si.xx + sj.xx, si.xy + sj.xy, si.yy + sj.yy);
+            let (tx, ty) = (xx * gx + xy * gy, xy * gx + yy * gy);
+            let mj = p.mass[j];
+            ax += mj * tx;
+            ay += mj * ty;
+            if j < nf {
+                acc[j][0] -= mi * tx;
+                acc[j][1] -= mi * ty;
+            }
         }
-        let si = s_rho2[i];
-        let sj = if j < nf {
-            s_rho2[j]
-        } else {
-            wall.wall_s_rho2(p, i, j, f.stress, s_rho2, f.pres)
-        };
-        let (xx, xy, yy) = (si.xx + sj.xx, si.xy + sj.xy, si.yy + sj.yy);
-        let (tx, ty) = (xx * gx + xy * gy, xy * gx + yy * gy);
-        let mj = p.mass[j];
-        acc[i][0] += mj * tx;
-        acc[i][1] += mj * ty;
-        if j < nf {
-            let mi = p.mass[i];
-            acc[j][0] -= mi * tx;
-            acc[j][1] -= mi * ty;
-        }
+        acc[i][0] += ax;
+        acc[i][1] += ay;
     }
 }

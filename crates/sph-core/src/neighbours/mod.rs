@@ -41,6 +41,8 @@ pub struct NeighbourList {
     pub pair_j: Vec<u32>,
     pub pair_fwd: Vec<u32>,
     pub pair_rev: Vec<u32>,
+    /// Row i's pairs (those with pair_i = i) are pair_offsets[i]..pair_offsets[i + 1].
+    pub pair_offsets: Vec<u32>,
     /// Positions at the last build.
     x0: Vec<f64>,
     y0: Vec<f64>,
@@ -121,6 +123,8 @@ impl NeighbourList {
         self.pair_j.clear();
         self.pair_fwd.clear();
         self.pair_rev.clear();
+        self.pair_offsets.clear();
+        self.pair_offsets.push(0);
         for i in 0..n_rows {
             for e in self.row(i) {
                 let (j, m) = (self.j[e], self.mirror[e]);
@@ -131,6 +135,7 @@ impl NeighbourList {
                     self.pair_rev.push(m);
                 }
             }
+            self.pair_offsets.push(self.pair_i.len() as u32);
         }
         self.x0.clone_from(&p.x);
         self.y0.clone_from(&p.y);
