@@ -451,6 +451,14 @@ impl System {
             .collect()
     }
 
+    /// Row i's scaled FPM moment matrix (eq. 22, row-major) at the current positions and
+    /// densities. Call [`System::refresh_pairs`] first.
+    pub fn moment_matrix(&self, i: usize) -> [f64; 9] {
+        let p = &self.p;
+        let vol: Vec<f64> = p.mass.iter().zip(&p.rho).map(|(m, r)| m / r).collect();
+        fpm::moment_matrix(i, p, &vol, self.w0[i], &self.nl, &self.pairs)
+    }
+
     /// Rows whose sums the solver evaluates (fluid, then walls with their own stress).
     pub fn n_rows(&self) -> usize {
         self.n_rows

@@ -47,7 +47,7 @@ fn check_diverged(name: &str, cfg: RunConfig, t_end: f64, sample_interval: f64) 
     assert_eq!(
         r.drift.diverged_at_s,
         Some(onset),
-        "{name}: before 2 s no drift can be detected, so onset is the divergence"
+        "{name}: before 1 s no drift can be detected, so onset is the divergence"
     );
     // The run stopped at the divergence: fewer steps than planned, the time of the last step.
     let planned = (t_end / cfg.dt).round() as u64;

@@ -27,7 +27,7 @@ fn default_criterion_is_the_documented_one() {
             c.factor,
             c.persist_s
         ),
-        (2.0, 2.0, 5.0, 0.05, 3.0, 0.5)
+        (1.0, 1.0, 2.0, 0.05, 3.0, 0.5)
     );
     assert!(
         c.describe().contains("0.05") && c.describe().contains("0.5 s"),
@@ -109,14 +109,18 @@ fn a_single_spike_or_a_short_excursion_is_not_drift() {
 
 #[test]
 fn start_up_errors_before_development_are_ignored() {
-    // Large errors while the flow develops (t < 2 s) are the transient, not drift.
-    let v = assess(&series(|t| if t < 1.5 { 0.8 } else { 0.01 }), &crit(), None);
+    // Large errors while the flow develops (t < 1 s) are the transient, not drift.
+    let v = assess(
+        &series(|t| if t < 0.95 { 0.8 } else { 0.01 }),
+        &crit(),
+        None,
+    );
     assert_eq!(v.status, DriftStatus::Stable, "{v:?}");
 }
 
 #[test]
 fn threshold_scales_with_the_baseline() {
-    // Baseline 4 % over 2-5 s: threshold max(5 %, 12 %) = 12 %. A rise to 10 % is not drift,
+    // Baseline 4 % over 1-2 s: threshold max(5 %, 12 %) = 12 %. A rise to 10 % is not drift,
     // a rise to 15 % is.
     let v = assess(
         &series(|t| if t < 7.0 { 0.04 } else { 0.10 }),

@@ -7,6 +7,7 @@ mod consistency;
 mod determinism;
 mod divergence;
 mod drift;
+mod fpm_matrix;
 mod kernel;
 mod neighbours;
 mod transient;

@@ -29,9 +29,9 @@ pub struct DriftCriterion {
 impl Default for DriftCriterion {
     fn default() -> Self {
         DriftCriterion {
-            developed_s: 2.0,
-            baseline_from_s: 2.0,
-            baseline_to_s: 5.0,
+            developed_s: 1.0,
+            baseline_from_s: 1.0,
+            baseline_to_s: 2.0,
             floor: 0.05,
             factor: 3.0,
             persist_s: 0.5,
