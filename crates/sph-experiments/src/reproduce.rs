@@ -131,7 +131,12 @@ pub fn write_run(which: Which, r: &RunReport, out: &Path) -> anyhow::Result<()> 
             };
             plot::positions_svg(
                 &out.join(pos),
-                &format!("{title}: particle positions"),
+                // Short: one panel (a short run) is narrow.
+                &format!(
+                    "{} {}: positions",
+                    r.name,
+                    r.case.config.scheme.name().to_uppercase()
+                ),
                 &r.snapshots,
                 scene.width,
                 scene.gap,
