@@ -15,9 +15,12 @@ reproduce-fig6 *ARGS:
 reproduce-table1 *ARGS:
     cargo run --release -p sph-experiments -- reproduce table1 {{ARGS}}
 
-# Fig. 3 with both wall treatments and both equations of state, into reports/fig3-<wall>-<eos>/
-fig3-matrix:
-    for w in repulsive morris; do for e in linear offset; do cargo run --release -p sph-experiments -- reproduce fig3 --wall $w --eos $e --out reports/fig3-$w-$e; done; done
+# Fig. 3 with both wall treatments and both equations of state: the default (repulsive, linear)
+# into reports/fig3/, the other three into reports/fig3-<wall>-<eos>/
+fig3-matrix: reproduce-fig3
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall repulsive --eos offset --out reports/fig3-repulsive-offset
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos linear --out reports/fig3-morris-linear
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos offset --out reports/fig3-morris-offset
 
 # Run the test suite (release mode: the numerics need it)
 test:

@@ -1,4 +1,4 @@
-//! Time raw steps of the fig3 case (for profiling): `steps [sph|fpm] [N]`.
+//! Raw steps of the fig3 case, for profiling (`perf record`): `steps [sph|fpm] [N]`; SKIN=<h units> overrides the skin.
 use sph_core::{RunConfig, Scheme, System};
 fn main() {
     let a: Vec<String> = std::env::args().collect();

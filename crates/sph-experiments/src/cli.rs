@@ -210,7 +210,12 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 r.perf.wall_s,
                 r.perf.particle_steps_per_s,
                 r.drift.status,
-                r.drift.onset_s.map_or(String::new(), |t| format!(" at {t:.1} s")),
+                match (r.drift.onset_s, r.drift.diverged_at_s) {
+                    (Some(o), Some(d)) if o < d => format!(" at {d:.2} s, after drifting from {o:.1} s"),
+                    (_, Some(d)) => format!(" at {d:.2} s"),
+                    (Some(o), None) => format!(" from {o:.1} s"),
+                    (None, None) => String::new(),
+                },
                 match r.drift.accurate_when_developed {
                     Some(false) => format!(" (about a wrong state: median L-inf error {:.1} % in the developed flow)", 100.0 * r.drift.baseline_median.unwrap_or(f64::NAN)),
                     _ => String::new(),

@@ -59,6 +59,17 @@ pub fn invert3(m: &[f64; 9]) -> Option<(Inverse, f64)> {
     cond.is_finite().then_some((inv, cond))
 }
 
+/// One neighbour's contribution to the scaled moment matrix: rows are the basis functions
+/// (W V, h W_x V, h W_y V), columns (1, x_ji / h, y_ji / h).
+#[inline(always)]
+fn add_moments(m: &mut [f64; 9], basis: [f64; 3], xr: f64, yr: f64) {
+    for (row, b) in m.chunks_exact_mut(3).zip(basis) {
+        row[0] += b;
+        row[1] += xr * b;
+        row[2] += yr * b;
+    }
+}
+
 /// The scaled moment matrix of row `i` (eq. 22, left-hand side).
 #[inline(always)]
 pub(crate) fn moment_matrix(
@@ -78,15 +89,7 @@ pub(crate) fn moment_matrix(
         let v = vol[j];
         let (wv, gxv, gyv) = (pairs.w[e] * v, pairs.gx[e] * v * h, pairs.gy[e] * v * h);
         let (xr, yr) = (-pairs.dx[e] * inv_h, -pairs.dy[e] * inv_h);
-        m[0] += wv;
-        m[1] += xr * wv;
-        m[2] += yr * wv;
-        m[3] += gxv;
-        m[4] += xr * gxv;
-        m[5] += yr * gxv;
-        m[6] += gyv;
-        m[7] += xr * gyv;
-        m[8] += yr * gyv;
+        add_moments(&mut m, [wv, gxv, gyv], xr, yr);
     }
     m
 }
@@ -135,15 +138,7 @@ pub(crate) fn gradient_row(
         let v = vol[j];
         let (wv, gxv, gyv) = (pairs.w[e] * v, pairs.gx[e] * v * h, pairs.gy[e] * v * h);
         let (xr, yr) = (-pairs.dx[e] * inv_h, -pairs.dy[e] * inv_h);
-        m[0] += wv;
-        m[1] += xr * wv;
-        m[2] += yr * wv;
-        m[3] += gxv;
-        m[4] += xr * gxv;
-        m[5] += yr * gxv;
-        m[6] += gyv;
-        m[7] += xr * gyv;
-        m[8] += yr * gyv;
+        add_moments(&mut m, [wv, gxv, gyv], xr, yr);
         bx[0] += vxj * wv;
         bx[1] += vxj * gxv;
         bx[2] += vxj * gyv;
