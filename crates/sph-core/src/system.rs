@@ -150,15 +150,8 @@ impl System {
             w0,
             p,
         };
-        // Walls are at rest with density rho0: their pressure never changes.
-        for j in nf..n {
-            let pw = sys.cfg.eos.pressure(scene.rho0, sys.c2, scene.rho0);
-            sys.stress[j] = Stress {
-                xx: -pw,
-                xy: 0.0,
-                yy: -pw,
-            };
-        }
+        // Wall stress: recomputed every step for walls that are rows (own stress); ghosts
+        // (Morris) take theirs from the fluid particle that sees them.
         sys.rebuild_neighbours();
         Ok(sys)
     }
@@ -251,13 +244,9 @@ impl System {
             }
         }
         let (nl, pairs, vol) = (&self.nl, &self.pairs, &self.vol[..]);
-        for i in (0..self.n_rows).filter(|_| fpm) {
-            let fpm_row = if fpm {
-                fpm::gradient_row(i, p, vol, self.w0[i], nl, pairs, &wall, limit)
-            } else {
-                None
-            };
-            let (g, dr) = match fpm_row {
+        let fpm_rows = if fpm { self.n_rows } else { 0 };
+        for i in 0..fpm_rows {
+            let (g, dr) = match fpm::gradient_row(i, p, vol, self.w0[i], nl, pairs, &wall, limit) {
                 Some((inv, cond, g, dr)) => {
                     self.inv[i] = inv;
                     self.fpm_cond[i] = cond;
@@ -265,13 +254,11 @@ impl System {
                     (g, dr)
                 }
                 None => {
-                    if fpm {
-                        // Documented fallback: conventional SPH for this particle and step.
-                        self.fpm_cond[i] = f64::INFINITY;
-                        self.fpm_fell_back[i] = true;
-                        if i < nf {
-                            self.counters.fpm_fallbacks += 1;
-                        }
+                    // Documented fallback: conventional SPH for this particle and step.
+                    self.fpm_cond[i] = f64::INFINITY;
+                    self.fpm_fell_back[i] = true;
+                    if i < nf {
+                        self.counters.fpm_fallbacks += 1;
                     }
                     sph::gradient_row(i, p, vol, nl, pairs, &wall)
                 }
