@@ -277,11 +277,7 @@ impl System {
             self.pres[i] = pr;
             self.stress[i] = s;
             let r2 = 1.0 / (rho * rho);
-            self.s_rho2[i] = Stress {
-                xx: s.xx * r2,
-                xy: s.xy * r2,
-                yy: s.yy * r2,
-            };
+            self.s_rho2[i] = s.scaled(r2);
         }
         // Pass 2: momentum. Walls with their own stress read it; Morris ghosts take theirs from
         // the particle that sees them (boundary::WallStress).

@@ -184,11 +184,7 @@ impl WallView {
         } else {
             let s = self.ghost_stress(p, i, j, stress[i], pres[i]);
             let r2 = 1.0 / (p.rho[i] * p.rho[i]);
-            Stress {
-                xx: s.xx * r2,
-                xy: s.xy * r2,
-                yy: s.yy * r2,
-            }
+            s.scaled(r2)
         }
     }
 

@@ -27,6 +27,18 @@ pub struct Stress {
     pub yy: f64,
 }
 
+impl Stress {
+    /// Every component times `k` (e.g. 1 / rho^2 for the SPH momentum sum).
+    #[inline(always)]
+    pub fn scaled(self, k: f64) -> Stress {
+        Stress {
+            xx: self.xx * k,
+            xy: self.xy * k,
+            yy: self.yy * k,
+        }
+    }
+}
+
 /// Eq. 12-13 for pressure `p` and dynamic viscosity `mu`.
 #[inline(always)]
 pub fn newtonian(g: &VelocityGradient, p: f64, mu: f64) -> Stress {
