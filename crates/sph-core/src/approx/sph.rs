@@ -108,7 +108,8 @@ pub(crate) fn gradients_by_pairs<K: Kernel>(
     let uniform = p.h.iter().all(|&v| v == p.h[0]).then(|| 1.0 / p.h[0]);
     let nf = p.n_fluid;
     acc.fill([0.0; 5]);
-    for i in 0..nl.n_rows() {
+    // Rows of walls pair only with later walls: both at rest, nothing to add.
+    for i in 0..nf.min(nl.n_rows()) {
         let ks = nl.pair_offsets[i] as usize..nl.pair_offsets[i + 1] as usize;
         let (vxi, vyi, vi, mi) = (p.vx[i], p.vy[i], vol[i], p.mass[i]);
         let (xi, yi, hi) = (p.x[i], p.y[i], p.h[i]);
