@@ -522,20 +522,77 @@ pub fn errors_svg(
     onset: Option<f64>,
     threshold: Option<f64>,
 ) -> Result<()> {
-    type Field = fn(&Sample) -> f64;
     let series: [(&str, Field); 4] = [
         ("L∞ error / v0", |s| s.linf_rel),
         ("RMS error / v0", |s| s.rms_rel),
         ("RMS v_y / v0", |s| s.vy_rms_rel),
         ("NN-distance spread / dx", |s| s.disorder),
     ];
+    time_series_svg(
+        path,
+        title,
+        samples,
+        &series,
+        "relative error",
+        onset,
+        threshold,
+    )
+}
+
+/// Consistency and disorder against time on a log axis, with the L-infinity error beside them,
+/// so one can see the distribution and the discrete moments go before the velocity does: the
+/// moment residuals of the plain SPH sums (|sum W V - 1| and |sum (x_j - x_i) W V| / h, max
+/// over fluid particles), the NN-distance spread, the fraction of particles whose
+/// coordination number left the lattice's, and (FPM) the moment-matrix condition number's
+/// 99th percentile over 1e3.
+pub fn consistency_svg(
+    path: &Path,
+    title: &str,
+    samples: &[Sample],
+    onset: Option<f64>,
+) -> Result<()> {
+    let series: [(&str, Field); 6] = [
+        ("L∞ error / v0", |s| s.linf_rel),
+        ("max |Σ W V - 1|", |s| s.m0_max),
+        ("max |Σ (x_j - x_i) W V| / h", |s| s.m1_max),
+        ("NN-distance spread / dx", |s| s.disorder),
+        ("fraction with changed coordination", |s| {
+            s.coordination_changed
+        }),
+        ("FPM cond p99 / 1e3", |s| s.fpm_cond_p99 / 1e3),
+    ];
+    time_series_svg(
+        path,
+        title,
+        samples,
+        &series,
+        "relative measure",
+        onset,
+        None,
+    )
+}
+
+/// A sample field plotted against time.
+type Field = fn(&Sample) -> f64;
+
+/// Series of sample fields against time on a log axis, with an optional onset line and
+/// threshold.
+fn time_series_svg(
+    path: &Path,
+    title: &str,
+    samples: &[Sample],
+    series: &[(&str, Field)],
+    y_desc: &str,
+    onset: Option<f64>,
+    threshold: Option<f64>,
+) -> Result<()> {
     let onset = onset.filter(|t| t.is_finite());
     let threshold = threshold.filter(|v| v.is_finite() && *v > 0.0);
 
     let (mut ts, mut vs) = (Extent::EMPTY, Extent::EMPTY);
     for s in samples {
         ts.add(s.t);
-        for (_, f) in &series {
+        for (_, f) in series {
             let v = f(s);
             if v > 0.0 && s.t.is_finite() {
                 vs.add(v);
@@ -594,7 +651,7 @@ pub fn errors_svg(
     chart
         .configure_mesh()
         .x_desc("t (s)")
-        .y_desc("relative error")
+        .y_desc(y_desc)
         .x_label_formatter(&tf)
         .y_label_formatter(&vf)
         .label_style((FONT, LABEL_SIZE))
@@ -727,7 +784,14 @@ mod tests {
             rho_max: 1001.0,
             disorder: 0.5 * e,
             nn_min_rel: 0.9,
+            coordination_changed: 0.2 * e,
+            m0_max: 0.3,
+            m0_mean: 0.05,
+            m1_max: 0.2 * e,
+            m1_mean: 0.02 * e,
             fpm_cond_max: 0.0,
+            fpm_cond_p99: 0.0,
+            fpm_fell_back_now: 0,
             fpm_fallbacks: 0,
         }
     }
@@ -815,6 +879,23 @@ mod tests {
         assert!(s.contains("drift onset"));
         assert!(s.contains("threshold"));
         assert!(s.contains("t (s)"));
+    }
+
+    #[test]
+    fn consistency_plot() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("consistency.svg");
+        let samples: Vec<Sample> = (0..50)
+            .map(|k| sample(0.2 * k as f64, 1e-4 * (0.3 * k as f64).exp()))
+            .collect();
+        consistency_svg(&path, "Consistency history", &samples, Some(6.0)).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("Consistency history"));
+        assert!(s.contains("W V - 1"));
+        assert!(s.contains("changed coordination"));
+        assert!(s.contains("drift onset"));
+        // FPM's condition number is 0 for an SPH run: named as missing, not drawn.
+        assert!(s.contains("no finite data") || s.contains("FPM cond"));
     }
 
     #[test]

@@ -2,8 +2,8 @@
 //!
 //! | name   | run                                   | writes                                          |
 //! |--------|---------------------------------------|-------------------------------------------------|
-//! | fig3   | SPH, lattice (the paper's setup)      | fig3.json, fig3.svg, fig4.svg, error.svg        |
-//! | fig6   | FPM, lattice                          | fig6.json, fig6.svg, fig6-positions.svg, error.svg |
+//! | fig3   | SPH, lattice (the paper's setup)      | fig3.json, fig3.svg, fig4.svg, error.svg, consistency.svg |
+//! | fig6   | FPM, lattice                          | fig6.json, fig6.svg, fig6-positions.svg, error.svg, consistency.svg |
 //! | table1 | FPM, lattice, to 30 s                 | table1.json, table1.md, table1-run.json         |
 
 use crate::plot;
@@ -141,6 +141,12 @@ pub fn write_run(which: Which, r: &RunReport, out: &Path) -> anyhow::Result<()> 
                 scene.width,
                 scene.gap,
                 false,
+            )?;
+            plot::consistency_svg(
+                &out.join("consistency.svg"),
+                &format!("{title}: consistency and disorder"),
+                &r.samples,
+                r.drift.onset_s,
             )?;
             plot::errors_svg(
                 &out.join("error.svg"),

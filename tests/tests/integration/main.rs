@@ -5,6 +5,7 @@ mod cli;
 mod config;
 mod consistency;
 mod determinism;
+mod disorder;
 mod divergence;
 mod drift;
 mod fpm_matrix;

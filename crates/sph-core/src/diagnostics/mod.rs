@@ -1,6 +1,7 @@
 //! What a run is judged by: errors against the analytic profile, particle disorder, FPM
 //! conditioning, and the drift detector. All are computed from a [`System`] at sample times.
 
+pub mod consistency;
 pub mod drift;
 
 use crate::system::System;
@@ -28,8 +29,21 @@ pub struct Sample {
     pub disorder: f64,
     /// Smallest nearest-neighbour distance over dx.
     pub nn_min_rel: f64,
+    /// Fraction of fluid particles whose coordination number (neighbours within 1.2 dx)
+    /// differs from the lattice's at the same height (0 on the lattice).
+    pub coordination_changed: f64,
+    /// Zeroth-order consistency residual |sum_j W_ij V_j - 1|: max and mean over fluid.
+    pub m0_max: f64,
+    pub m0_mean: f64,
+    /// First-order residual |sum_j (x_j - x_i) W_ij V_j| / h: max and mean over fluid.
+    pub m1_max: f64,
+    pub m1_mean: f64,
     /// FPM: largest scaled moment-matrix condition number over fluid rows at the last step.
     pub fpm_cond_max: f64,
+    /// FPM: its 99th percentile.
+    pub fpm_cond_p99: f64,
+    /// FPM: fluid particles that fell back to SPH at the last step.
+    pub fpm_fell_back_now: u64,
     /// FPM: fluid particle-steps that fell back to SPH so far.
     pub fpm_fallbacks: u64,
 }
@@ -57,11 +71,13 @@ pub fn sample(sys: &System) -> Sample {
     let dx = scene.dx();
     let mean = nn.iter().sum::<f64>() / n;
     let var = nn.iter().map(|d| (d - mean) * (d - mean)).sum::<f64>() / n;
-    let cond_max = if sys.cfg.scheme == crate::config::Scheme::Fpm {
-        sys.fpm_cond[..nf].iter().cloned().fold(0.0, f64::max)
+    let fpm = sys.cfg.scheme == crate::config::Scheme::Fpm;
+    let (cond_max, cond_p99) = if fpm {
+        max_and_p99(&sys.fpm_cond[..nf])
     } else {
-        0.0
+        (0.0, 0.0)
     };
+    let moments = consistency::moments(sys);
     // A NaN anywhere must show as NaN, not vanish in a max().
     let any_nan = p.vx[..nf].iter().any(|v| !v.is_finite());
     Sample {
@@ -74,9 +90,31 @@ pub fn sample(sys: &System) -> Sample {
         rho_max,
         disorder: var.sqrt() / dx,
         nn_min_rel: nn.iter().cloned().fold(f64::INFINITY, f64::min) / dx,
+        coordination_changed: consistency::coordination_changed(sys, &sys.lattice_counts),
+        m0_max: moments.m0_max,
+        m0_mean: moments.m0_mean,
+        m1_max: moments.m1_max,
+        m1_mean: moments.m1_mean,
         fpm_cond_max: cond_max,
+        fpm_cond_p99: cond_p99,
+        fpm_fell_back_now: if fpm {
+            sys.fpm_fell_back[..nf].iter().filter(|&&b| b).count() as u64
+        } else {
+            0
+        },
         fpm_fallbacks: sys.counters.fpm_fallbacks,
     }
+}
+
+/// Largest value and 99th percentile (nearest rank) of a set of condition numbers.
+fn max_and_p99(v: &[f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0);
+    }
+    let mut s = v.to_vec();
+    s.sort_by(f64::total_cmp);
+    let k = ((0.99 * s.len() as f64).ceil() as usize).clamp(1, s.len()) - 1;
+    (s[s.len() - 1], s[k])
 }
 
 /// Distance from each fluid particle to its nearest fluid neighbour (m), at the current
