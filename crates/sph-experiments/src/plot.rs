@@ -541,26 +541,29 @@ pub fn errors_svg(
 
 /// Consistency and disorder against time on a log axis, with the L-infinity error beside them,
 /// so one can see the distribution and the discrete moments go before the velocity does: the
-/// moment residuals of the plain SPH sums (|sum W V - 1| and |sum (x_j - x_i) W V| / h, max
-/// over fluid particles), the NN-distance spread, the fraction of particles whose
-/// coordination number left the lattice's, and (FPM) the moment-matrix condition number's
-/// 99th percentile over 1e3.
+/// moment residuals of the plain SPH sums (|sum W V - 1| and |sum (x_j - x_i) W V| / h, means
+/// over fluid particles: the maxima sit at the truncated wall rows and barely move), the
+/// NN-distance spread, the fraction of particles whose coordination number left the
+/// lattice's, and, for FPM runs, the moment-matrix condition number's 99th percentile / 1e3.
 pub fn consistency_svg(
     path: &Path,
     title: &str,
     samples: &[Sample],
     onset: Option<f64>,
 ) -> Result<()> {
-    let series: [(&str, Field); 6] = [
+    let mut series: Vec<(&str, Field)> = vec![
         ("L∞ error / v0", |s| s.linf_rel),
-        ("max |Σ W V - 1|", |s| s.m0_max),
-        ("max |Σ (x_j - x_i) W V| / h", |s| s.m1_max),
+        ("mean |Σ W V - 1|", |s| s.m0_mean),
+        ("mean |Σ (x_j - x_i) W V| / h", |s| s.m1_mean),
         ("NN-distance spread / dx", |s| s.disorder),
         ("fraction with changed coordination", |s| {
             s.coordination_changed
         }),
-        ("FPM cond p99 / 1e3", |s| s.fpm_cond_p99 / 1e3),
     ];
+    // Only an FPM run has moment matrices to report.
+    if samples.iter().any(|s| s.fpm_cond_p99 > 0.0) {
+        series.push(("FPM cond p99 / 1e3", |s| s.fpm_cond_p99 / 1e3));
+    }
     time_series_svg(
         path,
         title,
@@ -894,8 +897,8 @@ mod tests {
         assert!(s.contains("W V - 1"));
         assert!(s.contains("changed coordination"));
         assert!(s.contains("drift onset"));
-        // FPM's condition number is 0 for an SPH run: named as missing, not drawn.
-        assert!(s.contains("no finite data") || s.contains("FPM cond"));
+        // An SPH run (condition number 0) has no FPM series at all.
+        assert!(!s.contains("FPM cond") && !s.contains("no finite data"));
     }
 
     #[test]
