@@ -13,7 +13,6 @@
 use crate::approx::{fpm, sph, Pairs, StressFields, WallView};
 use crate::boundary::WallTreatment;
 use crate::config::{ConfigError, RunConfig, Scheme};
-use crate::diagnostics::consistency::coordination;
 use crate::domain::Domain;
 use crate::integrate::leapfrog::{kick, HalfStep};
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
@@ -22,7 +21,6 @@ use crate::particles::Particles;
 use crate::physics::stress::{newtonian, Stress, VelocityGradient};
 use crate::physics::wall_force;
 use crate::scene::poiseuille::fluid_layout;
-use crate::scene::Layout;
 
 /// Whether the run is still physical.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,9 +61,6 @@ pub struct System {
     /// and for rows that fell back: see `fpm_fell_back`).
     pub fpm_cond: Vec<f64>,
     pub fpm_fell_back: Vec<bool>,
-    /// Coordination number of each lattice row on the regular lattice of this scene and walls:
-    /// the reference of [`crate::diagnostics::consistency::coordination_changed`].
-    pub lattice_counts: Vec<u32>,
     half: HalfStep,
     vol: Vec<f64>,
     grad: Vec<VelocityGradient>,
@@ -131,7 +126,6 @@ impl System {
             counters: Counters::default(),
             fpm_cond: vec![0.0; n_rows],
             fpm_fell_back: vec![false; n_rows],
-            lattice_counts: Vec::new(),
             half: HalfStep {
                 vx: vec![0.0; nf],
                 vy: vec![0.0; nf],
@@ -159,16 +153,6 @@ impl System {
         // Wall stress: recomputed every step for walls that are rows (own stress); ghosts
         // (Morris) take theirs from the fluid particle that sees them.
         sys.rebuild_neighbours();
-        sys.lattice_counts = if cfg.layout == Layout::Lattice {
-            let counts = coordination(&sys);
-            counts.iter().step_by(scene.nx).copied().collect()
-        } else {
-            System::new(RunConfig {
-                layout: Layout::Lattice,
-                ..cfg
-            })?
-            .lattice_counts
-        };
         Ok(sys)
     }
 

@@ -543,8 +543,7 @@ pub fn errors_svg(
 /// so one can see the distribution and the discrete moments go before the velocity does: the
 /// moment residuals of the plain SPH sums (|sum W V - 1| and |sum (x_j - x_i) W V| / h, means
 /// over fluid particles: the maxima sit at the truncated wall rows and barely move), the
-/// NN-distance spread, the fraction of particles whose coordination number left the
-/// lattice's, and, for FPM runs, the moment-matrix condition number's 99th percentile / 1e3.
+/// NN-distance spread, the RMS distance of the particles from the lattice rows, and, for FPM runs, the moment-matrix condition number's 99th percentile / 1e3.
 pub fn consistency_svg(
     path: &Path,
     title: &str,
@@ -556,9 +555,7 @@ pub fn consistency_svg(
         ("mean |Σ W V - 1|", |s| s.m0_mean),
         ("mean |Σ (x_j - x_i) W V| / h", |s| s.m1_mean),
         ("NN-distance spread / dx", |s| s.disorder),
-        ("fraction with changed coordination", |s| {
-            s.coordination_changed
-        }),
+        ("RMS distance from lattice rows / dx", |s| s.row_deviation),
     ];
     // Only an FPM run has moment matrices to report.
     if samples.iter().any(|s| s.fpm_cond_p99 > 0.0) {
@@ -787,7 +784,7 @@ mod tests {
             rho_max: 1001.0,
             disorder: 0.5 * e,
             nn_min_rel: 0.9,
-            coordination_changed: 0.2 * e,
+            row_deviation: 0.2 * e,
             m0_max: 0.3,
             m0_mean: 0.05,
             m1_max: 0.2 * e,
@@ -895,7 +892,7 @@ mod tests {
         let s = read_svg(&path);
         assert!(s.contains("Consistency history"));
         assert!(s.contains("W V - 1"));
-        assert!(s.contains("changed coordination"));
+        assert!(s.contains("lattice rows"));
         assert!(s.contains("drift onset"));
         // An SPH run (condition number 0) has no FPM series at all.
         assert!(!s.contains("FPM cond") && !s.contains("no finite data"));

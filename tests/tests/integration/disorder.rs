@@ -1,33 +1,17 @@
 //! Consistency and disorder diagnostics in the samples (paper section 2.2): zero on the
-//! regular lattice where they should be, growing with the jitter amplitude, and FPM's
-//! conditioning reported.
+//! regular lattice where they should be, growing with the jitter amplitude, blind to the rows
+//! sliding past each other in laminar flow, and FPM's conditioning reported.
 
 use sph_core::diagnostics::{consistency, sample};
-use sph_core::scene::Layout;
 use sph_core::{RunConfig, Scheme, System};
 use sph_tests::jittered;
 
 #[test]
-fn lattice_keeps_its_neighbour_counts_and_interior_moments() {
+fn lattice_has_no_disorder_but_truncated_wall_sums() {
     let sys = System::new(RunConfig::default()).unwrap();
     let s = sample(&sys);
-    assert_eq!(
-        s.coordination_changed, 0.0,
-        "the lattice is its own reference"
-    );
     // Lattice positions (k + 1/2) dx carry rounding only.
-    assert!(s.disorder < 1e-12, "{s:?}");
-    // Interior coordination of the square lattice: 4. The first fluid row (dx/2 above the
-    // paper's single wall row, in line with the columns) has 3 fluid neighbours and 3 wall
-    // particles: dx/2 below and sqrt(1 + 1/4) dx = 1.118 dx on either side.
-    assert_eq!(sys.lattice_counts[20], 4, "{:?}", sys.lattice_counts);
-    assert_eq!(
-        (sys.lattice_counts[0], sys.lattice_counts[39]),
-        (6, 6),
-        "{:?}",
-        sys.lattice_counts
-    );
-    assert_eq!(sys.lattice_counts.len(), 40);
+    assert!(s.disorder < 1e-12 && s.row_deviation < 1e-12, "{s:?}");
     // Near the walls the sums are truncated: the zeroth moment is off by O(0.1) there, while
     // its mean over the channel is smaller.
     assert!(s.m0_max > 0.05, "{s:?}");
@@ -38,50 +22,42 @@ fn lattice_keeps_its_neighbour_counts_and_interior_moments() {
 
 #[test]
 fn residuals_and_disorder_grow_with_the_jitter_amplitude() {
-    let mut last: Option<(f64, f64, f64, f64)> = None;
+    let mut last: Option<[f64; 4]> = None;
     for a in [0.0, 0.1, 0.2, 0.3] {
         let cfg = if a == 0.0 {
-            RunConfig {
-                layout: Layout::Lattice,
-                ..RunConfig::default()
-            }
+            RunConfig::default()
         } else {
             jittered(a, 7)
         };
         let s = sample(&System::new(cfg).unwrap());
-        let now = (s.m0_mean, s.m1_mean, s.disorder, s.coordination_changed);
+        let now = [s.m0_mean, s.m1_mean, s.disorder, s.row_deviation];
         if let Some(prev) = last {
             assert!(
-                now.0 > prev.0 && now.1 > prev.1 && now.2 > prev.2,
+                now.iter().zip(&prev).all(|(n, p)| n > p),
                 "a = {a}: {now:?} after {prev:?}"
             );
-            assert!(now.3 >= prev.3, "a = {a}: {now:?} after {prev:?}");
         }
         last = Some(now);
     }
-    let (_, _, _, changed) = last.unwrap();
+    // A uniform displacement of up to a dx has an RMS of a / sqrt(3) in y.
+    let rms = last.unwrap()[3];
     assert!(
-        changed > 0.2,
-        "a = 0.3 must move many particles' neighbour counts: {changed}"
+        (rms - 0.3 / 3f64.sqrt()).abs() < 0.02,
+        "a = 0.3: row deviation {rms}"
     );
 }
 
 #[test]
-fn counts_match_a_direct_count() {
-    let sys = System::new(jittered(0.25, 3)).unwrap();
-    let counts = consistency::coordination(&sys);
-    let p = &sys.p;
-    let rc = consistency::SHELL * sys.cfg.scene.dx();
-    for i in (0..p.n_fluid).step_by(37) {
-        let direct = (0..p.len())
-            .filter(|&j| {
-                let dx = sys.domain.wrap_dx(p.x[i] - p.x[j]);
-                let dy = p.y[i] - p.y[j];
-                j != i && dx * dx + dy * dy < rc * rc
-            })
-            .count() as u32;
-        assert_eq!(counts[i], direct, "particle {i}");
+fn sliding_rows_are_not_disorder() {
+    // Shear the lattice by hand: every row moves along x by a different amount, as in laminar
+    // Poiseuille flow. The rows stay rows.
+    let mut sys = System::new(RunConfig::default()).unwrap();
+    let (w, dx) = (sys.domain.width, sys.cfg.scene.dx());
+    for i in 0..sys.p.n_fluid {
+        let row = (sys.p.y[i] / dx).floor();
+        sys.p.x[i] = sys.domain.wrap_x(sys.p.x[i] + 0.37 * row * dx % w);
     }
+    assert!(consistency::row_deviation(&sys) < 1e-12);
 }
 
 #[test]

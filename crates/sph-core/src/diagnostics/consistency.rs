@@ -3,11 +3,10 @@
 //! - zeroth-order residual |sum_j W_ij V_j - 1| (the discrete normalisation, eq. 2 / eq. 6 with
 //!   f = 1), and first-order residual |sum_j (x_j - x_i) W_ij V_j| / h (the discrete symmetry
 //!   condition, eq. 4), both with the self term, over the fluid particles;
-//! - the fraction of fluid particles whose coordination number, the count of neighbours within
-//!   1.2 dx (between the square lattice's first shell at dx and its second at sqrt(2) dx: 4 in
-//!   the interior), differs from the lattice's at the same height: what a reader of the paper's
-//!   Fig. 4 sees as "the lattice has broken up". (A count over the whole kernel support would
-//!   saturate at once: with h = 1.1 dx the sqrt(5) dx ring sits 0.04 dx outside the support.)
+//! - how far the particles have left the rows of the regular lattice: what a reader of the
+//!   paper's Fig. 4 sees as "the lattice has broken up". Rows are the right reference for this
+//!   flow: in laminar shear of a lattice the rows slide past each other, so neighbour counts
+//!   (coordination numbers) change without any disorder, while every particle keeps its row.
 
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::system::System;
@@ -57,45 +56,20 @@ fn moments_with<K: Kernel>(sys: &System, kernel: K) -> Moments {
     m
 }
 
-/// Radius of the first coordination shell, in units of dx.
-pub const SHELL: f64 = 1.2;
-
-/// Coordination number of each fluid particle: particles (fluid or wall) closer than
-/// [`SHELL`] dx.
-pub fn coordination(sys: &System) -> Vec<u32> {
+/// RMS distance of the fluid particles from the nearest row of the regular lattice,
+/// y_k = (k + 1/2) dx, over dx: 0 on the lattice and in laminar flow of it (rows slide past
+/// each other, but stay rows), about 1/sqrt(12) = 0.29 once the rows are gone.
+pub fn row_deviation(sys: &System) -> f64 {
     let p = &sys.p;
-    let rc = SHELL * sys.cfg.scene.dx();
-    (0..p.n_fluid)
-        .map(|i| {
-            sys.nl
-                .neighbours(i)
-                .iter()
-                .filter(|&&j| {
-                    let j = j as usize;
-                    let dx = sys.domain.wrap_dx(p.x[i] - p.x[j]);
-                    let dy = p.y[i] - p.y[j];
-                    dx * dx + dy * dy < rc * rc
-                })
-                .count() as u32
-        })
-        .collect()
-}
-
-/// The fraction of fluid particles whose coordination number differs from `lattice[row]`, the
-/// number on the regular lattice in the lattice row at the particle's height.
-pub fn coordination_changed(sys: &System, lattice: &[u32]) -> f64 {
-    if lattice.is_empty() {
-        return 0.0;
-    }
     let dx = sys.cfg.scene.dx();
-    let counts = coordination(sys);
-    let changed = counts
+    let rows = sys.cfg.scene.ny as f64;
+    let sum: f64 = p.y[..p.n_fluid]
         .iter()
-        .zip(&sys.p.y[..sys.p.n_fluid])
-        .filter(|&(&c, &y)| {
-            let row = ((y / dx).floor().max(0.0) as usize).min(lattice.len() - 1);
-            c != lattice[row]
+        .map(|&y| {
+            let k = (y / dx - 0.5).round().clamp(0.0, rows - 1.0);
+            let d = y / dx - (k + 0.5);
+            d * d
         })
-        .count();
-    changed as f64 / sys.p.n_fluid.max(1) as f64
+        .sum();
+    (sum / p.n_fluid.max(1) as f64).sqrt()
 }

@@ -29,9 +29,9 @@ pub struct Sample {
     pub disorder: f64,
     /// Smallest nearest-neighbour distance over dx.
     pub nn_min_rel: f64,
-    /// Fraction of fluid particles whose coordination number (neighbours within 1.2 dx)
-    /// differs from the lattice's at the same height (0 on the lattice).
-    pub coordination_changed: f64,
+    /// RMS distance of the fluid particles from the lattice rows, over dx (0 on the lattice,
+    /// about 0.29 when the rows are gone).
+    pub row_deviation: f64,
     /// Zeroth-order consistency residual |sum_j W_ij V_j - 1|: max and mean over fluid.
     pub m0_max: f64,
     pub m0_mean: f64,
@@ -90,7 +90,7 @@ pub fn sample(sys: &System) -> Sample {
         rho_max,
         disorder: var.sqrt() / dx,
         nn_min_rel: nn.iter().cloned().fold(f64::INFINITY, f64::min) / dx,
-        coordination_changed: consistency::coordination_changed(sys, &sys.lattice_counts),
+        row_deviation: consistency::row_deviation(sys),
         m0_max: moments.m0_max,
         m0_mean: moments.m0_mean,
         m1_max: moments.m1_max,
