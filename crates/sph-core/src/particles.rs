@@ -45,6 +45,13 @@ impl Particles {
         self.len() - self.n_fluid
     }
 
+    /// 1/h when every particle has the same smoothing length (the lattice): then 1/h_ij is a
+    /// constant and the pair loops skip a division.
+    pub fn uniform_inv_h(&self) -> Option<f64> {
+        let h0 = *self.h.first()?;
+        self.h.iter().all(|&v| v == h0).then(|| 1.0 / h0)
+    }
+
     /// Append one particle; fluid particles must all be pushed before any wall particle.
     #[allow(clippy::too_many_arguments)]
     pub fn push(&mut self, x: f64, y: f64, rho: f64, mass: f64, h: f64, wall: Option<(Side, f64)>) {

@@ -59,8 +59,7 @@ impl Pairs {
             }
         }
         let (x, y, h) = (&p.x[..], &p.y[..], &p.h[..]);
-        // With one smoothing length for all (the lattice), 1/h_ij is a constant.
-        let uniform = h.iter().all(|&v| v == h[0]).then(|| 1.0 / h[0]);
+        let uniform = p.uniform_inv_h();
         for k in 0..nl.pair_i.len() {
             let (i, j) = (nl.pair_i[k] as usize, nl.pair_j[k] as usize);
             let dx = domain.wrap_dx(x[i] - x[j]);

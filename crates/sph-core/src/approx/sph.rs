@@ -105,7 +105,7 @@ pub(crate) fn gradients_by_pairs<K: Kernel>(
     let np = nl.pair_i.len();
     pairs.pgx.resize(np, 0.0);
     pairs.pgy.resize(np, 0.0);
-    let uniform = p.h.iter().all(|&v| v == p.h[0]).then(|| 1.0 / p.h[0]);
+    let uniform = p.uniform_inv_h();
     let nf = p.n_fluid;
     acc.fill([0.0; 5]);
     // Rows of walls pair only with later walls: both at rest, nothing to add.
