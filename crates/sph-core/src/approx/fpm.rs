@@ -127,14 +127,9 @@ pub(crate) fn gradient_row(
     m[0] = s;
     let mut bx = [vxi * s, 0.0, 0.0];
     let mut by = [vyi * s, 0.0, 0.0];
-    let wall_start = nl.wall_start[i] as usize;
     for e in nl.row(i) {
         let j = nl.j[e] as usize;
-        let (vxj, vyj) = if e < wall_start {
-            (p.vx[j], p.vy[j])
-        } else {
-            wall.velocity(p, i, j, vxi, vyi)
-        };
+        let (vxj, vyj) = wall.seen_velocity(p, i, j, vxi, vyi);
         let v = vol[j];
         let (wv, gxv, gyv) = (pairs.w[e] * v, pairs.gx[e] * v * h, pairs.gy[e] * v * h);
         let (xr, yr) = (-pairs.dx[e] * inv_h, -pairs.dy[e] * inv_h);

@@ -187,6 +187,24 @@ impl WallView {
         }
     }
 
+    /// Velocity of neighbour j as particle i (velocity (vxi, vyi)) sees it: its own for a fluid
+    /// particle, the treatment's for a wall particle.
+    #[inline(always)]
+    pub fn seen_velocity(
+        &self,
+        p: &Particles,
+        i: usize,
+        j: usize,
+        vxi: f64,
+        vyi: f64,
+    ) -> (f64, f64) {
+        if j < p.n_fluid {
+            (p.vx[j], p.vy[j])
+        } else {
+            self.velocity(p, i, j, vxi, vyi)
+        }
+    }
+
     /// Velocity of wall particle j as seen from particle i with velocity (vxi, vyi) at height yi.
     /// Repulsive walls are at rest; Morris walls carry v_j = (1 - beta) v_i (Morris eq. 27-28).
     #[inline(always)]

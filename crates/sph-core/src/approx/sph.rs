@@ -25,16 +25,11 @@ pub(crate) fn gradient_row(
     wall: &WallView,
 ) -> (VelocityGradient, f64) {
     let (vxi, vyi) = (p.vx[i], p.vy[i]);
-    let wall_start = nl.wall_start[i] as usize;
     let (mut a, mut b, mut c, mut d, mut drho) = (0.0, 0.0, 0.0, 0.0, 0.0);
     for e in nl.row(i) {
         let j = nl.j[e] as usize;
         // Fluid neighbours first, then walls (rows are sorted by j): a predictable branch.
-        let (vxj, vyj) = if e < wall_start {
-            (p.vx[j], p.vy[j])
-        } else {
-            wall.velocity(p, i, j, vxi, vyi)
-        };
+        let (vxj, vyj) = wall.seen_velocity(p, i, j, vxi, vyi);
         let (dvx, dvy) = (vxj - vxi, vyj - vyi);
         let (gx, gy) = (pairs.gx[e], pairs.gy[e]);
         let v = vol[j];
@@ -125,11 +120,7 @@ pub(crate) fn gradients_by_pairs<K: Kernel>(
             let (gx, gy) = (dx * fr, dy * fr);
             (*pgx, *pgy) = (gx, gy);
             // v_j as particle i sees it (a wall's depends on the treatment).
-            let (vxj, vyj) = if j < nf {
-                (p.vx[j], p.vy[j])
-            } else {
-                wall.velocity(p, i, j, vxi, vyi)
-            };
+            let (vxj, vyj) = wall.seen_velocity(p, i, j, vxi, vyi);
             let (dvx, dvy) = (vxj - vxi, vyj - vyi);
             let (vj, mj) = (vol[j], p.mass[j]);
             a[0] += dvx * gx * vj;
