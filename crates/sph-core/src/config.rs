@@ -164,6 +164,34 @@ impl RunConfig {
                 "0..=0.5 (in units of dx)",
             )?;
         }
+        if let Layout::Mesh(m) = self.layout {
+            check(
+                m.max_area.is_finite() && (0.2..=4.0).contains(&m.max_area),
+                "layout.max_area",
+                m.max_area,
+                "0.2..=4 (in units of dx^2)",
+            )?;
+            check(
+                m.min_angle_deg.is_finite() && (10.0..=30.0).contains(&m.min_angle_deg),
+                "layout.min_angle_deg",
+                m.min_angle_deg,
+                "10..=30 degrees",
+            )?;
+            check(
+                m.seed_points <= 20,
+                "layout.seed_points",
+                m.seed_points,
+                "0..=20",
+            )?;
+            if let Some(k) = m.h_factor {
+                check(
+                    k.is_finite() && (0.5..=3.0).contains(&k),
+                    "layout.h_factor",
+                    k,
+                    "0.5..=3 (h / sqrt(area))",
+                )?;
+            }
+        }
         check(
             self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),
             "h_ratio",
@@ -252,6 +280,18 @@ impl RunConfig {
         self.h_ratio * self.scene.dx()
     }
 
+    /// The smallest fluid smoothing length (m): h for the lattices, the smallest triangle's
+    /// for the mesh (which sets the step limits).
+    pub fn h_min(&self) -> f64 {
+        match self.layout {
+            Layout::Mesh(_) => crate::scene::fluid_layout(&self.scene, self.layout, self.h())
+                .ok()
+                .and_then(|s| s.iter().map(|s| s.h).min_by(f64::total_cmp))
+                .unwrap_or(self.h()),
+            _ => self.h(),
+        }
+    }
+
     /// The sound speed in force: given, or paper eq. 17 with L = l and V0 = v0.
     pub fn sound_speed(&self) -> f64 {
         self.sound_speed.unwrap_or_else(|| {
@@ -260,10 +300,10 @@ impl RunConfig {
         })
     }
 
-    /// The explicit time-step limits for this configuration.
+    /// The explicit time-step limits for this configuration, at the smallest h.
     pub fn step_limits(&self) -> StepLimits {
         StepLimits::new(
-            self.h(),
+            self.h_min(),
             self.sound_speed(),
             self.scene.nu,
             self.scene.body_force,

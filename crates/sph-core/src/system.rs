@@ -90,10 +90,17 @@ impl System {
         let h = cfg.h();
         let kappa = kernel_support(cfg.kernel);
         let mut p = Particles::default();
-        for (x, y, vol) in fluid_layout(&scene, cfg.layout) {
-            p.push(x, y, scene.rho0, scene.rho0 * vol, h, None);
+        let sites = fluid_layout(&scene, cfg.layout, h).map_err(|e| ConfigError {
+            field: "layout",
+            value: e.to_string(),
+            allowed: "mesh parameters the refinement can meet",
+        })?;
+        for s in &sites {
+            p.push(s.x, s.y, scene.rho0, scene.rho0 * s.volume, s.h, None);
         }
-        cfg.wall.build(&scene, &mut p, h, kappa * h);
+        // Wall rows cover the widest fluid support (the mesh's h varies).
+        let h_fluid_max = sites.iter().fold(h, |m, s| m.max(s.h));
+        cfg.wall.build(&scene, &mut p, h, kappa * h_fluid_max);
         let domain = Domain {
             width: scene.width,
             gap: scene.gap,

@@ -10,6 +10,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 use sph_core::boundary::WallTreatment;
 use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
+use sph_core::scene::Layout;
 use sph_core::{ConfigError, RunConfig, Scheme};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -29,9 +30,10 @@ pub struct Cli {
 pub enum Command {
     /// Run one of the paper's reproductions and write its JSON and SVG files.
     Reproduce {
-        /// fig3 (SPH, lattice), fig6 (FPM, lattice) or table1 (FPM maximum velocity).
+        /// fig2 (layouts), fig3 (SPH, lattice), fig5 (SPH, mesh), fig6 (FPM, lattice), fig7 and
+        /// fig8 (FPM, mesh), table1 (FPM maximum velocity), or all of them with an index page.
         which: Which,
-        /// Output directory [default: reports/<which>].
+        /// Output directory [default: reports/<which>; reports for all].
         #[arg(long)]
         out: Option<PathBuf>,
         #[command(flatten)]
@@ -74,6 +76,16 @@ pub enum EosArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum LayoutArg {
+    /// The 20 x 40 lattice (Fig. 2a).
+    Lattice,
+    /// Centroids of a seeded quality triangle mesh (Fig. 2b).
+    Mesh,
+    /// The lattice, each particle displaced by up to --jitter dx (seeded).
+    Jittered,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum KernelArg {
     CubicSpline,
     WendlandC2,
@@ -108,6 +120,15 @@ pub struct CaseOpts {
     /// Repulsive-force strength D (m^2/s^2).
     #[arg(long)]
     pub wall_d: Option<f64>,
+    /// Initial layout [default: the reproduction's].
+    #[arg(long, value_enum)]
+    pub layout: Option<LayoutArg>,
+    /// Seed of the mesh or of the jitter [default: 0].
+    #[arg(long)]
+    pub seed: Option<u64>,
+    /// Jitter amplitude, in units of dx (with --layout jittered) [default: 0.1].
+    #[arg(long)]
+    pub jitter: Option<f64>,
     /// Hide the progress bars.
     #[arg(long)]
     pub quiet: bool,
@@ -121,6 +142,25 @@ impl CaseOpts {
                 SchemeArg::Sph => Scheme::Sph,
                 SchemeArg::Fpm => Scheme::Fpm,
             };
+        }
+        let seed = self.seed.unwrap_or(0);
+        match self.layout {
+            Some(LayoutArg::Lattice) => c.layout = Layout::Lattice,
+            Some(LayoutArg::Mesh) => c.layout = Layout::mesh(seed),
+            Some(LayoutArg::Jittered) => {
+                c.layout = Layout::Jittered {
+                    amplitude: self.jitter.unwrap_or(0.1),
+                    seed,
+                }
+            }
+            None => match &mut c.layout {
+                Layout::Lattice => {}
+                Layout::Mesh(m) => m.seed = self.seed.unwrap_or(m.seed),
+                Layout::Jittered { amplitude, seed: s } => {
+                    *amplitude = self.jitter.unwrap_or(*amplitude);
+                    *s = self.seed.unwrap_or(*s);
+                }
+            },
         }
         if let Some(w) = self.wall {
             c.wall.treatment = match w {
@@ -189,40 +229,34 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
 fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Reproduce { which, out, opts } => {
-            let cfg = opts.apply(which.default_config());
             let t_end = opts.t_end.unwrap_or(which.default_t_end());
-            let out = out.unwrap_or_else(|| PathBuf::from("reports").join(which.name()));
+            let out = out.unwrap_or_else(|| which.default_out());
             let progress = Progress::new(opts.quiet);
-            let limits = cfg.step_limits();
-            for name in limits.exceeded(cfg.dt) {
-                progress.println(&format!(
-                    "sphx: warning: dt = {} s exceeds the {name} limit (acoustic {:.3e}, viscous {:.3e}, force {:.3e} s)",
-                    cfg.dt, limits.acoustic, limits.viscous, limits.force
-                ));
+            let adjust = |c: RunConfig| opts.apply(c);
+            let mut warned = Vec::new();
+            for run in which.runs() {
+                let cfg = adjust(run.config());
+                let limits = cfg.step_limits();
+                for name in limits.exceeded(cfg.dt) {
+                    if !warned.contains(&(name, cfg.dt)) {
+                        warned.push((name, cfg.dt));
+                        progress.println(&format!(
+                            "sphx: warning: dt = {} s exceeds the {name} limit (acoustic {:.3e}, viscous {:.3e}, force {:.3e} s)",
+                            cfg.dt, limits.acoustic, limits.viscous, limits.force
+                        ));
+                    }
+                }
             }
-            let r = reproduce(which, cfg, t_end, &out, &progress)?;
-            let last = r.samples.last();
+            let start = std::time::Instant::now();
+            let reports = reproduce(which, &adjust, t_end, &out, &progress)?;
+            for r in &reports {
+                println!("{}", summary(r));
+            }
             println!(
-                "{}: {} to t = {:.2} s in {:.1} s ({:.2e} particle-steps/s); drift: {:?}{}{}; final L-inf error {:.3} %, vmax {:.6e} m/s; wrote {}",
-                r.name,
-                r.outcome,
-                last.map_or(0.0, |s| s.t),
-                r.perf.wall_s,
-                r.perf.particle_steps_per_s,
-                r.drift.status,
-                match (r.drift.onset_s, r.drift.diverged_at_s) {
-                    (Some(o), Some(d)) if o < d => format!(" at {d:.2} s, after drifting from {o:.1} s"),
-                    (_, Some(d)) => format!(" at {d:.2} s"),
-                    (Some(o), None) => format!(" from {o:.1} s"),
-                    (None, None) => String::new(),
-                },
-                match r.drift.accurate_when_developed {
-                    Some(false) => format!(" (about a wrong state: median L-inf error {:.1} % in the developed flow)", 100.0 * r.drift.baseline_median.unwrap_or(f64::NAN)),
-                    _ => String::new(),
-                },
-                last.map_or(f64::NAN, |s| 100.0 * s.linf_rel),
-                last.map_or(f64::NAN, |s| s.vmax),
-                out.display()
+                "{}: wrote {} in {:.1} s",
+                which.name(),
+                out.display(),
+                start.elapsed().as_secs_f64()
             );
             Ok(())
         }
@@ -252,4 +286,33 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
     }
+}
+
+/// One line per run: outcome, drift verdict, error, speed.
+fn summary(r: &crate::report::RunReport) -> String {
+    let last = r.samples.last();
+    format!(
+        "{}: {} to t = {:.2} s in {:.1} s ({:.2e} particle-steps/s); drift: {:?}{}{}; final L-inf error {:.3} %, vmax {:.6e} m/s",
+        r.name,
+        r.outcome,
+        last.map_or(0.0, |s| s.t),
+        r.perf.wall_s,
+        r.perf.particle_steps_per_s,
+        r.drift.status,
+        match (r.drift.onset_s, r.drift.diverged_at_s) {
+            (Some(o), Some(d)) if o < d => format!(" at {d:.2} s, after drifting from {o:.1} s"),
+            (_, Some(d)) => format!(" at {d:.2} s"),
+            (Some(o), None) => format!(" from {o:.1} s"),
+            (None, None) => String::new(),
+        },
+        match r.drift.accurate_when_developed {
+            Some(false) => format!(
+                " (about a wrong state: median L-inf error {:.1} % in the developed flow)",
+                100.0 * r.drift.baseline_median.unwrap_or(f64::NAN)
+            ),
+            _ => String::new(),
+        },
+        last.map_or(f64::NAN, |s| 100.0 * s.linf_rel),
+        last.map_or(f64::NAN, |s| s.vmax),
+    )
 }

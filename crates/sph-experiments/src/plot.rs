@@ -297,6 +297,23 @@ pub fn positions_svg(
     gap: f64,
     arrows: bool,
 ) -> Result<()> {
+    let captions: Vec<String> = snaps
+        .iter()
+        .map(|s| format!("t = {} s", fmt_sig(s.t)))
+        .collect();
+    positions_panels_svg(path, title, snaps, &captions, width, gap, arrows)
+}
+
+/// [`positions_svg`] with a caption of one's own per panel (Fig. 2: the two layouts).
+pub fn positions_panels_svg(
+    path: &Path,
+    title: &str,
+    snaps: &[Snapshot],
+    captions: &[String],
+    width: f64,
+    gap: f64,
+    arrows: bool,
+) -> Result<()> {
     const PLOT_H: u32 = 560;
     const MARGIN: u32 = 10;
     const X_LAB: u32 = 40;
@@ -391,15 +408,16 @@ pub fn positions_svg(
     let (body, strip) = body.split_vertically(body.dim_in_pixel().1.saturating_sub(LEGEND_H));
     let fluid_colour = colour(0);
     let wall_colour = colour(1);
-    for (((snap, fl), wl), panel) in snaps
+    for (k, ((fl, wl), panel)) in fluid
         .iter()
-        .zip(&fluid)
         .zip(&walls)
         .zip(body.split_evenly((1, n)))
+        .enumerate()
     {
+        let cap = captions.get(k).map_or("", |c| c.as_str());
         let area = panel
             .margin(MARGIN, MARGIN, MARGIN, MARGIN)
-            .titled(&format!("t = {} s", fmt_sig(snap.t)), (FONT, CAPTION_SIZE))?;
+            .titled(cap, (FONT, CAPTION_SIZE))?;
         // Widen one range so that metres per pixel are the same on both axes.
         let (w, h) = area.dim_in_pixel();
         let pw = w.saturating_sub(Y_LAB).max(1) as f64;

@@ -3,6 +3,7 @@
 use serde::Serialize;
 use sph_core::diagnostics::{DriftVerdict, Profile, Sample, Snapshot};
 use sph_core::integrate::StepLimits;
+use sph_core::scene::LayoutStats;
 use sph_core::RunConfig;
 use std::path::Path;
 
@@ -44,6 +45,8 @@ pub struct Case {
     pub n_wall: usize,
     /// Repulsive-force cut-off in force (m).
     pub repulsion_r0: f64,
+    /// The initial layout: spacing, volumes, smoothing lengths, mesh quality.
+    pub layout: LayoutStats,
 }
 
 /// Speed of a run.

@@ -1,27 +1,40 @@
-//! The paper's reproductions: what each runs and what it writes.
+//! The paper's reproductions: which runs each needs and what it writes.
 //!
-//! | name   | run                                   | writes                                          |
-//! |--------|---------------------------------------|-------------------------------------------------|
-//! | fig3   | SPH, lattice (the paper's setup)      | fig3.json, fig3.svg, fig4.svg, error.svg, consistency.svg |
-//! | fig6   | FPM, lattice                          | fig6.json, fig6.svg, fig6-positions.svg, error.svg, consistency.svg |
-//! | table1 | FPM, lattice, to 30 s                 | table1.json, table1.md, table1-run.json         |
+//! Four runs serve every figure and the table; `all` runs each once (in parallel) and writes
+//! every figure from them.
+//!
+//! | name   | run          | writes (into `reports/<name>/`)                                  |
+//! |--------|--------------|------------------------------------------------------------------|
+//! | fig2   | none (t = 0) | fig2.svg (both layouts), fig2.json (layout statistics)           |
+//! | fig3   | sph-lattice  | fig3.json, fig3.svg, fig4.svg, error.svg, consistency.svg        |
+//! | fig5   | sph-mesh     | fig5.json, fig5.svg, fig5-positions.svg, error.svg, consistency.svg |
+//! | fig6   | fpm-lattice  | fig6.json, fig6.svg, fig6-positions.svg, error.svg, consistency.svg |
+//! | fig7   | fpm-mesh     | fig7.json, fig7.svg, fig7-positions.svg, error.svg, consistency.svg |
+//! | fig8   | fpm-mesh     | fig8.svg (positions and velocity vectors at 15 s), fig8.json     |
+//! | table1 | fpm-lattice, fpm-mesh | table1.json, table1.md (+ the runs' JSON unless `all` wrote them) |
+//! | all    | all four     | every directory above, and `index.html` beside them              |
 
 use crate::plot;
 use crate::progress::Progress;
 use crate::report::{
     write_atomic, write_json, Provenance, RunReport, Table1, Table1Row, SCHEMA_VERSION,
 };
-use crate::runner::{run_case, CaseSpec};
+use crate::runner::{run_ensemble, CaseSpec};
 use anyhow::Context;
-use sph_core::{RunConfig, Scheme};
-use std::path::Path;
+use serde::Serialize;
+use sph_core::diagnostics::{snapshot, Snapshot};
+use sph_core::scene::{fluid_layout, layout_stats, Layout, LayoutStats};
+use sph_core::{RunConfig, Scheme, System};
+use std::path::{Path, PathBuf};
 
 /// Figure times of the paper's Fig. 3 (s).
 pub const FIG3_TIMES: [f64; 7] = [0.01, 0.1, 1.0, 10.0, 10.5, 11.0, 11.5];
 /// Fig. 4 snapshot times (s).
 pub const FIG4_TIMES: [f64; 3] = [1.0, 10.0, 11.5];
-/// Fig. 6 times (s).
+/// Fig. 5, 6 and 7 times (s).
 pub const FIG6_TIMES: [f64; 3] = [0.01, 0.1, 1.0];
+/// Fig. 8 snapshot time (s).
+pub const FIG8_TIME: f64 = 15.0;
 
 /// The paper's Table 1, regular rows: (t, vmax in m/s, error %).
 pub const TABLE1_REGULAR: [(f64, f64, f64); 3] = [
@@ -29,32 +42,111 @@ pub const TABLE1_REGULAR: [(f64, f64, f64); 3] = [
     (20.0, 2.501400e-5, 0.0560),
     (30.0, 2.501320e-5, 0.0528),
 ];
+/// The paper's Table 1, irregular rows.
+pub const TABLE1_IRREGULAR: [(f64, f64, f64); 3] = [
+    (10.0, 2.515600e-5, 0.6240),
+    (20.0, 2.520722e-5, 0.8289),
+    (30.0, 2.515600e-5, 0.6240),
+];
 
 /// A reproduction's name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum Which {
+    Fig2,
     Fig3,
+    Fig5,
     Fig6,
+    Fig7,
+    Fig8,
     Table1,
+    All,
+}
+
+/// The four runs behind the figures.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Run {
+    SphLattice,
+    SphMesh,
+    FpmLattice,
+    FpmMesh,
+}
+
+impl Run {
+    pub const ALL: [Run; 4] = [Run::SphLattice, Run::SphMesh, Run::FpmLattice, Run::FpmMesh];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Run::SphLattice => "sph-lattice",
+            Run::SphMesh => "sph-mesh",
+            Run::FpmLattice => "fpm-lattice",
+            Run::FpmMesh => "fpm-mesh",
+        }
+    }
+
+    /// The paper's setup for this run (mesh seed 0).
+    pub fn config(self) -> RunConfig {
+        let (scheme, layout) = match self {
+            Run::SphLattice => (Scheme::Sph, Layout::Lattice),
+            Run::SphMesh => (Scheme::Sph, Layout::mesh(0)),
+            Run::FpmLattice => (Scheme::Fpm, Layout::Lattice),
+            Run::FpmMesh => (Scheme::Fpm, Layout::mesh(0)),
+        };
+        RunConfig {
+            scheme,
+            layout,
+            ..RunConfig::default()
+        }
+    }
+
+    /// What to run and record: the times of every figure this run serves.
+    pub fn spec(self, config: RunConfig, t_end: f64) -> CaseSpec {
+        let mut spec = CaseSpec::new(self.name(), config, t_end);
+        // Sample every 0.1 s, or at the end of a shorter run.
+        spec.sample_interval = spec.sample_interval.min(t_end);
+        let (profiles, snapshots): (&[f64], Vec<f64>) = match self {
+            Run::SphLattice => (&FIG3_TIMES, FIG4_TIMES.to_vec()),
+            Run::SphMesh => (&FIG6_TIMES, vec![0.1, 1.0, 10.0]),
+            Run::FpmLattice => (&FIG6_TIMES, FIG4_TIMES.to_vec()),
+            Run::FpmMesh => (&FIG6_TIMES, vec![1.0, FIG8_TIME.min(t_end), 30.0]),
+        };
+        spec.profile_times = profiles.to_vec();
+        spec.snapshot_times = snapshots;
+        spec
+    }
 }
 
 impl Which {
     pub fn name(self) -> &'static str {
         match self {
+            Which::Fig2 => "fig2",
             Which::Fig3 => "fig3",
+            Which::Fig5 => "fig5",
             Which::Fig6 => "fig6",
+            Which::Fig7 => "fig7",
+            Which::Fig8 => "fig8",
             Which::Table1 => "table1",
+            Which::All => "all",
         }
     }
 
-    /// The configuration the reproduction runs unless told otherwise.
-    pub fn default_config(self) -> RunConfig {
+    /// The runs this reproduction needs.
+    pub fn runs(self) -> &'static [Run] {
         match self {
-            Which::Fig3 => RunConfig::default(),
-            Which::Fig6 | Which::Table1 => RunConfig {
-                scheme: Scheme::Fpm,
-                ..RunConfig::default()
-            },
+            Which::Fig2 => &[],
+            Which::Fig3 => &[Run::SphLattice],
+            Which::Fig5 => &[Run::SphMesh],
+            Which::Fig6 => &[Run::FpmLattice],
+            Which::Fig7 | Which::Fig8 => &[Run::FpmMesh],
+            Which::Table1 => &[Run::FpmLattice, Run::FpmMesh],
+            Which::All => &Run::ALL,
+        }
+    }
+
+    /// Where it writes unless told: `reports/<name>`, or `reports` for `all`.
+    pub fn default_out(self) -> PathBuf {
+        match self {
+            Which::All => PathBuf::from("reports"),
+            w => PathBuf::from("reports").join(w.name()),
         }
     }
 
@@ -64,138 +156,303 @@ impl Which {
     }
 }
 
-/// Run reproduction `which` with `config` to `t_end` and write its files into `out`.
+/// Run reproduction `which` to `t_end`, each run's configuration passed through `adjust` (the
+/// command line's options), and write its files into `out`. Returns the runs' reports.
 pub fn reproduce(
     which: Which,
-    config: RunConfig,
+    adjust: &dyn Fn(RunConfig) -> RunConfig,
     t_end: f64,
     out: &Path,
     progress: &Progress,
-) -> anyhow::Result<RunReport> {
-    let mut spec = CaseSpec::new(which.name(), config, t_end);
-    // Sample every 0.1 s, or at the end of a shorter run.
-    spec.sample_interval = spec.sample_interval.min(t_end);
-    match which {
-        Which::Fig3 => {
-            spec.profile_times = FIG3_TIMES.to_vec();
-            spec.snapshot_times = FIG4_TIMES.to_vec();
-        }
-        Which::Fig6 => {
-            spec.profile_times = FIG6_TIMES.to_vec();
-            spec.snapshot_times = FIG4_TIMES.to_vec();
-        }
-        Which::Table1 => {
-            spec.profile_times = TABLE1_REGULAR.iter().map(|r| r.0).collect();
+) -> anyhow::Result<Vec<RunReport>> {
+    let runs = which.runs();
+    let specs: Vec<CaseSpec> = runs
+        .iter()
+        .map(|r| r.spec(adjust(r.config()), t_end))
+        .collect();
+    for s in &specs {
+        s.validate()?;
+    }
+    let fig2_configs = [
+        adjust(Run::SphLattice.config()),
+        adjust(Run::SphMesh.config()),
+    ];
+    if matches!(which, Which::Fig2 | Which::All) {
+        for c in &fig2_configs {
+            c.validate()?;
         }
     }
-    spec.validate()?;
     std::fs::create_dir_all(out)
         .with_context(|| format!("creating output directory {}", out.display()))?;
-    let report = run_case(&spec, progress)?;
-    write_run(which, &report, out)?;
-    Ok(report)
+    let reports = run_ensemble(&specs, progress)?;
+    let get = |run: Run| runs.iter().position(|&r| r == run).map(|i| &reports[i]);
+    let dir = |w: Which| -> anyhow::Result<PathBuf> {
+        let d = if which == Which::All {
+            out.join(w.name())
+        } else {
+            out.to_path_buf()
+        };
+        std::fs::create_dir_all(&d)
+            .with_context(|| format!("creating output directory {}", d.display()))?;
+        Ok(d)
+    };
+    let mut fig2 = None;
+    if matches!(which, Which::Fig2 | Which::All) {
+        fig2 = Some(write_fig2(&fig2_configs, &dir(Which::Fig2)?)?);
+    }
+    for (w, run) in [
+        (Which::Fig3, Run::SphLattice),
+        (Which::Fig5, Run::SphMesh),
+        (Which::Fig6, Run::FpmLattice),
+        (Which::Fig7, Run::FpmMesh),
+    ] {
+        if which == w || which == Which::All {
+            if let Some(r) = get(run) {
+                write_figure(w, r, &dir(w)?)?;
+            }
+        }
+    }
+    if matches!(which, Which::Fig8 | Which::All) {
+        if let Some(r) = get(Run::FpmMesh) {
+            write_fig8(r, &dir(Which::Fig8)?)?;
+        }
+    }
+    let mut table = None;
+    if matches!(which, Which::Table1 | Which::All) {
+        let d = dir(Which::Table1)?;
+        let mut files = Vec::new();
+        for run in [Run::FpmLattice, Run::FpmMesh] {
+            if let Some(r) = get(run) {
+                let file = if which == Which::All {
+                    let fig = if run == Run::FpmLattice {
+                        "fig6"
+                    } else {
+                        "fig7"
+                    };
+                    format!("../{fig}/{fig}.json")
+                } else {
+                    let f = format!("table1-{}.json", run.name());
+                    write_json(&d.join(&f), r)?;
+                    f
+                };
+                files.push((r, file));
+            }
+        }
+        let t = table1(&files);
+        write_json(&d.join("table1.json"), &t)?;
+        write_atomic(&d.join("table1.md"), table1_markdown(&t).as_bytes())?;
+        table = Some(t);
+    }
+    if which == Which::All {
+        let html = index_html(&reports, fig2.as_ref(), table.as_ref());
+        write_atomic(&out.join("index.html"), html.as_bytes())?;
+    }
+    Ok(reports)
 }
 
 fn label(r: &RunReport) -> String {
     let c = &r.case.config;
     format!(
-        "{} {}, {} wall, {} EOS",
+        "{} {} from the {}, {} wall, {} EOS",
         r.name,
         c.scheme.name().to_uppercase(),
+        c.layout.name(),
         c.wall.treatment.name(),
         c.eos.name()
     )
 }
 
-/// Write a finished run's JSON and figures.
-pub fn write_run(which: Which, r: &RunReport, out: &Path) -> anyhow::Result<()> {
+/// Write one run's JSON and figures as Fig. 3, 5, 6 or 7.
+pub fn write_figure(which: Which, r: &RunReport, out: &Path) -> anyhow::Result<()> {
     let scene = r.case.config.scene;
     let exact = move |y: f64, t: f64| scene.vx(y, t);
     let title = label(r);
-    match which {
-        Which::Fig3 | Which::Fig6 => {
-            let stem = which.name();
-            write_json(&out.join(format!("{stem}.json")), r)?;
-            plot::profiles_svg(
-                &out.join(format!("{stem}.svg")),
-                &format!("{title}: v_x across the channel"),
-                &r.profiles,
-                r.case.v0,
-                scene.gap,
-                &exact,
-            )?;
-            let pos = if which == Which::Fig3 {
-                "fig4.svg".to_string()
-            } else {
-                format!("{stem}-positions.svg")
-            };
-            plot::positions_svg(
-                &out.join(pos),
-                // Short: one panel (a short run) is narrow.
-                &format!(
-                    "{} {}: positions",
-                    r.name,
-                    r.case.config.scheme.name().to_uppercase()
-                ),
-                &r.snapshots,
-                scene.width,
-                scene.gap,
-                false,
-            )?;
-            plot::consistency_svg(
-                &out.join("consistency.svg"),
-                &format!("{title}: consistency and disorder"),
-                &r.samples,
-                r.drift.onset_s,
-            )?;
-            plot::errors_svg(
-                &out.join("error.svg"),
-                &format!("{title}: error against time"),
-                &r.samples,
-                r.drift.onset_s,
-                r.drift.threshold,
-            )?;
-        }
-        Which::Table1 => {
-            write_json(&out.join("table1-run.json"), r)?;
-            let table = table1(r);
-            write_json(&out.join("table1.json"), &table)?;
-            write_atomic(&out.join("table1.md"), table1_markdown(&table).as_bytes())?;
-        }
-    }
+    let stem = which.name();
+    write_json(&out.join(format!("{stem}.json")), r)?;
+    plot::profiles_svg(
+        &out.join(format!("{stem}.svg")),
+        &format!("{title}: v_x across the channel"),
+        &r.profiles,
+        r.case.v0,
+        scene.gap,
+        &exact,
+    )?;
+    let pos = if which == Which::Fig3 {
+        "fig4.svg".to_string()
+    } else {
+        format!("{stem}-positions.svg")
+    };
+    plot::positions_svg(
+        &out.join(pos),
+        // Short: one panel (a short run) is narrow.
+        &format!(
+            "{} {}: positions",
+            r.name,
+            r.case.config.scheme.name().to_uppercase()
+        ),
+        &r.snapshots,
+        scene.width,
+        scene.gap,
+        false,
+    )?;
+    plot::consistency_svg(
+        &out.join("consistency.svg"),
+        &format!("{title}: consistency and disorder"),
+        &r.samples,
+        r.drift.onset_s,
+    )?;
+    plot::errors_svg(
+        &out.join("error.svg"),
+        &format!("{title}: error against time"),
+        &r.samples,
+        r.drift.onset_s,
+        r.drift.threshold,
+    )?;
     Ok(())
 }
 
-/// Table 1's regular rows from an FPM lattice run.
-pub fn table1(r: &RunReport) -> Table1 {
-    let v0 = r.case.v0;
-    let dt = r.case.config.dt;
-    let rows = TABLE1_REGULAR
+/// Fig. 8: the snapshot nearest 15 s, with velocity vectors.
+#[derive(Clone, Debug, Serialize)]
+pub struct Fig8 {
+    pub schema_version: u32,
+    #[serde(flatten)]
+    pub provenance: Provenance,
+    /// The run the snapshot comes from.
+    pub run: String,
+    pub config: RunConfig,
+    pub snapshot: Option<Snapshot>,
+}
+
+fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
+    let snap = r
+        .snapshots
         .iter()
-        .map(|&(t, paper_vmax, paper_error_pct)| {
+        .min_by(|a, b| (a.t - FIG8_TIME).abs().total_cmp(&(b.t - FIG8_TIME).abs()))
+        .cloned();
+    let scene = r.case.config.scene;
+    plot::positions_svg(
+        &out.join("fig8.svg"),
+        &format!("{} FPM: velocity vectors", r.name),
+        snap.as_slice(),
+        scene.width,
+        scene.gap,
+        true,
+    )?;
+    write_json(
+        &out.join("fig8.json"),
+        &Fig8 {
+            schema_version: SCHEMA_VERSION,
+            provenance: Provenance::current(),
+            run: r.name.clone(),
+            config: r.case.config,
+            snapshot: snap,
+        },
+    )
+}
+
+/// Fig. 2: the two initial layouts and their statistics.
+#[derive(Clone, Debug, Serialize)]
+pub struct Fig2 {
+    pub schema_version: u32,
+    #[serde(flatten)]
+    pub provenance: Provenance,
+    /// Lattice, then mesh.
+    pub layouts: Vec<Fig2Layout>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Fig2Layout {
+    pub config: RunConfig,
+    pub stats: LayoutStats,
+    pub snapshot: Snapshot,
+}
+
+fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
+    let mut layouts = Vec::new();
+    for c in configs {
+        let sys = System::new(*c)?;
+        let sites = fluid_layout(&c.scene, c.layout, c.h())?;
+        layouts.push(Fig2Layout {
+            config: *c,
+            stats: layout_stats(&c.scene, c.layout, &sites),
+            snapshot: snapshot(&sys),
+        });
+    }
+    let captions: Vec<String> = layouts
+        .iter()
+        .zip(["(a)", "(b)"])
+        .map(|(l, tag)| {
+            format!(
+                "{tag} {}: {} particles, min spacing {:.2} dx",
+                l.config.layout.name(),
+                l.stats.n_fluid,
+                l.stats.min_spacing_rel
+            )
+        })
+        .collect();
+    let snaps: Vec<Snapshot> = layouts.iter().map(|l| l.snapshot.clone()).collect();
+    let scene = configs[0].scene;
+    plot::positions_panels_svg(
+        &out.join("fig2.svg"),
+        "Initial layouts, wall particles as squares",
+        &snaps,
+        &captions,
+        scene.width,
+        scene.gap,
+        false,
+    )?;
+    let fig = Fig2 {
+        schema_version: SCHEMA_VERSION,
+        provenance: Provenance::current(),
+        layouts,
+    };
+    write_json(&out.join("fig2.json"), &fig)?;
+    Ok(fig)
+}
+
+/// Table 1 from the FPM runs given (lattice: the regular rows, mesh: the irregular ones), each
+/// with the file that holds it.
+pub fn table1(runs: &[(&RunReport, String)]) -> Table1 {
+    let mut rows = Vec::new();
+    let mut v0 = f64::NAN;
+    for (r, _) in runs {
+        v0 = r.case.v0;
+        let dt = r.case.config.dt;
+        let (layout, paper) = match r.case.config.layout {
+            Layout::Mesh(_) => ("irregular", &TABLE1_IRREGULAR),
+            _ => ("regular", &TABLE1_REGULAR),
+        };
+        for &(t, paper_vmax, paper_error_pct) in paper {
             let s = r
                 .samples
                 .iter()
                 .find(|s| (s.t / dt).round() == (t / dt).round());
             let vmax = s.map(|s| s.vmax).filter(|v| v.is_finite());
-            Table1Row {
+            rows.push(Table1Row {
                 t,
-                layout: "regular",
+                layout,
                 vmax,
-                error_pct: vmax.map(|v| 100.0 * (v - v0) / v0),
+                error_pct: vmax.map(|v| 100.0 * (v - r.case.v0) / r.case.v0),
                 paper_vmax,
                 paper_error_pct,
-            }
-        })
-        .collect();
+            });
+        }
+    }
+    // The paper's order: by time, regular before irregular.
+    rows.sort_by(|a, b| a.t.total_cmp(&b.t).then(b.layout.cmp(a.layout)));
     Table1 {
         schema_version: SCHEMA_VERSION,
         provenance: Provenance::current(),
         v0,
         rows,
-        runs: vec![serde_json::json!({
-            "name": r.name, "file": "table1-run.json", "drift": r.drift.status, "outcome": r.outcome, "wall_s": r.perf.wall_s
-        })],
+        runs: runs
+            .iter()
+            .map(|(r, file)| {
+                serde_json::json!({
+                    "name": r.name, "file": file, "drift": r.drift.status, "outcome": r.outcome, "wall_s": r.perf.wall_s
+                })
+            })
+            .collect(),
     }
 }
 
@@ -216,4 +473,152 @@ fn table1_markdown(t: &Table1) -> String {
         );
     }
     s
+}
+
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// The L-inf error (over v0) of the sample nearest t, if the run got there.
+fn error_at(r: &RunReport, t: f64) -> Option<f64> {
+    r.samples
+        .iter()
+        .filter(|s| (s.t - t).abs() < 0.5 * r.case.sample_interval.max(r.case.config.dt))
+        .map(|s| s.linf_rel)
+        .next()
+}
+
+/// A plain page linking every figure, with the runs' verdicts and Table 1.
+fn index_html(reports: &[RunReport], fig2: Option<&Fig2>, table: Option<&Table1>) -> String {
+    let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
+    let mut h = String::from(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Liu &amp; Chang (2010) reproduction</title>\n<style>body{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd;margin:.3em 0}</style></head><body>\n<h1>Particle distribution and numerical stability in SPH: reproduction</h1>\n",
+    );
+    if let Some(r) = reports.first() {
+        h += &format!(
+            "<p>Generated by sphx {} at commit <code>{}</code>. Every figure links to the JSON it was drawn from.</p>\n",
+            esc(r.provenance.crate_version),
+            esc(r.provenance.git_commit)
+        );
+    }
+    h += "<h2>Runs</h2>\n<table><tr><th>run</th><th>configuration</th><th>outcome</th><th>drift</th><th>L-inf error at 0.1 s</th><th>at 1 s</th><th>at the end</th><th>wall time</th></tr>\n";
+    for r in reports {
+        let d = &r.drift;
+        let drift = match (d.onset_s, d.diverged_at_s) {
+            (_, Some(t)) => format!("diverged at {t:.2} s"),
+            (Some(t), None) => format!("drift from {t:.1} s"),
+            (None, None) => match d.accurate_when_developed {
+                Some(false) => "stable about a wrong state".to_string(),
+                _ => "stable".to_string(),
+            },
+        };
+        h += &format!(
+            "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0} s</td></tr>\n",
+            esc(&r.name),
+            esc(&label(r)),
+            esc(&r.outcome),
+            esc(&drift),
+            pct(error_at(r, 0.1)),
+            pct(error_at(r, 1.0)),
+            pct(r.samples.last().map(|s| s.linf_rel)),
+            r.perf.wall_s
+        );
+    }
+    h += "</table>\n";
+    if let Some(t) = table {
+        h += "<h2>Table 1: FPM maximum velocity</h2>\n<table><tr><th>t (s)</th><th>layout</th><th>v<sub>max</sub> (1e-5 m/s)</th><th>error (%)</th><th>paper v<sub>max</sub></th><th>paper error (%)</th></tr>\n";
+        for r in &t.rows {
+            h += &format!(
+                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6}</td><td>{:.4}</td></tr>\n",
+                r.t,
+                r.layout,
+                r.vmax.map_or("n/a".into(), |v| format!("{:.6}", v * 1e5)),
+                r.error_pct.map_or("n/a".into(), |v| format!("{v:.4}")),
+                r.paper_vmax * 1e5,
+                r.paper_error_pct
+            );
+        }
+        h += "</table>\n<p><a href=\"table1/table1.json\">table1.json</a> · <a href=\"table1/table1.md\">table1.md</a></p>\n";
+    }
+    let figs: [(&str, &str, &[&str]); 7] = [
+        ("fig2", "Fig. 2: initial layouts", &["fig2.svg"]),
+        (
+            "fig3",
+            "Fig. 3 and 4: SPH from the lattice",
+            &["fig3.svg", "fig4.svg", "error.svg", "consistency.svg"],
+        ),
+        (
+            "fig5",
+            "Fig. 5: SPH from the mesh-centroid layout",
+            &[
+                "fig5.svg",
+                "fig5-positions.svg",
+                "error.svg",
+                "consistency.svg",
+            ],
+        ),
+        (
+            "fig6",
+            "Fig. 6: FPM from the lattice",
+            &[
+                "fig6.svg",
+                "fig6-positions.svg",
+                "error.svg",
+                "consistency.svg",
+            ],
+        ),
+        (
+            "fig7",
+            "Fig. 7: FPM from the mesh-centroid layout",
+            &[
+                "fig7.svg",
+                "fig7-positions.svg",
+                "error.svg",
+                "consistency.svg",
+            ],
+        ),
+        (
+            "fig8",
+            "Fig. 8: FPM from the mesh-centroid layout, velocity vectors at 15 s",
+            &["fig8.svg"],
+        ),
+        ("table1", "", &[]),
+    ];
+    for (dir, title, files) in figs {
+        if files.is_empty() {
+            continue;
+        }
+        h += &format!(
+            "<h2>{}</h2>\n<p><a href=\"{dir}/{dir}.json\">{dir}.json</a></p>\n",
+            esc(title)
+        );
+        if dir == "fig2" {
+            if let Some(f) = fig2 {
+                for l in &f.layouts {
+                    let s = &l.stats;
+                    h += &format!(
+                        "<p>{}: {} particles, min spacing {:.3} dx, nearest wall {:.3} dx, volumes {:.3}-{:.3} dx², h {:.3}-{:.3} dx{}</p>\n",
+                        esc(&l.config.layout.name()),
+                        s.n_fluid,
+                        s.min_spacing_rel,
+                        s.min_wall_distance_rel,
+                        s.volume_min / l.config.scene.dx().powi(2),
+                        s.volume_max / l.config.scene.dx().powi(2),
+                        s.h_min / l.config.scene.dx(),
+                        s.h_max / l.config.scene.dx(),
+                        s.mesh_min_angle_deg
+                            .map_or(String::new(), |a| format!(", smallest triangle angle {a:.1}°"))
+                    );
+                }
+            }
+        }
+        for f in files {
+            h += &format!("<a href=\"{dir}/{f}\"><img src=\"{dir}/{f}\" alt=\"{dir} {f}\"></a>\n");
+        }
+    }
+    h += "</body></html>\n";
+    h
 }

@@ -8,6 +8,7 @@ use crate::report::{Case, Perf, Provenance, RunReport, SCHEMA_VERSION};
 use rayon::prelude::*;
 use sph_core::diagnostics::{self, assess, DriftCriterion, Profile, Sample, Snapshot};
 use sph_core::run::{run, Control, Observer, Schedule};
+use sph_core::scene::{fluid_layout, layout_stats};
 use sph_core::system::Health;
 use sph_core::{ConfigError, RunConfig, System};
 use std::time::Instant;
@@ -127,6 +128,11 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         n_fluid: sys.p.n_fluid,
         n_wall: sys.p.n_wall(),
         repulsion_r0: sys.repulsion_r0(),
+        layout: layout_stats(
+            &cfg.scene,
+            cfg.layout,
+            &fluid_layout(&cfg.scene, cfg.layout, cfg.h()).unwrap_or_default(),
+        ),
     };
     let mut extra: Vec<f64> = spec
         .profile_times

@@ -126,7 +126,7 @@ fn check_fig6(t_end: &str) {
     let t_end: f64 = t_end.parse().unwrap();
     let r = read_json(&out.join("fig6.json"));
     assert_eq!(r["schema_version"], 1);
-    assert_eq!(r["name"], "fig6");
+    assert_eq!(r["name"], "fpm-lattice");
     assert_eq!(r["outcome"], "ok");
     for key in ["git_commit", "crate_version"] {
         assert!(

@@ -115,6 +115,8 @@ fn layouts() -> Vec<Layout> {
             v.push(Layout::Jittered { amplitude, seed });
         }
     }
+    // The paper's irregular layout, two meshes.
+    v.extend([Layout::mesh(0), Layout::mesh(1)]);
     v
 }
 

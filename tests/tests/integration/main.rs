@@ -10,5 +10,6 @@ mod divergence;
 mod drift;
 mod fpm_matrix;
 mod kernel;
+mod layout;
 mod neighbours;
 mod transient;
