@@ -28,6 +28,26 @@ impl Scheme {
     }
 }
 
+/// How densities are found.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum DensityModel {
+    /// The continuity equation of eq. 11, discretised by eq. 14 (SPH) or eq. 22 (FPM).
+    #[default]
+    Continuity,
+    /// rho_i = sum_j m_j W_ij over fluid and wall particles (Monaghan 1992), every step.
+    Summation,
+}
+
+impl DensityModel {
+    pub fn name(self) -> &'static str {
+        match self {
+            DensityModel::Continuity => "continuity",
+            DensityModel::Summation => "summation",
+        }
+    }
+}
+
 /// Everything a run needs; the defaults are the paper's setup as literally stated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -39,6 +59,8 @@ pub struct RunConfig {
     /// h / dx (the paper: 1.1).
     pub h_ratio: f64,
     pub eos: Eos,
+    /// Continuity equation (the paper's eq. 11) or density summation.
+    pub density: DensityModel,
     /// Sound speed c (m/s). `None`: Morris's estimate, paper eq. 17, with `delta`.
     pub sound_speed: Option<f64>,
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
@@ -66,6 +88,7 @@ impl Default for RunConfig {
             kernel: KernelKind::CubicSpline,
             h_ratio: 1.1,
             eos: Eos::Linear,
+            density: DensityModel::Continuity,
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),

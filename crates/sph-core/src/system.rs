@@ -3,16 +3,17 @@
 //! One step (leap-frog, one rate evaluation):
 //! 1. rebuild the neighbour list if any particle moved more than skin / 2 since the last build;
 //! 2. evaluate the kernel once per listed pair ([`Pairs::update`], monomorphised per kernel);
-//! 3. pass 1, per row: velocity gradient and density rate (SPH eq. 14, or FPM eq. 22 after
+//! 3. (density summation only) rho_i = sum_j m_j W_ij;
+//! 4. pass 1, per row: velocity gradient and density rate (SPH eq. 14, or FPM eq. 22 after
 //!    inverting the particle's moment matrix);
-//! 4. stress per particle (eq. 12-13) from the equation of state and the velocity gradient;
-//! 5. pass 2, per fluid particle: div sigma / rho (SPH eq. 14 or FPM eq. 22), the repulsive
+//! 5. stress per particle (eq. 12-13) from the equation of state and the velocity gradient;
+//! 6. pass 2, per fluid particle: div sigma / rho (SPH eq. 14 or FPM eq. 22), the repulsive
 //!    wall force, and the body force;
-//! 6. leap-frog update of densities, velocities and positions, with a health check.
+//! 7. leap-frog update of densities, velocities and positions, with a health check.
 
 use crate::approx::{fpm, sph, Pairs, StressFields, WallView};
 use crate::boundary::WallTreatment;
-use crate::config::{ConfigError, RunConfig, Scheme};
+use crate::config::{ConfigError, DensityModel, RunConfig, Scheme};
 use crate::domain::Domain;
 use crate::integrate::leapfrog::{kick, HalfStep};
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
@@ -211,8 +212,21 @@ impl System {
 
     /// Rates of change at the current whole step: drho, a.
     fn rates(&mut self) {
+        let nf = self.p.n_fluid;
+        if self.cfg.density == DensityModel::Summation {
+            let (p, d, nl) = (&mut self.p, &self.domain, &self.nl);
+            let mut rho = std::mem::take(&mut p.rho);
+            match self.cfg.kernel {
+                KernelKind::CubicSpline => {
+                    sph::density_by_pairs(CubicSpline, p, d, nl, &self.w0, &mut rho)
+                }
+                KernelKind::WendlandC2 => {
+                    sph::density_by_pairs(WendlandC2, p, d, nl, &self.w0, &mut rho)
+                }
+            }
+            p.rho = rho;
+        }
         let p = &self.p;
-        let nf = p.n_fluid;
         for (v, (m, r)) in self.vol.iter_mut().zip(p.mass.iter().zip(&p.rho)) {
             *v = m / r;
         }
@@ -323,8 +337,11 @@ impl System {
         let p = &mut self.p;
         let h = &mut self.half;
         let mut bad: Option<Health> = None;
+        let summed = self.cfg.density == DensityModel::Summation;
         for i in 0..p.n_fluid {
-            kick(&mut h.rho[i], &mut p.rho[i], self.drho[i], dt, first);
+            if !summed {
+                kick(&mut h.rho[i], &mut p.rho[i], self.drho[i], dt, first);
+            }
             kick(&mut h.vx[i], &mut p.vx[i], self.ax[i], dt, first);
             kick(&mut h.vy[i], &mut p.vy[i], self.ay[i], dt, first);
             let x = self.domain.wrap_x(p.x[i] + dt * h.vx[i]);

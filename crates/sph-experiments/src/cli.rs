@@ -6,12 +6,13 @@ use crate::bench::bench;
 use crate::progress::Progress;
 use crate::report::write_json;
 use crate::reproduce::{reproduce, Which};
+use crate::search;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use sph_core::boundary::WallTreatment;
 use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
 use sph_core::scene::Layout;
-use sph_core::{ConfigError, RunConfig, Scheme};
+use sph_core::{ConfigError, DensityModel, RunConfig, Scheme};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -38,6 +39,22 @@ pub enum Command {
         out: Option<PathBuf>,
         #[command(flatten)]
         opts: CaseOpts,
+    },
+    /// Search the paper's open choices (wall, wall offset, EOS, density model, dt) for
+    /// conventional SPH on the lattice, and classify each run against the paper's Fig. 3.
+    Search {
+        /// Output directory.
+        #[arg(long, default_value = "reports/search")]
+        out: PathBuf,
+        /// End time (s).
+        #[arg(long, default_value_t = 30.0)]
+        t_end: f64,
+        /// Run only the grid points whose name contains this text (e.g. "morris").
+        #[arg(long)]
+        only: Option<String>,
+        /// Hide the progress bars.
+        #[arg(long)]
+        quiet: bool,
     },
     /// Measure solver speed on the fig3 case, one thread, SPH and FPM.
     Bench {
@@ -86,6 +103,14 @@ pub enum LayoutArg {
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum DensityArg {
+    /// The continuity equation (the paper's eq. 11 and 14).
+    Continuity,
+    /// rho_i = sum_j m_j W_ij every step.
+    Summation,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum KernelArg {
     CubicSpline,
     WendlandC2,
@@ -103,6 +128,8 @@ pub struct CaseOpts {
     pub wall: Option<WallArg>,
     #[arg(long, value_enum)]
     pub eos: Option<EosArg>,
+    #[arg(long, value_enum)]
+    pub density: Option<DensityArg>,
     #[arg(long, value_enum)]
     pub kernel: Option<KernelArg>,
     /// Time step (s).
@@ -172,6 +199,12 @@ impl CaseOpts {
             c.eos = match e {
                 EosArg::Linear => Eos::Linear,
                 EosArg::Offset => Eos::Offset,
+            };
+        }
+        if let Some(d) = self.density {
+            c.density = match d {
+                DensityArg::Continuity => DensityModel::Continuity,
+                DensityArg::Summation => DensityModel::Summation,
             };
         }
         if let Some(k) = self.kernel {
@@ -255,6 +288,48 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             println!(
                 "{}: wrote {} in {:.1} s",
                 which.name(),
+                out.display(),
+                start.elapsed().as_secs_f64()
+            );
+            Ok(())
+        }
+        Command::Search {
+            out,
+            t_end,
+            only,
+            quiet,
+        } => {
+            let choices: Vec<_> = search::grid()
+                .into_iter()
+                .filter(|c| only.as_ref().is_none_or(|o| c.name().contains(o.as_str())))
+                .collect();
+            if choices.is_empty() {
+                return Err(ConfigError {
+                    field: "only",
+                    value: only.unwrap_or_default(),
+                    allowed: "text contained in a grid point's name (see search.md)",
+                }
+                .into());
+            }
+            let progress = Progress::new(quiet);
+            let start = std::time::Instant::now();
+            let r = search::search(RunConfig::default(), &choices, t_end, &out, &progress)?;
+            for row in &r.rows {
+                println!(
+                    "{}: {:?}; L-inf {} at 1 s, drift onset {}, {}",
+                    row.name,
+                    row.verdict,
+                    row.error_1
+                        .map_or("n/a".to_string(), |e| format!("{:.2} %", 100.0 * e)),
+                    row.drift_onset_s
+                        .map_or("none".to_string(), |t| format!("{t:.1} s")),
+                    row.outcome
+                );
+            }
+            println!(
+                "search: {} runs, paper-like: {:?}; wrote {} in {:.1} s",
+                r.rows.len(),
+                r.paper_like,
                 out.display(),
                 start.elapsed().as_secs_f64()
             );

@@ -6,6 +6,7 @@
 //! drawn; a series with no finite point at all is named in the caption.
 
 use anyhow::{Context, Result};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -38,6 +39,10 @@ fn colour(i: usize) -> RGBColor {
 }
 
 type Svg<'a> = DrawingArea<SVGBackend<'a>, Shift>;
+
+/// A chart of time against a log axis.
+type LogChart<'a, 'b> =
+    ChartContext<'a, SVGBackend<'b>, Cartesian2d<RangedCoordf64, LogCoord<f64>>>;
 
 /// A point in data coordinates.
 type Pt = (f64, f64);
@@ -154,6 +159,11 @@ fn canvas(path: &Path, size: (u32, u32)) -> Result<Svg<'_>> {
     let root = SVGBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE)?;
     Ok(root)
+}
+
+/// Legend text, left-aligned and vertically centred on its anchor.
+fn legend_text() -> TextStyle<'static> {
+    TextStyle::from((FONT, LABEL_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center))
 }
 
 /// Writes the finished canvas to its file.
@@ -470,8 +480,7 @@ pub fn positions_panels_svg(
     }
 
     // Shared legend below the panels.
-    let text =
-        TextStyle::from((FONT, LABEL_SIZE).into_font()).pos(Pos::new(HPos::Left, VPos::Center));
+    let text = legend_text();
     let y = (LEGEND_H / 2) as i32;
     let mut x = (MARGIN + Y_LAB) as i32;
     strip.draw(&Circle::new((x, y), 4, fluid_colour.filled()))?;
@@ -624,57 +633,25 @@ fn time_series_svg(
         vs.add(v);
     }
     let (t0, t1) = ts.range(0.0, (0.0, 1.0));
-    let (lo, hi) = if vs.is_empty() {
-        (1e-8, 1.0)
-    } else {
-        let lo = 10f64.powf(vs.lo.log10().floor()).max(1e-8);
-        let hi = 10f64.powf(vs.hi.log10().ceil().min(300.0));
-        (lo, hi.max(10.0 * lo))
-    };
+    let (lo, hi) = log_range(&vs);
 
-    // Consecutive samples drawable on the axes, one run per unbroken stretch.
-    let runs = |f: Field| {
-        let mut runs: Vec<Vec<Pt>> = vec![Vec::new()];
-        for s in samples {
-            let v = f(s);
-            if s.t.is_finite() && (lo..=hi).contains(&v) {
-                runs.last_mut().unwrap().push((s.t, v));
-            } else if !runs.last().unwrap().is_empty() {
-                runs.push(Vec::new());
-            }
-        }
-        runs.retain(|r| !r.is_empty());
-        runs
-    };
-    let runs: Vec<Vec<Vec<Pt>>> = series.iter().map(|(_, f)| runs(*f)).collect();
-    let mut missing: Vec<String> = series
+    let runs: Vec<Vec<Vec<Pt>>> = series
         .iter()
-        .zip(&runs)
-        .filter(|(_, r)| r.is_empty())
-        .map(|((name, _), _)| (*name).to_owned())
+        .map(|(_, f)| stretches(samples.iter().map(|s| (s.t, f(s))), (lo, hi)))
         .collect();
+    let mut missing = undrawn(series.iter().map(|(name, _)| *name), &runs);
     if samples.is_empty() {
         missing = vec!["no samples".to_owned()];
     }
 
     let root = canvas(path, (900, 560))?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(caption(title, &missing), (FONT, TITLE_SIZE))
-        .margin(15)
-        .x_label_area_size(45)
-        .y_label_area_size(70)
-        .build_cartesian_2d(t0..t1, (lo..hi).log_scale())?;
-    let tf = tick_labels(t0, t1);
-    let vf = |v: &f64| fmt_sig(*v);
-    chart
-        .configure_mesh()
-        .x_desc("t (s)")
-        .y_desc(y_desc)
-        .x_label_formatter(&tf)
-        .y_label_formatter(&vf)
-        .label_style((FONT, LABEL_SIZE))
-        .light_line_style(BLACK.mix(0.04))
-        .draw()?;
+    let mut chart = log_chart(
+        &root,
+        Some(&caption(title, &missing)),
+        (t0, t1),
+        (lo, hi),
+        y_desc,
+    )?;
 
     for (i, ((name, _), runs)) in series.iter().zip(&runs).enumerate() {
         let style = colour(i).stroke_width(2);
@@ -682,12 +659,7 @@ fn time_series_svg(
             .draw_series(runs.iter().map(|r| PathElement::new(r.clone(), style)))?
             .label(*name)
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        // A lone sample makes no line: mark it.
-        chart.draw_series(
-            runs.iter()
-                .filter(|r| r.len() == 1)
-                .map(|r| Circle::new(r[0], 3, colour(i).filled())),
-        )?;
+        chart.draw_series(lone_points(runs, colour(i)))?;
     }
     let dashed = |len: i32, gap: i32| {
         let style = BLACK.stroke_width(1);
@@ -722,6 +694,196 @@ fn time_series_svg(
         .background_style(WHITE.mix(0.85))
         .border_style(BLACK)
         .draw()?;
+    finish(root, path)
+}
+
+/// The log axis for the positive values `vs`: their range in whole decades, its lower end no
+/// lower than 1e-8 and at least one decade long; `[1e-8, 1]` if there are none.
+fn log_range(vs: &Extent) -> (f64, f64) {
+    if vs.is_empty() {
+        (1e-8, 1.0)
+    } else {
+        let lo = 10f64.powf(vs.lo.log10().floor()).max(1e-8);
+        let hi = 10f64.powf(vs.hi.log10().ceil().min(300.0));
+        (lo, hi.max(10.0 * lo))
+    }
+}
+
+/// The consecutive points drawable on the value axis `[lo, hi]` (at a finite time), one line
+/// per unbroken stretch.
+fn stretches(points: impl IntoIterator<Item = Pt>, (lo, hi): (f64, f64)) -> Vec<Vec<Pt>> {
+    let mut lines: Vec<Vec<Pt>> = vec![Vec::new()];
+    for (t, v) in points {
+        if t.is_finite() && (lo..=hi).contains(&v) {
+            lines.last_mut().unwrap().push((t, v));
+        } else if !lines.last().unwrap().is_empty() {
+            lines.push(Vec::new());
+        }
+    }
+    lines.retain(|l| !l.is_empty());
+    lines
+}
+
+/// The names of the series that have no line to draw.
+fn undrawn<'a>(names: impl IntoIterator<Item = &'a str>, lines: &[Vec<Vec<Pt>>]) -> Vec<String> {
+    names
+        .into_iter()
+        .zip(lines)
+        .filter(|(_, l)| l.is_empty())
+        .map(|(name, _)| name.to_owned())
+        .collect()
+}
+
+/// A marker on each stretch of a single point, which makes no line.
+fn lone_points(lines: &[Vec<Pt>], c: RGBColor) -> impl Iterator<Item = Circle<Pt, i32>> + '_ {
+    lines
+        .iter()
+        .filter(|l| l.len() == 1)
+        .map(move |l| Circle::new(l[0], 3, c.filled()))
+}
+
+/// A chart of time `t` (s) against a log axis `v` on `area`, its mesh drawn, under `caption`
+/// if there is one.
+fn log_chart<'c, 'b>(
+    area: &Svg<'b>,
+    caption: Option<&str>,
+    (t0, t1): (f64, f64),
+    (lo, hi): (f64, f64),
+    y_desc: &str,
+) -> Result<LogChart<'c, 'b>> {
+    let mut builder = ChartBuilder::on(area);
+    builder
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70);
+    if let Some(c) = caption {
+        builder.caption(c, (FONT, TITLE_SIZE));
+    }
+    let mut chart = builder.build_cartesian_2d(t0..t1, (lo..hi).log_scale())?;
+    let tf = tick_labels(t0, t1);
+    let vf = |v: &f64| fmt_sig(*v);
+    chart
+        .configure_mesh()
+        .x_desc("t (s)")
+        .y_desc(y_desc)
+        .x_label_formatter(&tf)
+        .y_label_formatter(&vf)
+        .label_style((FONT, LABEL_SIZE))
+        .light_line_style(BLACK.mix(0.04))
+        .draw()?;
+    Ok(chart)
+}
+
+/// The dash (length, gap) of the i-th series: none for the first ten, whose colours are all
+/// different, then another dash for each further ten that repeats them.
+fn dash(i: usize) -> Option<(i32, i32)> {
+    const DASHES: [(i32, i32); 3] = [(8, 5), (2, 4), (14, 4)];
+    match i / PALETTE.len() {
+        0 => None,
+        k => Some(DASHES[(k - 1) % DASHES.len()]),
+    }
+}
+
+/// A line through `pts` in the i-th series' colour and [`dash`].
+fn draw_line<C: CoordTranslate>(
+    area: &DrawingArea<SVGBackend<'_>, C>,
+    pts: &[C::From],
+    i: usize,
+) -> Result<()>
+where
+    C::From: Clone,
+{
+    let style = colour(i).stroke_width(2);
+    match dash(i) {
+        None => area.draw(&PathElement::new(pts.to_vec(), style))?,
+        Some((len, gap)) => area.draw(&DashedPathElement::new(
+            pts.iter().cloned(),
+            len,
+            gap,
+            style,
+        ))?,
+    }
+    Ok(())
+}
+
+/// Several runs' L-infinity error against time on one log axis (a parameter study): one line
+/// per run, coloured from the palette (and dashed after the 10th so lines stay distinguishable),
+/// each named in a legend; a run whose series has no finite positive point is named in the caption
+/// as missing, like the other plots do. `series` is (label, Vec<(t, value)>).
+///
+/// The axes are those of [`errors_svg`]: values that are zero, negative or non-finite break
+/// the line, and the value range covers the data in whole decades down to 1e-8 at the lowest.
+/// The time axis spans every finite time given. The legend is a column right of the plot, one
+/// row per drawn run; the canvas grows taller to fit it (about 40 runs stay readable).
+pub fn runs_svg(
+    path: &Path,
+    title: &str,
+    y_desc: &str,
+    series: &[(String, Vec<(f64, f64)>)],
+) -> Result<()> {
+    const PLOT_W: u32 = 900;
+    const PLOT_H: u32 = 560;
+    const TITLE_H: u32 = 40;
+    const MARGIN: u32 = 15;
+    const ROW_H: u32 = 20;
+    const SAMPLE_W: i32 = 30;
+    const TEXT_GAP: i32 = 8;
+    // A generous estimate of the label font's mean glyph width, relative to its size.
+    const GLYPH_W: f64 = 0.6;
+
+    let (mut ts, mut vs) = (Extent::EMPTY, Extent::EMPTY);
+    for &(t, v) in series.iter().flat_map(|(_, pts)| pts) {
+        ts.add(t);
+        if v > 0.0 && t.is_finite() {
+            vs.add(v);
+        }
+    }
+    let (t0, t1) = ts.range(0.0, (0.0, 1.0));
+    let (lo, hi) = log_range(&vs);
+
+    let lines: Vec<Vec<Vec<Pt>>> = series
+        .iter()
+        .map(|(_, pts)| stretches(pts.iter().copied(), (lo, hi)))
+        .collect();
+    let mut missing = undrawn(series.iter().map(|(name, _)| name.as_str()), &lines);
+    if series.is_empty() {
+        missing = vec!["no runs".to_owned()];
+    }
+    let drawn: Vec<usize> = (0..series.len())
+        .filter(|&i| !lines[i].is_empty())
+        .collect();
+
+    let legend_w = drawn
+        .iter()
+        .map(|&i| series[i].0.chars().count())
+        .max()
+        .map_or(0, |n| {
+            let text_w = (n as f64 * GLYPH_W * LABEL_SIZE as f64).ceil() as u32;
+            2 * MARGIN + (SAMPLE_W + TEXT_GAP) as u32 + text_w
+        });
+    let legend_h = TITLE_H + 2 * MARGIN + drawn.len() as u32 * ROW_H;
+    let root = canvas(path, (PLOT_W + legend_w, PLOT_H.max(legend_h)))?;
+    let body = root.titled(&caption(title, &missing), (FONT, TITLE_SIZE))?;
+    let (plot, legend) = body.split_horizontally(PLOT_W);
+    let mut chart = log_chart(&plot, None, (t0, t1), (lo, hi), y_desc)?;
+
+    for (i, runs) in lines.iter().enumerate() {
+        for run in runs {
+            draw_line(chart.plotting_area(), run, i)?;
+        }
+        chart.draw_series(lone_points(runs, colour(i)))?;
+    }
+    let text = legend_text();
+    let x = MARGIN as i32;
+    for (row, &i) in drawn.iter().enumerate() {
+        let y = (MARGIN + row as u32 * ROW_H + ROW_H / 2) as i32;
+        draw_line(&legend, &[(x, y), (x + SAMPLE_W, y)], i)?;
+        legend.draw(&Text::new(
+            series[i].0.as_str(),
+            (x + SAMPLE_W + TEXT_GAP, y),
+            text.clone(),
+        ))?;
+    }
     finish(root, path)
 }
 
@@ -927,6 +1089,61 @@ mod tests {
         let path = dir.path().join("empty.svg");
         errors_svg(&path, "nothing", &[], None, None).unwrap();
         assert!(read_svg(&path).contains("no samples"));
+    }
+
+    /// One run's error history: exponential growth from `e0`, from t = 0 where it is exactly 0.
+    fn run(e0: f64) -> Vec<(f64, f64)> {
+        (0..50)
+            .map(|k| {
+                let t = 0.2 * k as f64;
+                (t, if k == 0 { 0.0 } else { e0 * (0.3 * t).exp() })
+            })
+            .collect()
+    }
+
+    #[test]
+    fn runs_plot() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("runs.svg");
+        let mut holey = run(1e-3);
+        holey[10].1 = f64::NAN;
+        holey[20].1 = -1.0;
+        holey[30].0 = f64::INFINITY;
+        let nan: Vec<(f64, f64)> = (0..20).map(|k| (k as f64, f64::NAN)).collect();
+        let series = [
+            ("dx = 50 µm".to_owned(), run(1e-5)),
+            ("dx = 25 µm (blown up)".to_owned(), nan),
+            ("dx = 12.5 µm".to_owned(), holey),
+        ];
+        runs_svg(&path, "Resolution study", "L∞ error / v0", &series).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("Resolution study"));
+        assert!(s.contains("dx = 50 µm"));
+        assert!(s.contains("dx = 12.5 µm"));
+        assert!(s.contains("no finite data: dx = 25 µm (blown up)"));
+        assert!(s.contains("L∞ error / v0"));
+        assert!(s.contains("t (s)"));
+    }
+
+    #[test]
+    fn runs_plot_many_and_empty() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("many.svg");
+        let series: Vec<(String, Vec<(f64, f64)>)> = (0..40)
+            .map(|k| (format!("run {k}"), run(1e-6 * (k + 1) as f64)))
+            .collect();
+        runs_svg(&path, "Forty runs", "L∞ error / v0", &series).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("run 0") && s.contains("run 39"));
+        assert!(!s.contains("no finite data"));
+        assert_eq!(dash(9), None);
+        assert_ne!(dash(10), None);
+        assert_ne!(dash(10), dash(20));
+
+        let path = dir.path().join("empty.svg");
+        runs_svg(&path, "nothing", "L∞ error / v0", &[]).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("nothing (no finite data: no runs)"));
     }
 
     #[test]

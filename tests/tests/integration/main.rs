@@ -4,6 +4,7 @@ mod analytic;
 mod cli;
 mod config;
 mod consistency;
+mod density;
 mod determinism;
 mod disorder;
 mod divergence;

@@ -146,6 +146,40 @@ pub(crate) fn gradients_by_pairs<K: Kernel>(
     }
 }
 
+/// Density by summation, rho_i = sum_j m_j W_ij (Monaghan 1992, eq. 2.6; self term included),
+/// for every fluid particle, over the unordered pairs; walls and ghosts count with their mass.
+pub(crate) fn density_by_pairs<K: Kernel>(
+    kernel: K,
+    p: &Particles,
+    domain: &Domain,
+    nl: &NeighbourList,
+    w0: &[f64],
+    rho: &mut [f64],
+) {
+    let nf = p.n_fluid;
+    let uniform = p.uniform_inv_h();
+    for i in 0..nf {
+        rho[i] = p.mass[i] * w0[i];
+    }
+    for i in 0..nf.min(nl.n_rows()) {
+        let ks = nl.pair_offsets[i] as usize..nl.pair_offsets[i + 1] as usize;
+        let (xi, yi, hi, mi) = (p.x[i], p.y[i], p.h[i], p.mass[i]);
+        let mut sum = 0.0;
+        for &j in &nl.pair_j[ks] {
+            let j = j as usize;
+            let dx = domain.wrap_dx(xi - p.x[j]);
+            let dy = yi - p.y[j];
+            let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + p.h[j]));
+            let (w, _) = kernel.pair((dx * dx + dy * dy).sqrt(), inv_h);
+            sum += p.mass[j] * w;
+            if j < nf {
+                rho[j] += mi * w;
+            }
+        }
+        rho[i] += sum;
+    }
+}
+
 /// Pass 2 for every fluid particle at once, over the unordered pairs (momentum of eq. 14,
 /// without the body force): the pair term m (s_i + s_j) . grad W is formed once and added to
 /// i and, with the opposite gradient, to j. Walls do not move and take nothing.

@@ -1,0 +1,55 @@
+//! Density summation, rho_i = sum_j m_j W_ij: right in the interior of the lattice, wrong near
+//! the single repulsive wall row (it sits on the wall plane, half a spacing from the first fluid
+//! row, and over-counts), right with Morris's rows, which continue the lattice into the wall.
+
+use sph_core::boundary::WallTreatment;
+use sph_core::{DensityModel, RunConfig, System};
+
+fn densities(treatment: WallTreatment) -> (System, Vec<f64>) {
+    let mut cfg = RunConfig {
+        density: DensityModel::Summation,
+        ..RunConfig::default()
+    };
+    cfg.wall.treatment = treatment;
+    let mut sys = System::new(cfg).unwrap();
+    sys.advance();
+    let rho = sys.p.rho[..sys.p.n_fluid].to_vec();
+    (sys, rho)
+}
+
+#[test]
+fn summation_gives_rho0_in_the_interior_and_is_off_at_a_single_wall_row() {
+    let (sys, rho) = densities(WallTreatment::Repulsive);
+    let (dx, gap, rho0) = (sys.cfg.scene.dx(), sys.cfg.scene.gap, sys.cfg.scene.rho0);
+    let reach = 2.0 * sys.cfg.h();
+    let (mut interior, mut first_row) = (0.0_f64, f64::NAN);
+    for (i, &r) in rho.iter().enumerate() {
+        let d = sys.p.y[i].min(gap - sys.p.y[i]);
+        if d > reach + dx {
+            interior = interior.max((r / rho0 - 1.0).abs());
+        } else if d < dx {
+            first_row = r / rho0;
+        }
+    }
+    // The cubic spline's lattice sum at h = 1.1 dx is within 0.5 % of 1.
+    assert!(interior < 5e-3, "interior density error {interior:e}");
+    // One wall row half a spacing away: 28 % too dense.
+    assert!(
+        (first_row - 1.0).abs() > 0.05,
+        "first row {first_row}: a single wall row at the wall plane summed like the lattice?"
+    );
+}
+
+#[test]
+fn morris_rows_fill_the_support_and_remove_the_deficit() {
+    let (sys, rho) = densities(WallTreatment::Morris);
+    let rho0 = sys.cfg.scene.rho0;
+    let worst = rho
+        .iter()
+        .map(|r| (r / rho0 - 1.0).abs())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 5e-3,
+        "worst density error with Morris rows {worst:e}"
+    );
+}
