@@ -48,6 +48,28 @@ impl DensityModel {
     }
 }
 
+/// How conventional SPH forms the viscous term.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Viscosity {
+    /// The paper's eq. 14: the viscous stress mu eps from SPH velocity gradients, then its SPH
+    /// divergence (two first-derivative sums).
+    #[default]
+    Stress,
+    /// Morris, Fox & Zhu (1997) eq. 8: one Laplacian sum over pairs. Not the paper's method; a
+    /// probe of whether the drift lives in the eq. 14 viscous operator. SPH only.
+    Morris,
+}
+
+impl Viscosity {
+    pub fn name(self) -> &'static str {
+        match self {
+            Viscosity::Stress => "stress",
+            Viscosity::Morris => "morris",
+        }
+    }
+}
+
 /// Everything a run needs; the defaults are the paper's setup as literally stated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -61,6 +83,8 @@ pub struct RunConfig {
     pub eos: Eos,
     /// Continuity equation (the paper's eq. 11) or density summation.
     pub density: DensityModel,
+    /// SPH only: the viscous term of eq. 14 (stress form) or Morris's Laplacian.
+    pub viscosity: Viscosity,
     /// Sound speed c (m/s). `None`: Morris's estimate, paper eq. 17, with `delta`.
     pub sound_speed: Option<f64>,
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
@@ -89,6 +113,7 @@ impl Default for RunConfig {
             h_ratio: 1.1,
             eos: Eos::Linear,
             density: DensityModel::Continuity,
+            viscosity: Viscosity::Stress,
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),
@@ -215,6 +240,12 @@ impl RunConfig {
                 )?;
             }
         }
+        check(
+            !(self.viscosity == Viscosity::Morris && self.scheme == Scheme::Fpm),
+            "viscosity",
+            self.viscosity.name(),
+            "stress with FPM (Morris's Laplacian is an SPH form)",
+        )?;
         check(
             self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),
             "h_ratio",

@@ -23,5 +23,5 @@ pub mod run;
 pub mod scene;
 pub mod system;
 
-pub use config::{ConfigError, DensityModel, RunConfig, Scheme};
+pub use config::{ConfigError, DensityModel, RunConfig, Scheme, Viscosity};
 pub use system::System;

@@ -13,7 +13,7 @@
 
 use crate::approx::{fpm, sph, Pairs, StressFields, WallView};
 use crate::boundary::WallTreatment;
-use crate::config::{ConfigError, DensityModel, RunConfig, Scheme};
+use crate::config::{ConfigError, DensityModel, RunConfig, Scheme, Viscosity};
 use crate::domain::Domain;
 use crate::integrate::leapfrog::{kick, HalfStep};
 use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
@@ -289,12 +289,15 @@ impl System {
                 self.drho[i] = dr;
             }
         }
-        // Stress, eq. 12-13; wall rows keep density rho0.
+        // Stress, eq. 12-13; wall rows keep density rho0. With Morris's viscous term the
+        // stress carries the pressure only.
         let rho0 = self.cfg.scene.rho0;
+        let morris_visc = self.cfg.viscosity == Viscosity::Morris;
+        let stress_mu = if morris_visc { 0.0 } else { self.mu };
         for i in 0..self.n_rows {
             let rho = if i < nf { p.rho[i] } else { rho0 };
             let pr = self.cfg.eos.pressure(rho, self.c2, rho0);
-            let s = newtonian(&self.grad[i], pr, self.mu);
+            let s = newtonian(&self.grad[i], pr, stress_mu);
             self.pres[i] = pr;
             self.stress[i] = s;
             let r2 = 1.0 / (rho * rho);
@@ -312,6 +315,9 @@ impl System {
         let f = self.cfg.scene.body_force;
         if !fpm {
             sph::momentum_by_pairs(p, &sf, nl, pairs, &wall, &mut self.acc2);
+            if morris_visc {
+                sph::morris_viscosity_by_pairs(p, &self.domain, nl, pairs, &wall, &mut self.acc2);
+            }
         }
         for i in 0..nf {
             let (sx, sy) = if !fpm {
@@ -364,6 +370,14 @@ impl System {
         if let Some(b) = bad {
             self.health = b;
         }
+    }
+
+    /// Evaluate the rates of the current state without stepping, for linearisation probes
+    /// ([`crate::diagnostics::spectrum`]): returns (a_x, a_y, drho/dt) of the fluid particles.
+    pub fn evaluate_rates(&mut self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
+        self.refresh_pairs();
+        self.rates();
+        (self.ax.clone(), self.ay.clone(), self.drho.clone())
     }
 
     /// The last computed acceleration of the fluid particles (m/s^2).

@@ -12,7 +12,7 @@ use sph_core::boundary::WallTreatment;
 use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
 use sph_core::scene::Layout;
-use sph_core::{ConfigError, DensityModel, RunConfig, Scheme};
+use sph_core::{ConfigError, DensityModel, RunConfig, Scheme, Viscosity};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -55,6 +55,18 @@ pub enum Command {
         /// Hide the progress bars.
         #[arg(long)]
         quiet: bool,
+    },
+    /// Linear stability along a run: eigenvalues of the rates' Jacobian in (v, rho) at the
+    /// frozen positions, at the given times [default case: FPM from the mesh].
+    Spectrum {
+        /// Times (s) at which to take the spectrum.
+        #[arg(long, value_delimiter = ',', default_value = "0,5,10,15,17")]
+        times: Vec<f64>,
+        /// Output directory.
+        #[arg(long, default_value = "reports/spectrum")]
+        out: PathBuf,
+        #[command(flatten)]
+        opts: CaseOpts,
     },
     /// Measure solver speed on the fig3 case, one thread, SPH and FPM.
     Bench {
@@ -110,6 +122,41 @@ pub enum DensityArg {
     Summation,
 }
 
+/// Named setups (`--variant`); the other options apply on top.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum VariantArg {
+    /// The paper as literally stated: one repulsive wall row, p = c^2 rho, continuity.
+    Literal,
+    /// The search's closest to the paper's Fig. 3 within its open choices: Morris walls,
+    /// p = c^2 (rho - rho0), density summation (reports/search/search.md).
+    MorrisOffsetSummation,
+}
+
+impl VariantArg {
+    pub fn apply(self, c: RunConfig) -> RunConfig {
+        match self {
+            VariantArg::Literal => c,
+            VariantArg::MorrisOffsetSummation => search::Choice {
+                wall: WallTreatment::Morris,
+                wall_offset: 0.0,
+                eos: Eos::Offset,
+                density: DensityModel::Summation,
+                dt: c.dt,
+                viscosity: c.viscosity,
+            }
+            .apply(c),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ViscosityArg {
+    /// The paper's eq. 14: SPH divergence of the viscous stress.
+    Stress,
+    /// Morris et al. (1997) eq. 8: SPH Laplacian (SPH only; not the paper's).
+    Morris,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum KernelArg {
     CubicSpline,
@@ -122,6 +169,9 @@ pub struct CaseOpts {
     /// End time (s) [default: 30].
     #[arg(long)]
     pub t_end: Option<f64>,
+    /// A named setup, applied before the other options [default: literal].
+    #[arg(long, value_enum)]
+    pub variant: Option<VariantArg>,
     #[arg(long, value_enum)]
     pub scheme: Option<SchemeArg>,
     #[arg(long, value_enum)]
@@ -130,6 +180,8 @@ pub struct CaseOpts {
     pub eos: Option<EosArg>,
     #[arg(long, value_enum)]
     pub density: Option<DensityArg>,
+    #[arg(long, value_enum)]
+    pub viscosity: Option<ViscosityArg>,
     #[arg(long, value_enum)]
     pub kernel: Option<KernelArg>,
     /// Time step (s).
@@ -164,6 +216,9 @@ pub struct CaseOpts {
 impl CaseOpts {
     /// Apply the options to a reproduction's default configuration.
     pub fn apply(&self, mut c: RunConfig) -> RunConfig {
+        if let Some(v) = self.variant {
+            c = v.apply(c);
+        }
         if let Some(s) = self.scheme {
             c.scheme = match s {
                 SchemeArg::Sph => Scheme::Sph,
@@ -205,6 +260,12 @@ impl CaseOpts {
             c.density = match d {
                 DensityArg::Continuity => DensityModel::Continuity,
                 DensityArg::Summation => DensityModel::Summation,
+            };
+        }
+        if let Some(v) = self.viscosity {
+            c.viscosity = match v {
+                ViscosityArg::Stress => Viscosity::Stress,
+                ViscosityArg::Morris => Viscosity::Morris,
             };
         }
         if let Some(k) = self.kernel {
@@ -263,7 +324,19 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Reproduce { which, out, opts } => {
             let t_end = opts.t_end.unwrap_or(which.default_t_end());
-            let out = out.unwrap_or_else(|| which.default_out());
+            // A variant writes beside the literal results, not over them.
+            let out = out.unwrap_or_else(|| match opts.variant {
+                Some(v) if v != VariantArg::Literal => {
+                    let name = v
+                        .to_possible_value()
+                        .map_or(String::new(), |p| p.get_name().to_string());
+                    match which {
+                        Which::All => PathBuf::from("reports").join(format!("variant-{name}")),
+                        w => PathBuf::from("reports").join(format!("{}-{name}", w.name())),
+                    }
+                }
+                _ => which.default_out(),
+            });
             let progress = Progress::new(opts.quiet);
             let adjust = |c: RunConfig| opts.apply(c);
             let mut warned = Vec::new();
@@ -333,6 +406,37 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 out.display(),
                 start.elapsed().as_secs_f64()
             );
+            Ok(())
+        }
+        Command::Spectrum { times, out, opts } => {
+            let base = crate::reproduce::Run::FpmMesh.config();
+            let progress = Progress::new(opts.quiet);
+            let r = crate::spectrum::spectrum(opts.apply(base), &times, &out, &progress)?;
+            for s in &r.times {
+                println!(
+                    "t = {:.2} s: L-inf {:.2} %, max Re(lambda) = {:.4e} 1/s, {} growing modes (tolerance {:.1e}), min Re {:.3e} 1/s",
+                    s.t,
+                    100.0 * s.linf_rel,
+                    s.max_re,
+                    s.n_growing,
+                    s.tolerance,
+                    s.min_re
+                );
+                if let Some(m) = &s.mode {
+                    println!(
+                        "    fastest mode: growth {:.3} 1/s, frequency {:.3} rad/s, {:.0} % in velocity, carried by ~{:.1} particles, largest at particle {} (x {:.2} dx, y {:.2} dx, h {:.2} dx)",
+                        m.growth_rate,
+                        m.frequency,
+                        100.0 * m.velocity_fraction,
+                        m.participation,
+                        m.particle,
+                        m.x_rel,
+                        m.y_rel,
+                        m.h_rel
+                    );
+                }
+            }
+            println!("spectrum: {}; wrote {}", r.outcome, out.display());
             Ok(())
         }
         Command::Bench {

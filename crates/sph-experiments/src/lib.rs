@@ -12,3 +12,4 @@ pub mod report;
 pub mod reproduce;
 pub mod runner;
 pub mod search;
+pub mod spectrum;

@@ -73,6 +73,13 @@ impl Bar {
         }
     }
 
+    /// Move the bar to `step` (for loops that step a system themselves).
+    pub fn set(&self, step: u64) {
+        if step.is_multiple_of(1000) {
+            self.pb.set_position(step);
+        }
+    }
+
     pub fn finish(&self) {
         self.pb.finish_and_clear();
     }

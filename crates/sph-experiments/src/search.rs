@@ -14,7 +14,7 @@ use anyhow::Context;
 use serde::Serialize;
 use sph_core::boundary::WallTreatment;
 use sph_core::physics::eos::Eos;
-use sph_core::{DensityModel, RunConfig};
+use sph_core::{DensityModel, RunConfig, Viscosity};
 use std::path::Path;
 
 /// How a run compares with the paper's Fig. 3.
@@ -74,6 +74,9 @@ pub struct Choice {
     pub eos: Eos,
     pub density: DensityModel,
     pub dt: f64,
+    /// The viscous term: the paper's eq. 14 stress form, or Morris's Laplacian (a probe,
+    /// outside the paper's method).
+    pub viscosity: Viscosity,
 }
 
 impl Choice {
@@ -84,8 +87,12 @@ impl Choice {
             }
             w => w.name().to_string(),
         };
+        let visc = match self.viscosity {
+            Viscosity::Stress => "",
+            Viscosity::Morris => "-morrisvisc",
+        };
         format!(
-            "{wall}-{}-{}-dt{:e}",
+            "{wall}-{}-{}-dt{:e}{visc}",
             self.eos.name(),
             self.density.name(),
             self.dt
@@ -98,13 +105,28 @@ impl Choice {
         c.eos = self.eos;
         c.density = self.density;
         c.dt = self.dt;
+        c.viscosity = self.viscosity;
         c
     }
 }
 
 /// The grid: 3 walls (one repulsive row in line with the fluid columns or between them, or
-/// Morris's rows) x 2 EOS x 2 density models x 2 time steps = 24 runs.
+/// Morris's rows) x 2 EOS x 2 density models x 2 time steps = 24 runs within the paper's open
+/// choices, then the same walls, EOS and density models at dt = 1e-4 s with Morris's viscous
+/// term in place of eq. 14's (12 runs): a probe of where the drift comes from.
 pub fn grid() -> Vec<Choice> {
+    let mut v = Vec::new();
+    for viscosity in [Viscosity::Stress, Viscosity::Morris] {
+        let dts: &[f64] = match viscosity {
+            Viscosity::Stress => &[1e-4, 5e-5],
+            Viscosity::Morris => &[1e-4],
+        };
+        v.extend(grid_at(viscosity, dts));
+    }
+    v
+}
+
+fn grid_at(viscosity: Viscosity, dts: &[f64]) -> Vec<Choice> {
     let mut v = Vec::new();
     for (wall, wall_offset) in [
         (WallTreatment::Repulsive, 0.0),
@@ -113,13 +135,14 @@ pub fn grid() -> Vec<Choice> {
     ] {
         for eos in [Eos::Linear, Eos::Offset] {
             for density in [DensityModel::Continuity, DensityModel::Summation] {
-                for dt in [1e-4, 5e-5] {
+                for &dt in dts {
                     v.push(Choice {
                         wall,
                         wall_offset,
                         eos,
                         density,
                         dt,
+                        viscosity,
                     });
                 }
             }
@@ -157,7 +180,7 @@ pub struct SearchReport {
     pub t_end: f64,
     pub early_tolerance: f64,
     pub paper_onset_window_s: (f64, f64),
-    /// The paper-like runs, if any.
+    /// The paper-like runs within the paper's method (eq. 14 viscosity), if any.
     pub paper_like: Vec<String>,
     pub rows: Vec<SearchRow>,
 }
@@ -213,7 +236,7 @@ pub fn search(
         paper_onset_window_s: PAPER_ONSET,
         paper_like: rows
             .iter()
-            .filter(|r| r.verdict == Verdict::PaperLike)
+            .filter(|r| r.verdict == Verdict::PaperLike && r.choice.viscosity == Viscosity::Stress)
             .map(|r| r.name.clone())
             .collect(),
         rows,
@@ -239,7 +262,7 @@ pub fn markdown(r: &SearchReport) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2}", 100.0 * v));
     let t = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.1}"));
     let mut s = format!(
-        "Conventional SPH from the lattice to {} s. Verdicts: accurate means L∞ error <= {} % of v0 at 1 s; paper-like means accurate and a drift onset between {} and {} s.\n\n| run | wall | offset (dx) | EOS | density | dt (s) | L∞ 0.1 s (%) | L∞ 1 s (%) | L∞ 10 s (%) | L∞ end (%) | drift onset (s) | diverged (s) | verdict | wall time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "Conventional SPH from the lattice to {} s. Verdicts: accurate means L∞ error <= {} % of v0 at 1 s; paper-like means accurate and a drift onset between {} and {} s.\n\n| run | wall | offset (dx) | EOS | density | dt (s) | viscosity | L∞ 0.1 s (%) | L∞ 1 s (%) | L∞ 10 s (%) | L∞ end (%) | drift onset (s) | diverged (s) | verdict | wall time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         r.t_end,
         100.0 * r.early_tolerance,
         r.paper_onset_window_s.0,
@@ -248,13 +271,14 @@ pub fn markdown(r: &SearchReport) -> String {
     for row in &r.rows {
         let c = &row.choice;
         s += &format!(
-            "| {} | {} | {} | {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {:?} | {:.0} |\n",
+            "| {} | {} | {} | {} | {} | {:e} | {} | {} | {} | {} | {} | {} | {} | {:?} | {:.0} |\n",
             row.name,
             c.wall.name(),
             c.wall_offset,
             c.eos.name(),
             c.density.name(),
             c.dt,
+            c.viscosity.name(),
             pct(row.error_0_1),
             pct(row.error_1),
             pct(row.error_10),

@@ -240,3 +240,121 @@ fn bench_writes_both_schemes() {
         assert_eq!(b[scheme]["n_fluid"], 800);
     }
 }
+
+#[test]
+fn reproduce_all_writes_every_figure_the_table_and_an_index() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("reports");
+    let code = sphx(&[
+        "reproduce",
+        "all",
+        "--t-end",
+        "0.02",
+        "--out",
+        s(&out),
+        "--quiet",
+    ]);
+    assert_eq!(code, ExitCode::SUCCESS);
+    for f in [
+        "fig2/fig2.svg",
+        "fig2/fig2.json",
+        "fig3/fig3.json",
+        "fig3/fig4.svg",
+        "fig5/fig5.svg",
+        "fig6/fig6.json",
+        "fig7/fig7.svg",
+        "fig7/fig7-positions.svg",
+        "fig8/fig8.svg",
+        "fig8/fig8.json",
+        "table1/table1.md",
+        "index.html",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    // Every link of the index page points at a file that exists.
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    let links: Vec<&str> = html
+        .split("href=\"")
+        .skip(1)
+        .filter_map(|t| t.split('"').next())
+        .collect();
+    assert!(links.len() > 10, "only {} links", links.len());
+    for l in links {
+        assert!(out.join(l).is_file(), "index links to missing {l}");
+    }
+    // Six rows, regular and irregular; the runs only reached 0.02 s, so no values.
+    let t = read_json(&out.join("table1/table1.json"));
+    let rows = t["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), 6);
+    assert_eq!(
+        rows.iter().filter(|r| r["layout"] == "irregular").count(),
+        3
+    );
+    assert!(rows.iter().all(|r| r["vmax"].is_null()));
+    // Fig. 2: the lattice and the mesh, with their statistics.
+    let f2 = read_json(&out.join("fig2/fig2.json"));
+    assert_eq!(f2["layouts"][0]["stats"]["n_fluid"], 800);
+    let n_mesh = f2["layouts"][1]["stats"]["n_fluid"].as_u64().unwrap();
+    assert!((1000..=1100).contains(&n_mesh), "{n_mesh} mesh particles");
+    assert!(
+        f2["layouts"][1]["stats"]["mesh_min_angle_deg"]
+            .as_f64()
+            .unwrap()
+            > 27.5
+    );
+}
+
+#[test]
+fn a_variant_sets_its_choices_and_writes_beside_the_literal_results() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("v");
+    let code = sphx(&[
+        "reproduce",
+        "fig3",
+        "--variant",
+        "morris-offset-summation",
+        "--t-end",
+        "0.01",
+        "--out",
+        s(&out),
+        "--quiet",
+    ]);
+    assert_eq!(code, ExitCode::SUCCESS);
+    let c = &read_json(&out.join("fig3.json"))["case"]["config"];
+    assert_eq!(c["wall"]["treatment"], "morris");
+    assert_eq!(c["eos"], "offset");
+    assert_eq!(c["density"], "summation");
+    assert_eq!(c["layout"]["kind"], "lattice");
+}
+
+#[test]
+fn search_runs_the_selected_grid_points_and_classifies_them() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("search");
+    let code = sphx(&[
+        "search",
+        "--t-end",
+        "0.05",
+        "--only",
+        "morris-offset-continuity-dt1e-4",
+        "--out",
+        s(&out),
+        "--quiet",
+    ]);
+    assert_eq!(code, ExitCode::SUCCESS);
+    let r = read_json(&out.join("search.json"));
+    let rows = r["rows"].as_array().unwrap();
+    // The eq. 14 run and its Morris-viscosity probe.
+    assert_eq!(rows.len(), 2);
+    for row in rows {
+        assert_eq!(row["verdict"], "too-short", "{}", row["name"]);
+        assert!(row["error_0_1"].is_null());
+        assert!(row["series"].as_array().unwrap().len() >= 2);
+    }
+    assert!(out.join("search.md").is_file() && out.join("search.svg").is_file());
+    // Nothing matches: an input error naming the field.
+    assert_eq!(
+        sphx(&["search", "--only", "no-such-setup", "--out", s(&out)]),
+        ExitCode::from(2)
+    );
+}

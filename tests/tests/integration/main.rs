@@ -13,4 +13,5 @@ mod fpm_matrix;
 mod kernel;
 mod layout;
 mod neighbours;
+mod spectrum;
 mod transient;

@@ -119,3 +119,34 @@ fn fpm_tracks_the_analytic_transient_early() {
         }
     }
 }
+
+#[test]
+fn sph_with_morris_viscosity_and_walls_tracks_the_transient_where_eq_14_does_not() {
+    // The probe the search adds beside the paper's choices: the same lattice, walls and offset
+    // EOS, with the viscous term as Morris's Laplacian instead of eq. 14's nested sums.
+    use sph_core::boundary::WallTreatment;
+    use sph_core::physics::eos::Eos;
+    use sph_core::Viscosity;
+    let error_at_0_1 = |viscosity| {
+        let mut cfg = RunConfig {
+            eos: Eos::Offset,
+            viscosity,
+            ..RunConfig::default()
+        };
+        cfg.wall.treatment = WallTreatment::Morris;
+        let mut sys = System::new(cfg).unwrap();
+        let end = run(&mut sys, &Schedule::new(cfg.dt, 0.1, 0.1, &[]), &mut []);
+        assert_eq!(end.health, Health::Ok);
+        sample(&sys).linf_rel
+    };
+    let morris = error_at_0_1(Viscosity::Morris);
+    let stress = error_at_0_1(Viscosity::Stress);
+    // Measured: 0.29 % and 1.38 %.
+    assert!(morris < 0.006, "Morris viscosity: {:.3} %", 100.0 * morris);
+    assert!(
+        stress > 2.0 * morris,
+        "eq. 14 {:.3} % vs Morris {:.3} %",
+        100.0 * stress,
+        100.0 * morris
+    );
+}

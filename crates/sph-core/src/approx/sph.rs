@@ -180,6 +180,49 @@ pub(crate) fn density_by_pairs<K: Kernel>(
     }
 }
 
+/// Morris, Fox & Zhu (1997) eq. 8, the viscous term as an SPH Laplacian, added to `acc`:
+/// a_i += sum_j m_j (mu_i + mu_j) / (rho_i rho_j) (r_ij . grad_i W_ij) / (r_ij^2 + 0.01 h_ij^2)
+/// (v_i - v_j). Symmetric in i and j (momentum-conserving) and dissipative on any distribution.
+/// Walls contribute with the velocity they show the fluid particle ([`WallView::velocity`]).
+pub(crate) fn morris_viscosity_by_pairs(
+    p: &Particles,
+    domain: &Domain,
+    nl: &NeighbourList,
+    pairs: &Pairs,
+    wall: &WallView,
+    acc: &mut [[f64; 2]],
+) {
+    let nf = p.n_fluid;
+    let two_mu = 2.0 * wall.mu;
+    for i in 0..nf.min(nl.n_rows()) {
+        let ks = nl.pair_offsets[i] as usize..nl.pair_offsets[i + 1] as usize;
+        let (xi, yi, hi, vxi, vyi) = (p.x[i], p.y[i], p.h[i], p.vx[i], p.vy[i]);
+        let (mi, rhoi) = (p.mass[i], p.rho[i]);
+        let (mut ax, mut ay) = (0.0, 0.0);
+        for (&j, (&gx, &gy)) in nl.pair_j[ks.clone()]
+            .iter()
+            .zip(pairs.pgx[ks.clone()].iter().zip(&pairs.pgy[ks]))
+        {
+            let j = j as usize;
+            let dx = domain.wrap_dx(xi - p.x[j]);
+            let dy = yi - p.y[j];
+            let hij = 0.5 * (hi + p.h[j]);
+            let (vxj, vyj) = wall.seen_velocity(p, i, j, vxi, vyi);
+            let k = two_mu / (rhoi * p.rho[j]) * (dx * gx + dy * gy)
+                / (dx * dx + dy * dy + 0.01 * hij * hij);
+            let (dvx, dvy) = (vxi - vxj, vyi - vyj);
+            ax += p.mass[j] * k * dvx;
+            ay += p.mass[j] * k * dvy;
+            if j < nf {
+                acc[j][0] -= mi * k * dvx;
+                acc[j][1] -= mi * k * dvy;
+            }
+        }
+        acc[i][0] += ax;
+        acc[i][1] += ay;
+    }
+}
+
 /// Pass 2 for every fluid particle at once, over the unordered pairs (momentum of eq. 14,
 /// without the body force): the pair term m (s_i + s_j) . grad W is formed once and added to
 /// i and, with the opposite gradient, to j. Walls do not move and take nothing.

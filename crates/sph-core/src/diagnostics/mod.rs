@@ -3,6 +3,7 @@
 
 pub mod consistency;
 pub mod drift;
+pub mod spectrum;
 
 use crate::system::System;
 use serde::Serialize;
