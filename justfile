@@ -11,9 +11,25 @@ reproduce-fig3 *ARGS:
 reproduce-fig6 *ARGS:
     cargo run --release -p sph-experiments -- reproduce fig6 {{ARGS}}
 
-# Reproduce the regular rows of Table 1 (FPM maximum velocity at 10, 20, 30 s)
+# Reproduce Table 1 (FPM maximum velocity at 10, 20, 30 s, lattice and mesh)
 reproduce-table1 *ARGS:
     cargo run --release -p sph-experiments -- reproduce table1 {{ARGS}}
+
+# Every figure (2-8) and Table 1 into reports/<name>/, and reports/index.html
+reproduce-all *ARGS:
+    cargo run --release -p sph-experiments -- reproduce all {{ARGS}}
+
+# The paper's Fig. 3 in the search's closest setup (Morris walls, offset EOS, density summation)
+reproduce-fig3-variant:
+    cargo run --release -p sph-experiments -- reproduce fig3 --variant morris-offset-summation
+
+# The search over the paper's open choices (36 runs of 30 s, about 10 minutes on 2 cores)
+search *ARGS:
+    cargo run --release -p sph-experiments -- search {{ARGS}}
+
+# Linear stability of FPM from the mesh along its run
+spectrum *ARGS:
+    cargo run --release -p sph-experiments -- spectrum --times 0,5,10,15,16.5,17,17.2,17.4 {{ARGS}}
 
 # Fig. 3 with both wall treatments and both equations of state: the default (repulsive, linear)
 # into reports/fig3/, the other three into reports/fig3-<wall>-<eos>/
@@ -21,6 +37,7 @@ fig3-matrix: reproduce-fig3
     cargo run --release -p sph-experiments -- reproduce fig3 --wall repulsive --eos offset --out reports/fig3-repulsive-offset
     cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos linear --out reports/fig3-morris-linear
     cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos offset --out reports/fig3-morris-offset
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos offset --viscosity morris --out reports/fig3-morris-offset-morrisvisc
 
 # Run the test suite (release mode: the numerics need it)
 test:

@@ -85,6 +85,9 @@ pub struct RunConfig {
     pub density: DensityModel,
     /// SPH only: the viscous term of eq. 14 (stress form) or Morris's Laplacian.
     pub viscosity: Viscosity,
+    /// delta of delta-SPH density diffusion (Molteni & Colagrossi 2009; they use 0.1); 0, the
+    /// paper's, is off. With the continuity equation only.
+    pub density_diffusion: f64,
     /// Sound speed c (m/s). `None`: Morris's estimate, paper eq. 17, with `delta`.
     pub sound_speed: Option<f64>,
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
@@ -114,6 +117,7 @@ impl Default for RunConfig {
             eos: Eos::Linear,
             density: DensityModel::Continuity,
             viscosity: Viscosity::Stress,
+            density_diffusion: 0.0,
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),
@@ -245,6 +249,18 @@ impl RunConfig {
             "viscosity",
             self.viscosity.name(),
             "stress with FPM (Morris's Laplacian is an SPH form)",
+        )?;
+        check(
+            self.density_diffusion.is_finite() && (0.0..=1.0).contains(&self.density_diffusion),
+            "density_diffusion",
+            self.density_diffusion,
+            "0..=1 (delta of delta-SPH; 0 is off)",
+        )?;
+        check(
+            self.density_diffusion == 0.0 || self.density == DensityModel::Continuity,
+            "density_diffusion",
+            self.density_diffusion,
+            "0 with density summation (it diffuses the continuity equation's density)",
         )?;
         check(
             self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),

@@ -289,6 +289,19 @@ impl System {
                 self.drho[i] = dr;
             }
         }
+        if self.cfg.density_diffusion > 0.0 {
+            let (nl, vol, d) = (&self.nl, &self.vol[..], &self.domain);
+            let delta_c = self.cfg.density_diffusion * self.c2.sqrt();
+            let drho = &mut self.drho;
+            match self.cfg.kernel {
+                KernelKind::CubicSpline => {
+                    sph::density_diffusion_by_pairs(CubicSpline, p, d, nl, vol, delta_c, drho)
+                }
+                KernelKind::WendlandC2 => {
+                    sph::density_diffusion_by_pairs(WendlandC2, p, d, nl, vol, delta_c, drho)
+                }
+            }
+        }
         // Stress, eq. 12-13; wall rows keep density rho0. With Morris's viscous term the
         // stress carries the pressure only.
         let rho0 = self.cfg.scene.rho0;

@@ -182,6 +182,9 @@ pub struct CaseOpts {
     pub density: Option<DensityArg>,
     #[arg(long, value_enum)]
     pub viscosity: Option<ViscosityArg>,
+    /// delta of delta-SPH density diffusion (0: off, the paper's; Molteni & Colagrossi: 0.1).
+    #[arg(long)]
+    pub density_diffusion: Option<f64>,
     #[arg(long, value_enum)]
     pub kernel: Option<KernelArg>,
     /// Time step (s).
@@ -214,6 +217,20 @@ pub struct CaseOpts {
 }
 
 impl CaseOpts {
+    /// Options that only make sense together.
+    pub fn check(&self) -> Result<(), ConfigError> {
+        if let Some(a) = self.jitter {
+            if self.layout != Some(LayoutArg::Jittered) {
+                return Err(ConfigError {
+                    field: "jitter",
+                    value: a.to_string(),
+                    allowed: "only with --layout jittered",
+                });
+            }
+        }
+        Ok(())
+    }
+
     /// Apply the options to a reproduction's default configuration.
     pub fn apply(&self, mut c: RunConfig) -> RunConfig {
         if let Some(v) = self.variant {
@@ -267,6 +284,9 @@ impl CaseOpts {
                 ViscosityArg::Stress => Viscosity::Stress,
                 ViscosityArg::Morris => Viscosity::Morris,
             };
+        }
+        if let Some(d) = self.density_diffusion {
+            c.density_diffusion = d;
         }
         if let Some(k) = self.kernel {
             c.kernel = match k {
@@ -323,6 +343,7 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
 fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Reproduce { which, out, opts } => {
+            opts.check()?;
             let t_end = opts.t_end.unwrap_or(which.default_t_end());
             // A variant writes beside the literal results, not over them.
             let out = out.unwrap_or_else(|| match opts.variant {
@@ -409,6 +430,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             Ok(())
         }
         Command::Spectrum { times, out, opts } => {
+            opts.check()?;
             let base = crate::reproduce::Run::FpmMesh.config();
             let progress = Progress::new(opts.quiet);
             let r = crate::spectrum::spectrum(opts.apply(base), &times, &out, &progress)?;

@@ -244,7 +244,7 @@ pub fn reproduce(
         table = Some(t);
     }
     if which == Which::All {
-        let html = index_html(&reports, fig2.as_ref(), table.as_ref());
+        let html = index_html(&reports, fig2.as_ref(), table.as_ref(), out);
         write_atomic(&out.join("index.html"), html.as_bytes())?;
     }
     Ok(reports)
@@ -492,7 +492,12 @@ fn error_at(r: &RunReport, t: f64) -> Option<f64> {
 }
 
 /// A plain page linking every figure, with the runs' verdicts and Table 1.
-fn index_html(reports: &[RunReport], fig2: Option<&Fig2>, table: Option<&Table1>) -> String {
+fn index_html(
+    reports: &[RunReport],
+    fig2: Option<&Fig2>,
+    table: Option<&Table1>,
+    out: &Path,
+) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
     let mut h = String::from(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Liu &amp; Chang (2010) reproduction</title>\n<style>body{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd;margin:.3em 0}</style></head><body>\n<h1>Particle distribution and numerical stability in SPH: reproduction</h1>\n",
@@ -617,6 +622,27 @@ fn index_html(reports: &[RunReport], fig2: Option<&Fig2>, table: Option<&Table1>
         }
         for f in files {
             h += &format!("<a href=\"{dir}/{f}\"><img src=\"{dir}/{f}\" alt=\"{dir} {f}\"></a>\n");
+        }
+    }
+    // The studies, if they have been run into the same folder.
+    let studies: Vec<&str> = [
+        "search/search.md",
+        "search/search.json",
+        "search/search.svg",
+        "search/search-morrisvisc.svg",
+        "spectrum/spectrum.json",
+    ]
+    .into_iter()
+    .filter(|f| out.join(f).is_file())
+    .collect();
+    if !studies.is_empty() {
+        h += "<h2>Studies</h2>\n<p>The search over the paper's open choices (<code>sphx search</code>) and the linear stability of FPM from the mesh (<code>sphx spectrum</code>).</p>\n<ul>\n";
+        for f in &studies {
+            h += &format!("<li><a href=\"{f}\">{f}</a></li>\n");
+        }
+        h += "</ul>\n";
+        for f in studies.iter().filter(|f| f.ends_with(".svg")) {
+            h += &format!("<a href=\"{f}\"><img src=\"{f}\" alt=\"{f}\"></a>\n");
         }
     }
     h += "</body></html>\n";

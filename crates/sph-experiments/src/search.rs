@@ -243,17 +243,33 @@ pub fn search(
     };
     write_json(&out.join("search.json"), &report)?;
     write_atomic(&out.join("search.md"), markdown(&report).as_bytes())?;
-    let series: Vec<(String, Vec<(f64, f64)>)> = report
-        .rows
-        .iter()
-        .map(|r| (r.name.clone(), r.series.clone()))
-        .collect();
-    plot::runs_svg(
-        &out.join("search.svg"),
-        "SPH from the lattice: L∞ error of every searched setup",
-        "L∞ error / v0",
-        &series,
-    )?;
+    // Two panels' worth: the paper's method, and the viscosity probe. Errors are capped at
+    // 10 v0 so that a blow-up (to 1e30) does not flatten every other curve.
+    for (file, title, viscosity) in [
+        (
+            "search.svg",
+            "SPH from the lattice, the paper's eq. 14: L∞ error (capped at 10 v0)",
+            Viscosity::Stress,
+        ),
+        (
+            "search-morrisvisc.svg",
+            "SPH from the lattice, Morris's viscous term: L∞ error (capped at 10 v0)",
+            Viscosity::Morris,
+        ),
+    ] {
+        let series: Vec<(String, Vec<(f64, f64)>)> = report
+            .rows
+            .iter()
+            .filter(|r| r.choice.viscosity == viscosity)
+            .map(|r| {
+                let capped = r.series.iter().map(|&(t, e)| (t, e.min(10.0))).collect();
+                (r.name.clone(), capped)
+            })
+            .collect();
+        if !series.is_empty() {
+            plot::runs_svg(&out.join(file), title, "L∞ error / v0", &series)?;
+        }
+    }
     Ok(report)
 }
 

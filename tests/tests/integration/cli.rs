@@ -103,6 +103,18 @@ fn bad_arguments_are_code_2() {
         ExitCode::from(2)
     );
     assert_eq!(sphx(&["bench", "--steps", "0"]), ExitCode::from(2));
+    // An option without the one it needs.
+    assert_eq!(
+        sphx(&[
+            "reproduce",
+            "fig3",
+            "--jitter",
+            "0.2",
+            "--out",
+            "/nonexistent/x"
+        ]),
+        ExitCode::from(2)
+    );
 }
 
 /// Run `sphx reproduce fig6 --t-end <t_end> --out <tmp> --quiet` and check everything it writes.

@@ -53,3 +53,31 @@ fn morris_rows_fill_the_support_and_remove_the_deficit() {
         "worst density error with Morris rows {worst:e}"
     );
 }
+
+#[test]
+fn density_diffusion_smooths_a_bump_and_conserves_the_volume_weighted_density() {
+    // delta-SPH (Molteni & Colagrossi 2009): at rest, only the diffusion moves rho.
+    let rates = |delta: f64| {
+        let cfg = RunConfig {
+            density_diffusion: delta,
+            scheme: sph_core::Scheme::Fpm,
+            ..RunConfig::default()
+        };
+        let mut sys = System::new(cfg).unwrap();
+        // A 1 % bump at a particle in the middle of the channel.
+        let i = (sys.cfg.scene.ny / 2) * sys.cfg.scene.nx + 3;
+        sys.p.rho[i] *= 1.01;
+        let (_, _, drho) = sys.evaluate_rates();
+        (sys, i, drho)
+    };
+    let (_, i, off) = rates(0.0);
+    let (sys, _, on) = rates(0.1);
+    assert_eq!(off[i], 0.0, "no flow, no diffusion: nothing moves rho");
+    assert!(on[i] < 0.0, "the bump does not decay: {}", on[i]);
+    let vol: Vec<f64> = (0..sys.p.n_fluid)
+        .map(|k| sys.p.mass[k] / sys.p.rho[k])
+        .collect();
+    let net: f64 = on.iter().zip(&vol).map(|(d, v)| d * v).sum();
+    let gross: f64 = on.iter().zip(&vol).map(|(d, v)| (d * v).abs()).sum();
+    assert!(net.abs() < 1e-12 * gross, "net {net:e} of {gross:e}");
+}

@@ -180,6 +180,43 @@ pub(crate) fn density_by_pairs<K: Kernel>(
     }
 }
 
+/// Density diffusion of delta-SPH (Molteni & Colagrossi 2009, eq. 7), added to the density
+/// rates of the fluid particles: drho_i/dt += delta h_ij c sum_j psi_ij . grad_i W_ij V_j with
+/// psi_ij = 2 (rho_j - rho_i) (x_j - x_i) / |x_j - x_i|^2. A diffusion of rho at the particle
+/// scale (rate ~ delta c / h); walls take part with their density. Not in the paper.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn density_diffusion_by_pairs<K: Kernel>(
+    kernel: K,
+    p: &Particles,
+    domain: &Domain,
+    nl: &NeighbourList,
+    vol: &[f64],
+    delta_c: f64,
+    drho: &mut [f64],
+) {
+    let nf = p.n_fluid;
+    let uniform = p.uniform_inv_h();
+    for i in 0..nf.min(nl.n_rows()) {
+        let ks = nl.pair_offsets[i] as usize..nl.pair_offsets[i + 1] as usize;
+        let (xi, yi, hi, rhoi, vi) = (p.x[i], p.y[i], p.h[i], p.rho[i], vol[i]);
+        let mut sum = 0.0;
+        for &j in &nl.pair_j[ks] {
+            let j = j as usize;
+            let dx = domain.wrap_dx(xi - p.x[j]);
+            let dy = yi - p.y[j];
+            let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + p.h[j]));
+            let (_, fr) = kernel.pair((dx * dx + dy * dy).sqrt(), inv_h);
+            // psi_ij . grad_i W_ij = 2 (rho_j - rho_i) (-fr), fr = W'(r) / r.
+            let k = 2.0 * delta_c / inv_h * (p.rho[j] - rhoi) * (-fr);
+            sum += k * vol[j];
+            if j < nf {
+                drho[j] -= k * vi;
+            }
+        }
+        drho[i] += sum;
+    }
+}
+
 /// Morris, Fox & Zhu (1997) eq. 8, the viscous term as an SPH Laplacian, added to `acc`:
 /// a_i += sum_j m_j (mu_i + mu_j) / (rho_i rho_j) (r_ij . grad_i W_ij) / (r_ij^2 + 0.01 h_ij^2)
 /// (v_i - v_j). Symmetric in i and j (momentum-conserving) and dissipative on any distribution.
