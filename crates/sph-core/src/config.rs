@@ -243,6 +243,15 @@ impl RunConfig {
                     "0.5..=3 (h / sqrt(area))",
                 )?;
             }
+            // Meshing is cheap (milliseconds): refuse parameters it cannot meet here, before
+            // any run of an ensemble starts.
+            if let Err(e) = crate::scene::mesh::triangulate(s.width, s.gap, s.dx(), &m) {
+                return Err(ConfigError {
+                    field: "layout",
+                    value: e.to_string(),
+                    allowed: "mesh parameters the refinement can meet",
+                });
+            }
         }
         check(
             !(self.viscosity == Viscosity::Morris && self.scheme == Scheme::Fpm),

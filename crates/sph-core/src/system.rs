@@ -230,12 +230,16 @@ impl System {
         for (v, (m, r)) in self.vol.iter_mut().zip(p.mass.iter().zip(&p.rho)) {
             *v = m / r;
         }
+        // With Morris's viscous term the stress carries the pressure only, and so does a ghost
+        // wall's (its drag comes through its extrapolated velocity in the viscous sum).
+        let morris_visc = self.cfg.viscosity == Viscosity::Morris;
+        let stress_mu = if morris_visc { 0.0 } else { self.mu };
         let wall = WallView {
             treatment: self.cfg.wall.treatment,
             stress: self.cfg.wall.stress_model(),
             beta_max: self.cfg.wall.beta_max,
             gap: self.domain.gap,
-            mu: self.mu,
+            mu: stress_mu,
         };
         let fpm = self.cfg.scheme == Scheme::Fpm;
         let limit = self.cfg.fpm_cond_limit;
@@ -302,11 +306,8 @@ impl System {
                 }
             }
         }
-        // Stress, eq. 12-13; wall rows keep density rho0. With Morris's viscous term the
-        // stress carries the pressure only.
+        // Stress, eq. 12-13; wall rows keep density rho0.
         let rho0 = self.cfg.scene.rho0;
-        let morris_visc = self.cfg.viscosity == Viscosity::Morris;
-        let stress_mu = if morris_visc { 0.0 } else { self.mu };
         for i in 0..self.n_rows {
             let rho = if i < nf { p.rho[i] } else { rho0 };
             let pr = self.cfg.eos.pressure(rho, self.c2, rho0);
@@ -329,7 +330,16 @@ impl System {
         if !fpm {
             sph::momentum_by_pairs(p, &sf, nl, pairs, &wall, &mut self.acc2);
             if morris_visc {
-                sph::morris_viscosity_by_pairs(p, &self.domain, nl, pairs, &wall, &mut self.acc2);
+                let mu = self.mu;
+                sph::morris_viscosity_by_pairs(
+                    p,
+                    &self.domain,
+                    nl,
+                    pairs,
+                    &wall,
+                    mu,
+                    &mut self.acc2,
+                );
             }
         }
         for i in 0..nf {
@@ -389,6 +399,12 @@ impl System {
     /// ([`crate::diagnostics::spectrum`]): returns (a_x, a_y, drho/dt) of the fluid particles.
     pub fn evaluate_rates(&mut self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         self.refresh_pairs();
+        self.rates_at_frozen_pairs()
+    }
+
+    /// [`System::evaluate_rates`] without refreshing the kernel values: for probes that change
+    /// velocities or densities but not positions.
+    pub(crate) fn rates_at_frozen_pairs(&mut self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         self.rates();
         (self.ax.clone(), self.ay.clone(), self.drho.clone())
     }

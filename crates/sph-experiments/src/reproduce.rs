@@ -587,7 +587,7 @@ fn index_html(
         ),
         (
             "fig8",
-            "Fig. 8: FPM from the mesh-centroid layout, velocity vectors at 15 s",
+            "Fig. 8: FPM from the mesh-centroid layout, velocity vectors at 15 s (or the run's last snapshot before)",
             &["fig8.svg"],
         ),
         ("table1", "", &[]),

@@ -25,7 +25,8 @@ pub enum Verdict {
     DivergedEarly,
     /// L-inf error above 5 % of v0 at 1 s: wrong before any disorder (e.g. the frozen lattice).
     WrongFromStart,
-    /// Accurate at 1 s, drift onset before 5 s.
+    /// Accurate at 1 s, drift onset before 5 s. Here and below, a run that diverges with no
+    /// drift onset before it counts its divergence as the onset.
     EarlyDrift,
     /// Accurate at 1 s, drift onset between 5 and 20 s: the paper's behaviour.
     PaperLike,

@@ -85,6 +85,15 @@ pub fn spectrum(
         .into());
     }
     let mut sys = System::new(config)?;
+    // Refuse what the probe cannot do before running to the first time.
+    if config.density != sph_core::DensityModel::Continuity {
+        return Err(ConfigError {
+            field: "density",
+            value: config.density.name().to_string(),
+            allowed: "continuity (a linearisation in rho needs rho as a state)",
+        }
+        .into());
+    }
     std::fs::create_dir_all(out)
         .with_context(|| format!("creating output directory {}", out.display()))?;
     let v0 = config.scene.v0();
@@ -110,7 +119,7 @@ pub fn spectrum(
         }
         let start = std::time::Instant::now();
         let linf_rel = sample(&sys).linf_rel;
-        let (n, jac) = jacobian(&mut sys, 1e-3 * v0, 1e-6 * config.scene.rho0);
+        let (n, jac) = jacobian(&mut sys, 1e-3 * v0, 1e-6 * config.scene.rho0)?;
         let m = Mat::from_fn(n, n, |r, c| jac[c * n + r]);
         let eig = Eigen::new_from_real(m.as_ref())
             .map_err(|e| anyhow::anyhow!("eigendecomposition at t = {t} s: {e:?}"))?;

@@ -337,6 +337,10 @@ fn a_variant_sets_its_choices_and_writes_beside_the_literal_results() {
     assert_eq!(c["eos"], "offset");
     assert_eq!(c["density"], "summation");
     assert_eq!(c["layout"]["kind"], "lattice");
+    // Only those three: the rest stays the paper's.
+    assert_eq!(c["viscosity"], "stress");
+    assert_eq!(c["dt"], 1e-4);
+    assert_eq!(c["scheme"], "sph");
 }
 
 #[test]

@@ -22,20 +22,20 @@ fn summation_gives_rho0_in_the_interior_and_is_off_at_a_single_wall_row() {
     let (sys, rho) = densities(WallTreatment::Repulsive);
     let (dx, gap, rho0) = (sys.cfg.scene.dx(), sys.cfg.scene.gap, sys.cfg.scene.rho0);
     let reach = 2.0 * sys.cfg.h();
-    let (mut interior, mut first_row) = (0.0_f64, f64::NAN);
+    let (mut interior, mut first_row) = (0.0_f64, f64::INFINITY);
     for (i, &r) in rho.iter().enumerate() {
         let d = sys.p.y[i].min(gap - sys.p.y[i]);
         if d > reach + dx {
             interior = interior.max((r / rho0 - 1.0).abs());
         } else if d < dx {
-            first_row = r / rho0;
+            first_row = first_row.min(r / rho0);
         }
     }
     // The cubic spline's lattice sum at h = 1.1 dx is within 0.5 % of 1.
     assert!(interior < 5e-3, "interior density error {interior:e}");
-    // One wall row half a spacing away: 28 % too dense.
+    // One wall row half a spacing away: every first-row particle 28 % too dense.
     assert!(
-        (first_row - 1.0).abs() > 0.05,
+        first_row > 1.05 && first_row.is_finite(),
         "first row {first_row}: a single wall row at the wall plane summed like the lattice?"
     );
 }

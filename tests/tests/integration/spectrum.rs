@@ -34,7 +34,11 @@ fn the_jacobian_predicts_the_change_of_the_rates() {
         let mut sys = small(scheme);
         let v0 = sys.cfg.scene.v0();
         let drho = 1e-6 * sys.cfg.scene.rho0;
-        let (n, jac) = jacobian(&mut sys, 1e-3 * v0, drho);
+        let (counters, x, vx) = (sys.counters, sys.p.x.clone(), sys.p.vx.clone());
+        let (n, jac) = jacobian(&mut sys, 1e-3 * v0, drho).unwrap();
+        // The probe leaves the run as it found it.
+        assert_eq!(sys.counters, counters);
+        assert!(sys.p.x == x && sys.p.vx == vx);
         let nf = n / 3;
         let base = sys.evaluate_rates();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
@@ -50,22 +54,28 @@ fn the_jacobian_predicts_the_change_of_the_rates() {
             sys.p.rho[i] += dir[2 * nf + i];
         }
         let moved = sys.evaluate_rates();
-        let mut worst = 0.0_f64;
-        let mut size = 0.0_f64;
+        // Each block (a_x, a_y, drho/dt) against its own size: they differ in units.
+        let mut worst = [0.0_f64; 3];
+        let mut size = [0.0_f64; 3];
         for r in 0..n {
             let predicted: f64 = (0..n).map(|k| jac[k * n + r] * dir[k]).sum();
-            let actual = match r / nf {
+            let b = r / nf;
+            let actual = match b {
                 0 => moved.0[r] - base.0[r],
                 1 => moved.1[r - nf] - base.1[r - nf],
                 _ => moved.2[r - 2 * nf] - base.2[r - 2 * nf],
             };
-            worst = worst.max((predicted - actual).abs());
-            size = size.max(actual.abs());
+            worst[b] = worst[b].max((predicted - actual).abs());
+            size[b] = size[b].max(actual.abs());
         }
-        assert!(
-            worst < 1e-5 * size && size > 0.0,
-            "{scheme:?}: prediction off by {worst:e} of {size:e}"
-        );
+        for b in 0..3 {
+            assert!(
+                worst[b] < 1e-5 * size[b] && size[b] > 0.0,
+                "{scheme:?}, block {b}: prediction off by {:e} of {:e}",
+                worst[b],
+                size[b]
+            );
+        }
     }
 }
 
@@ -74,7 +84,7 @@ fn every_mode_decays_on_a_small_lattice() {
     let mut sys = small(Scheme::Fpm);
     let v0 = sys.cfg.scene.v0();
     let drho = 1e-6 * sys.cfg.scene.rho0;
-    let (n, jac) = jacobian(&mut sys, 1e-3 * v0, drho);
+    let (n, jac) = jacobian(&mut sys, 1e-3 * v0, drho).unwrap();
     let m = Mat::from_fn(n, n, |r, c| jac[c * n + r]);
     let ev = m.eigenvalues().unwrap();
     let scale = ev.iter().map(|z| z.re.hypot(z.im)).fold(0.0, f64::max);
@@ -84,4 +94,14 @@ fn every_mode_decays_on_a_small_lattice() {
         max_re <= 1e-9 * scale,
         "a growing mode on the lattice: Re = {max_re:e} (scale {scale:e})"
     );
+}
+
+#[test]
+fn density_summation_cannot_be_linearised_in_rho() {
+    let mut sys = System::new(RunConfig {
+        density: sph_core::DensityModel::Summation,
+        ..RunConfig::default()
+    })
+    .unwrap();
+    assert_eq!(jacobian(&mut sys, 1e-9, 1e-3).unwrap_err().field, "density");
 }

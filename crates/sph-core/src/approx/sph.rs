@@ -220,17 +220,19 @@ pub(crate) fn density_diffusion_by_pairs<K: Kernel>(
 /// Morris, Fox & Zhu (1997) eq. 8, the viscous term as an SPH Laplacian, added to `acc`:
 /// a_i += sum_j m_j (mu_i + mu_j) / (rho_i rho_j) (r_ij . grad_i W_ij) / (r_ij^2 + 0.01 h_ij^2)
 /// (v_i - v_j). Symmetric in i and j (momentum-conserving) and dissipative on any distribution.
-/// Walls contribute with the velocity they show the fluid particle ([`WallView::velocity`]).
+/// Walls contribute with the velocity they show the fluid particle ([`WallView::velocity`]); the
+/// stress sweep must then carry no viscous part (`wall.mu` = 0), or the wall drag counts twice.
 pub(crate) fn morris_viscosity_by_pairs(
     p: &Particles,
     domain: &Domain,
     nl: &NeighbourList,
     pairs: &Pairs,
     wall: &WallView,
+    mu: f64,
     acc: &mut [[f64; 2]],
 ) {
     let nf = p.n_fluid;
-    let two_mu = 2.0 * wall.mu;
+    let two_mu = 2.0 * mu;
     for i in 0..nf.min(nl.n_rows()) {
         let ks = nl.pair_offsets[i] as usize..nl.pair_offsets[i + 1] as usize;
         let (xi, yi, hi, vxi, vyi) = (p.x[i], p.y[i], p.h[i], p.vx[i], p.vy[i]);

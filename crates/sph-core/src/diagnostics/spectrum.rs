@@ -6,13 +6,32 @@
 //!
 //! The eigenvalues are left to the caller (a dense eigensolver; `sphx spectrum` uses faer).
 
+use crate::config::{ConfigError, DensityModel};
 use crate::system::System;
 
 /// The Jacobian, column-major, 3N x 3N for N fluid particles: state order v_x (N), v_y (N),
 /// rho (N). Central differences with steps `dv` (m/s) and `drho` (kg/m^3); the viscous and
 /// pressure terms are linear in the state up to the 1/rho factors, so the differences are
 /// exact to rounding for v and second-order for rho.
-pub fn jacobian(sys: &mut System, dv: f64, drho: f64) -> (usize, Vec<f64>) {
+///
+/// Densities must be a state variable (the continuity equation): with density summation they
+/// follow the positions and the probe would see no density columns; `ConfigError` then.
+/// The system comes back with its state, counters and FPM diagnostics as they were.
+pub fn jacobian(sys: &mut System, dv: f64, drho: f64) -> Result<(usize, Vec<f64>), ConfigError> {
+    if sys.cfg.density != DensityModel::Continuity {
+        return Err(ConfigError {
+            field: "density",
+            value: sys.cfg.density.name().to_string(),
+            allowed: "continuity (a linearisation in rho needs rho as a state)",
+        });
+    }
+    let saved = (
+        sys.counters,
+        sys.fpm_cond.clone(),
+        sys.fpm_fell_back.clone(),
+    );
+    // Positions are frozen: the kernel values once, then rates only.
+    sys.refresh_pairs();
     let nf = sys.p.n_fluid;
     let n = 3 * nf;
     let mut jac = vec![0.0; n * n];
@@ -30,7 +49,7 @@ pub fn jacobian(sys: &mut System, dv: f64, drho: f64) -> (usize, Vec<f64>) {
             };
             let saved = *slot;
             *slot = saved + delta;
-            let r = sys.evaluate_rates();
+            let r = sys.rates_at_frozen_pairs();
             let slot = match field {
                 0 => &mut sys.p.vx[i],
                 1 => &mut sys.p.vy[i],
@@ -48,7 +67,6 @@ pub fn jacobian(sys: &mut System, dv: f64, drho: f64) -> (usize, Vec<f64>) {
             col[2 * nf + r] = (plus.2[r] - minus.2[r]) / (2.0 * step);
         }
     }
-    // Leave the system's rates as they were for the unperturbed state.
-    sys.evaluate_rates();
-    (n, jac)
+    (sys.counters, sys.fpm_cond, sys.fpm_fell_back) = saved;
+    Ok((n, jac))
 }
