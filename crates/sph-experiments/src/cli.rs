@@ -190,7 +190,7 @@ pub struct CaseOpts {
     /// Time step (s).
     #[arg(long)]
     pub dt: Option<f64>,
-    /// h / dx.
+    /// h / dx of the lattice layouts and the walls (the mesh's fluid h is 2 sqrt(A / pi)).
     #[arg(long)]
     pub h_ratio: Option<f64>,
     /// Sound speed (m/s) [default: Morris's estimate, paper eq. 17].
@@ -205,7 +205,7 @@ pub struct CaseOpts {
     /// Initial layout [default: the reproduction's].
     #[arg(long, value_enum)]
     pub layout: Option<LayoutArg>,
-    /// Seed of the mesh or of the jitter [default: 0].
+    /// Seed of the mesh or of the jitter [default: 0]; lattice runs have none.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Jitter amplitude, in units of dx (with --layout jittered) [default: 0.1].

@@ -40,6 +40,7 @@ pub struct Case {
     pub v0: f64,
     pub reynolds: f64,
     pub dx: f64,
+    /// h of the lattice layouts and of the walls (m); a mesh's fluid h range is in `layout`.
     pub h: f64,
     pub n_fluid: usize,
     pub n_wall: usize,
@@ -77,6 +78,16 @@ pub struct RunReport {
     pub snapshots: Vec<Snapshot>,
     pub drift: DriftVerdict,
     pub perf: Perf,
+}
+
+impl RunReport {
+    /// The sample taken at time t (the same time step), if the run got there.
+    pub fn sample_at(&self, t: f64) -> Option<&Sample> {
+        let dt = self.case.config.dt;
+        self.samples
+            .iter()
+            .find(|s| (s.t / dt).round() == (t / dt).round())
+    }
 }
 
 /// One row of Table 1.

@@ -20,6 +20,7 @@ use crate::report::{
     write_atomic, write_json, Provenance, RunReport, Table1, Table1Row, SCHEMA_VERSION,
 };
 use crate::runner::{run_ensemble, CaseSpec};
+use crate::search::error_at;
 use anyhow::Context;
 use serde::Serialize;
 use sph_core::diagnostics::{snapshot, Snapshot};
@@ -417,17 +418,12 @@ pub fn table1(runs: &[(&RunReport, String)]) -> Table1 {
     let mut v0 = f64::NAN;
     for (r, _) in runs {
         v0 = r.case.v0;
-        let dt = r.case.config.dt;
         let (layout, paper) = match r.case.config.layout {
             Layout::Mesh(_) => ("irregular", &TABLE1_IRREGULAR),
             _ => ("regular", &TABLE1_REGULAR),
         };
         for &(t, paper_vmax, paper_error_pct) in paper {
-            let s = r
-                .samples
-                .iter()
-                .find(|s| (s.t / dt).round() == (t / dt).round());
-            let vmax = s.map(|s| s.vmax).filter(|v| v.is_finite());
+            let vmax = r.sample_at(t).map(|s| s.vmax).filter(|v| v.is_finite());
             rows.push(Table1Row {
                 t,
                 layout,
@@ -480,15 +476,6 @@ fn esc(s: &str) -> String {
         .replace('<', "&lt;")
         .replace('>', "&gt;")
         .replace('"', "&quot;")
-}
-
-/// The L-inf error (over v0) of the sample nearest t, if the run got there.
-fn error_at(r: &RunReport, t: f64) -> Option<f64> {
-    r.samples
-        .iter()
-        .filter(|s| (s.t - t).abs() < 0.5 * r.case.sample_interval.max(r.case.config.dt))
-        .map(|s| s.linf_rel)
-        .next()
 }
 
 /// A plain page linking every figure, with the runs' verdicts and Table 1.

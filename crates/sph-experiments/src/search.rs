@@ -44,11 +44,7 @@ pub const PAPER_ONSET: (f64, f64) = (5.0, 20.0);
 
 /// The L-inf error over v0 of the sample at time t, if the run got there.
 pub fn error_at(r: &RunReport, t: f64) -> Option<f64> {
-    let dt = r.case.config.dt;
-    r.samples
-        .iter()
-        .find(|s| (s.t / dt).round() == (t / dt).round())
-        .map(|s| s.linf_rel)
+    r.sample_at(t).map(|s| s.linf_rel)
 }
 
 /// Classify one run.
