@@ -25,7 +25,7 @@ use anyhow::Context;
 use serde::Serialize;
 use sph_core::diagnostics::{snapshot, Snapshot};
 use sph_core::scene::{fluid_layout, layout_stats, Layout, LayoutStats};
-use sph_core::{RunConfig, Scheme, System};
+use sph_core::{DensityModel, RunConfig, Scheme, System, Viscosity};
 use std::path::{Path, PathBuf};
 
 /// Figure times of the paper's Fig. 3 (s).
@@ -252,15 +252,31 @@ pub fn reproduce(
 }
 
 fn label(r: &RunReport) -> String {
-    let c = &r.case.config;
-    format!(
-        "{} {} from the {}, {} wall, {} EOS",
-        r.name,
+    format!("{} {}", r.name, setup(&r.case.config))
+}
+
+/// The choices that set a run apart, in words; the paper's defaults are left unsaid.
+fn setup(c: &RunConfig) -> String {
+    let mut s = format!(
+        "{} from the {}, {} wall, {} EOS",
         c.scheme.name().to_uppercase(),
         c.layout.name(),
         c.wall.treatment.name(),
         c.eos.name()
-    )
+    );
+    if let Layout::Mesh(m) = c.layout {
+        s += &format!(" (seed {})", m.seed);
+    }
+    if c.density != DensityModel::Continuity {
+        s += &format!(", density {}", c.density.name());
+    }
+    if c.viscosity != Viscosity::Stress {
+        s += &format!(", {} viscosity", c.viscosity.name());
+    }
+    if c.density_diffusion > 0.0 {
+        s += &format!(", delta-SPH {}", c.density_diffusion);
+    }
+    s
 }
 
 /// Write one run's JSON and figures as Fig. 3, 5, 6 or 7.
@@ -510,7 +526,7 @@ fn index_html(
         h += &format!(
             "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0} s</td></tr>\n",
             esc(&r.name),
-            esc(&label(r)),
+            esc(&setup(&r.case.config)),
             esc(&r.outcome),
             esc(&drift),
             pct(error_at(r, 0.1)),
