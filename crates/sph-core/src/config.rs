@@ -88,6 +88,8 @@ pub struct RunConfig {
     /// delta of delta-SPH density diffusion (Molteni & Colagrossi 2009; they use 0.1); 0, the
     /// paper's, is off. With the continuity equation only.
     pub density_diffusion: f64,
+    /// C of Xu et al. (2009) particle shifting (they use 0.01-0.1); 0, the paper's, is off.
+    pub shifting: f64,
     /// Sound speed c (m/s). `None`: Morris's estimate, paper eq. 17, with `delta`.
     pub sound_speed: Option<f64>,
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
@@ -118,6 +120,7 @@ impl Default for RunConfig {
             density: DensityModel::Continuity,
             viscosity: Viscosity::Stress,
             density_diffusion: 0.0,
+            shifting: 0.0,
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),
@@ -270,6 +273,12 @@ impl RunConfig {
             "density_diffusion",
             self.density_diffusion,
             "0 with density summation (it diffuses the continuity equation's density)",
+        )?;
+        check(
+            self.shifting.is_finite() && (0.0..=10.0).contains(&self.shifting),
+            "shifting",
+            self.shifting,
+            "0..=10 (C of Xu et al. 2009; 0 is off)",
         )?;
         check(
             self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),

@@ -207,6 +207,9 @@ impl System {
         self.counters.pair_evals += self.nl.n_entries() as u64;
         self.rates();
         self.integrate();
+        if self.cfg.shifting > 0.0 && self.health == Health::Ok {
+            self.shift();
+        }
         self.step += 1;
     }
 
@@ -407,6 +410,56 @@ impl System {
     pub(crate) fn rates_at_frozen_pairs(&mut self) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
         self.rates();
         (self.ax.clone(), self.ay.clone(), self.drho.clone())
+    }
+
+    /// Particle shifting after Xu, Stansby & Laurence (2009), eq. 21-22: each fluid particle
+    /// moves by C alpha R_i, R_i = sum_j (rbar_i / r_ij)^2 e_ij over its neighbours (walls
+    /// included), rbar_i their mean distance, alpha = v_max dt; its velocity (both leap-frog
+    /// levels) is carried to the new position to first order with its velocity gradient.
+    /// Not in the paper.
+    fn shift(&mut self) {
+        let p = &self.p;
+        let nf = p.n_fluid;
+        let kappa = self.kappa();
+        let vmax = (0..nf).map(|i| p.vx[i].hypot(p.vy[i])).fold(0.0, f64::max);
+        let alpha = self.cfg.shifting * vmax * self.cfg.dt;
+        let mut moves = vec![(0.0, 0.0); nf];
+        for (i, m) in moves.iter_mut().enumerate() {
+            let near = |e: usize| {
+                let j = self.nl.j[e] as usize;
+                let dx = self.domain.wrap_dx(p.x[i] - p.x[j]);
+                let dy = p.y[i] - p.y[j];
+                let r = dx.hypot(dy);
+                (r > 0.0 && r < kappa * 0.5 * (p.h[i] + p.h[j])).then_some((dx, dy, r))
+            };
+            let (mut sum, mut n) = (0.0, 0usize);
+            for (_, _, r) in self.nl.row(i).filter_map(near) {
+                sum += r;
+                n += 1;
+            }
+            if n == 0 {
+                continue;
+            }
+            let rbar = sum / n as f64;
+            let (mut rx, mut ry) = (0.0, 0.0);
+            for (dx, dy, r) in self.nl.row(i).filter_map(near) {
+                let w = rbar * rbar / (r * r * r);
+                rx += w * dx;
+                ry += w * dy;
+            }
+            *m = (alpha * rx, alpha * ry);
+        }
+        let p = &mut self.p;
+        for (i, &(sx, sy)) in moves.iter().enumerate() {
+            let g = &self.grad[i];
+            let (cx, cy) = (sx * g.dvx_dx + sy * g.dvx_dy, sx * g.dvy_dx + sy * g.dvy_dy);
+            p.vx[i] += cx;
+            p.vy[i] += cy;
+            self.half.vx[i] += cx;
+            self.half.vy[i] += cy;
+            p.x[i] = self.domain.wrap_x(p.x[i] + sx);
+            p.y[i] += sy;
+        }
     }
 
     /// The last computed acceleration of the fluid particles (m/s^2).

@@ -185,6 +185,9 @@ pub struct CaseOpts {
     /// delta of delta-SPH density diffusion (0: off, the paper's; Molteni & Colagrossi: 0.1).
     #[arg(long)]
     pub density_diffusion: Option<f64>,
+    /// C of Xu et al. (2009) particle shifting (0: off, the paper's).
+    #[arg(long)]
+    pub shifting: Option<f64>,
     #[arg(long, value_enum)]
     pub kernel: Option<KernelArg>,
     /// Time step (s).
@@ -287,6 +290,9 @@ impl CaseOpts {
         }
         if let Some(d) = self.density_diffusion {
             c.density_diffusion = d;
+        }
+        if let Some(v) = self.shifting {
+            c.shifting = v;
         }
         if let Some(k) = self.kernel {
             c.kernel = match k {
