@@ -10,6 +10,7 @@
 //! 6. pass 2, per fluid particle: div sigma / rho (SPH eq. 14 or FPM eq. 22), the repulsive
 //!    wall force, and the body force;
 //! 7. leap-frog update of densities, velocities and positions, with a health check.
+//! 8. (particle shifting only, beyond the paper) Xu et al. (2009) shift with velocity correction.
 
 use crate::approx::{fpm, sph, Pairs, StressFields, WallView};
 use crate::boundary::WallTreatment;

@@ -218,3 +218,33 @@ fn from_the_mesh_sph_errs_early_and_fpm_does_not() {
         100.0 * fpm
     );
 }
+
+#[test]
+fn particle_shifting_spreads_the_mesh_particles_and_keeps_the_flow() {
+    // Xu et al. (2009) shifting, an option beyond the paper: from the mesh, FPM particles move
+    // apart (the nearest-neighbour distance grows) while the velocity stays on the analytic
+    // transient.
+    let run = |shifting: f64| {
+        let cfg = RunConfig {
+            scheme: Scheme::Fpm,
+            layout: Layout::mesh(0),
+            shifting,
+            ..RunConfig::default()
+        };
+        let mut sys = System::new(cfg).unwrap();
+        for _ in 0..1000 {
+            sys.advance();
+        }
+        assert_eq!(sys.health, sph_core::system::Health::Ok);
+        sph_core::diagnostics::sample(&sys)
+    };
+    let (plain, shifted) = (run(0.0), run(0.1));
+    // Measured at 0.1 s: 0.531 -> 0.550 dx, L-inf 0.52 % -> 0.50 %.
+    assert!(
+        shifted.nn_min_rel > plain.nn_min_rel + 0.01,
+        "nearest neighbours {:.3} dx with shifting, {:.3} dx without",
+        shifted.nn_min_rel,
+        plain.nn_min_rel
+    );
+    assert!(shifted.linf_rel < 0.01, "{:.3} %", 100.0 * shifted.linf_rel);
+}
