@@ -79,6 +79,24 @@ pub(crate) fn momentum_row(
     (ax, ay)
 }
 
+/// One pair's separation x_i - x_j (periodic in x) and kernel at h_ij = (h_i + h_j) / 2
+/// (or the uniform 1/h): (dx, dy, 1/h_ij, W, W'(r)/r). The pair sweeps share it.
+#[inline(always)]
+fn pair_terms<K: Kernel>(
+    kernel: &K,
+    p: &Particles,
+    domain: &Domain,
+    uniform: Option<f64>,
+    (xi, yi, hi): (f64, f64, f64),
+    j: usize,
+) -> (f64, f64, f64, f64, f64) {
+    let dx = domain.wrap_dx(xi - p.x[j]);
+    let dy = yi - p.y[j];
+    let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + p.h[j]));
+    let (w, fr) = kernel.pair((dx * dx + dy * dy).sqrt(), inv_h);
+    (dx, dy, inv_h, w, fr)
+}
+
 /// Pass 1 for every row at once, over the unordered pairs: each pair's velocity difference
 /// and kernel gradient are loaded once and added to both rows (grad_j W_ji = -grad_i W_ij).
 /// The same sums as [`gradient_row`], in another fixed order. `acc` holds per row
@@ -113,10 +131,7 @@ pub(crate) fn gradients_by_pairs<K: Kernel>(
         let out = pairs.pgx[ks.clone()].iter_mut().zip(&mut pairs.pgy[ks]);
         for ((&j, &rev), (pgx, pgy)) in group.zip(out) {
             let j = j as usize;
-            let dx = domain.wrap_dx(xi - p.x[j]);
-            let dy = yi - p.y[j];
-            let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + p.h[j]));
-            let (_, fr) = kernel.pair((dx * dx + dy * dy).sqrt(), inv_h);
+            let (dx, dy, _, _, fr) = pair_terms(&kernel, p, domain, uniform, (xi, yi, hi), j);
             let (gx, gy) = (dx * fr, dy * fr);
             (*pgx, *pgy) = (gx, gy);
             // v_j as particle i sees it (a wall's depends on the treatment).
@@ -167,10 +182,7 @@ pub(crate) fn density_by_pairs<K: Kernel>(
         let mut sum = 0.0;
         for &j in &nl.pair_j[ks] {
             let j = j as usize;
-            let dx = domain.wrap_dx(xi - p.x[j]);
-            let dy = yi - p.y[j];
-            let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + p.h[j]));
-            let (w, _) = kernel.pair((dx * dx + dy * dy).sqrt(), inv_h);
+            let (_, _, _, w, _) = pair_terms(&kernel, p, domain, uniform, (xi, yi, hi), j);
             sum += p.mass[j] * w;
             if j < nf {
                 rho[j] += mi * w;
@@ -202,10 +214,7 @@ pub(crate) fn density_diffusion_by_pairs<K: Kernel>(
         let mut sum = 0.0;
         for &j in &nl.pair_j[ks] {
             let j = j as usize;
-            let dx = domain.wrap_dx(xi - p.x[j]);
-            let dy = yi - p.y[j];
-            let inv_h = uniform.unwrap_or_else(|| 2.0 / (hi + p.h[j]));
-            let (_, fr) = kernel.pair((dx * dx + dy * dy).sqrt(), inv_h);
+            let (_, _, inv_h, _, fr) = pair_terms(&kernel, p, domain, uniform, (xi, yi, hi), j);
             // psi_ij . grad_i W_ij = 2 (rho_j - rho_i) (-fr), fr = W'(r) / r.
             let k = 2.0 * delta_c / inv_h * (p.rho[j] - rhoi) * (-fr);
             sum += k * vol[j];
