@@ -39,8 +39,8 @@ pub fn sample_bits(s: &Sample) -> Vec<u64> {
         s.rho_max.to_bits(),
         s.disorder.to_bits(),
         s.nn_min_rel.to_bits(),
-        s.fpm_cond_max.to_bits(),
-        s.fpm_fallbacks,
+        s.cond_max.to_bits(),
+        s.fallbacks,
     ]
 }
 

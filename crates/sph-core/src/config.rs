@@ -1,72 +1,38 @@
 //! A run's configuration, its validation into working values, and the derived quantities
 //! (sound speed, time-step limits) a report states.
 
-use crate::boundary::{WallConfig, WallTreatment};
-use crate::integrate::{StepLimits, TimeIntegrator};
+use crate::correction::Scheme;
+use crate::integrate::StepLimits;
 use crate::kernel::KernelKind;
 use crate::physics::eos::{morris_sound_speed, Eos};
 use crate::scene::{Layout, Poiseuille};
+use crate::wall::WallConfig;
 use serde::{Deserialize, Serialize};
 
-/// The particle approximation of the derivatives in eq. 11.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Scheme {
-    /// Conventional SPH, paper eq. 14.
-    #[default]
-    Sph,
-    /// Finite Particle Method, paper eq. 22 (Liu, Xie & Liu 2005).
-    Fpm,
-}
-
-impl Scheme {
-    pub fn name(self) -> &'static str {
-        match self {
-            Scheme::Sph => "sph",
-            Scheme::Fpm => "fpm",
-        }
+crate::choice! {
+    /// How densities are found.
+    #[derive(Default)]
+    pub enum DensityModel {
+        /// The continuity equation of eq. 11, discretised by the scheme.
+        #[default]
+        Continuity = "continuity",
+        /// rho_i from sum_j m_j W_ij (Monaghan 1992) every step, through the scheme's value
+        /// operator (normalised for CSPM, eq. 22 for FPM).
+        Summation = "summation",
     }
 }
 
-/// How densities are found.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum DensityModel {
-    /// The continuity equation of eq. 11, discretised by eq. 14 (SPH) or eq. 22 (FPM).
-    #[default]
-    Continuity,
-    /// rho_i = sum_j m_j W_ij over fluid and wall particles (Monaghan 1992), every step.
-    Summation,
-}
-
-impl DensityModel {
-    pub fn name(self) -> &'static str {
-        match self {
-            DensityModel::Continuity => "continuity",
-            DensityModel::Summation => "summation",
-        }
-    }
-}
-
-/// How conventional SPH forms the viscous term.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Viscosity {
-    /// The paper's eq. 14: the viscous stress mu eps from SPH velocity gradients, then its SPH
-    /// divergence (two first-derivative sums).
-    #[default]
-    Stress,
-    /// Morris, Fox & Zhu (1997) eq. 8: one Laplacian sum over pairs. Not the paper's method; a
-    /// probe of whether the drift lives in the eq. 14 viscous operator. SPH only.
-    Morris,
-}
-
-impl Viscosity {
-    pub fn name(self) -> &'static str {
-        match self {
-            Viscosity::Stress => "stress",
-            Viscosity::Morris => "morris",
-        }
+crate::choice! {
+    /// How the viscous term is formed.
+    #[derive(Default)]
+    pub enum Viscosity {
+        /// The paper's eq. 14: the viscous stress mu eps from the velocity gradients, then its
+        /// divergence (two first-derivative sums).
+        #[default]
+        Stress = "stress",
+        /// Morris, Fox & Zhu (1997) eq. 8: one Laplacian sum over pairs, as a rate term; the
+        /// stress then carries the pressure only. Not the paper's method.
+        Morris = "morris",
     }
 }
 
@@ -83,7 +49,7 @@ pub struct RunConfig {
     pub eos: Eos,
     /// Continuity equation (the paper's eq. 11) or density summation.
     pub density: DensityModel,
-    /// SPH only: the viscous term of eq. 14 (stress form) or Morris's Laplacian.
+    /// The viscous term: eq. 14's stress form or Morris's Laplacian.
     pub viscosity: Viscosity,
     /// delta of delta-SPH density diffusion (Molteni & Colagrossi 2009; they use 0.1); 0, the
     /// paper's, is off. With the continuity equation only.
@@ -95,17 +61,16 @@ pub struct RunConfig {
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
     pub delta: f64,
     pub wall: WallConfig,
-    pub integrator: TimeIntegrator,
-    /// Time step (s); the paper: 1e-4.
+    /// Time step (s) of the leap-frog integrator; the paper: 1e-4.
     pub dt: f64,
     /// Neighbour-list skin, in units of h. Small by default: on the lattice with h = 1.1 dx the
     /// sqrt(5) dx ring of neighbours lies just beyond the support (2.2 dx), and a skin that
     /// reaches it carries 8 dead entries per particle through every pass; particles move about
     /// 1e-4 dx per step, so a 0.02 h skin is rebuilt only every ~100 steps.
     pub skin_ratio: f64,
-    /// FPM: a particle whose scaled moment matrix has a 1-norm condition number above this
-    /// falls back to conventional SPH for that step.
-    pub fpm_cond_limit: f64,
+    /// CSPM, KGC and FPM: a row whose correction matrix has a condition number above this
+    /// (1-norm; FPM's in scaled form) falls back to conventional SPH for that step.
+    pub cond_limit: f64,
 }
 
 impl Default for RunConfig {
@@ -124,10 +89,9 @@ impl Default for RunConfig {
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),
-            integrator: TimeIntegrator::LeapFrog,
             dt: 1e-4,
             skin_ratio: 0.02,
-            fpm_cond_limit: 1e8,
+            cond_limit: 1e8,
         }
     }
 }
@@ -142,21 +106,35 @@ pub struct ConfigError {
     pub allowed: &'static str,
 }
 
+impl ConfigError {
+    /// `Ok` if `ok`, otherwise the error for `field` at `value`.
+    pub fn check(
+        ok: bool,
+        field: &'static str,
+        value: impl ToString,
+        allowed: &'static str,
+    ) -> Result<(), ConfigError> {
+        if ok {
+            Ok(())
+        } else {
+            Err(ConfigError {
+                field,
+                value: value.to_string(),
+                allowed,
+            })
+        }
+    }
+}
+
+use ConfigError as E;
+
 fn check(
     ok: bool,
     field: &'static str,
     value: impl ToString,
     allowed: &'static str,
 ) -> Result<(), ConfigError> {
-    if ok {
-        Ok(())
-    } else {
-        Err(ConfigError {
-            field,
-            value: value.to_string(),
-            allowed,
-        })
-    }
+    E::check(ok, field, value, allowed)
 }
 
 fn positive(x: f64) -> bool {
@@ -257,12 +235,6 @@ impl RunConfig {
             }
         }
         check(
-            !(self.viscosity == Viscosity::Morris && self.scheme == Scheme::Fpm),
-            "viscosity",
-            self.viscosity.name(),
-            "stress with FPM (Morris's Laplacian is an SPH form)",
-        )?;
-        check(
             self.density_diffusion.is_finite() && (0.0..=1.0).contains(&self.density_diffusion),
             "density_diffusion",
             self.density_diffusion,
@@ -303,9 +275,9 @@ impl RunConfig {
             "0..=2 (in units of h)",
         )?;
         check(
-            self.fpm_cond_limit.is_finite() && self.fpm_cond_limit >= 1.0,
-            "fpm_cond_limit",
-            self.fpm_cond_limit,
+            self.cond_limit.is_finite() && self.cond_limit >= 1.0,
+            "cond_limit",
+            self.cond_limit,
             ">= 1",
         )?;
         let w = &self.wall;
@@ -321,45 +293,7 @@ impl RunConfig {
             w.spacing,
             "0.1..=4 (in units of dx)",
         )?;
-        if let Some(rows) = w.rows {
-            check((1..=16).contains(&rows), "wall.rows", rows, "1..=16")?;
-        }
-        check(
-            w.beta_max.is_finite() && w.beta_max >= 1.0 && w.beta_max <= 10.0,
-            "wall.beta_max",
-            w.beta_max,
-            "1..=10",
-        )?;
-        let r = &w.repulsion;
-        check(
-            r.d.is_finite() && r.d >= 0.0,
-            "wall.repulsion.d",
-            r.d,
-            "a finite value >= 0 m^2/s^2",
-        )?;
-        check(
-            (1..=24).contains(&r.n1),
-            "wall.repulsion.n1",
-            r.n1,
-            "1..=24",
-        )?;
-        check(
-            (0..r.n1).contains(&r.n2),
-            "wall.repulsion.n2",
-            r.n2,
-            "0..n1",
-        )?;
-        if let Some(r0) = r.r0 {
-            check(
-                positive(r0),
-                "wall.repulsion.r0",
-                r0,
-                "a finite length > 0 m",
-            )?;
-        }
-        if w.treatment == WallTreatment::Morris {
-            // nothing beyond the checks above
-        }
+        w.treatment.validate()?;
         Ok(())
     }
 
@@ -386,6 +320,11 @@ impl RunConfig {
             let s = &self.scene;
             morris_sound_speed(s.v0(), s.nu, s.gap, s.body_force, self.delta)
         })
+    }
+
+    /// Kernel support in units of h.
+    pub fn kappa(&self) -> f64 {
+        self.kernel.support()
     }
 
     /// The explicit time-step limits for this configuration, at the smallest h.

@@ -1,27 +1,102 @@
-//! `sphx bench`: solver speed on the fig3 case, one thread, SPH and FPM.
+//! `sphx bench`: solver speed on the fig3 case, one thread, for every scheme; and with
+//! `--scale`, a few steps of the same scene refined up to 819 200 fluid particles, with one
+//! thread and with all.
 //!
 //! Reports fluid particle-steps per second and pair evaluations (neighbour-list entries
-//! processed) per second, best of `repeats` timed runs after an untimed warm-up.
+//! processed) per second, best of `repeats` timed runs after an untimed warm-up, with the CPU
+//! model, the core count and the commit. The scale rows add seconds per step, the speed-up of
+//! all threads over one, and the peak memory per particle (the process's peak resident set,
+//! reset before each case, less what it held before).
 
+use crate::report::Provenance;
 use serde::Serialize;
+use sph_core::scene::Poiseuille;
 use sph_core::{RunConfig, Scheme, System};
 use std::time::Instant;
 
-/// The speed of one scheme.
-#[derive(Clone, Copy, Debug, Serialize)]
+/// The speed of one scheme on one case.
+#[derive(Clone, Debug, Serialize)]
 pub struct Speed {
+    pub scheme: Scheme,
     pub particle_steps_per_s: f64,
     pub pair_evals_per_s: f64,
     pub steps: u64,
     pub n_fluid: usize,
     pub pairs_per_step: f64,
     pub wall_s: f64,
+    /// Time per step over SPH's, in the same sitting (1 for SPH; NaN if SPH was not timed).
+    pub cost_vs_sph: f64,
 }
 
-#[derive(Clone, Copy, Debug, Serialize)]
+/// The machine a bench ran on.
+#[derive(Clone, Debug, Serialize)]
+pub struct Machine {
+    pub cpu_model: String,
+    /// Logical CPUs the process may use.
+    pub cores: usize,
+    /// The widest vector instruction set the pair pass found.
+    pub simd: &'static str,
+}
+
+impl Machine {
+    pub fn current() -> Machine {
+        let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|m| m.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".to_string());
+        Machine {
+            cpu_model,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            simd: simd_level(),
+        }
+    }
+}
+
+fn simd_level() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return "avx512f";
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return "avx2";
+        }
+    }
+    "portable"
+}
+
+/// One refinement of the scene, timed.
+#[derive(Clone, Debug, Serialize)]
+pub struct ScaleRow {
+    pub scheme: Scheme,
+    pub nx: usize,
+    pub ny: usize,
+    pub n_fluid: usize,
+    pub dt: f64,
+    pub steps: u64,
+    /// One thread.
+    pub s_per_step: f64,
+    pub particle_steps_per_s: f64,
+    /// All threads of the machine (the run splits its rows when large enough).
+    pub threads: usize,
+    pub s_per_step_all: f64,
+    pub speedup: f64,
+    /// Peak resident memory of the case over its fluid particles (bytes).
+    pub peak_bytes_per_particle: f64,
+}
+
+#[derive(Clone, Debug, Serialize)]
 pub struct BenchReport {
-    pub sph: Speed,
-    pub fpm: Speed,
+    #[serde(flatten)]
+    pub provenance: Provenance,
+    pub machine: Machine,
+    pub schemes: Vec<Speed>,
+    pub scale: Vec<ScaleRow>,
 }
 
 /// Time `steps` steps of `cfg` from rest, best of `repeats`.
@@ -41,38 +116,143 @@ pub fn measure(cfg: RunConfig, steps: u64, repeats: usize) -> anyhow::Result<Spe
         }
         let wall = t0.elapsed().as_secs_f64().max(1e-12);
         let s = Speed {
+            scheme: cfg.scheme,
             particle_steps_per_s: (sys.step as f64 * sys.p.n_fluid as f64) / wall,
             pair_evals_per_s: sys.counters.pair_evals as f64 / wall,
             steps: sys.step,
             n_fluid: sys.p.n_fluid,
             pairs_per_step: sys.counters.pair_evals as f64 / sys.step.max(1) as f64,
             wall_s: wall,
+            cost_vs_sph: f64::NAN,
         };
-        if best.is_none_or(|b| s.particle_steps_per_s > b.particle_steps_per_s) {
+        if best
+            .as_ref()
+            .is_none_or(|b| s.particle_steps_per_s > b.particle_steps_per_s)
+        {
             best = Some(s);
         }
     }
     Ok(best.expect("at least one repeat"))
 }
 
-/// Both schemes on the fig3 case (`base` with the scheme swapped).
-pub fn bench(base: RunConfig, steps: u64, repeats: usize) -> anyhow::Result<BenchReport> {
+/// The schemes on the fig3 case (`base` with the scheme swapped), one thread.
+pub fn bench(
+    base: RunConfig,
+    schemes: &[Scheme],
+    steps: u64,
+    repeats: usize,
+) -> anyhow::Result<BenchReport> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let mut out = Vec::new();
+    for &scheme in schemes {
+        let cfg = RunConfig { scheme, ..base };
+        out.push(pool.install(|| measure(cfg, steps, repeats))?);
+    }
+    let sph = out
+        .iter()
+        .find(|s| s.scheme == Scheme::Sph)
+        .map(|s| s.particle_steps_per_s);
+    for s in &mut out {
+        s.cost_vs_sph = sph.map_or(f64::NAN, |v| v / s.particle_steps_per_s);
+    }
     Ok(BenchReport {
-        sph: measure(
-            RunConfig {
-                scheme: Scheme::Sph,
-                ..base
-            },
-            steps,
-            repeats,
-        )?,
-        fpm: measure(
-            RunConfig {
-                scheme: Scheme::Fpm,
-                ..base
-            },
-            steps,
-            repeats,
-        )?,
+        provenance: Provenance::current(),
+        machine: Machine::current(),
+        schemes: out,
+        scale: Vec::new(),
     })
+}
+
+/// Resident memory of this process (bytes): the current value and the peak since the last reset.
+fn rss() -> (f64, f64) {
+    let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
+    let field = |name: &str| {
+        s.lines()
+            .find(|l| l.starts_with(name))
+            .and_then(|l| l.split_whitespace().nth(1))
+            .and_then(|v| v.parse::<f64>().ok())
+            .map_or(f64::NAN, |kb| kb * 1024.0)
+    };
+    (field("VmRSS:"), field("VmHWM:"))
+}
+
+/// Reset the peak resident set to the current one (Linux: clear_refs 5).
+fn reset_peak() {
+    let _ = std::fs::write("/proc/self/clear_refs", "5");
+}
+
+/// The fig3 scene refined k times (nx, ny doubled each time), dt at 0.9 of its limits (or the
+/// paper's 1e-4 s if smaller).
+pub fn refined(base: RunConfig, k: u32, scheme: Scheme) -> RunConfig {
+    let s = base.scene;
+    let scene = Poiseuille {
+        nx: s.nx << k,
+        ny: s.ny << k,
+        ..s
+    };
+    let mut c = RunConfig {
+        scene,
+        scheme,
+        ..base
+    };
+    c.dt = base.dt.min(0.9 * c.step_limits().min());
+    c
+}
+
+/// Steps of SPH and FPM on the refinements of `base` up to `max` fluid particles.
+pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<Vec<ScaleRow>> {
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let all = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()?;
+    let mut rows = Vec::new();
+    for scheme in [Scheme::Sph, Scheme::Fpm] {
+        for k in 0..8 {
+            let cfg = refined(base, k, scheme);
+            let n = cfg.scene.nx * cfg.scene.ny;
+            if n > max {
+                break;
+            }
+            // About 2 s of work per timing at ~1e7 particle-steps/s.
+            let steps = (20_000_000 / n).clamp(3, 5000) as u64;
+            let time = |pool: &rayon::ThreadPool| -> anyhow::Result<(f64, f64)> {
+                pool.install(|| {
+                    let (before, _) = rss();
+                    reset_peak();
+                    let mut sys = System::new(cfg)?;
+                    sys.advance(); // the first step allocates the pair data
+                    let t0 = Instant::now();
+                    for _ in 0..steps {
+                        sys.advance();
+                    }
+                    let el = t0.elapsed().as_secs_f64() / steps as f64;
+                    let (_, peak) = rss();
+                    Ok((el, (peak - before).max(0.0) / n as f64))
+                })
+            };
+            let (s1, mem) = time(&one)?;
+            let (sa, _) = time(&all)?;
+            let row = ScaleRow {
+                scheme,
+                nx: cfg.scene.nx,
+                ny: cfg.scene.ny,
+                n_fluid: n,
+                dt: cfg.dt,
+                steps,
+                s_per_step: s1,
+                particle_steps_per_s: n as f64 / s1,
+                threads,
+                s_per_step_all: sa,
+                speedup: s1 / sa,
+                peak_bytes_per_particle: mem,
+            };
+            log(&format!(
+                "scale {}: N = {:>7} ({} x {}): {:.3e} s/step, {:.3e} particle-steps/s, {} threads {:.3e} s/step ({:.2} x), {:.0} bytes/particle",
+                row.scheme, row.n_fluid, row.nx, row.ny, row.s_per_step, row.particle_steps_per_s, row.threads, row.s_per_step_all, row.speedup, row.peak_bytes_per_particle
+            ));
+            rows.push(row);
+        }
+    }
+    Ok(rows)
 }

@@ -2,16 +2,16 @@
 //! 0 success (a run that drifted or diverged is a result, not a failure), 1 a runtime error
 //! (I/O), 2 invalid input.
 
-use crate::bench::bench;
+use crate::bench::{bench, scale, BenchReport};
 use crate::progress::Progress;
 use crate::report::write_json;
 use crate::reproduce::{reproduce, Which};
 use crate::search;
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use sph_core::boundary::WallTreatment;
 use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
-use sph_core::scene::Layout;
+use sph_core::scene::{Layout, LayoutKind};
+use sph_core::wall::{WallKind, WallTreatment};
 use sph_core::{ConfigError, DensityModel, RunConfig, Scheme, Viscosity};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,7 +20,7 @@ use std::process::ExitCode;
 #[command(
     name = "sphx",
     version,
-    about = "Reproduce Liu & Chang (2010): SPH and FPM on periodic Poiseuille flow"
+    about = "Reproduce Liu & Chang (2010): SPH, CSPM, KGC and FPM on periodic Poiseuille flow"
 )]
 pub struct Cli {
     #[command(subcommand)]
@@ -37,6 +37,9 @@ pub enum Command {
         /// Output directory [default: reports/<which>; reports for all].
         #[arg(long)]
         out: Option<PathBuf>,
+        /// End time (s) [default: 30].
+        #[arg(long)]
+        t_end: Option<f64>,
         #[command(flatten)]
         opts: CaseOpts,
     },
@@ -57,7 +60,8 @@ pub enum Command {
         quiet: bool,
     },
     /// Linear stability along a run: eigenvalues of the rates' Jacobian in (v, rho) at the
-    /// frozen positions, at the given times [default case: FPM from the mesh].
+    /// frozen positions, at the given times (the last is the run's end) [default case: FPM
+    /// from the mesh].
     Spectrum {
         /// Times (s) at which to take the spectrum.
         #[arg(long, value_delimiter = ',', default_value = "0,5,10,15,17")]
@@ -68,7 +72,8 @@ pub enum Command {
         #[command(flatten)]
         opts: CaseOpts,
     },
-    /// Measure solver speed on the fig3 case, one thread, SPH and FPM.
+    /// Measure solver speed on the fig3 case, one thread, every scheme; with --scale, steps of
+    /// the same scene refined up to 819 200 fluid particles.
     Bench {
         /// Also write the figures as JSON to this file.
         #[arg(long)]
@@ -79,47 +84,23 @@ pub enum Command {
         /// Timed runs per scheme (the best is reported).
         #[arg(long, default_value_t = 3)]
         repeats: usize,
+        /// Schemes to time.
+        #[arg(
+            long,
+            value_enum,
+            value_delimiter = ',',
+            default_value = "sph,cspm,kgc,fpm"
+        )]
+        schemes: Vec<Scheme>,
+        /// Also time the refined scenes (N = 800 to 819 200 fluid particles, h/dx fixed):
+        /// seconds per step, particle-steps/s and peak memory per particle, with one thread and
+        /// with all, for SPH and FPM.
+        #[arg(long)]
+        scale: bool,
+        /// The largest refinement of --scale, as fluid particles.
+        #[arg(long, default_value_t = 819_200)]
+        scale_max: usize,
     },
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum SchemeArg {
-    Sph,
-    Fpm,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum WallArg {
-    /// The paper's: one row of repulsive virtual particles per wall.
-    Repulsive,
-    /// Morris et al. (1997): fixed boundary particles, extrapolated velocities.
-    Morris,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum EosArg {
-    /// p = c^2 rho (the paper's eq. 15).
-    Linear,
-    /// p = c^2 (rho - rho0).
-    Offset,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum LayoutArg {
-    /// The 20 x 40 lattice (Fig. 2a).
-    Lattice,
-    /// Centroids of a seeded quality triangle mesh (Fig. 2b).
-    Mesh,
-    /// The lattice, each particle displaced by up to --jitter dx (seeded).
-    Jittered,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum DensityArg {
-    /// The continuity equation (the paper's eq. 11 and 14).
-    Continuity,
-    /// rho_i = sum_j m_j W_ij every step.
-    Summation,
 }
 
 /// Named setups (`--variant`); the other options apply on top.
@@ -137,7 +118,7 @@ impl VariantArg {
         match self {
             VariantArg::Literal => c,
             VariantArg::MorrisOffsetSummation => search::Choice {
-                wall: WallTreatment::Morris,
+                wall: WallKind::Morris,
                 wall_offset: 0.0,
                 eos: Eos::Offset,
                 density: DensityModel::Summation,
@@ -147,41 +128,32 @@ impl VariantArg {
             .apply(c),
         }
     }
+
+    pub fn name(self) -> String {
+        self.to_possible_value()
+            .map_or(String::new(), |p| p.get_name().to_string())
+    }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum ViscosityArg {
-    /// The paper's eq. 14: SPH divergence of the viscous stress.
-    Stress,
-    /// Morris et al. (1997) eq. 8: SPH Laplacian (SPH only; not the paper's).
-    Morris,
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
-pub enum KernelArg {
-    CubicSpline,
-    WendlandC2,
-}
-
-/// Options that change a reproduction's case; unset ones keep the reproduction's defaults.
+/// Options that change a reproduction's case; unset ones keep the reproduction's defaults. The
+/// choices are the core's own enums, so their names are those of the JSON reports.
 #[derive(Args, Debug, Clone, Default)]
 pub struct CaseOpts {
-    /// End time (s) [default: 30].
-    #[arg(long)]
-    pub t_end: Option<f64>,
     /// A named setup, applied before the other options [default: literal].
     #[arg(long, value_enum)]
     pub variant: Option<VariantArg>,
+    /// The particle approximation (consistency correction).
     #[arg(long, value_enum)]
-    pub scheme: Option<SchemeArg>,
+    pub scheme: Option<Scheme>,
+    /// The wall treatment, with its default parameters.
     #[arg(long, value_enum)]
-    pub wall: Option<WallArg>,
+    pub wall: Option<WallKind>,
     #[arg(long, value_enum)]
-    pub eos: Option<EosArg>,
+    pub eos: Option<Eos>,
     #[arg(long, value_enum)]
-    pub density: Option<DensityArg>,
+    pub density: Option<DensityModel>,
     #[arg(long, value_enum)]
-    pub viscosity: Option<ViscosityArg>,
+    pub viscosity: Option<Viscosity>,
     /// delta of delta-SPH density diffusion (0: off, the paper's; Molteni & Colagrossi: 0.1).
     #[arg(long)]
     pub density_diffusion: Option<f64>,
@@ -189,7 +161,7 @@ pub struct CaseOpts {
     #[arg(long)]
     pub shifting: Option<f64>,
     #[arg(long, value_enum)]
-    pub kernel: Option<KernelArg>,
+    pub kernel: Option<KernelKind>,
     /// Time step (s).
     #[arg(long)]
     pub dt: Option<f64>,
@@ -202,13 +174,13 @@ pub struct CaseOpts {
     /// Wall-particle x offset against the fluid columns, in units of dx.
     #[arg(long)]
     pub wall_offset: Option<f64>,
-    /// Repulsive-force strength D (m^2/s^2).
+    /// Repulsive-force strength D (m^2/s^2); repulsive walls only.
     #[arg(long)]
     pub wall_d: Option<f64>,
     /// Initial layout [default: the reproduction's].
     #[arg(long, value_enum)]
-    pub layout: Option<LayoutArg>,
-    /// Seed of the mesh or of the jitter [default: 0]; lattice runs have none.
+    pub layout: Option<LayoutKind>,
+    /// Seed of the mesh or of the jitter [default: 0]; refused where no run has a seeded layout.
     #[arg(long)]
     pub seed: Option<u64>,
     /// Jitter amplitude, in units of dx (with --layout jittered) [default: 0.1].
@@ -219,11 +191,27 @@ pub struct CaseOpts {
     pub quiet: bool,
 }
 
+/// Which of the options that apply to some setups only took effect on a run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Applied {
+    pub seed: bool,
+    pub wall_d: bool,
+}
+
+impl Applied {
+    pub fn or(self, o: Applied) -> Applied {
+        Applied {
+            seed: self.seed || o.seed,
+            wall_d: self.wall_d || o.wall_d,
+        }
+    }
+}
+
 impl CaseOpts {
     /// Options that only make sense together.
     pub fn check(&self) -> Result<(), ConfigError> {
         if let Some(a) = self.jitter {
-            if self.layout != Some(LayoutArg::Jittered) {
+            if self.layout != Some(LayoutKind::Jittered) {
                 return Err(ConfigError {
                     field: "jitter",
                     value: a.to_string(),
@@ -234,22 +222,41 @@ impl CaseOpts {
         Ok(())
     }
 
-    /// Apply the options to a reproduction's default configuration.
-    pub fn apply(&self, mut c: RunConfig) -> RunConfig {
+    /// Refuse an option that took effect on none of the runs it was given for.
+    pub fn refuse_unused(&self, applied: Applied) -> Result<(), ConfigError> {
+        if let (Some(s), false) = (self.seed, applied.seed) {
+            return Err(ConfigError {
+                field: "seed",
+                value: s.to_string(),
+                allowed:
+                    "only where a run has a seeded layout (mesh or jittered); the lattice has none",
+            });
+        }
+        if let (Some(d), false) = (self.wall_d, applied.wall_d) {
+            return Err(ConfigError {
+                field: "wall-d",
+                value: d.to_string(),
+                allowed: "only with repulsive walls (--wall repulsive)",
+            });
+        }
+        Ok(())
+    }
+
+    /// Apply the options to a reproduction's default configuration; says which of the
+    /// setup-dependent options took effect.
+    pub fn apply(&self, mut c: RunConfig) -> (RunConfig, Applied) {
+        let mut used = Applied::default();
         if let Some(v) = self.variant {
             c = v.apply(c);
         }
         if let Some(s) = self.scheme {
-            c.scheme = match s {
-                SchemeArg::Sph => Scheme::Sph,
-                SchemeArg::Fpm => Scheme::Fpm,
-            };
+            c.scheme = s;
         }
         let seed = self.seed.unwrap_or(0);
         match self.layout {
-            Some(LayoutArg::Lattice) => c.layout = Layout::Lattice,
-            Some(LayoutArg::Mesh) => c.layout = Layout::mesh(seed),
-            Some(LayoutArg::Jittered) => {
+            Some(LayoutKind::Lattice) => c.layout = Layout::Lattice,
+            Some(LayoutKind::Mesh) => c.layout = Layout::mesh(seed),
+            Some(LayoutKind::Jittered) => {
                 c.layout = Layout::Jittered {
                     amplitude: self.jitter.unwrap_or(0.1),
                     seed,
@@ -264,29 +271,18 @@ impl CaseOpts {
                 }
             },
         }
+        used.seed = self.seed.is_some() && c.layout.seed().is_some();
         if let Some(w) = self.wall {
-            c.wall.treatment = match w {
-                WallArg::Repulsive => WallTreatment::Repulsive,
-                WallArg::Morris => WallTreatment::Morris,
-            };
+            c.wall = c.wall.with_kind(w);
         }
         if let Some(e) = self.eos {
-            c.eos = match e {
-                EosArg::Linear => Eos::Linear,
-                EosArg::Offset => Eos::Offset,
-            };
+            c.eos = e;
         }
         if let Some(d) = self.density {
-            c.density = match d {
-                DensityArg::Continuity => DensityModel::Continuity,
-                DensityArg::Summation => DensityModel::Summation,
-            };
+            c.density = d;
         }
         if let Some(v) = self.viscosity {
-            c.viscosity = match v {
-                ViscosityArg::Stress => Viscosity::Stress,
-                ViscosityArg::Morris => Viscosity::Morris,
-            };
+            c.viscosity = v;
         }
         if let Some(d) = self.density_diffusion {
             c.density_diffusion = d;
@@ -295,10 +291,7 @@ impl CaseOpts {
             c.shifting = v;
         }
         if let Some(k) = self.kernel {
-            c.kernel = match k {
-                KernelArg::CubicSpline => KernelKind::CubicSpline,
-                KernelArg::WendlandC2 => KernelKind::WendlandC2,
-            };
+            c.kernel = k;
         }
         if let Some(v) = self.dt {
             c.dt = v;
@@ -312,10 +305,11 @@ impl CaseOpts {
         if let Some(v) = self.wall_offset {
             c.wall.x_offset = v;
         }
-        if let Some(v) = self.wall_d {
-            c.wall.repulsion.d = v;
+        if let (Some(d), WallTreatment::Repulsive(r)) = (self.wall_d, &mut c.wall.treatment) {
+            r.repulsion.d = d;
+            used.wall_d = true;
         }
-        c
+        (c, used)
     }
 }
 
@@ -348,15 +342,23 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
 
 fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Reproduce { which, out, opts } => {
+        Command::Reproduce {
+            which,
+            out,
+            t_end,
+            opts,
+        } => {
             opts.check()?;
-            let t_end = opts.t_end.unwrap_or(which.default_t_end());
+            let t_end = t_end.unwrap_or(which.default_t_end());
+            let applied = which
+                .base_configs()
+                .into_iter()
+                .fold(Applied::default(), |a, c| a.or(opts.apply(c).1));
+            opts.refuse_unused(applied)?;
             // A variant writes beside the literal results, not over them.
             let out = out.unwrap_or_else(|| match opts.variant {
                 Some(v) if v != VariantArg::Literal => {
-                    let name = v
-                        .to_possible_value()
-                        .map_or(String::new(), |p| p.get_name().to_string());
+                    let name = v.name();
                     match which {
                         Which::All => PathBuf::from("reports").join(format!("variant-{name}")),
                         w => PathBuf::from("reports").join(format!("{}-{name}", w.name())),
@@ -365,7 +367,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 _ => which.default_out(),
             });
             let progress = Progress::new(opts.quiet);
-            let adjust = |c: RunConfig| opts.apply(c);
+            let adjust = |c: RunConfig| opts.apply(c).0;
             let mut warned = Vec::new();
             for run in which.runs() {
                 let cfg = adjust(run.config());
@@ -438,8 +440,10 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Spectrum { times, out, opts } => {
             opts.check()?;
             let base = crate::reproduce::Run::FpmMesh.config();
+            let (cfg, applied) = opts.apply(base);
+            opts.refuse_unused(applied)?;
             let progress = Progress::new(opts.quiet);
-            let r = crate::spectrum::spectrum(opts.apply(base), &times, &out, &progress)?;
+            let r = crate::spectrum::spectrum(cfg, &times, &out, &progress)?;
             for s in &r.times {
                 println!(
                     "t = {:.2} s: L-inf {:.2} %, max Re(lambda) = {:.4e} 1/s, {} growing modes (tolerance {:.1e}), min Re {:.3e} 1/s",
@@ -471,6 +475,9 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             json,
             steps,
             repeats,
+            schemes,
+            scale: with_scale,
+            scale_max,
         } => {
             if steps == 0 || steps > 10_000_000 {
                 return Err(ConfigError {
@@ -480,12 +487,31 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 }
                 .into());
             }
-            let r = bench(RunConfig::default(), steps, repeats)?;
-            for (name, s) in [("sph", r.sph), ("fpm", r.fpm)] {
+            if !(1..=100).contains(&repeats) {
+                return Err(ConfigError {
+                    field: "repeats",
+                    value: repeats.to_string(),
+                    allowed: "1..=100",
+                }
+                .into());
+            }
+            if !(800..=3_276_800).contains(&scale_max) {
+                return Err(ConfigError {
+                    field: "scale-max",
+                    value: scale_max.to_string(),
+                    allowed: "800..=3276800 fluid particles",
+                }
+                .into());
+            }
+            let mut r: BenchReport = bench(RunConfig::default(), &schemes, steps, repeats)?;
+            for s in &r.schemes {
                 println!(
-                    "{name}: {:.3e} particle-steps/s, {:.3e} pair evaluations/s ({} fluid particles, {:.0} pairs/step, {} steps in {:.2} s, 1 thread)",
-                    s.particle_steps_per_s, s.pair_evals_per_s, s.n_fluid, s.pairs_per_step, s.steps, s.wall_s
+                    "{}: {:.3e} particle-steps/s, {:.3e} pair evaluations/s ({} fluid particles, {:.0} pairs/step, {} steps in {:.2} s, 1 thread; {:.2} x SPH's time per step)",
+                    s.scheme, s.particle_steps_per_s, s.pair_evals_per_s, s.n_fluid, s.pairs_per_step, s.steps, s.wall_s, s.cost_vs_sph
                 );
+            }
+            if with_scale {
+                r.scale = scale(RunConfig::default(), scale_max, &|line| println!("{line}"))?;
             }
             if let Some(path) = json {
                 write_json(&path, &r)?;

@@ -570,7 +570,7 @@ pub fn errors_svg(
 /// so one can see the distribution and the discrete moments go before the velocity does: the
 /// moment residuals of the plain SPH sums (|sum W V - 1| and |sum (x_j - x_i) W V| / h, means
 /// over fluid particles: the maxima sit at the truncated wall rows and barely move), the
-/// NN-distance spread, the RMS distance of the particles from the lattice rows, and, for FPM runs, the moment-matrix condition number's 99th percentile / 1e3.
+/// NN-distance spread, the RMS distance of the particles from the lattice rows, and, for corrected schemes (CSPM, KGC, FPM), the correction's condition number's 99th percentile / 1e3.
 pub fn consistency_svg(
     path: &Path,
     title: &str,
@@ -585,8 +585,8 @@ pub fn consistency_svg(
         ("RMS distance from lattice rows / dx", |s| s.row_deviation),
     ];
     // Only an FPM run has moment matrices to report.
-    if samples.iter().any(|s| s.fpm_cond_p99 > 0.0) {
-        series.push(("FPM cond p99 / 1e3", |s| s.fpm_cond_p99 / 1e3));
+    if samples.iter().any(|s| s.cond_p99 > 0.0) {
+        series.push(("correction cond p99 / 1e3", |s| s.cond_p99 / 1e3));
     }
     time_series_svg(
         path,
@@ -969,10 +969,10 @@ mod tests {
             m0_mean: 0.05,
             m1_max: 0.2 * e,
             m1_mean: 0.02 * e,
-            fpm_cond_max: 0.0,
-            fpm_cond_p99: 0.0,
-            fpm_fell_back_now: 0,
-            fpm_fallbacks: 0,
+            cond_max: 0.0,
+            cond_p99: 0.0,
+            fell_back_now: 0,
+            fallbacks: 0,
         }
     }
 
@@ -1074,8 +1074,8 @@ mod tests {
         assert!(s.contains("W V - 1"));
         assert!(s.contains("lattice rows"));
         assert!(s.contains("drift onset"));
-        // An SPH run (condition number 0) has no FPM series at all.
-        assert!(!s.contains("FPM cond") && !s.contains("no finite data"));
+        // An SPH run (condition number 0) has no conditioning series at all.
+        assert!(!s.contains("correction cond") && !s.contains("no finite data"));
     }
 
     #[test]

@@ -8,7 +8,7 @@ use sph_core::RunConfig;
 use std::path::Path;
 
 /// Bumped whenever a field changes meaning or disappears.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// Crate version and git commit of the code that produced a report.
 #[derive(Clone, Debug, Serialize)]
@@ -44,8 +44,11 @@ pub struct Case {
     pub h: f64,
     pub n_fluid: usize,
     pub n_wall: usize,
-    /// Repulsive-force cut-off in force (m).
-    pub repulsion_r0: f64,
+    /// Repulsive-force cut-off in force (m), for repulsive walls.
+    pub repulsion_r0: Option<f64>,
+    /// The rate terms in force beyond pass 2 (the repulsive force, Laplacian viscosity,
+    /// delta-SPH), by name and source.
+    pub terms: Vec<&'static str>,
     /// The initial layout: spacing, volumes, smoothing lengths, mesh quality.
     pub layout: LayoutStats,
 }

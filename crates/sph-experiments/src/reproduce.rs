@@ -143,6 +143,15 @@ impl Which {
         }
     }
 
+    /// The configurations the reproduction starts from: its runs', and Fig. 2's layouts.
+    pub fn base_configs(self) -> Vec<RunConfig> {
+        let mut v: Vec<RunConfig> = self.runs().iter().map(|r| r.config()).collect();
+        if matches!(self, Which::Fig2 | Which::All) {
+            v.extend([Run::SphLattice.config(), Run::SphMesh.config()]);
+        }
+        v
+    }
+
     /// Where it writes unless told: `reports/<name>`, or `reports` for `all`.
     pub fn default_out(self) -> PathBuf {
         match self {
@@ -275,6 +284,22 @@ fn setup(c: &RunConfig) -> String {
     }
     if c.density_diffusion > 0.0 {
         s += &format!(", delta-SPH {}", c.density_diffusion);
+    }
+    if c.shifting > 0.0 {
+        s += &format!(", shifting {}", c.shifting);
+    }
+    let d = RunConfig::default();
+    if c.kernel != d.kernel {
+        s += &format!(", {} kernel", c.kernel.name());
+    }
+    if c.h_ratio != d.h_ratio {
+        s += &format!(", h = {} dx", c.h_ratio);
+    }
+    if c.sound_speed != d.sound_speed {
+        s += &format!(", c = {:.3e} m/s", c.sound_speed());
+    }
+    if c.dt != d.dt {
+        s += &format!(", dt = {:e} s", c.dt);
     }
     s
 }

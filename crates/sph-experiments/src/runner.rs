@@ -128,6 +128,7 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         n_fluid: sys.p.n_fluid,
         n_wall: sys.p.n_wall(),
         repulsion_r0: sys.repulsion_r0(),
+        terms: sys.term_names(),
         layout: layout_stats(
             &cfg.scene,
             cfg.layout,

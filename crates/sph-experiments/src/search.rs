@@ -12,8 +12,8 @@ use crate::report::{write_atomic, write_json, Provenance, RunReport, SCHEMA_VERS
 use crate::runner::{run_ensemble, CaseSpec};
 use anyhow::Context;
 use serde::Serialize;
-use sph_core::boundary::WallTreatment;
 use sph_core::physics::eos::Eos;
+use sph_core::wall::WallKind;
 use sph_core::{DensityModel, RunConfig, Viscosity};
 use std::path::Path;
 
@@ -65,7 +65,7 @@ pub fn classify(r: &RunReport) -> Verdict {
 /// One point of the search grid.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Choice {
-    pub wall: WallTreatment,
+    pub wall: WallKind,
     /// Wall-particle x offset against the fluid columns (dx).
     pub wall_offset: f64,
     pub eos: Eos,
@@ -79,7 +79,7 @@ pub struct Choice {
 impl Choice {
     pub fn name(&self) -> String {
         let wall = match self.wall {
-            WallTreatment::Repulsive if self.wall_offset != 0.0 => {
+            WallKind::Repulsive if self.wall_offset != 0.0 => {
                 format!("repulsive{}", self.wall_offset)
             }
             w => w.name().to_string(),
@@ -97,7 +97,7 @@ impl Choice {
     }
 
     pub fn apply(&self, mut c: RunConfig) -> RunConfig {
-        c.wall.treatment = self.wall;
+        c.wall = c.wall.with_kind(self.wall);
         c.wall.x_offset = self.wall_offset;
         c.eos = self.eos;
         c.density = self.density;
@@ -126,9 +126,9 @@ pub fn grid() -> Vec<Choice> {
 fn grid_at(viscosity: Viscosity, dts: &[f64]) -> Vec<Choice> {
     let mut v = Vec::new();
     for (wall, wall_offset) in [
-        (WallTreatment::Repulsive, 0.0),
-        (WallTreatment::Repulsive, 0.5),
-        (WallTreatment::Morris, 0.0),
+        (WallKind::Repulsive, 0.0),
+        (WallKind::Repulsive, 0.5),
+        (WallKind::Morris, 0.0),
     ] {
         for eos in [Eos::Linear, Eos::Offset] {
             for density in [DensityModel::Continuity, DensityModel::Summation] {

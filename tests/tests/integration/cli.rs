@@ -137,7 +137,7 @@ fn check_fig6(t_end: &str) {
     );
     let t_end: f64 = t_end.parse().unwrap();
     let r = read_json(&out.join("fig6.json"));
-    assert_eq!(r["schema_version"], 1);
+    assert_eq!(r["schema_version"], 2);
     assert_eq!(r["name"], "fpm-lattice");
     assert_eq!(r["outcome"], "ok");
     for key in ["git_commit", "crate_version"] {
@@ -218,7 +218,7 @@ fn fig6_run_to_0_1_s_writes_its_report() {
 }
 
 #[test]
-fn bench_writes_both_schemes() {
+fn bench_writes_every_scheme_with_the_machine() {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("b.json");
     assert_eq!(
@@ -234,23 +234,31 @@ fn bench_writes_both_schemes() {
         ExitCode::SUCCESS
     );
     let b = read_json(&path);
-    for scheme in ["sph", "fpm"] {
+    let rows = b["schemes"].as_array().expect("an entry per scheme");
+    let names: Vec<&str> = rows.iter().map(|r| r["scheme"].as_str().unwrap()).collect();
+    assert_eq!(names, ["sph", "cspm", "kgc", "fpm"]);
+    for r in rows {
+        let scheme = r["scheme"].as_str().unwrap();
         let ps = finite_positive(
-            &b[scheme]["particle_steps_per_s"],
+            &r["particle_steps_per_s"],
             &format!("{scheme}.particle_steps_per_s"),
         );
         let pe = finite_positive(
-            &b[scheme]["pair_evals_per_s"],
+            &r["pair_evals_per_s"],
             &format!("{scheme}.pair_evals_per_s"),
         );
-        // Every fluid particle has ~20-30 listed neighbours: pair rate > particle rate.
+        // Every fluid particle has ~12-20 listed neighbours: pair rate > particle rate.
         assert!(
             pe > 5.0 * ps,
             "{scheme}: {pe} pair evaluations/s vs {ps} particle-steps/s"
         );
-        assert_eq!(b[scheme]["steps"], 200);
-        assert_eq!(b[scheme]["n_fluid"], 800);
+        assert_eq!(r["steps"], 200);
+        assert_eq!(r["n_fluid"], 800);
+        finite_positive(&r["cost_vs_sph"], &format!("{scheme}.cost_vs_sph"));
     }
+    assert!(b["machine"]["cores"].as_u64().unwrap() >= 1);
+    assert!(!b["machine"]["cpu_model"].as_str().unwrap().is_empty());
+    assert!(b["git_commit"].is_string());
 }
 
 #[test]
@@ -333,7 +341,7 @@ fn a_variant_sets_its_choices_and_writes_beside_the_literal_results() {
     ]);
     assert_eq!(code, ExitCode::SUCCESS);
     let c = &read_json(&out.join("fig3.json"))["case"]["config"];
-    assert_eq!(c["wall"]["treatment"], "morris");
+    assert_eq!(c["wall"]["treatment"]["kind"], "morris");
     assert_eq!(c["eos"], "offset");
     assert_eq!(c["density"], "summation");
     assert_eq!(c["layout"]["kind"], "lattice");

@@ -125,10 +125,10 @@ fn bad_fields_are_named_with_their_range() {
     );
     refused(
         RunConfig {
-            fpm_cond_limit: 0.5,
+            cond_limit: 0.5,
             ..d()
         },
-        "fpm_cond_limit",
+        "cond_limit",
         ">= 1",
     );
     let mut c = d();
@@ -145,8 +145,10 @@ fn bad_fields_are_named_with_their_range() {
     c.wall.spacing = 0.0;
     refused(c, "wall.spacing", "0.1..=4");
     let mut c = d();
-    c.wall.repulsion.n2 = 12;
-    refused(c, "wall.repulsion.n2", "0..n1");
+    if let sph_core::wall::WallTreatment::Repulsive(r) = &mut c.wall.treatment {
+        r.repulsion.n2 = 12;
+    }
+    refused(c, "wall.treatment.repulsion.n2", "0..n1");
 }
 
 #[test]

@@ -2,15 +2,15 @@
 //! the single repulsive wall row (it sits on the wall plane, half a spacing from the first fluid
 //! row, and over-counts), right with Morris's rows, which continue the lattice into the wall.
 
-use sph_core::boundary::WallTreatment;
+use sph_core::wall::WallKind;
 use sph_core::{DensityModel, RunConfig, System};
 
-fn densities(treatment: WallTreatment) -> (System, Vec<f64>) {
+fn densities(kind: WallKind) -> (System, Vec<f64>) {
     let mut cfg = RunConfig {
         density: DensityModel::Summation,
         ..RunConfig::default()
     };
-    cfg.wall.treatment = treatment;
+    cfg.wall = cfg.wall.with_kind(kind);
     let mut sys = System::new(cfg).unwrap();
     sys.advance();
     let rho = sys.p.rho[..sys.p.n_fluid].to_vec();
@@ -19,7 +19,7 @@ fn densities(treatment: WallTreatment) -> (System, Vec<f64>) {
 
 #[test]
 fn summation_gives_rho0_in_the_interior_and_is_off_at_a_single_wall_row() {
-    let (sys, rho) = densities(WallTreatment::Repulsive);
+    let (sys, rho) = densities(WallKind::Repulsive);
     let (dx, gap, rho0) = (sys.cfg.scene.dx(), sys.cfg.scene.gap, sys.cfg.scene.rho0);
     let reach = 2.0 * sys.cfg.h();
     let (mut interior, mut first_row) = (0.0_f64, f64::INFINITY);
@@ -42,7 +42,7 @@ fn summation_gives_rho0_in_the_interior_and_is_off_at_a_single_wall_row() {
 
 #[test]
 fn morris_rows_fill_the_support_and_remove_the_deficit() {
-    let (sys, rho) = densities(WallTreatment::Morris);
+    let (sys, rho) = densities(WallKind::Morris);
     let rho0 = sys.cfg.scene.rho0;
     let worst = rho
         .iter()

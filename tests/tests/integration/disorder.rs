@@ -73,10 +73,7 @@ fn fpm_conditioning_is_sampled() {
     let s = sample(&sys);
     // Scaled moment matrices are O(1): condition numbers of a few, far below the fallback
     // limit, so nothing fell back.
-    assert!(
-        s.fpm_cond_max >= s.fpm_cond_p99 && s.fpm_cond_p99 >= 1.0,
-        "{s:?}"
-    );
-    assert!(s.fpm_cond_max < 1e3, "{s:?}");
-    assert_eq!((s.fpm_fell_back_now, s.fpm_fallbacks), (0, 0));
+    assert!(s.cond_max >= s.cond_p99 && s.cond_p99 >= 1.0, "{s:?}");
+    assert!(s.cond_max < 1e3, "{s:?}");
+    assert_eq!((s.fell_back_now, s.fallbacks), (0, 0));
 }

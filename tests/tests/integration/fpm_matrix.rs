@@ -1,11 +1,15 @@
 //! The FPM 3x3 solve (paper eq. 22) against a dense-linear-algebra oracle (faer): the
-//! cofactor inverse and its 1-norm condition number, on the moment matrices of real layouts
-//! and on matrices built to be badly conditioned.
+//! cofactor inverse and its 1-norm condition number, on moment matrices of real layouts
+//! assembled here from the definition, and on matrices built to be badly conditioned; and the
+//! condition numbers the step itself reports against the same oracle, which checks the matrix
+//! the step assembles.
 
 use faer::linalg::solvers::DenseSolveCore;
 use faer::Mat;
-use sph_core::approx::fpm::invert3;
-use sph_core::boundary::WallTreatment;
+use sph_core::correction::fpm::invert3;
+use sph_core::kernel::Kernel;
+use sph_core::wall::WallKind;
+use sph_core::{Scheme, System};
 use sph_tests::jittered;
 
 fn to_mat(m: &[f64; 9]) -> Mat<f64> {
@@ -18,18 +22,30 @@ fn cond2(m: &[f64; 9]) -> f64 {
     s[0] / s[2]
 }
 
+/// 1-norm condition number from faer's inverse.
+fn cond1(m: &[f64; 9]) -> f64 {
+    let a = to_mat(m);
+    let inv = a.partial_piv_lu().inverse();
+    let norm = |x: &Mat<f64>| {
+        (0..3)
+            .map(|c| (0..3).map(|r| x[(r, c)].abs()).sum::<f64>())
+            .fold(0.0, f64::max)
+    };
+    norm(&a) * norm(&inv)
+}
+
 /// Compare with faer: inverse entries to 1e-12 relative to the inverse's scale, and the
 /// 1-norm condition within the norm-equivalence bounds cond_2 / 3 <= cond_1 <= 3 cond_2
 /// (||A||_1 and ||A||_2 differ by at most sqrt(3) for 3 x 3).
 fn check(m: &[f64; 9]) {
-    let (inv, cond1) = invert3(m).expect("invertible");
+    let (inv, c1) = invert3(m).expect("invertible");
     let oracle = to_mat(m).partial_piv_lu().inverse();
     let scale = (0..9).map(|k| inv[k].abs()).fold(0.0, f64::max);
     for r in 0..3 {
         for c in 0..3 {
             let d = (inv[3 * r + c] - oracle[(r, c)]).abs();
             assert!(
-                d <= 1e-12 * scale * cond1.max(1.0),
+                d <= 1e-12 * scale * c1.max(1.0),
                 "inverse ({r},{c}): {} vs {}",
                 inv[3 * r + c],
                 oracle[(r, c)]
@@ -38,28 +54,81 @@ fn check(m: &[f64; 9]) {
     }
     let c2 = cond2(m);
     assert!(
-        cond1 >= c2 / 3.0 * (1.0 - 1e-9) && cond1 <= 3.0 * c2 * (1.0 + 1e-9),
-        "cond_1 {cond1} against cond_2 {c2}"
+        c1 >= c2 / 3.0 * (1.0 - 1e-9) && c1 <= 3.0 * c2 * (1.0 + 1e-9),
+        "cond_1 {c1} against cond_2 {c2}"
     );
+}
+
+/// Row i's scaled moment matrix of eq. 22 from the definition, by brute force over every
+/// particle within the support: rows (W V, h W_x V, h W_y V), columns (1, x_ji / h, y_ji / h).
+fn oracle_matrix(sys: &System, i: usize) -> [f64; 9] {
+    let p = &sys.p;
+    let k = sph_core::kernel::CubicSpline;
+    let h = p.h[i];
+    let vol = |j: usize| p.mass[j] / p.rho[j];
+    let mut m = [0.0; 9];
+    m[0] = k.w(0.0, h) * vol(i);
+    for j in 0..p.len() {
+        if j == i {
+            continue;
+        }
+        let dx = sys.domain.wrap_dx(p.x[i] - p.x[j]);
+        let dy = p.y[i] - p.y[j];
+        let (w, f) = k.w_and_grad_factor(dx.hypot(dy), 0.5 * (h + p.h[j]));
+        let v = vol(j);
+        let basis = [w * v, h * dx * f * v, h * dy * f * v];
+        for (r, b) in basis.iter().enumerate() {
+            m[3 * r] += b;
+            m[3 * r + 1] += -dx / h * b;
+            m[3 * r + 2] += -dy / h * b;
+        }
+    }
+    m
+}
+
+fn systems() -> Vec<(String, System)> {
+    let mut out = Vec::new();
+    for kind in WallKind::ALL.iter().copied() {
+        for (a, seed) in [(0.0, 1), (0.2, 2), (0.3, 3)] {
+            let mut cfg = jittered(a, seed);
+            cfg.scheme = Scheme::Fpm;
+            cfg.wall = cfg.wall.with_kind(kind);
+            let mut sys = System::new(cfg).unwrap();
+            sys.evaluate();
+            out.push((format!("{kind}, a = {a}"), sys));
+        }
+    }
+    out
 }
 
 #[test]
 fn moment_matrices_of_jittered_layouts_match_the_oracle() {
-    for treatment in [WallTreatment::Repulsive, WallTreatment::Morris] {
-        for (a, seed) in [(0.0, 1), (0.2, 2), (0.3, 3)] {
-            let mut cfg = jittered(a, seed);
-            cfg.wall.treatment = treatment;
-            let mut sys = sph_core::System::new(cfg).unwrap();
-            sys.refresh_pairs();
-            let mut worst: f64 = 0.0;
-            for i in 0..sys.n_rows() {
-                let m = sys.moment_matrix(i);
-                check(&m);
-                worst = worst.max(cond2(&m));
-            }
-            // The scaled matrices are O(1) and well conditioned on these layouts: the
-            // solver's default fallback limit (1e8) is far away.
-            assert!(worst < 1e3, "{treatment:?} a = {a}: worst cond_2 {worst}");
+    for (name, sys) in systems() {
+        let mut worst: f64 = 0.0;
+        for i in 0..sys.n_rows() {
+            let m = oracle_matrix(&sys, i);
+            check(&m);
+            worst = worst.max(cond2(&m));
+        }
+        // The scaled matrices are O(1) and well conditioned on these layouts: the solver's
+        // default fallback limit (1e8) is far away.
+        assert!(worst < 1e3, "{name}: worst cond_2 {worst}");
+    }
+}
+
+#[test]
+fn the_step_reports_the_condition_number_of_the_matrix_it_assembles() {
+    // A wrong entry in the step's assembly (a missing wall particle, a wrong sign or scale)
+    // would change the condition number by far more than 1e-9.
+    for (name, sys) in systems() {
+        assert!(sys.fell_back().iter().all(|&b| !b), "{name}: fell back");
+        for i in 0..sys.n_rows() {
+            let want = cond1(&oracle_matrix(&sys, i));
+            let got = sys.conditioning()[i];
+            assert!(
+                (got - want).abs() <= 1e-9 * want,
+                "{name}: row {i}: step's condition number {got} against {want}"
+            );
         }
     }
 }

@@ -1,8 +1,9 @@
 //! The cell-list neighbour search against the O(N^2) oracle, across the periodic seam, after
-//! particles move, for both wall treatments and for periods only a few cells wide.
+//! particles move, for every wall treatment and for periods only a few cells wide; and the
+//! padding of the rows that the passes rely on.
 
-use sph_core::boundary::WallTreatment;
-use sph_core::neighbours::{brute_force, build_cell_list, NeighbourList, NO_MIRROR};
+use sph_core::neighbours::{brute_force, build_cell_list, NeighbourList, LANES};
+use sph_core::wall::WallKind;
 use sph_core::{RunConfig, System};
 use sph_tests::jittered;
 
@@ -16,10 +17,10 @@ fn assert_same(cell: &NeighbourList, oracle: &NeighbourList, what: &str) {
             "{what}: neighbours of row {i}"
         );
     }
-    assert_eq!(cell.offsets, oracle.offsets, "{what}: offsets");
-    assert_eq!(cell.j, oracle.j, "{what}: entries");
-    assert_eq!(cell.wall_start, oracle.wall_start, "{what}: wall_start");
-    assert_eq!(cell.mirror, oracle.mirror, "{what}: mirror");
+    assert_eq!(cell.offsets(), oracle.offsets(), "{what}: offsets");
+    assert_eq!(cell.j(), oracle.j(), "{what}: entries");
+    assert_eq!(cell.wall_start(), oracle.wall_start(), "{what}: wall_start");
+    assert_eq!(cell.n_entries(), oracle.n_entries(), "{what}: entry count");
 }
 
 /// Structural invariants the pair loop relies on.
@@ -35,34 +36,42 @@ fn assert_well_formed(sys: &System, what: &str) {
         assert!(!row.contains(&(i as u32)), "{what}: row {i} lists itself");
         let (fluid, walls) = nl.row_split(i);
         assert!(
-            fluid.clone().all(|e| (nl.j[e] as usize) < nf),
+            fluid.clone().all(|e| (nl.j()[e] as usize) < nf),
             "{what}: row {i}: wall particle before wall_start"
         );
         assert!(
-            walls.clone().all(|e| (nl.j[e] as usize) >= nf),
+            walls.clone().all(|e| (nl.j()[e] as usize) >= nf),
             "{what}: row {i}: fluid particle after wall_start"
         );
-        for e in nl.row(i) {
-            let j = nl.j[e] as usize;
+        // The relation is symmetric among rows.
+        for &j in row {
+            let j = j as usize;
             if j < nl.n_rows() {
-                let m = nl.mirror[e];
-                assert_ne!(
-                    m, NO_MIRROR,
-                    "{what}: ({i}, {j}) has no mirror though {j} is a row"
-                );
-                assert_eq!(nl.j[m as usize] as usize, i, "{what}: mirror of ({i}, {j})");
                 assert!(
-                    nl.row(j).contains(&(m as usize)),
-                    "{what}: mirror of ({i}, {j}) outside row {j}"
-                );
-            } else {
-                assert_eq!(
-                    nl.mirror[e], NO_MIRROR,
-                    "{what}: ({i}, {j}) mirrored though {j} is not a row"
+                    nl.neighbours(j).contains(&(i as u32)),
+                    "{what}: ({i}, {j}) listed but not ({j}, {i})"
                 );
             }
         }
+        // Padding: the real entries, then (i, i) up to a multiple of LANES.
+        let (real, padded) = (nl.row(i), nl.row_padded(i));
+        assert_eq!(real.start, padded.start, "{what}: row {i} padding first");
+        assert_eq!(padded.len() % LANES, 0, "{what}: row {i} not padded");
+        assert!(
+            padded.len() - real.len() < LANES,
+            "{what}: row {i} over-padded"
+        );
+        assert!(
+            (real.end..padded.end).all(|e| nl.j()[e] as usize == i),
+            "{what}: row {i}: padding that is not (i, i)"
+        );
     }
+    let real: usize = (0..nl.n_rows()).map(|i| nl.row(i).len()).sum();
+    assert_eq!(
+        real,
+        nl.n_entries(),
+        "{what}: n_entries counts the real entries"
+    );
 }
 
 /// Listed pairs whose raw x separation exceeds half the period: they are neighbours only
@@ -80,29 +89,35 @@ fn seam_pairs(sys: &System) -> usize {
 }
 
 fn oracle(sys: &System) -> NeighbourList {
-    brute_force(&sys.p, &sys.domain, sys.n_rows(), sys.kappa(), sys.nl.skin)
+    brute_force(
+        &sys.p,
+        &sys.domain,
+        sys.n_rows(),
+        sys.kappa(),
+        sys.nl.skin(),
+    )
 }
 
 fn configs() -> Vec<(String, RunConfig)> {
     let mut out = Vec::new();
-    for treatment in [WallTreatment::Repulsive, WallTreatment::Morris] {
+    for kind in WallKind::ALL.iter().copied() {
         for (amp, seed) in [(0.0, 0), (0.2, 7), (0.5, 11)] {
             let mut cfg = jittered(amp, seed);
-            cfg.wall.treatment = treatment;
-            out.push((format!("{treatment:?}, jitter {amp} seed {seed}"), cfg));
+            cfg.wall = cfg.wall.with_kind(kind);
+            out.push((format!("{kind}, jitter {amp} seed {seed}"), cfg));
         }
         // A large h: the period is only three cells wide (every column is a neighbour column).
         let mut cfg = jittered(0.3, 5);
-        cfg.wall.treatment = treatment;
+        cfg.wall = cfg.wall.with_kind(kind);
         cfg.h_ratio = 3.0;
-        out.push((format!("{treatment:?}, h = 3 dx"), cfg));
+        out.push((format!("{kind}, h = 3 dx"), cfg));
         // Narrow periods of 2 and 1 cells: the search must not visit a column twice.
         for nx in [5, 4] {
             let mut cfg = jittered(0.3, 9);
-            cfg.wall.treatment = treatment;
+            cfg.wall = cfg.wall.with_kind(kind);
             cfg.scene.nx = nx;
             cfg.scene.width = nx as f64 * cfg.scene.dx();
-            out.push((format!("{treatment:?}, nx = {nx}"), cfg));
+            out.push((format!("{kind}, nx = {nx}"), cfg));
         }
     }
     out
@@ -112,17 +127,17 @@ fn configs() -> Vec<(String, RunConfig)> {
 fn cell_list_matches_brute_force_including_the_seam() {
     for (what, cfg) in configs() {
         let sys = System::new(cfg).unwrap();
-        let expected_rows = if cfg.wall.treatment == WallTreatment::Repulsive {
-            sys.p.len()
-        } else {
+        let expected_rows = if cfg.wall.treatment.kind() == WallKind::Morris {
             sys.p.n_fluid
+        } else {
+            sys.p.len()
         };
         assert_eq!(
             sys.n_rows(),
             expected_rows,
-            "{what}: rows (repulsive walls are rows, Morris walls are not)"
+            "{what}: rows (repulsive and Adami walls are rows, Morris walls are not)"
         );
-        assert!(sys.nl.skin > 0.0, "{what}: skin");
+        assert!(sys.nl.skin() > 0.0, "{what}: skin");
         assert_same(&sys.nl, &oracle(&sys), &what);
         assert_well_formed(&sys, &what);
         assert!(
@@ -172,7 +187,7 @@ fn cell_list_matches_brute_force_after_moves_across_the_seam() {
             sys.nl.needs_rebuild(&sys.p, &sys.domain),
             "{what}: moves beyond skin / 2 must ask for a rebuild"
         );
-        let (n_rows, kappa, skin) = (sys.n_rows(), sys.kappa(), sys.nl.skin);
+        let (n_rows, kappa, skin) = (sys.n_rows(), sys.kappa(), sys.nl.skin());
         build_cell_list(&mut sys.nl, &sys.p, &sys.domain, n_rows, kappa, skin);
         assert!(
             !sys.nl.needs_rebuild(&sys.p, &sys.domain),
@@ -191,7 +206,7 @@ fn cell_list_matches_brute_force_after_moves_across_the_seam() {
 #[test]
 fn rebuild_is_requested_exactly_beyond_half_the_skin() {
     let mut sys = System::new(jittered(0.2, 3)).unwrap();
-    let half = 0.5 * sys.nl.skin;
+    let half = 0.5 * sys.nl.skin();
     let x0 = sys.p.x[17];
     // A move of just under skin / 2 keeps the list; just over it asks for a rebuild.
     sys.p.x[17] = sys.domain.wrap_x(x0 + 0.99 * half);
@@ -209,7 +224,7 @@ fn rebuild_is_requested_exactly_beyond_half_the_skin() {
     let mut sys = System::new(RunConfig::default()).unwrap();
     let i = 0;
     sys.p.x[i] = 0.1 * half;
-    let (n_rows, kappa, skin) = (sys.n_rows(), sys.kappa(), sys.nl.skin);
+    let (n_rows, kappa, skin) = (sys.n_rows(), sys.kappa(), sys.nl.skin());
     build_cell_list(&mut sys.nl, &sys.p, &sys.domain, n_rows, kappa, skin);
     assert!(!sys.nl.needs_rebuild(&sys.p, &sys.domain));
     sys.p.x[i] = sys.domain.wrap_x(0.1 * half - 0.5 * half);
@@ -248,7 +263,7 @@ fn list_stays_complete_while_particles_stream_across_the_seam() {
     let w = sys.domain.width;
     let mut wraps = 0;
     let mut prev = sys.p.x[..nf].to_vec();
-    let builds0 = sys.nl.builds;
+    let builds0 = sys.nl.builds();
     for round in 0..6 {
         for _ in 0..50 {
             sys.advance();
@@ -278,8 +293,8 @@ fn list_stays_complete_while_particles_stream_across_the_seam() {
     }
     assert!(wraps >= nf / 20, "only {wraps} seam crossings");
     assert!(
-        sys.nl.builds > builds0 + 5,
+        sys.nl.builds() > builds0 + 5,
         "the list was rebuilt only {} times",
-        sys.nl.builds - builds0
+        sys.nl.builds() - builds0
     );
 }

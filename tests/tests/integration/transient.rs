@@ -126,22 +126,22 @@ fn sph_with_morris_viscosity_tracks_the_transient_on_both_walls() {
     // 14's nested sums, with the offset EOS. At 0.1 s it must agree with the analytic
     // transient as well as eq. 14 does; the difference between the two is the long-run drift
     // (reports/search), too long for a test.
-    use sph_core::boundary::WallTreatment;
     use sph_core::physics::eos::Eos;
+    use sph_core::wall::WallKind;
     use sph_core::Viscosity;
-    let error_at_0_1 = |viscosity, treatment| {
+    let error_at_0_1 = |viscosity, kind| {
         let mut cfg = RunConfig {
             eos: Eos::Offset,
             viscosity,
             ..RunConfig::default()
         };
-        cfg.wall.treatment = treatment;
+        cfg.wall = cfg.wall.with_kind(kind);
         let mut sys = System::new(cfg).unwrap();
         let end = run(&mut sys, &Schedule::new(cfg.dt, 0.1, 0.1, &[]), &mut []);
         assert_eq!(end.health, Health::Ok);
         sample(&sys).linf_rel
     };
-    for treatment in [WallTreatment::Morris, WallTreatment::Repulsive] {
+    for treatment in [WallKind::Morris, WallKind::Repulsive] {
         let morris = error_at_0_1(Viscosity::Morris, treatment);
         let stress = error_at_0_1(Viscosity::Stress, treatment);
         // Measured: Morris walls 1.24 % vs 1.38 %; one repulsive row 2.16 % vs 6.44 %.

@@ -8,7 +8,6 @@
 //!   flow: in laminar shear of a lattice the rows slide past each other, so neighbour counts
 //!   (coordination numbers) change without any disorder, while every particle keeps its row.
 
-use crate::kernel::{CubicSpline, Kernel, KernelKind, WendlandC2};
 use crate::system::System;
 
 /// Moment residuals over the fluid particles.
@@ -20,25 +19,19 @@ pub struct Moments {
     pub m1_mean: f64,
 }
 
-/// The zeroth- and first-order moment residuals of the plain SPH sums at the current positions.
+/// The zeroth- and first-order moment residuals of the plain SPH sums at the current positions
+/// (the kernel evaluated afresh: the step's pair data are those of the positions before it).
 pub fn moments(sys: &System) -> Moments {
-    match sys.cfg.kernel {
-        KernelKind::CubicSpline => moments_with(sys, CubicSpline),
-        KernelKind::WendlandC2 => moments_with(sys, WendlandC2),
-    }
-}
-
-fn moments_with<K: Kernel>(sys: &System, kernel: K) -> Moments {
     let p = &sys.p;
     let nf = p.n_fluid;
     let mut m = Moments::default();
     for i in 0..nf {
-        let (mut s0, mut sx, mut sy) = (kernel.w(0.0, p.h[i]) * p.mass[i] / p.rho[i], 0.0, 0.0);
+        let (mut s0, mut sx, mut sy) = (sys.kernel_w(0.0, p.h[i]) * p.mass[i] / p.rho[i], 0.0, 0.0);
         for &j in sys.nl.neighbours(i) {
             let j = j as usize;
             let dx = sys.domain.wrap_dx(p.x[j] - p.x[i]);
             let dy = p.y[j] - p.y[i];
-            let wv = kernel.w((dx * dx + dy * dy).sqrt(), 0.5 * (p.h[i] + p.h[j])) * p.mass[j]
+            let wv = sys.kernel_w((dx * dx + dy * dy).sqrt(), 0.5 * (p.h[i] + p.h[j])) * p.mass[j]
                 / p.rho[j];
             s0 += wv;
             sx += dx * wv;

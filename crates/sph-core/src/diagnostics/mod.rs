@@ -1,5 +1,5 @@
 //! What a run is judged by: errors against the analytic profile, particle disorder, FPM
-//! conditioning, and the drift detector. All are computed from a [`System`] at sample times.
+//! conditioning of the correction, and the drift detector. All are computed from a [`System`] at sample times.
 
 pub mod consistency;
 pub mod drift;
@@ -39,14 +39,15 @@ pub struct Sample {
     /// First-order residual |sum_j (x_j - x_i) W_ij V_j| / h: max and mean over fluid.
     pub m1_max: f64,
     pub m1_mean: f64,
-    /// FPM: largest scaled moment-matrix condition number over fluid rows at the last step.
-    pub fpm_cond_max: f64,
-    /// FPM: its 99th percentile.
-    pub fpm_cond_p99: f64,
-    /// FPM: fluid particles that fell back to SPH at the last step.
-    pub fpm_fell_back_now: u64,
-    /// FPM: fluid particle-steps that fell back to SPH so far.
-    pub fpm_fallbacks: u64,
+    /// CSPM, KGC, FPM: the largest condition number of the correction over fluid rows at the
+    /// last step (0 for SPH).
+    pub cond_max: f64,
+    /// Its 99th percentile.
+    pub cond_p99: f64,
+    /// Fluid particles whose correction fell back to SPH at the last step.
+    pub fell_back_now: u64,
+    /// Fluid particle-steps that fell back to SPH so far.
+    pub fallbacks: u64,
 }
 
 /// Take a sample of the current state.
@@ -72,9 +73,9 @@ pub fn sample(sys: &System) -> Sample {
     let dx = scene.dx();
     let mean = nn.iter().sum::<f64>() / n;
     let var = nn.iter().map(|d| (d - mean) * (d - mean)).sum::<f64>() / n;
-    let fpm = sys.cfg.scheme == crate::config::Scheme::Fpm;
-    let (cond_max, cond_p99) = if fpm {
-        max_and_p99(&sys.fpm_cond[..nf])
+    let corrected = sys.scheme().corrects();
+    let (cond_max, cond_p99) = if corrected {
+        max_and_p99(&sys.conditioning()[..nf])
     } else {
         (0.0, 0.0)
     };
@@ -96,14 +97,10 @@ pub fn sample(sys: &System) -> Sample {
         m0_mean: moments.m0_mean,
         m1_max: moments.m1_max,
         m1_mean: moments.m1_mean,
-        fpm_cond_max: cond_max,
-        fpm_cond_p99: cond_p99,
-        fpm_fell_back_now: if fpm {
-            sys.fpm_fell_back[..nf].iter().filter(|&&b| b).count() as u64
-        } else {
-            0
-        },
-        fpm_fallbacks: sys.counters.fpm_fallbacks,
+        cond_max,
+        cond_p99,
+        fell_back_now: sys.fell_back()[..nf].iter().filter(|&&b| b).count() as u64,
+        fallbacks: sys.counters.fallbacks,
     }
 }
 

@@ -16,7 +16,7 @@ use crate::system::System;
 ///
 /// Densities must be a state variable (the continuity equation): with density summation they
 /// follow the positions and the probe would see no density columns; `ConfigError` then.
-/// The system comes back with its state, counters and FPM diagnostics as they were.
+/// The system comes back with its state, counters and correction diagnostics as they were.
 pub fn jacobian(sys: &mut System, dv: f64, drho: f64) -> Result<(usize, Vec<f64>), ConfigError> {
     if sys.cfg.density != DensityModel::Continuity {
         return Err(ConfigError {
@@ -25,11 +25,7 @@ pub fn jacobian(sys: &mut System, dv: f64, drho: f64) -> Result<(usize, Vec<f64>
             allowed: "continuity (a linearisation in rho needs rho as a state)",
         });
     }
-    let saved = (
-        sys.counters,
-        sys.fpm_cond.clone(),
-        sys.fpm_fell_back.clone(),
-    );
+    let saved = sys.counters;
     // Positions are frozen: the kernel values once, then rates only.
     sys.refresh_pairs();
     let nf = sys.p.n_fluid;
@@ -67,6 +63,9 @@ pub fn jacobian(sys: &mut System, dv: f64, drho: f64) -> Result<(usize, Vec<f64>
             col[2 * nf + r] = (plus.2[r] - minus.2[r]) / (2.0 * step);
         }
     }
-    (sys.counters, sys.fpm_cond, sys.fpm_fell_back) = saved;
+    sys.counters = saved;
+    // The last evaluation's diagnostics (conditioning, fallbacks) are those of the state.
+    sys.rates_at_frozen_pairs();
+    sys.counters = saved;
     Ok((n, jac))
 }

@@ -7,19 +7,14 @@
 //! - positions:    x^{n+1} = x^n + dt v^{n+1/2}
 //! - prediction of the whole-step state for the next rates (and for every diagnostic):
 //!   rho^{n+1} = rho^{n+1/2} + dt/2 drho^n,  v^{n+1} = v^{n+1/2} + dt/2 a^n.
+//!
+//! The paper does not name its integrator; this is the one of Liu & Liu's code, and the only one
+//! here.
 
-use serde::{Deserialize, Serialize};
+use crate::domain::Domain;
+use crate::particles::Particles;
 
-/// The time integrator.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum TimeIntegrator {
-    /// Liu & Liu (2003) leap-frog, second order, one rate evaluation per step.
-    #[default]
-    LeapFrog,
-}
-
-/// Half-step state and the update of one array.
+/// Half-step state of the fluid particles.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct HalfStep {
     pub vx: Vec<f64>,
@@ -27,14 +22,42 @@ pub(crate) struct HalfStep {
     pub rho: Vec<f64>,
 }
 
-/// x^{n+1/2}-style kick of one quantity: `half` is q^{n-1/2} (or q^0 on the first step),
-/// `whole` becomes the predicted q^{n+1}. Returns nothing; the arrays are updated in place.
+/// Kick of one quantity: `half` is q^{n-1/2} (or q^0 on the first step), `whole` becomes the
+/// predicted q^{n+1}.
 #[inline(always)]
-pub(crate) fn kick(half: &mut f64, whole: &mut f64, rate: f64, dt: f64, first: bool) {
+fn kick(half: &mut f64, whole: &mut f64, rate: f64, dt: f64, first: bool) {
     if first {
         *half = *whole + 0.5 * dt * rate;
     } else {
         *half += dt * rate;
     }
     *whole = *half + 0.5 * dt * rate;
+}
+
+/// The rates a step integrates, per fluid particle.
+pub(crate) struct StepRates<'a> {
+    pub drho: &'a [f64],
+    pub ax: &'a [f64],
+    pub ay: &'a [f64],
+}
+
+/// One leap-frog step of the fluid; densities are left alone when they come from summation.
+pub(crate) fn step(
+    p: &mut Particles,
+    half: &mut HalfStep,
+    r: &StepRates,
+    dt: f64,
+    first: bool,
+    summed: bool,
+    domain: &Domain,
+) {
+    for i in 0..p.n_fluid {
+        if !summed {
+            kick(&mut half.rho[i], &mut p.rho[i], r.drho[i], dt, first);
+        }
+        kick(&mut half.vx[i], &mut p.vx[i], r.ax[i], dt, first);
+        kick(&mut half.vy[i], &mut p.vy[i], r.ay[i], dt, first);
+        p.x[i] = domain.wrap_x(p.x[i] + dt * half.vx[i]);
+        p.y[i] += dt * half.vy[i];
+    }
 }

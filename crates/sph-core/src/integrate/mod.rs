@@ -1,7 +1,6 @@
-//! Time integration and the explicit time-step limits.
+//! Time integration (leap-frog) and the explicit time-step limits.
 
 pub(crate) mod leapfrog;
 mod limits;
 
-pub use leapfrog::TimeIntegrator;
 pub use limits::StepLimits;

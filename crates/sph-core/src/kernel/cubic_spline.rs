@@ -14,10 +14,7 @@ pub struct CubicSpline;
 const SIGMA_2D: f64 = 10.0 / (7.0 * PI);
 
 impl Kernel for CubicSpline {
-    #[inline(always)]
-    fn support(&self) -> f64 {
-        2.0
-    }
+    const SUPPORT: f64 = 2.0;
 
     #[inline(always)]
     fn w(&self, r: f64, h: f64) -> f64 {
@@ -49,18 +46,14 @@ impl Kernel for CubicSpline {
 
     #[inline(always)]
     fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
-        // Both pieces are computed and one is selected, so the compiler emits no branch on q
-        // (q falls on either side of 1 at random along a neighbour list).
         let q = r * inv_h;
         let s = SIGMA_2D * inv_h * inv_h;
         let t = (2.0 - q).max(0.0);
         let inner_w = s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
         let outer_w = s * 0.25 * t * t * t;
         // (1/r) dW/dr: inner piece s / h^2 (-3 + 9/4 q), finite at r = 0; outer piece
-        // -3/4 s t^2 / (h r), only used for q >= 1 (r > 0).
+        // -3/4 s t^2 / (h r), selected only for q >= 1 (r > 0).
         let inner_f = s * inv_h * inv_h * (-3.0 + 2.25 * q);
-        // (At r = 0 this is 0/0, never selected; a select, not a branch, keeps the loop
-        // vectorisable.)
         let outer_f = -0.75 * s * inv_h * t * t / r;
         let inner = q < 1.0;
         (

@@ -13,10 +13,7 @@ pub struct WendlandC2;
 const SIGMA_2D: f64 = 7.0 / (4.0 * PI);
 
 impl Kernel for WendlandC2 {
-    #[inline(always)]
-    fn support(&self) -> f64 {
-        2.0
-    }
+    const SUPPORT: f64 = 2.0;
 
     #[inline(always)]
     fn w(&self, r: f64, h: f64) -> f64 {
@@ -41,7 +38,7 @@ impl Kernel for WendlandC2 {
 
     #[inline(always)]
     fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
-        // Branch-free: t = 0 beyond the support.
+        // t = 0 beyond the support, so both values vanish there without a branch.
         let q = r * inv_h;
         let t = (1.0 - 0.5 * q).max(0.0);
         let s = SIGMA_2D * inv_h * inv_h;

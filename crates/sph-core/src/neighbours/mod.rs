@@ -7,6 +7,11 @@
 //! no particle has moved more than skin / 2 since the build (then no pair can have closed the
 //! gap of one skin); [`NeighbourList::needs_rebuild`] checks exactly that.
 //!
+//! Each row is padded to a multiple of [`LANES`] entries with entries (i, i) after its real
+//! ones, so that the passes take a row four entries at a time without a remainder; the pair
+//! pass gives a padding entry zero weight and zero gradient, so it adds exact zeros.
+//! [`NeighbourList::row`] is the real entries; [`NeighbourList::row_padded`] the whole row.
+//!
 //! [`brute_force`] is the O(N^2) oracle the tests compare against.
 
 mod cell_list;
@@ -16,52 +21,106 @@ pub use cell_list::build_cell_list;
 use crate::domain::Domain;
 use crate::particles::Particles;
 
-/// Marker for an entry whose reverse pair is not listed (its j is not a row).
-pub const NO_MIRROR: u32 = u32::MAX;
+/// Entries per chunk of the passes: every row's length is a multiple of it.
+pub const LANES: usize = 4;
 
-/// CSR neighbour list.
+/// CSR neighbour list. Its arrays are read through accessors: the list is only ever made by
+/// [`build_cell_list`] or [`brute_force`], so every index in it is a particle of the set it was
+/// built for (`n_particles`), which the pair pass relies on.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
     /// Row i holds entries offsets[i]..offsets[i + 1].
-    pub offsets: Vec<u32>,
+    pub(crate) offsets: Vec<u32>,
     /// Neighbour index j of each entry.
-    pub j: Vec<u32>,
-    /// Index of the entry (j, i) in row j, or [`NO_MIRROR`].
-    pub mirror: Vec<u32>,
+    pub(crate) j: Vec<u32>,
+    /// The row of each entry (entry e belongs to row row_of[e]): the pair pass runs over all
+    /// entries as one flat loop.
+    pub(crate) row_of: Vec<u32>,
     /// Per row: the first entry whose j is a wall particle (j >= n_fluid). Rows are sorted by j
     /// and walls come last, so a row is its fluid neighbours, then its wall neighbours.
-    pub wall_start: Vec<u32>,
+    pub(crate) wall_start: Vec<u32>,
+    /// Per row: the first padding entry (the end of the real entries).
+    pub(crate) pad_start: Vec<u32>,
+    /// Real (not padding) entries in all.
+    pub(crate) n_real: usize,
     /// Skin (m) the list was built with.
-    pub skin: f64,
+    pub(crate) skin: f64,
     /// Kernel support in units of h.
-    pub kappa: f64,
-    /// The unordered pairs, each once: (i, j, entry (i, j), entry (j, i) or [`NO_MIRROR`]).
-    /// The kernel is evaluated over these in one branch-free sweep.
-    pub pair_i: Vec<u32>,
-    pub pair_j: Vec<u32>,
-    pub pair_fwd: Vec<u32>,
-    pub pair_rev: Vec<u32>,
-    /// Row i's pairs (those with pair_i = i) are pair_offsets[i]..pair_offsets[i + 1].
-    pub pair_offsets: Vec<u32>,
+    pub(crate) kappa: f64,
+    /// Particles of the set the list was built for.
+    pub(crate) n_particles: usize,
     /// Positions at the last build.
     x0: Vec<f64>,
     y0: Vec<f64>,
     /// Number of builds so far.
-    pub builds: u64,
+    pub(crate) builds: u64,
 }
 
 impl NeighbourList {
+    /// Neighbour index j of every entry.
+    #[inline(always)]
+    pub fn j(&self) -> &[u32] {
+        &self.j
+    }
+
+    /// Row offsets: row i holds entries offsets[i]..offsets[i + 1].
+    pub fn offsets(&self) -> &[u32] {
+        &self.offsets
+    }
+
+    /// The row of every entry.
+    pub fn row_of(&self) -> &[u32] {
+        &self.row_of
+    }
+
+    /// Per row, the first entry whose neighbour is a wall particle.
+    pub fn wall_start(&self) -> &[u32] {
+        &self.wall_start
+    }
+
+    /// The skin (m) the list was built with.
+    pub fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Kernel support in units of h the list was built for.
+    pub fn kappa(&self) -> f64 {
+        self.kappa
+    }
+
+    /// Particles of the set the list was built for.
+    pub fn n_particles(&self) -> usize {
+        self.n_particles
+    }
+
+    /// Builds so far.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
     pub fn n_rows(&self) -> usize {
         self.offsets.len().saturating_sub(1)
     }
 
+    /// Real entries (directed pairs) of the list.
     pub fn n_entries(&self) -> usize {
+        self.n_real
+    }
+
+    /// Entries including the padding: the length of the per-entry arrays.
+    pub fn n_slots(&self) -> usize {
         self.j.len()
     }
 
-    /// Row i's entries as a range into `j` and the per-pair arrays.
+    /// Row i's real entries as a range into `j` and the per-pair arrays.
     #[inline(always)]
     pub fn row(&self, i: usize) -> std::ops::Range<usize> {
+        self.offsets[i] as usize..self.pad_start[i] as usize
+    }
+
+    /// Row i's entries with its padding: a multiple of [`LANES`] long.
+    #[inline(always)]
+    pub fn row_padded(&self, i: usize) -> std::ops::Range<usize> {
         self.offsets[i] as usize..self.offsets[i + 1] as usize
     }
 
@@ -71,7 +130,7 @@ impl NeighbourList {
         let (a, b, c) = (
             self.offsets[i] as usize,
             self.wall_start[i] as usize,
-            self.offsets[i + 1] as usize,
+            self.pad_start[i] as usize,
         );
         (a..b, b..c)
     }
@@ -96,49 +155,34 @@ impl NeighbourList {
         })
     }
 
-    /// Fill the mirror indices and remember the build positions. `rows` must be sorted by j.
+    /// Pad the rows, record where each row's wall neighbours and padding start, the row of each
+    /// entry, and the build positions. `offsets` and `j` hold the real entries, rows sorted by j.
     fn finish(&mut self, p: &Particles) {
         let n_rows = self.n_rows();
-        self.mirror.clear();
-        self.mirror.resize(self.j.len(), NO_MIRROR);
+        let real = std::mem::take(&mut self.j);
+        let offsets = std::mem::take(&mut self.offsets);
+        self.n_real = real.len();
         self.wall_start.clear();
+        self.pad_start.clear();
+        self.row_of.clear();
+        self.j.reserve(real.len() + LANES * n_rows);
+        self.offsets.push(0);
         for i in 0..n_rows {
-            let r = self.row(i);
-            let first_wall = self.j[r.clone()].partition_point(|&j| (j as usize) < p.n_fluid);
-            self.wall_start.push((r.start + first_wall) as u32);
-        }
-        for i in 0..n_rows {
-            for e in self.row(i) {
-                let j = self.j[e] as usize;
-                if j < n_rows {
-                    let r = self.row(j);
-                    let pos = self.j[r.clone()]
-                        .binary_search(&(i as u32))
-                        .expect("neighbour relation must be symmetric");
-                    self.mirror[e] = (r.start + pos) as u32;
-                }
-            }
-        }
-        self.pair_i.clear();
-        self.pair_j.clear();
-        self.pair_fwd.clear();
-        self.pair_rev.clear();
-        self.pair_offsets.clear();
-        self.pair_offsets.push(0);
-        for i in 0..n_rows {
-            for e in self.row(i) {
-                let (j, m) = (self.j[e], self.mirror[e]);
-                if m == NO_MIRROR || (i as u32) < j {
-                    self.pair_i.push(i as u32);
-                    self.pair_j.push(j);
-                    self.pair_fwd.push(e as u32);
-                    self.pair_rev.push(m);
-                }
-            }
-            self.pair_offsets.push(self.pair_i.len() as u32);
+            let row = &real[offsets[i] as usize..offsets[i + 1] as usize];
+            let start = self.j.len();
+            let first_wall = row.partition_point(|&j| (j as usize) < p.n_fluid);
+            self.wall_start.push((start + first_wall) as u32);
+            self.j.extend_from_slice(row);
+            self.pad_start.push(self.j.len() as u32);
+            let padded = row.len().div_ceil(LANES) * LANES;
+            self.j
+                .extend(std::iter::repeat_n(i as u32, padded - row.len()));
+            self.offsets.push(self.j.len() as u32);
+            self.row_of.extend(std::iter::repeat_n(i as u32, padded));
         }
         self.x0.clone_from(&p.x);
         self.y0.clone_from(&p.y);
+        self.n_particles = p.len();
         self.builds += 1;
     }
 }

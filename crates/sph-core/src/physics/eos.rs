@@ -1,17 +1,16 @@
 //! Equation of state for the weakly compressible fluid (paper section 3.2).
 
-use serde::{Deserialize, Serialize};
-
-/// Which equation of state closes the system.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Eos {
-    /// p = c^2 rho: the paper's eq. 15 (Morris et al. 1997). Carries a background pressure
-    /// c^2 rho0 that a truncated or disordered kernel sum turns into a spurious force.
-    #[default]
-    Linear,
-    /// p = c^2 (rho - rho0): the same sound speed without the background pressure.
-    Offset,
+crate::choice! {
+    /// Which equation of state closes the system.
+    #[derive(Default)]
+    pub enum Eos {
+        /// p = c^2 rho: the paper's eq. 15 (Morris et al. 1997). Carries a background pressure
+        /// c^2 rho0 that a truncated or disordered kernel sum turns into a spurious force.
+        #[default]
+        Linear = "linear",
+        /// p = c^2 (rho - rho0): the same sound speed without the background pressure.
+        Offset = "offset",
+    }
 }
 
 impl Eos {
@@ -24,10 +23,12 @@ impl Eos {
         }
     }
 
-    pub fn name(self) -> &'static str {
+    /// The density at which the pressure is `p` (the inverse of [`Eos::pressure`]).
+    #[inline(always)]
+    pub fn density(self, p: f64, c2: f64, rho0: f64) -> f64 {
         match self {
-            Eos::Linear => "linear",
-            Eos::Offset => "offset",
+            Eos::Linear => p / c2,
+            Eos::Offset => rho0 + p / c2,
         }
     }
 }

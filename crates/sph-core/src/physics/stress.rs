@@ -19,8 +19,10 @@ impl VelocityGradient {
     }
 }
 
-/// The three independent components of the symmetric 2-D stress tensor (Pa).
+/// The three independent components of the symmetric 2-D stress tensor (Pa). `repr(C)`: the
+/// passes read the components of a neighbour's stress at offsets 0, 1 and 2.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C)]
 pub struct Stress {
     pub xx: f64,
     pub xy: f64,

@@ -6,5 +6,6 @@ pub mod poiseuille;
 
 pub use mesh::{MeshError, MeshParams, Triangle};
 pub use poiseuille::{
-    analytic_vx, fluid_layout, layout_stats, min_spacing, Layout, LayoutStats, Poiseuille, Site,
+    analytic_vx, fluid_layout, layout_stats, min_spacing, Layout, LayoutKind, LayoutStats,
+    Poiseuille, Site,
 };

@@ -105,7 +105,38 @@ pub enum Layout {
     Mesh(MeshParams),
 }
 
+crate::choice! {
+    /// The kind of an initial layout (the command line's `--layout`).
+    #[derive(Default)]
+    pub enum LayoutKind {
+        /// The nx x ny lattice (Fig. 2a).
+        #[default]
+        Lattice = "lattice",
+        /// The lattice, each particle displaced by up to an amplitude (seeded).
+        Jittered = "jittered",
+        /// Centroids of a seeded quality triangle mesh (Fig. 2b).
+        Mesh = "mesh",
+    }
+}
+
 impl Layout {
+    pub fn kind(&self) -> LayoutKind {
+        match self {
+            Layout::Lattice => LayoutKind::Lattice,
+            Layout::Jittered { .. } => LayoutKind::Jittered,
+            Layout::Mesh(_) => LayoutKind::Mesh,
+        }
+    }
+
+    /// Does the layout depend on a seed?
+    pub fn seed(&self) -> Option<u64> {
+        match self {
+            Layout::Lattice => None,
+            Layout::Jittered { seed, .. } => Some(*seed),
+            Layout::Mesh(m) => Some(m.seed),
+        }
+    }
+
     /// The paper's irregular layout with the default mesh parameters and this seed.
     pub fn mesh(seed: u64) -> Layout {
         Layout::Mesh(MeshParams {

@@ -1,0 +1,280 @@
+//! Four f64 lanes in a fixed order, for the row sums of the passes.
+//!
+//! A row's entries are taken four at a time (rows are padded to a multiple of four with
+//! entries that add exact zeros): entry k of the row always adds into lane k mod 4, and the
+//! lanes are summed as (l0 + l1) + (l2 + l3) at the end. The arithmetic is written once, over
+//! the [`Lanes`] trait, and runs on one of two backends with the same bits: [`Avx2`] (x86-64
+//! intrinsics, chosen at run time when the CPU has AVX2) and [`Portable`] (plain arrays).
+//! Neither fuses a multiply with an add, so the rounding is the same in both.
+
+/// A backend of four f64 lanes.
+pub trait Lanes: Copy + 'static {
+    type V: Copy;
+    fn zero() -> Self::V;
+    fn splat(x: f64) -> Self::V;
+    /// Lanes p[0..4].
+    ///
+    /// # Safety
+    /// p points at four readable f64.
+    unsafe fn load(p: *const f64) -> Self::V;
+    /// Lanes base[idx[l]].
+    ///
+    /// # Safety
+    /// Every base + idx[l] is readable.
+    unsafe fn gather(base: *const f64, idx: [usize; 4]) -> Self::V;
+    /// Lanes from an array.
+    fn from_array(a: [f64; 4]) -> Self::V;
+    fn add(a: Self::V, b: Self::V) -> Self::V;
+    fn sub(a: Self::V, b: Self::V) -> Self::V;
+    fn mul(a: Self::V, b: Self::V) -> Self::V;
+    fn to_array(a: Self::V) -> [f64; 4];
+    /// Four records of four f64, transposed: lane l of output k is p[l][k].
+    ///
+    /// # Safety
+    /// Every p[l] points at four readable f64.
+    unsafe fn transpose4(p: [*const f64; 4]) -> [Self::V; 4];
+    /// Lane-wise: x where a > b, else y (false where either is NaN).
+    fn select_gt(a: Self::V, b: Self::V, x: Self::V, y: Self::V) -> Self::V;
+    /// Store the lanes at p[0..4].
+    ///
+    /// # Safety
+    /// p points at four writable f64.
+    unsafe fn store(p: *mut f64, a: Self::V);
+    /// a + x y (a multiply, then an add: not fused).
+    #[inline(always)]
+    fn acc(a: Self::V, x: Self::V, y: Self::V) -> Self::V {
+        Self::add(a, Self::mul(x, y))
+    }
+    /// a - x y.
+    #[inline(always)]
+    fn dec(a: Self::V, x: Self::V, y: Self::V) -> Self::V {
+        Self::sub(a, Self::mul(x, y))
+    }
+    /// The lanes' sum in the fixed order (l0 + l1) + (l2 + l3).
+    #[inline(always)]
+    fn sum(a: Self::V) -> f64 {
+        let [x, y, z, w] = Self::to_array(a);
+        (x + y) + (z + w)
+    }
+}
+
+/// Plain arrays: any CPU.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Portable;
+
+impl Lanes for Portable {
+    type V = [f64; 4];
+    #[inline(always)]
+    fn zero() -> [f64; 4] {
+        [0.0; 4]
+    }
+    #[inline(always)]
+    fn splat(x: f64) -> [f64; 4] {
+        [x; 4]
+    }
+    #[inline(always)]
+    unsafe fn load(p: *const f64) -> [f64; 4] {
+        unsafe { std::ptr::read_unaligned(p as *const [f64; 4]) }
+    }
+    #[inline(always)]
+    unsafe fn gather(b: *const f64, i: [usize; 4]) -> [f64; 4] {
+        unsafe { [*b.add(i[0]), *b.add(i[1]), *b.add(i[2]), *b.add(i[3])] }
+    }
+    #[inline(always)]
+    fn from_array(a: [f64; 4]) -> [f64; 4] {
+        a
+    }
+    #[inline(always)]
+    fn add(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+    }
+    #[inline(always)]
+    fn sub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+    }
+    #[inline(always)]
+    fn mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+    }
+    #[inline(always)]
+    fn to_array(a: [f64; 4]) -> [f64; 4] {
+        a
+    }
+    #[inline(always)]
+    unsafe fn transpose4(p: [*const f64; 4]) -> [[f64; 4]; 4] {
+        let r = unsafe { p.map(|q| std::ptr::read_unaligned(q as *const [f64; 4])) };
+        [
+            [r[0][0], r[1][0], r[2][0], r[3][0]],
+            [r[0][1], r[1][1], r[2][1], r[3][1]],
+            [r[0][2], r[1][2], r[2][2], r[3][2]],
+            [r[0][3], r[1][3], r[2][3], r[3][3]],
+        ]
+    }
+    #[inline(always)]
+    fn select_gt(a: [f64; 4], b: [f64; 4], x: [f64; 4], y: [f64; 4]) -> [f64; 4] {
+        let s = |l: usize| if a[l] > b[l] { x[l] } else { y[l] };
+        [s(0), s(1), s(2), s(3)]
+    }
+    #[inline(always)]
+    unsafe fn store(p: *mut f64, a: [f64; 4]) {
+        unsafe { std::ptr::write_unaligned(p as *mut [f64; 4], a) }
+    }
+}
+
+/// AVX2 intrinsics. Its functions may only run on a CPU with AVX2: [`dispatch`] uses it only
+/// inside functions compiled for AVX2, after the feature test.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Avx2;
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    use super::{Avx2, Lanes};
+    use std::arch::x86_64::*;
+
+    // SAFETY (every function): reached only through `dispatch`, on a CPU with AVX2.
+    impl Lanes for Avx2 {
+        type V = __m256d;
+        #[inline(always)]
+        fn zero() -> __m256d {
+            unsafe { _mm256_setzero_pd() }
+        }
+        #[inline(always)]
+        fn splat(x: f64) -> __m256d {
+            unsafe { _mm256_set1_pd(x) }
+        }
+        #[inline(always)]
+        unsafe fn load(p: *const f64) -> __m256d {
+            unsafe { _mm256_loadu_pd(p) }
+        }
+        #[inline(always)]
+        unsafe fn gather(b: *const f64, i: [usize; 4]) -> __m256d {
+            unsafe { _mm256_set_pd(*b.add(i[3]), *b.add(i[2]), *b.add(i[1]), *b.add(i[0])) }
+        }
+        #[inline(always)]
+        fn from_array(a: [f64; 4]) -> __m256d {
+            unsafe { _mm256_loadu_pd(a.as_ptr()) }
+        }
+        #[inline(always)]
+        fn add(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_add_pd(a, b) }
+        }
+        #[inline(always)]
+        fn sub(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_sub_pd(a, b) }
+        }
+        #[inline(always)]
+        fn mul(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_mul_pd(a, b) }
+        }
+        #[inline(always)]
+        fn to_array(a: __m256d) -> [f64; 4] {
+            let mut out = [0.0; 4];
+            unsafe { _mm256_storeu_pd(out.as_mut_ptr(), a) };
+            out
+        }
+        #[inline(always)]
+        unsafe fn transpose4(p: [*const f64; 4]) -> [__m256d; 4] {
+            unsafe {
+                let (r0, r1) = (_mm256_loadu_pd(p[0]), _mm256_loadu_pd(p[1]));
+                let (r2, r3) = (_mm256_loadu_pd(p[2]), _mm256_loadu_pd(p[3]));
+                let (t0, t1) = (_mm256_unpacklo_pd(r0, r1), _mm256_unpackhi_pd(r0, r1));
+                let (t2, t3) = (_mm256_unpacklo_pd(r2, r3), _mm256_unpackhi_pd(r2, r3));
+                [
+                    _mm256_permute2f128_pd::<0x20>(t0, t2),
+                    _mm256_permute2f128_pd::<0x20>(t1, t3),
+                    _mm256_permute2f128_pd::<0x31>(t0, t2),
+                    _mm256_permute2f128_pd::<0x31>(t1, t3),
+                ]
+            }
+        }
+        #[inline(always)]
+        fn select_gt(a: __m256d, b: __m256d, x: __m256d, y: __m256d) -> __m256d {
+            unsafe { _mm256_blendv_pd(y, x, _mm256_cmp_pd::<_CMP_GT_OQ>(a, b)) }
+        }
+        #[inline(always)]
+        unsafe fn store(p: *mut f64, a: __m256d) {
+            unsafe { _mm256_storeu_pd(p, a) }
+        }
+    }
+}
+
+/// The widest instruction set this CPU offers the passes (a cached feature test).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    /// AVX2 lanes with AVX-512's 32 registers.
+    Avx512,
+    Avx2,
+    Portable,
+}
+
+impl Isa {
+    /// The backend in force: the widest the CPU has, or a narrower one named by the environment
+    /// variable `SPH_SIMD` (`avx512`, `avx2` or `portable`; read once), for tests and timing.
+    #[inline]
+    pub fn detect() -> Isa {
+        static CHOSEN: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+        *CHOSEN.get_or_init(|| {
+            let best = Isa::best();
+            match std::env::var("SPH_SIMD").as_deref() {
+                Ok("portable") => Isa::Portable,
+                Ok("avx2") if best != Isa::Portable => Isa::Avx2,
+                _ => best,
+            }
+        })
+    }
+
+    /// The widest backend this CPU has.
+    pub fn best() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::arch::is_x86_feature_detected!("avx512f")
+                && std::arch::is_x86_feature_detected!("avx512vl")
+            {
+                return Isa::Avx512;
+            }
+            if std::arch::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Portable
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Avx512 => "avx512",
+            Isa::Avx2 => "avx2",
+            Isa::Portable => "portable",
+        }
+    }
+}
+
+/// Call the `#[inline(always)]` function `f::<L, ...>(args)`, generic over `L: Lanes` first,
+/// with the widest backend the CPU has: `dispatch!(f::<C, W>(args))`. The same arithmetic in
+/// each, so the same bits.
+macro_rules! dispatch {
+    ($f:ident :: < $($g:ty),* > ( $($a:expr),* $(,)? )) => {{
+        #[cfg(target_arch = "x86_64")]
+        {
+            #[target_feature(enable = "avx512f,avx512vl,avx2")]
+            unsafe fn wide<R, F: FnOnce() -> R>(f: F) -> R { f() }
+            #[target_feature(enable = "avx2")]
+            unsafe fn avx2<R, F: FnOnce() -> R>(f: F) -> R { f() }
+            match $crate::simd::Isa::detect() {
+                // SAFETY: the CPU has the features (tested just above).
+                $crate::simd::Isa::Avx512 => unsafe {
+                    wide(|| $f::<$crate::simd::Avx2, $($g),*>($($a),*))
+                },
+                $crate::simd::Isa::Avx2 => unsafe {
+                    avx2(|| $f::<$crate::simd::Avx2, $($g),*>($($a),*))
+                },
+                $crate::simd::Isa::Portable => $f::<$crate::simd::Portable, $($g),*>($($a),*),
+            }
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            $f::<$crate::simd::Portable, $($g),*>($($a),*)
+        }
+    }};
+}
+pub(crate) use dispatch;
