@@ -26,15 +26,17 @@ impl Domain {
         }
     }
 
-    /// Map an x coordinate back into [0, width).
+    /// Map an x coordinate back into [0, width) (from within one period of it).
     #[inline(always)]
     pub fn wrap_x(&self, x: f64) -> f64 {
-        if x >= self.width {
-            x - self.width
+        // x - width, x + width or x - 0, as selects.
+        let t = if x >= self.width {
+            self.width
         } else if x < 0.0 {
-            x + self.width
+            -self.width
         } else {
-            x
-        }
+            0.0
+        };
+        x - t
     }
 }

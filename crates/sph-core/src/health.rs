@@ -21,7 +21,30 @@ pub enum Health {
 
 /// The first fluid particle (by index) whose state is non-finite or outside 0 <= y <= gap.
 pub fn check(p: &Particles, gap: f64) -> Health {
-    for i in 0..p.n_fluid {
+    // A vectorisable scan for any offender first; the search for the first one only then.
+    let nf = p.n_fluid;
+    let ok = |x: f64, y: f64, vx: f64, vy: f64, r: f64| {
+        (x - x) == 0.0
+            && (vx - vx) == 0.0
+            && (vy - vy) == 0.0
+            && (r - r) == 0.0
+            && y >= 0.0
+            && y <= gap
+    };
+    let all_ok = crate::simd::wide(|| {
+        p.x[..nf]
+            .iter()
+            .zip(&p.y[..nf])
+            .zip(p.vx[..nf].iter().zip(&p.vy[..nf]))
+            .zip(&p.rho[..nf])
+            .fold(true, |a, (((&x, &y), (&vx, &vy)), &r)| {
+                a & ok(x, y, vx, vy, r)
+            })
+    });
+    if all_ok {
+        return Health::Ok;
+    }
+    for i in 0..nf {
         let (x, y) = (p.x[i], p.y[i]);
         if !(x.is_finite()
             && y.is_finite()

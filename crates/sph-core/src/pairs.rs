@@ -14,8 +14,9 @@
 use crate::domain::Domain;
 use crate::kernel::Kernel;
 use crate::neighbours::NeighbourList;
+use crate::neighbours::NO_MIRROR;
 use crate::particles::Particles;
-use crate::simd::{dispatch, Lanes};
+use crate::simd::{dispatch, Lane, Lanes, Real};
 use rayon::prelude::*;
 
 /// Kernel data per neighbour-list entry (structure of arrays), padding included.
@@ -112,7 +113,9 @@ impl Pairs {
     }
 }
 
-/// The entries of rows o.rows into o.
+/// The entries of rows o.rows into o. A chunk of four entries whose mirrors (j, i) all lie in
+/// earlier rows of this task takes their values (dx and dy negated: the same bits as computing
+/// them); the others are computed, the kernel on four lanes.
 #[inline(always)]
 fn rows<L: Lanes, K: Kernel>(
     nl: &NeighbourList,
@@ -132,56 +135,76 @@ fn rows<L: Lanes, K: Kernel>(
     assert!(
         o.dx.len() == nl.offsets()[o.rows.end] as usize - base
             && [o.dy.len(), o.w.len(), o.f.len()] == [o.dx.len(); 3]
+            && nl.mirror().len() == nl.n_slots()
     );
-    let js = nl.j();
+    let (js, mirror) = (nl.j(), nl.mirror());
+    let inv_u = Lane::<L>(L::splat(uniform_inv_h.unwrap_or(0.0)));
     for i in o.rows.clone() {
         let pi = pos[i];
         let (xi, yi, hi) = (L::splat(pi[0]), L::splat(pi[1]), L::splat(pi[2]));
-        for e in nl.row_padded(i).step_by(4) {
+        let r = nl.row_padded(i);
+        let pad_start = nl.row(i).end;
+        for e in r.clone().step_by(4) {
             let c = e - base;
-            let j = [
-                js[e] as usize,
-                js[e + 1] as usize,
-                js[e + 2] as usize,
-                js[e + 3] as usize,
-            ];
-            // SAFETY: j < pos.len() (the list's indices are below the particle count it was
-            // built for, checked in `Pairs::update`); c + 4 <= o.dx.len() (rows are padded to
-            // multiples of four and the slices cover o.rows, asserted above).
+            // SAFETY: e + 4 <= r.end (rows are padded to multiples of four); j < pos.len()
+            // (the list's indices are below the particle count it was built for, checked in
+            // `Pairs::update`); c + 4 <= o.dx.len() (the slices cover o.rows, asserted above);
+            // a mirror m >= base is an earlier slot of this task's slices.
             unsafe {
+                let mp = mirror.as_ptr().add(e);
+                let m = [*mp, *mp.add(1), *mp.add(2), *mp.add(3)];
+                if m.iter().all(|&m| m != NO_MIRROR && m as usize >= base) {
+                    let mc = m.map(|m| m as usize - base);
+                    let g = |a: &[f64]| L::gather(a.as_ptr(), mc);
+                    L::store(o.dx.as_mut_ptr().add(c), L::sub(zero, g(o.dx)));
+                    L::store(o.dy.as_mut_ptr().add(c), L::sub(zero, g(o.dy)));
+                    L::store(o.w.as_mut_ptr().add(c), g(o.w));
+                    L::store(o.f.as_mut_ptr().add(c), g(o.f));
+                    continue;
+                }
+                let jp = js.as_ptr().add(e);
+                let j = [
+                    *jp as usize,
+                    *jp.add(1) as usize,
+                    *jp.add(2) as usize,
+                    *jp.add(3) as usize,
+                ];
                 let [xj, yj, hj, _] = L::transpose4(j.map(|j| pos.as_ptr().add(j) as *const f64));
                 let d = L::sub(xi, xj);
                 // Minimum image, to the bit the value of Domain::wrap_dx: d - width, d + width
                 // or d - 0.
                 let t = L::select_gt(d, half, width, L::select_gt(neg_half, d, neg_width, zero));
-                let pad = |l: usize| if j[l] == i { PADDING_DX } else { 0.0 };
-                let dx = L::add(
-                    L::sub(d, t),
-                    L::from_array([pad(0), pad(1), pad(2), pad(3)]),
-                );
-                L::store(o.dx.as_mut_ptr().add(c), dx);
-                L::store(o.dy.as_mut_ptr().add(c), L::sub(yi, yj));
-                // 1/h_ij, in `w` until the kernel below.
+                let mut dx = L::sub(d, t);
+                if e + 4 > pad_start {
+                    // Padding entries (i, i) lie beyond every kernel's support: W = f = 0.
+                    let mut a = L::to_array(dx);
+                    for (l, v) in a.iter_mut().enumerate() {
+                        if e + l >= pad_start {
+                            *v = PADDING_DX;
+                        }
+                    }
+                    dx = L::from_array(a);
+                }
+                let dy = L::sub(yi, yj);
                 let inv = match uniform_inv_h {
-                    Some(v) => L::splat(v),
+                    Some(_) => inv_u,
                     None => {
                         let s = L::to_array(L::add(hi, hj));
-                        L::from_array([2.0 / s[0], 2.0 / s[1], 2.0 / s[2], 2.0 / s[3]])
+                        Lane(L::from_array([
+                            2.0 / s[0],
+                            2.0 / s[1],
+                            2.0 / s[2],
+                            2.0 / s[3],
+                        ]))
                     }
                 };
-                L::store(o.w.as_mut_ptr().add(c), inv);
+                let r2 = L::add(L::mul(dx, dx), L::mul(dy, dy));
+                let (w, f) = k.pair_r(Lane::<L>(r2).sqrt(), inv);
+                L::store(o.dx.as_mut_ptr().add(c), dx);
+                L::store(o.dy.as_mut_ptr().add(c), dy);
+                L::store(o.w.as_mut_ptr().add(c), w.0);
+                L::store(o.f.as_mut_ptr().add(c), f.0);
             }
         }
-    }
-    // The kernel: contiguous, branch-free arithmetic, which the compiler vectorises.
-    for (((dx, dy), w), f) in
-        o.dx.iter()
-            .zip(o.dy.iter())
-            .zip(o.w.iter_mut())
-            .zip(o.f.iter_mut())
-    {
-        let (wk, fk) = k.pair((dx * dx + dy * dy).sqrt(), *w);
-        *w = wk;
-        *f = fk;
     }
 }

@@ -21,7 +21,7 @@ use crate::pairs::Pairs;
 use crate::particles::Particles;
 use crate::physics::eos::Eos;
 use crate::physics::stress::{newtonian, Stress, VelocityGradient};
-use crate::simd::{dispatch, Lanes};
+use crate::simd::{self, dispatch, Lanes};
 use crate::wall::{StressFields, WallModel, WallPrep};
 use rayon::prelude::*;
 
@@ -220,10 +220,13 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
         if params.summation {
             density_summation::<C>(p, nl, pairs, w0, &params, bufs);
         }
-        // Stage 2: volumes and the fluid's pressure.
-        for i in 0..nf {
-            bufs.pres[i] = params.eos.pressure(p.rho[i], params.c2, params.rho0);
-        }
+        // Stage 2: the fluid's pressure.
+        let (eos, c2, rho0) = (params.eos, params.c2, params.rho0);
+        simd::wide(|| {
+            for (pr, &r) in bufs.pres[..nf].iter_mut().zip(&p.rho[..nf]) {
+                *pr = eos.pressure(r, c2, rho0);
+            }
+        });
         if let Some(f) = imposed.pressure {
             for i in 0..nf {
                 bufs.pres[i] = f(p.x[i], p.y[i]);
@@ -241,35 +244,41 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
             self.wall.prepare(&mut prep);
         }
         p.rho[nf..].copy_from_slice(&bufs.wall_rho);
-        for (v, (m, r)) in bufs.vol.iter_mut().zip(p.mass.iter().zip(&p.rho)) {
-            *v = m / r;
-        }
-        for (i, k) in bufs.pack1.iter_mut().enumerate() {
-            *k = [p.vx[i], p.vy[i], bufs.vol[i], p.mass[i]];
-        }
+        simd::wide(|| {
+            let it = bufs.vol.iter_mut().zip(bufs.pack1.iter_mut());
+            let src = p.mass.iter().zip(&p.rho).zip(p.vx.iter().zip(&p.vy));
+            for ((v, k), ((&m, &r), (&vx, &vy))) in it.zip(src) {
+                *v = m / r;
+                *k = [vx, vy, *v, m];
+            }
+        });
         // Stage 4: pass 1.
         pass1::<C, W>(&self.wall, p, nl, pairs, w0, &params, bufs, &mut self.ops);
-        // Stage 5: stress of every row.
+        // Stage 5: stress of every row (eq. 12-13), and what pass 2 reads of it.
         let n_rows = nl.n_rows();
+        let mu = params.mu;
         for i in 0..n_rows {
-            let s = newtonian(&bufs.grad[i], bufs.pres[i], params.mu);
-            bufs.stress[i] = s;
+            bufs.stress[i] = newtonian(&bufs.grad[i], bufs.pres[i], mu);
         }
         if let Some(f) = imposed.stress {
             for i in 0..nf {
                 bufs.stress[i] = f(p.x[i], p.y[i]);
             }
         }
-        for i in 0..n_rows {
-            let r = p.rho[i];
-            bufs.s_rho2[i] = bufs.stress[i].scaled(1.0 / (r * r));
-            let (s, a) = if C::SPH_FORMS {
-                (bufs.s_rho2[i], p.mass[i])
-            } else {
-                (bufs.stress[i], bufs.vol[i])
-            };
-            bufs.pack2[i] = [s.xx, s.xy, s.yy, a];
-        }
+        simd::wide(|| {
+            let it = bufs.s_rho2[..n_rows]
+                .iter_mut()
+                .zip(bufs.pack2[..n_rows].iter_mut());
+            let src = bufs.stress[..n_rows]
+                .iter()
+                .zip(p.rho[..n_rows].iter().zip(&p.mass[..n_rows]))
+                .zip(&bufs.vol[..n_rows]);
+            for ((s2, k), ((s, (&r, &m)), &v)) in it.zip(src) {
+                *s2 = s.scaled(1.0 / (r * r));
+                let (t, a) = if C::SPH_FORMS { (*s2, m) } else { (*s, v) };
+                *k = [t.xx, t.xy, t.yy, a];
+            }
+        });
         // Stage 6: pass 2.
         pass2::<C, W>(&self.wall, p, nl, pairs, &params, bufs, &self.ops);
     }

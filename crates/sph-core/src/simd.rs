@@ -35,6 +35,8 @@ pub trait Lanes: Copy + 'static {
     unsafe fn transpose4(p: [*const f64; 4]) -> [Self::V; 4];
     /// Lane-wise: x where a > b, else y (false where either is NaN).
     fn select_gt(a: Self::V, b: Self::V, x: Self::V, y: Self::V) -> Self::V;
+    fn div(a: Self::V, b: Self::V) -> Self::V;
+    fn sqrt(a: Self::V) -> Self::V;
     /// Store the lanes at p[0..4].
     ///
     /// # Safety
@@ -119,6 +121,14 @@ impl Lanes for Portable {
     unsafe fn store(p: *mut f64, a: [f64; 4]) {
         unsafe { std::ptr::write_unaligned(p as *mut [f64; 4], a) }
     }
+    #[inline(always)]
+    fn div(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+        [a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]]
+    }
+    #[inline(always)]
+    fn sqrt(a: [f64; 4]) -> [f64; 4] {
+        a.map(f64::sqrt)
+    }
 }
 
 /// AVX2 intrinsics. Its functions may only run on a CPU with AVX2: [`dispatch`] uses it only
@@ -196,6 +206,124 @@ mod avx2 {
         unsafe fn store(p: *mut f64, a: __m256d) {
             unsafe { _mm256_storeu_pd(p, a) }
         }
+        #[inline(always)]
+        fn div(a: __m256d, b: __m256d) -> __m256d {
+            unsafe { _mm256_div_pd(a, b) }
+        }
+        #[inline(always)]
+        fn sqrt(a: __m256d) -> __m256d {
+            unsafe { _mm256_sqrt_pd(a) }
+        }
+    }
+}
+
+/// Real arithmetic on one value (f64) or on four lanes ([`Lane`]), so that a formula such as a
+/// kernel is written once and gives the same bits either way: IEEE operations, and selects in
+/// place of branches.
+pub trait Real:
+    Copy
+    + std::ops::Add<Output = Self>
+    + std::ops::Sub<Output = Self>
+    + std::ops::Mul<Output = Self>
+    + std::ops::Div<Output = Self>
+{
+    fn c(x: f64) -> Self;
+    fn sqrt(self) -> Self;
+    /// self where self > 0, else 0 (0 for NaN).
+    fn max0(self) -> Self;
+    /// x where a < b, else y (y where either is NaN).
+    fn select_lt(a: Self, b: Self, x: Self, y: Self) -> Self;
+    fn exp(self) -> Self;
+}
+
+impl Real for f64 {
+    #[inline(always)]
+    fn c(x: f64) -> f64 {
+        x
+    }
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn max0(self) -> f64 {
+        if self > 0.0 {
+            self
+        } else {
+            0.0
+        }
+    }
+    #[inline(always)]
+    fn select_lt(a: f64, b: f64, x: f64, y: f64) -> f64 {
+        if a < b {
+            x
+        } else {
+            y
+        }
+    }
+    #[inline(always)]
+    fn exp(self) -> f64 {
+        f64::exp(self)
+    }
+}
+
+/// Four lanes of a backend as a [`Real`].
+#[derive(Clone, Copy)]
+pub struct Lane<L: Lanes>(pub L::V);
+
+impl<L: Lanes> std::ops::Add for Lane<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Lane(L::add(self.0, o.0))
+    }
+}
+
+impl<L: Lanes> std::ops::Sub for Lane<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Lane(L::sub(self.0, o.0))
+    }
+}
+
+impl<L: Lanes> std::ops::Mul for Lane<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Lane(L::mul(self.0, o.0))
+    }
+}
+
+impl<L: Lanes> std::ops::Div for Lane<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        Lane(L::div(self.0, o.0))
+    }
+}
+
+impl<L: Lanes> Real for Lane<L> {
+    #[inline(always)]
+    fn c(x: f64) -> Self {
+        Lane(L::splat(x))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Lane(L::sqrt(self.0))
+    }
+    #[inline(always)]
+    fn max0(self) -> Self {
+        let z = L::zero();
+        Lane(L::select_gt(self.0, z, self.0, z))
+    }
+    #[inline(always)]
+    fn select_lt(a: Self, b: Self, x: Self, y: Self) -> Self {
+        Lane(L::select_gt(b.0, a.0, x.0, y.0))
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        Lane(L::from_array(L::to_array(self.0).map(f64::exp)))
     }
 }
 
@@ -246,6 +374,33 @@ impl Isa {
             Isa::Avx2 => "avx2",
             Isa::Portable => "portable",
         }
+    }
+}
+
+/// Run `f` compiled for the widest instruction set the CPU has (the compiler vectorises plain
+/// loops in it accordingly); the same arithmetic in each, so the same bits.
+#[inline(always)]
+pub fn wide<R>(f: impl FnOnce() -> R) -> R {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx512f,avx512vl,avx2")]
+        unsafe fn w512<R, F: FnOnce() -> R>(f: F) -> R {
+            f()
+        }
+        #[target_feature(enable = "avx2")]
+        unsafe fn w2<R, F: FnOnce() -> R>(f: F) -> R {
+            f()
+        }
+        match Isa::detect() {
+            // SAFETY: the CPU has the features (tested in detect).
+            Isa::Avx512 => unsafe { w512(f) },
+            Isa::Avx2 => unsafe { w2(f) },
+            Isa::Portable => f(),
+        }
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        f()
     }
 }
 

@@ -351,12 +351,14 @@ impl System {
         self.rates.evaluate(cx, imposed);
         let nf = self.p.n_fluid;
         let f = self.cfg.scene.body_force;
-        for i in 0..nf {
-            let [dx, dy] = self.bufs.div[i];
-            self.ax[i] = dx + f; // body force F along x, eq. 11
-            self.ay[i] = dy;
-            self.drho[i] = self.bufs.drho[i];
-        }
+        let (ax, ay, div) = (&mut self.ax, &mut self.ay, &self.bufs.div);
+        crate::simd::wide(|| {
+            for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
+                *x = d[0] + f; // body force F along x, eq. 11
+                *y = d[1];
+            }
+        });
+        self.drho.copy_from_slice(&self.bufs.drho[..nf]);
         let ctx = TermCtx {
             p: &self.p,
             domain: &self.domain,
@@ -373,7 +375,10 @@ impl System {
         for t in &self.terms {
             t.add(&ctx, &mut out);
         }
-        self.counters.fallbacks += self.bufs.fell_back[..nf].iter().filter(|&&b| b).count() as u64;
+        if self.rates.scheme().corrects() {
+            let fb = &self.bufs.fell_back[..nf];
+            self.counters.fallbacks += fb.iter().map(|&b| b as u64).sum::<u64>();
+        }
     }
 
     /// Evaluate the rates of the current state as a step would (pair data refreshed first),

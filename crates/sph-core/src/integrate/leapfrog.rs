@@ -22,11 +22,11 @@ pub(crate) struct HalfStep {
     pub rho: Vec<f64>,
 }
 
-/// Kick of one quantity: `half` is q^{n-1/2} (or q^0 on the first step), `whole` becomes the
-/// predicted q^{n+1}.
+/// Kick of one quantity: `half` is q^{n-1/2} (or q^0 on the first step, `FIRST`), `whole`
+/// becomes the predicted q^{n+1}.
 #[inline(always)]
-fn kick(half: &mut f64, whole: &mut f64, rate: f64, dt: f64, first: bool) {
-    if first {
+fn kick<const FIRST: bool>(half: &mut f64, whole: &mut f64, rate: f64, dt: f64) {
+    if FIRST {
         *half = *whole + 0.5 * dt * rate;
     } else {
         *half += dt * rate;
@@ -51,13 +51,50 @@ pub(crate) fn step(
     summed: bool,
     domain: &Domain,
 ) {
-    for i in 0..p.n_fluid {
-        if !summed {
-            kick(&mut half.rho[i], &mut p.rho[i], r.drho[i], dt, first);
+    crate::simd::wide(|| match (first, summed) {
+        (true, false) => update::<true, false>(p, half, r, dt, domain),
+        (true, true) => update::<true, true>(p, half, r, dt, domain),
+        (false, false) => update::<false, false>(p, half, r, dt, domain),
+        (false, true) => update::<false, true>(p, half, r, dt, domain),
+    })
+}
+
+#[inline(always)]
+fn update<const FIRST: bool, const SUMMED: bool>(
+    p: &mut Particles,
+    half: &mut HalfStep,
+    r: &StepRates,
+    dt: f64,
+    domain: &Domain,
+) {
+    let nf = p.n_fluid;
+    if !SUMMED {
+        for ((h, w), &d) in half.rho[..nf]
+            .iter_mut()
+            .zip(&mut p.rho[..nf])
+            .zip(&r.drho[..nf])
+        {
+            kick::<FIRST>(h, w, d, dt);
         }
-        kick(&mut half.vx[i], &mut p.vx[i], r.ax[i], dt, first);
-        kick(&mut half.vy[i], &mut p.vy[i], r.ay[i], dt, first);
-        p.x[i] = domain.wrap_x(p.x[i] + dt * half.vx[i]);
-        p.y[i] += dt * half.vy[i];
+    }
+    for ((h, w), &a) in half.vx[..nf]
+        .iter_mut()
+        .zip(&mut p.vx[..nf])
+        .zip(&r.ax[..nf])
+    {
+        kick::<FIRST>(h, w, a, dt);
+    }
+    for ((h, w), &a) in half.vy[..nf]
+        .iter_mut()
+        .zip(&mut p.vy[..nf])
+        .zip(&r.ay[..nf])
+    {
+        kick::<FIRST>(h, w, a, dt);
+    }
+    for (x, &v) in p.x[..nf].iter_mut().zip(&half.vx[..nf]) {
+        *x = domain.wrap_x(*x + dt * v);
+    }
+    for (y, &v) in p.y[..nf].iter_mut().zip(&half.vy[..nf]) {
+        *y += dt * v;
     }
 }

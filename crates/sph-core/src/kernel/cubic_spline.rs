@@ -4,7 +4,7 @@
 //! W = sigma (1 - 3/2 q^2 + 3/4 q^3) for 0 <= q < 1,
 //! W = sigma / 4 (2 - q)^3          for 1 <= q < 2, and 0 beyond.
 
-use super::Kernel;
+use super::{Kernel, Real};
 use std::f64::consts::PI;
 
 /// The paper's kernel (section 3.3): cubic spline with support 2h.
@@ -45,20 +45,20 @@ impl Kernel for CubicSpline {
     }
 
     #[inline(always)]
-    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
+    fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         let q = r * inv_h;
-        let s = SIGMA_2D * inv_h * inv_h;
-        let t = (2.0 - q).max(0.0);
-        let inner_w = s * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-        let outer_w = s * 0.25 * t * t * t;
+        let s = R::c(SIGMA_2D) * inv_h * inv_h;
+        let t = (R::c(2.0) - q).max0();
+        let inner_w = s * (R::c(1.0) - R::c(1.5) * q * q + R::c(0.75) * q * q * q);
+        let outer_w = s * R::c(0.25) * t * t * t;
         // (1/r) dW/dr: inner piece s / h^2 (-3 + 9/4 q), finite at r = 0; outer piece
         // -3/4 s t^2 / (h r), selected only for q >= 1 (r > 0).
-        let inner_f = s * inv_h * inv_h * (-3.0 + 2.25 * q);
-        let outer_f = -0.75 * s * inv_h * t * t / r;
-        let inner = q < 1.0;
+        let inner_f = s * inv_h * inv_h * (R::c(-3.0) + R::c(2.25) * q);
+        let outer_f = R::c(-0.75) * s * inv_h * t * t / r;
+        let one = R::c(1.0);
         (
-            if inner { inner_w } else { outer_w },
-            if inner { inner_f } else { outer_f },
+            R::select_lt(q, one, inner_w, outer_w),
+            R::select_lt(q, one, inner_f, outer_f),
         )
     }
 }

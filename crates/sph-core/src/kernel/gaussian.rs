@@ -7,7 +7,7 @@
 //! int x dW/dx dA is therefore not -1 but -1 + 9 e^-9 / (1 - e^-9) = -0.99889: the divergence
 //! theorem's boundary term of the jump.
 
-use super::Kernel;
+use super::{Kernel, Real};
 use std::f64::consts::PI;
 
 /// The Gaussian with support 3h.
@@ -40,11 +40,11 @@ impl Kernel for Gaussian {
     }
 
     #[inline(always)]
-    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
+    fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         let q = r * inv_h;
-        let s = SIGMA_2D * inv_h * inv_h;
-        let e = if q < 3.0 { (-q * q).exp() } else { 0.0 };
+        let s = R::c(SIGMA_2D) * inv_h * inv_h;
+        let e = R::select_lt(q, R::c(3.0), (R::c(0.0) - q * q).exp(), R::c(0.0));
         // (1/r) dW/dr = -2 s e / h^2, finite at r = 0.
-        (s * e, -2.0 * s * inv_h * inv_h * e)
+        (s * e, R::c(-2.0) * s * inv_h * inv_h * e)
     }
 }

@@ -20,6 +20,8 @@ pub use quintic_spline::QuinticSpline;
 pub use wendland_c2::WendlandC2;
 pub use wendland_c4::WendlandC4;
 
+pub use crate::simd::Real;
+
 /// A radially symmetric 2-D smoothing kernel.
 pub trait Kernel: Copy + Send + Sync + Default + 'static {
     /// Support radius in units of h: W = 0 for r >= SUPPORT h.
@@ -33,11 +35,16 @@ pub trait Kernel: Copy + Send + Sync + Default + 'static {
     fn w(&self, r: f64, h: f64) -> f64;
     /// dW/dr in 1/m^3.
     fn dw_dr(&self, r: f64, h: f64) -> f64;
-    /// W and (1/r) dW/dr together at distance `r` for 1/h = `inv_h`; the second is finite at
-    /// r = 0, so that grad_i W_ij = (x_i - x_j) (1/r) dW/dr holds for every pair. Branch-free
-    /// (both pieces of a piecewise kernel are evaluated and one is selected), so that the pair
-    /// pass vectorises.
-    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64);
+    /// W and (1/r) dW/dr together at distance `r` for 1/h = `inv_h`, on one value or on four
+    /// lanes; the second is finite at r = 0, so that grad_i W_ij = (x_i - x_j) (1/r) dW/dr
+    /// holds for every pair. Branch-free (both pieces of a piecewise kernel are evaluated and
+    /// one is selected), so that the pair pass runs on lanes with the same bits as on one value.
+    fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R);
+    /// [`Kernel::pair_r`] on one value.
+    #[inline(always)]
+    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
+        self.pair_r(r, inv_h)
+    }
     /// [`Kernel::pair`] from h.
     #[inline(always)]
     fn w_and_grad_factor(&self, r: f64, h: f64) -> (f64, f64) {

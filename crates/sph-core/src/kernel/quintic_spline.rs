@@ -6,7 +6,7 @@
 //! sigma (-120 q + 120 q^3 - 50 q^4), so (1/q) dW/dq = sigma (-120 + 120 q^2 - 50 q^3) is finite
 //! at r = 0.
 
-use super::Kernel;
+use super::{Kernel, Real};
 use std::f64::consts::PI;
 
 /// The quintic spline with support 3h: closer to a Gaussian than the cubic spline, and the
@@ -17,13 +17,13 @@ pub struct QuinticSpline;
 const SIGMA_2D: f64 = 7.0 / (478.0 * PI);
 
 #[inline(always)]
-fn p5(t: f64) -> f64 {
+fn p5<R: Real>(t: R) -> R {
     let t2 = t * t;
     t2 * t2 * t
 }
 
 #[inline(always)]
-fn p4(t: f64) -> f64 {
+fn p4<R: Real>(t: R) -> R {
     let t2 = t * t;
     t2 * t2
 }
@@ -52,15 +52,20 @@ impl Kernel for QuinticSpline {
     }
 
     #[inline(always)]
-    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
+    fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         let q = r * inv_h;
-        let (t3, t2, t1) = ((3.0 - q).max(0.0), (2.0 - q).max(0.0), (1.0 - q).max(0.0));
-        let s = SIGMA_2D * inv_h * inv_h;
-        let w = s * (p5(t3) - 6.0 * p5(t2) + 15.0 * p5(t1));
+        let (t3, t2, t1) = (
+            (R::c(3.0) - q).max0(),
+            (R::c(2.0) - q).max0(),
+            (R::c(1.0) - q).max0(),
+        );
+        let s = R::c(SIGMA_2D) * inv_h * inv_h;
+        let w = s * (p5(t3) - R::c(6.0) * p5(t2) + R::c(15.0) * p5(t1));
         // (1/r) dW/dr = (1 / (h^2 q)) dW/dq: the polynomial form on q < 1 (finite at r = 0),
         // the general form divided by q beyond (q >= 1, no division by zero there).
-        let inner_f = s * inv_h * inv_h * (-120.0 + 120.0 * q * q - 50.0 * q * q * q);
-        let outer_f = -5.0 * s * inv_h * (p4(t3) - 6.0 * p4(t2)) / r;
-        (w, if q < 1.0 { inner_f } else { outer_f })
+        let inner_f =
+            s * inv_h * inv_h * (R::c(-120.0) + R::c(120.0) * q * q - R::c(50.0) * q * q * q);
+        let outer_f = R::c(-5.0) * s * inv_h * (p4(t3) - R::c(6.0) * p4(t2)) / r;
+        (w, R::select_lt(q, R::c(1.0), inner_f, outer_f))
     }
 }

@@ -3,7 +3,7 @@
 //! With q = r/h and sigma = 7 / (4 pi h^2):
 //! W = sigma (1 - q/2)^4 (1 + 2 q) for 0 <= q < 2, and 0 beyond.
 
-use super::Kernel;
+use super::{Kernel, Real};
 use std::f64::consts::PI;
 
 /// Wendland C2 with support 2h: positive Fourier transform, no pairing instability.
@@ -37,15 +37,15 @@ impl Kernel for WendlandC2 {
     }
 
     #[inline(always)]
-    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
+    fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         // t = 0 beyond the support, so both values vanish there without a branch.
         let q = r * inv_h;
-        let t = (1.0 - 0.5 * q).max(0.0);
-        let s = SIGMA_2D * inv_h * inv_h;
+        let t = (R::c(1.0) - R::c(0.5) * q).max0();
+        let s = R::c(SIGMA_2D) * inv_h * inv_h;
         let t3 = t * t * t;
         (
-            s * t3 * t * (1.0 + 2.0 * q),
-            s * inv_h * inv_h * (-5.0 * t3),
+            s * t3 * t * (R::c(1.0) + R::c(2.0) * q),
+            s * inv_h * inv_h * (R::c(-5.0) * t3),
         )
     }
 }

@@ -5,7 +5,7 @@
 //! W = sigma (1 - u)^6 (1 + 6 u + 35/3 u^2) for 0 <= u < 1, and 0 beyond;
 //! dW/du = -sigma 56/3 u (1 + 5 u) (1 - u)^5.
 
-use super::Kernel;
+use super::{Kernel, Real};
 use std::f64::consts::PI;
 
 /// Wendland C4 with support 2h: smoother than C2, wider in effect (Dehnen & Aly 2012 advise it
@@ -42,16 +42,16 @@ impl Kernel for WendlandC4 {
     }
 
     #[inline(always)]
-    fn pair(&self, r: f64, inv_h: f64) -> (f64, f64) {
-        let u = 0.5 * r * inv_h;
-        let t = (1.0 - u).max(0.0);
+    fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
+        let u = R::c(0.5) * r * inv_h;
+        let t = (R::c(1.0) - u).max0();
         let t2 = t * t;
         let t5 = t2 * t2 * t;
-        let s = SIGMA_2D * inv_h * inv_h;
+        let s = R::c(SIGMA_2D) * inv_h * inv_h;
         // (1/r) dW/dr = (1 / (2h r)) dW/du, and u / r = 1 / (2h): -s 14/3 (1 + 5u) t^5 / h^2.
         (
-            s * t5 * t * (1.0 + 6.0 * u + 35.0 / 3.0 * u * u),
-            -s * inv_h * inv_h * (14.0 / 3.0) * (1.0 + 5.0 * u) * t5,
+            s * t5 * t * (R::c(1.0) + R::c(6.0) * u + R::c(35.0 / 3.0) * u * u),
+            R::c(0.0) - s * inv_h * inv_h * R::c(14.0 / 3.0) * (R::c(1.0) + R::c(5.0) * u) * t5,
         )
     }
 }

@@ -24,6 +24,9 @@ use crate::particles::Particles;
 /// Entries per chunk of the passes: every row's length is a multiple of it.
 pub const LANES: usize = 4;
 
+/// Marker of an entry without an earlier mirror.
+pub const NO_MIRROR: u32 = u32::MAX;
+
 /// CSR neighbour list. Its arrays are read through accessors: the list is only ever made by
 /// [`build_cell_list`] or [`brute_force`], so every index in it is a particle of the set it was
 /// built for (`n_particles`), which the pair pass relies on.
@@ -43,6 +46,11 @@ pub struct NeighbourList {
     pub(crate) pad_start: Vec<u32>,
     /// Real (not padding) entries in all.
     pub(crate) n_real: usize,
+    /// For an entry (i, j) with j < i and j a row: the slot of (j, i) in row j, an earlier
+    /// row; [`NO_MIRROR`] otherwise (j > i, j not a row, or padding).
+    pub(crate) mirror: Vec<u32>,
+    /// The fluid rows that list a wall particle.
+    pub(crate) wall_rows: Vec<u32>,
     /// Skin (m) the list was built with.
     pub(crate) skin: f64,
     /// Kernel support in units of h.
@@ -66,6 +74,16 @@ impl NeighbourList {
     /// Row offsets: row i holds entries offsets[i]..offsets[i + 1].
     pub fn offsets(&self) -> &[u32] {
         &self.offsets
+    }
+
+    /// The fluid rows that list at least one wall particle.
+    pub fn wall_rows(&self) -> &[u32] {
+        &self.wall_rows
+    }
+
+    /// Per slot: the slot of the same pair in an earlier row, or [`NO_MIRROR`].
+    pub fn mirror(&self) -> &[u32] {
+        &self.mirror
     }
 
     /// The row of every entry.
@@ -146,13 +164,20 @@ impl NeighbourList {
             return true;
         }
         let lim2 = 0.25 * self.skin * self.skin;
-        // Only fluid particles move.
-        (0..p.n_fluid).any(|i| {
-            let dx = domain.wrap_dx(p.x[i] - self.x0[i]);
-            let dy = p.y[i] - self.y0[i];
-            let d2 = dx * dx + dy * dy;
-            d2.is_nan() || d2 > lim2 // NaN counts as moved
-        })
+        // Only fluid particles move. No early exit, so that the loop vectorises; a NaN
+        // counts as moved.
+        let nf = p.n_fluid;
+        let moved = p.x[..nf]
+            .iter()
+            .zip(&p.y[..nf])
+            .zip(self.x0[..nf].iter().zip(&self.y0[..nf]))
+            .fold(false, |m, ((&x, &y), (&x0, &y0))| {
+                let dx = domain.wrap_dx(x - x0);
+                let dy = y - y0;
+                let d2 = dx * dx + dy * dy;
+                m | !(d2 <= lim2)
+            });
+        moved
     }
 
     /// Pad the rows, record where each row's wall neighbours and padding start, the row of each
@@ -179,6 +204,26 @@ impl NeighbourList {
                 .extend(std::iter::repeat_n(i as u32, padded - row.len()));
             self.offsets.push(self.j.len() as u32);
             self.row_of.extend(std::iter::repeat_n(i as u32, padded));
+        }
+        self.wall_rows.clear();
+        self.wall_rows.extend(
+            (0..n_rows.min(p.n_fluid))
+                .filter(|&i| self.wall_start[i] < self.pad_start[i])
+                .map(|i| i as u32),
+        );
+        self.mirror.clear();
+        self.mirror.resize(self.j.len(), NO_MIRROR);
+        for i in 0..n_rows {
+            for e in self.row(i) {
+                let j = self.j[e] as usize;
+                if j < i {
+                    let r = self.row(j);
+                    let pos = self.j[r.clone()]
+                        .binary_search(&(i as u32))
+                        .expect("neighbour relation must be symmetric among rows");
+                    self.mirror[e] = (r.start + pos) as u32;
+                }
+            }
         }
         self.x0.clone_from(&p.x);
         self.y0.clone_from(&p.y);

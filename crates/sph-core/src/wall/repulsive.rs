@@ -183,7 +183,8 @@ impl RateTerm for RepulsiveForce {
     fn add(&self, ctx: &TermCtx, out: &mut TermRates) {
         let (nl, pairs) = (ctx.nl, ctx.pairs);
         let rep = &self.repulsion;
-        for i in 0..ctx.p.n_fluid {
+        for &i in nl.wall_rows() {
+            let i = i as usize;
             let (_, walls) = nl.row_split(i);
             let (mut ax, mut ay) = (0.0, 0.0);
             for e in walls {
