@@ -13,10 +13,9 @@
 
 use crate::domain::Domain;
 use crate::kernel::Kernel;
-use crate::neighbours::NeighbourList;
-use crate::neighbours::NO_MIRROR;
+use crate::neighbours::{NeighbourList, LANES};
 use crate::particles::Particles;
-use crate::simd::{dispatch, Lane, Lanes, Real};
+use crate::simd::{dispatched, Lane, Lanes, Real};
 use rayon::prelude::*;
 
 /// Kernel data per neighbour-list entry (structure of arrays), padding included.
@@ -36,12 +35,12 @@ pub struct Pairs {
 /// enough that its square is finite.
 pub const PADDING_DX: f64 = 1e30;
 
-/// Rows per parallel task.
-const ROWS_PER_TASK: usize = 1024;
+/// Groups of rows per parallel task.
+const GROUPS_PER_TASK: usize = 256;
 
-/// One task's rows and their slice of the outputs.
+/// One task's groups and their slice of the outputs.
 struct Out<'a> {
-    rows: std::ops::Range<usize>,
+    groups: std::ops::Range<usize>,
     dx: &'a mut [f64],
     dy: &'a mut [f64],
     w: &'a mut [f64],
@@ -70,41 +69,40 @@ impl Pairs {
         self.pos
             .extend((0..p.len()).map(|i| [p.x[i], p.y[i], p.h[i], 0.0]));
         let uniform = p.uniform_inv_h();
-        let (pos, offs) = (&self.pos[..], nl.offsets());
-        let n_rows = nl.n_rows();
-        let tasks = if parallel {
-            n_rows.div_ceil(ROWS_PER_TASK)
+        let pos = &self.pos[..];
+        let n_groups = nl.n_groups();
+        let per = if parallel {
+            GROUPS_PER_TASK
         } else {
-            1
+            n_groups.max(1)
         };
-        let per = n_rows.div_ceil(tasks.max(1)).max(1);
-        // Split the outputs at row boundaries, one piece per task.
-        let mut outs = Vec::with_capacity(tasks);
+        // Split the outputs at group boundaries, one piece per task.
+        let mut outs = Vec::with_capacity(n_groups.div_ceil(per));
         let (mut dx, mut dy, mut w, mut f) = (
             &mut self.dx[..],
             &mut self.dy[..],
             &mut self.w[..],
             &mut self.f[..],
         );
-        let mut r = 0;
-        while r < n_rows {
-            let end = (r + per).min(n_rows);
-            let len = (offs[end] - offs[r]) as usize;
+        let mut g = 0;
+        while g < n_groups {
+            let end = (g + per).min(n_groups);
+            let len = nl.group(end - 1).0 + LANES * nl.group(end - 1).1 - nl.group(g).0;
             let (a, b) = std::mem::take(&mut dx).split_at_mut(len);
             let (c, d) = std::mem::take(&mut dy).split_at_mut(len);
-            let (e, g) = std::mem::take(&mut w).split_at_mut(len);
+            let (e, q) = std::mem::take(&mut w).split_at_mut(len);
             let (h, k) = std::mem::take(&mut f).split_at_mut(len);
             outs.push(Out {
-                rows: r..end,
+                groups: g..end,
                 dx: a,
                 dy: c,
                 w: e,
                 f: h,
             });
-            (dx, dy, w, f) = (b, d, g, k);
-            r = end;
+            (dx, dy, w, f) = (b, d, q, k);
+            g = end;
         }
-        let run = |o: Out| dispatch!(rows::<K>(nl, pos, domain, uniform, o));
+        let run = |o: Out| groups_any::<K>(nl, pos, domain, uniform, o);
         if parallel {
             outs.into_par_iter().for_each(run);
         } else {
@@ -113,93 +111,221 @@ impl Pairs {
     }
 }
 
-/// The entries of rows o.rows into o. A chunk of four entries whose mirrors (j, i) all lie in
-/// earlier rows of this task takes their values (dx and dy negated: the same bits as computing
-/// them); the others are computed, the kernel on four lanes.
+dispatched! {
+    fn groups_any<K: Kernel>(
+        nl: &NeighbourList,
+        pos: &[[f64; 4]],
+        domain: &Domain,
+        uniform_inv_h: Option<f64>,
+        o: Out,
+    ) => groups
+}
+
+/// The entries of groups o.groups into o, a lane per row. A chunk (the k-th entries of a
+/// group's rows) whose mirrors (j, i) all lie in this task takes their values (dx and dy
+/// negated: the same bits as computing them); those mirrors are upper entries (i > j), whose
+/// chunks are computed. So the computed chunks go first, two at a time (two independent
+/// chains of square root, kernel and division in flight), then the copies.
 #[inline(always)]
-fn rows<L: Lanes, K: Kernel>(
+fn groups<L: Lanes, K: Kernel>(
     nl: &NeighbourList,
     pos: &[[f64; 4]],
     domain: &Domain,
     uniform_inv_h: Option<f64>,
-    o: Out,
+    mut o: Out,
 ) {
-    let k = K::default();
-    let (width, half) = (L::splat(domain.width), L::splat(0.5 * domain.width));
-    let (zero, neg_width, neg_half) = (
-        L::zero(),
-        L::splat(-domain.width),
-        L::splat(-0.5 * domain.width),
-    );
-    let base = nl.offsets()[o.rows.start] as usize;
+    let base = nl.group(o.groups.start).0;
+    let end = base + o.dx.len();
     assert!(
-        o.dx.len() == nl.offsets()[o.rows.end] as usize - base
-            && [o.dy.len(), o.w.len(), o.f.len()] == [o.dx.len(); 3]
+        [o.dy.len(), o.w.len(), o.f.len()] == [o.dx.len(); 3]
+            && end <= nl.n_slots()
             && nl.mirror().len() == nl.n_slots()
+            && pos.len() == nl.n_particles()
     );
-    let (js, mirror) = (nl.j(), nl.mirror());
-    let inv_u = Lane::<L>(L::splat(uniform_inv_h.unwrap_or(0.0)));
-    for i in o.rows.clone() {
-        let pi = pos[i];
-        let (xi, yi, hi) = (L::splat(pi[0]), L::splat(pi[1]), L::splat(pi[2]));
-        let r = nl.row_padded(i);
-        let pad_start = nl.row(i).end;
-        for e in r.clone().step_by(4) {
-            let c = e - base;
-            // SAFETY: e + 4 <= r.end (rows are padded to multiples of four); j < pos.len()
-            // (the list's indices are below the particle count it was built for, checked in
-            // `Pairs::update`); c + 4 <= o.dx.len() (the slices cover o.rows, asserted above);
-            // a mirror m >= base is an earlier slot of this task's slices.
+    let mirror = nl.mirror();
+    // SAFETY (both closures): e is a chunk of a group of this task, so e + 4 <= end <=
+    // mirror.len().
+    let mirrors = |e: usize| unsafe {
+        let mp = mirror.as_ptr().add(e);
+        [*mp, *mp.add(1), *mp.add(2), *mp.add(3)]
+    };
+    let copied = |e: usize| {
+        mirrors(e)
+            .iter()
+            .all(|&m| (m as usize) >= base && (m as usize) < end)
+    };
+    let ctx = Computing::<L, K>::new(nl, pos, domain, uniform_inv_h);
+    let mut pending: Option<Pending<L>> = None;
+    for g in o.groups.clone() {
+        let (gs, glen) = nl.group(g);
+        let rows = nl.group_rows(g);
+        let r = [0, 1, 2, 3].map(|l| (rows.start + l).min(rows.end - 1));
+        // SAFETY: r[l] < n_rows <= pos.len() (checked above).
+        let [xi, yi, hi, _] =
+            unsafe { L::transpose4(r.map(|i| pos.as_ptr().add(i) as *const f64)) };
+        let lens = [0, 1, 2, 3].map(|l| {
+            if rows.start + l < rows.end {
+                nl.row_len(rows.start + l).0
+            } else {
+                0
+            }
+        });
+        for k in 0..glen {
+            let e = gs + LANES * k;
+            if copied(e) {
+                continue;
+            }
+            let this = Pending {
+                xi,
+                yi,
+                hi,
+                lens,
+                k,
+                e,
+            };
+            match pending.take() {
+                None => pending = Some(this),
+                // SAFETY: both chunks lie in this task's slots (see `Computing::two`).
+                Some(a) => unsafe { ctx.two(&a, &this, base, &mut o) },
+            }
+        }
+    }
+    if let Some(a) = pending {
+        // SAFETY: as above.
+        unsafe { ctx.two(&a, &a, base, &mut o) };
+    }
+    for e in (base..end).step_by(LANES) {
+        if copied(e) {
+            let mc = mirrors(e).map(|m| m as usize - base);
+            let zero = L::zero();
+            // SAFETY: the mirrors lie in base..end (checked by `copied`), the chunk too.
             unsafe {
-                let mp = mirror.as_ptr().add(e);
-                let m = [*mp, *mp.add(1), *mp.add(2), *mp.add(3)];
-                if m.iter().all(|&m| m != NO_MIRROR && m as usize >= base) {
-                    let mc = m.map(|m| m as usize - base);
-                    let g = |a: &[f64]| L::gather(a.as_ptr(), mc);
-                    L::store(o.dx.as_mut_ptr().add(c), L::sub(zero, g(o.dx)));
-                    L::store(o.dy.as_mut_ptr().add(c), L::sub(zero, g(o.dy)));
-                    L::store(o.w.as_mut_ptr().add(c), g(o.w));
-                    L::store(o.f.as_mut_ptr().add(c), g(o.f));
-                    continue;
-                }
-                let jp = js.as_ptr().add(e);
-                let j = [
-                    *jp as usize,
-                    *jp.add(1) as usize,
-                    *jp.add(2) as usize,
-                    *jp.add(3) as usize,
-                ];
-                let [xj, yj, hj, _] = L::transpose4(j.map(|j| pos.as_ptr().add(j) as *const f64));
-                let d = L::sub(xi, xj);
-                // Minimum image, to the bit the value of Domain::wrap_dx: d - width, d + width
-                // or d - 0.
-                let t = L::select_gt(d, half, width, L::select_gt(neg_half, d, neg_width, zero));
-                let mut dx = L::sub(d, t);
-                if e + 4 > pad_start {
-                    // Padding entries (i, i) lie beyond every kernel's support: W = f = 0.
-                    let mut a = L::to_array(dx);
-                    for (l, v) in a.iter_mut().enumerate() {
-                        if e + l >= pad_start {
-                            *v = PADDING_DX;
-                        }
+                let g4 = |a: &[f64]| L::gather(a.as_ptr(), mc);
+                let c = e - base;
+                L::store(o.dx.as_mut_ptr().add(c), L::sub(zero, g4(o.dx)));
+                L::store(o.dy.as_mut_ptr().add(c), L::sub(zero, g4(o.dy)));
+                L::store(o.w.as_mut_ptr().add(c), g4(o.w));
+                L::store(o.f.as_mut_ptr().add(c), g4(o.f));
+            }
+        }
+    }
+}
+
+/// A chunk waiting to be computed: its rows' positions and lengths, its index k in the
+/// group and its first slot e.
+struct Pending<L: Lanes> {
+    xi: L::V,
+    yi: L::V,
+    hi: L::V,
+    lens: [usize; 4],
+    k: usize,
+    e: usize,
+}
+
+/// What computing a chunk needs.
+struct Computing<'a, L: Lanes, K: Kernel> {
+    nl: &'a NeighbourList,
+    pos: &'a [[f64; 4]],
+    uniform_inv_h: Option<f64>,
+    width: L::V,
+    half: L::V,
+    neg_width: L::V,
+    neg_half: L::V,
+    k: K,
+}
+
+impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
+    #[inline(always)]
+    fn new(
+        nl: &'a NeighbourList,
+        pos: &'a [[f64; 4]],
+        domain: &Domain,
+        uniform_inv_h: Option<f64>,
+    ) -> Self {
+        Computing {
+            nl,
+            pos,
+            uniform_inv_h,
+            width: L::splat(domain.width),
+            half: L::splat(0.5 * domain.width),
+            neg_width: L::splat(-domain.width),
+            neg_half: L::splat(-0.5 * domain.width),
+            k: K::default(),
+        }
+    }
+
+    /// The separation and 1/h_ij of a chunk, padding lanes beyond every support.
+    ///
+    /// # Safety
+    /// c.e is chunk c.k of a group of the list.
+    #[inline(always)]
+    unsafe fn geometry(&self, c: &Pending<L>) -> (L::V, L::V, Lane<L>) {
+        let (nl, pos) = (self.nl, self.pos);
+        // SAFETY: the list's indices are below pos.len() (checked in `groups`).
+        unsafe {
+            let jp = nl.j().as_ptr().add(c.e);
+            let j = [
+                *jp as usize,
+                *jp.add(1) as usize,
+                *jp.add(2) as usize,
+                *jp.add(3) as usize,
+            ];
+            let [xj, yj, hj, _] = L::transpose4(j.map(|j| pos.as_ptr().add(j) as *const f64));
+            let d = L::sub(c.xi, xj);
+            // Minimum image, to the bit the value of Domain::wrap_dx: d - width, d + width or
+            // d - 0.
+            let zero = L::zero();
+            let t = L::select_gt(
+                d,
+                self.half,
+                self.width,
+                L::select_gt(self.neg_half, d, self.neg_width, zero),
+            );
+            let mut dx = L::sub(d, t);
+            if c.lens.iter().any(|&n| c.k >= n) {
+                // Padding entries lie beyond every kernel's support: W = f = 0.
+                let mut a = L::to_array(dx);
+                for (v, &n) in a.iter_mut().zip(&c.lens) {
+                    if c.k >= n {
+                        *v = PADDING_DX;
                     }
-                    dx = L::from_array(a);
                 }
-                let dy = L::sub(yi, yj);
-                let inv = match uniform_inv_h {
-                    Some(_) => inv_u,
-                    None => {
-                        let s = L::to_array(L::add(hi, hj));
-                        Lane(L::from_array([
-                            2.0 / s[0],
-                            2.0 / s[1],
-                            2.0 / s[2],
-                            2.0 / s[3],
-                        ]))
-                    }
-                };
-                let r2 = L::add(L::mul(dx, dx), L::mul(dy, dy));
-                let (w, f) = k.pair_r(Lane::<L>(r2).sqrt(), inv);
+                dx = L::from_array(a);
+            }
+            let inv = match self.uniform_inv_h {
+                Some(v) => Lane(L::splat(v)),
+                None => {
+                    let s = L::to_array(L::add(c.hi, hj));
+                    Lane(L::from_array([
+                        2.0 / s[0],
+                        2.0 / s[1],
+                        2.0 / s[2],
+                        2.0 / s[3],
+                    ]))
+                }
+            };
+            (dx, L::sub(c.yi, yj), inv)
+        }
+    }
+
+    /// Compute chunks a and b (possibly the same) into o.
+    ///
+    /// # Safety
+    /// Both are chunks of groups of the task whose slots start at `base` and whose outputs
+    /// are `o`.
+    #[inline(always)]
+    unsafe fn two(&self, a: &Pending<L>, b: &Pending<L>, base: usize, o: &mut Out) {
+        unsafe {
+            let (dxa, dya, inva) = self.geometry(a);
+            let (dxb, dyb, invb) = self.geometry(b);
+            let ra = Lane::<L>(L::add(L::mul(dxa, dxa), L::mul(dya, dya))).sqrt();
+            let rb = Lane::<L>(L::add(L::mul(dxb, dxb), L::mul(dyb, dyb))).sqrt();
+            let (wa, fa) = self.k.pair_r(ra, inva);
+            let (wb, fb) = self.k.pair_r(rb, invb);
+            for (c, dx, dy, w, f) in [
+                (a.e - base, dxa, dya, wa, fa),
+                (b.e - base, dxb, dyb, wb, fb),
+            ] {
                 L::store(o.dx.as_mut_ptr().add(c), dx);
                 L::store(o.dy.as_mut_ptr().add(c), dy);
                 L::store(o.w.as_mut_ptr().add(c), w.0);

@@ -16,12 +16,12 @@
 //! step runs.
 
 use crate::correction::{Correction, Moments, Scheme};
-use crate::neighbours::NeighbourList;
+use crate::neighbours::{NeighbourList, LANES};
 use crate::pairs::Pairs;
 use crate::particles::Particles;
 use crate::physics::eos::Eos;
 use crate::physics::stress::{newtonian, Stress, VelocityGradient};
-use crate::simd::{self, dispatch, Lanes};
+use crate::simd::{self, dispatched, Lanes};
 use crate::wall::{StressFields, WallModel, WallPrep};
 use rayon::prelude::*;
 
@@ -132,24 +132,20 @@ impl<C: Correction, W: WallModel> Solver<C, W> {
     }
 }
 
-/// Rows per parallel task.
-const ROWS_PER_TASK: usize = 1024;
-
-/// Lengths the unchecked loads of the passes rely on: the pair data cover the padded list, and
-/// every per-particle array covers every index of the list (its indices are below
+/// Lengths the unchecked loads of the passes rely on: the pair data cover the list's slots,
+/// and every per-particle array covers every index of the list (its indices are below
 /// `n_particles` by construction).
 fn check_lengths(nl: &NeighbourList, pairs: &Pairs, p: &Particles, vol: &[f64]) {
     let (m, n) = (nl.n_slots(), nl.n_particles());
     assert!(
         [pairs.dx.len(), pairs.dy.len(), pairs.w.len(), pairs.f.len()] == [m; 4]
-            && [p.len(), p.mass.len(), p.vx.len(), p.vy.len(), vol.len()] == [n; 5]
-            && nl.offsets().last().is_none_or(|&o| o as usize == m),
+            && [p.len(), p.mass.len(), p.vx.len(), p.vy.len(), vol.len()] == [n; 5],
         "pair data or particles out of step with the neighbour list"
     );
 }
 
-/// The pair data of the chunk of entries e..e + 4, lane l = entry e + l (a padding entry has
-/// W = f = 0 and points at the row itself, so it adds exact zeros).
+/// The pair data of the chunk at slot e: the k-th entries of a group's four rows, lane l =
+/// row 4 g + l (a padding entry has W = f = 0, so it adds exact zeros).
 struct Chunk<L: Lanes> {
     j: [usize; 4],
     dx: L::V,
@@ -158,10 +154,10 @@ struct Chunk<L: Lanes> {
     f: L::V,
 }
 
-/// Read the chunk at e, a multiple of four within a padded row.
+/// Read the chunk at slot e.
 ///
 /// # Safety
-/// `check_lengths` passed for these `nl` and `pairs`.
+/// `check_lengths` passed for these `nl` and `pairs`, and e is a chunk of a group.
 #[inline(always)]
 unsafe fn chunk<L: Lanes>(nl: &NeighbourList, pairs: &Pairs, e: usize) -> Chunk<L> {
     unsafe {
@@ -181,21 +177,33 @@ unsafe fn chunk<L: Lanes>(nl: &NeighbourList, pairs: &Pairs, e: usize) -> Chunk<
     }
 }
 
-/// Component k of the neighbours' stresses (`repr(C)`: xx, xy, yy), lane-wise.
-///
-/// # Safety
-/// Every j < s.len().
-#[inline(always)]
-unsafe fn gather_stress<L: Lanes>(s: &[Stress], j: [usize; 4]) -> [L::V; 3] {
-    let b = s.as_ptr() as *const f64;
-    let t = [3 * j[0], 3 * j[1], 3 * j[2], 3 * j[3]];
-    unsafe {
-        [
-            L::gather(b, t),
-            L::gather(b.add(1), t),
-            L::gather(b.add(2), t),
-        ]
-    }
+/// Groups of rows per parallel task.
+const GROUPS_PER_TASK: usize = 256;
+
+/// Run `f(first_group, rows_of_outputs...)` over the groups, split across threads when
+/// `parallel`: the outputs are per-row slices, cut at group boundaries.
+macro_rules! over_groups {
+    ($parallel:expr, $n_groups:expr, ($($out:expr),+), |$g0:ident, ($($o:ident),+)| $body:expr) => {{
+        let t = GROUPS_PER_TASK * LANES;
+        if $parallel {
+            over_groups!(@zip t, $($out),+)
+                .enumerate()
+                .for_each(|(c, over_groups!(@pat $($o),+))| {
+                    let $g0 = c * GROUPS_PER_TASK;
+                    $body
+                });
+        } else {
+            let $g0 = 0;
+            #[allow(unused_parens)]
+            let ($($o),+) = ($(&mut $out[..]),+);
+            $body
+        }
+        let _ = $n_groups;
+    }};
+    (@zip $t:ident, $a:expr) => { $a.par_chunks_mut($t) };
+    (@zip $t:ident, $a:expr, $($rest:expr),+) => { $a.par_chunks_mut($t).zip(over_groups!(@zip $t, $($rest),+)) };
+    (@pat $a:ident) => { $a };
+    (@pat $a:ident, $($rest:ident),+) => { ($a, over_groups!(@pat $($rest),+)) };
 }
 
 impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
@@ -305,52 +313,101 @@ fn density_summation<C: Correction>(
     let vol = &bufs.vol[..];
     check_lengths(nl, pairs, pp, vol);
     let lim = params.cond_limit;
-    if params.parallel {
-        bufs.rho_new
-            .par_chunks_mut(ROWS_PER_TASK)
-            .enumerate()
-            .for_each(|(c, out)| {
-                dispatch!(density_rows::<C>(
-                    pp,
-                    nl,
-                    pairs,
-                    vol,
-                    w0,
-                    lim,
-                    c * ROWS_PER_TASK,
-                    out
-                ))
-            });
-    } else {
-        let out = &mut bufs.rho_new[..];
-        dispatch!(density_rows::<C>(pp, nl, pairs, vol, w0, lim, 0, out));
-    }
+    over_groups!(
+        params.parallel,
+        nl.n_groups(),
+        (bufs.rho_new),
+        |g0, (out)| density_any::<C>(pp, nl, pairs, vol, w0, lim, g0, out)
+    );
     p.rho[..nf].copy_from_slice(&bufs.rho_new);
+}
+
+dispatched! {
+    fn density_any<C: Correction>(
+        p: &Particles,
+        nl: &NeighbourList,
+        pairs: &Pairs,
+        vol: &[f64],
+        w0: &[f64],
+        cond_limit: f64,
+        g0: usize,
+        out: &mut [f64],
+    ) => density_groups
+}
+
+dispatched! {
+    fn pass1_any<C: Correction, W: WallModel>(
+        wall: &W,
+        p: &Particles,
+        nl: &NeighbourList,
+        pairs: &Pairs,
+        vol: &[f64],
+        pack1: &[[f64; 4]],
+        w0: &[f64],
+        cond_limit: f64,
+        g0: usize,
+        grad: &mut [VelocityGradient],
+        drho: &mut [f64],
+        cond: &mut [f64],
+        fell_back: &mut [bool],
+        ops: &mut [C::Op],
+    ) => pass1_groups
+}
+
+dispatched! {
+    fn pass2_any<C: Correction, W: WallModel>(
+        wall: &W,
+        p: &Particles,
+        nl: &NeighbourList,
+        pairs: &Pairs,
+        vol: &[f64],
+        pack2: &[[f64; 4]],
+        sf: &StressFields,
+        ops: &[C::Op],
+        fell_back: &[bool],
+        g0: usize,
+        out: &mut [[f64; 2]],
+    ) => pass2_groups
+}
+
+/// The rows of a group as lanes: their indices (a missing row of a last group takes the
+/// group's last row) and how many there are.
+#[inline(always)]
+fn lanes_of(nl: &NeighbourList, g: usize) -> ([usize; 4], usize) {
+    let rows = nl.group_rows(g);
+    (
+        [0, 1, 2, 3].map(|l| (rows.start + l).min(rows.end - 1)),
+        rows.len(),
+    )
 }
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn density_rows<L: Lanes, C: Correction>(
+fn density_groups<L: Lanes, C: Correction>(
     p: &Particles,
     nl: &NeighbourList,
     pairs: &Pairs,
     vol: &[f64],
     w0: &[f64],
     cond_limit: f64,
-    first: usize,
+    g0: usize,
     out: &mut [f64],
 ) {
     let corrected = C::A || C::VALUE;
     let z = L::zero();
-    for (k, rho) in out.iter_mut().enumerate() {
-        let i = first + k;
+    let first_row = LANES * g0;
+    let n_groups = out.len().div_ceil(LANES);
+    for g in g0..g0 + n_groups {
+        let (r, nr) = lanes_of(nl, g);
+        let nr = nr.min(out.len() + first_row - LANES * g);
+        let (gs, glen) = nl.group(g);
         let (mut b0, mut b1, mut b2) = (z, z, z);
         let (mut m00, mut m01x, mut m01y, mut m10x, mut m10y) = (z, z, z, z, z);
         let (mut axx, mut axy, mut ayy) = (z, z, z);
-        for e in nl.row_padded(i).step_by(4) {
+        for k in 0..glen {
             // SAFETY: check_lengths passed (in density_summation).
             let (c, m, v) = unsafe {
-                let c = chunk::<L>(nl, pairs, e);
+                let c = chunk::<L>(nl, pairs, gs + LANES * k);
                 let m = L::gather(p.mass.as_ptr(), c.j);
                 let v = L::gather(vol.as_ptr(), c.j);
                 (c, m, v)
@@ -373,29 +430,36 @@ fn density_rows<L: Lanes, C: Correction>(
                 ayy = L::dec(ayy, gy, c.dy);
             }
         }
-        let b = [p.mass[i] * w0[i] + L::sum(b0), L::sum(b1), L::sum(b2)];
-        *rho = if corrected {
-            let m = Moments {
-                m00: w0[i] * vol[i] + L::sum(m00),
-                m01: [L::sum(m01x), L::sum(m01y)],
-                m10: [L::sum(m10x), L::sum(m10y)],
-                a: [L::sum(axx), L::sum(axy), L::sum(ayy)],
+        let a = |v: L::V| L::to_array(v);
+        let (b0, b1, b2) = (a(b0), a(b1), a(b2));
+        let (m00, m01x, m01y, m10x, m10y) = (a(m00), a(m01x), a(m01y), a(m10x), a(m10y));
+        let (axx, axy, ayy) = (a(axx), a(axy), a(ayy));
+        for l in 0..nr {
+            let i = r[l];
+            let b = [p.mass[i] * w0[i] + b0[l], b1[l], b2[l]];
+            out[i - first_row] = if corrected {
+                let m = Moments {
+                    m00: w0[i] * vol[i] + m00[l],
+                    m01: [m01x[l], m01y[l]],
+                    m10: [m10x[l], m10y[l]],
+                    a: [axx[l], axy[l], ayy[l]],
+                };
+                match C::operator(&m, p.h[i], cond_limit) {
+                    Some((op, _)) => C::value(&op, &m, b),
+                    None => b[0],
+                }
+            } else {
+                b[0]
             };
-            match C::operator(&m, p.h[i], cond_limit) {
-                Some((op, _)) => C::value(&op, &m, b),
-                None => b[0],
-            }
-        } else {
-            b[0]
-        };
+        }
     }
 }
 
-/// Pass 1 of rows first.., one per output slot: the operator, velocity gradient and density
-/// rate of each.
+/// Pass 1 of the groups from g0 on, one output slot per row: the operator, velocity gradient
+/// and density rate of each row, a lane per row.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn pass1_rows<L: Lanes, C: Correction, W: WallModel>(
+fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
     wall: &W,
     p: &Particles,
     nl: &NeighbourList,
@@ -404,7 +468,7 @@ fn pass1_rows<L: Lanes, C: Correction, W: WallModel>(
     pack1: &[[f64; 4]],
     w0: &[f64],
     cond_limit: f64,
-    first: usize,
+    g0: usize,
     grad: &mut [VelocityGradient],
     drho: &mut [f64],
     cond: &mut [f64],
@@ -413,38 +477,44 @@ fn pass1_rows<L: Lanes, C: Correction, W: WallModel>(
 ) {
     let nf = p.n_fluid;
     let z = L::zero();
-    for k in 0..grad.len() {
-        let i = first + k;
-        let vi = if i < nf {
-            (p.vx[i], p.vy[i])
-        } else {
-            wall.own_velocity(i)
-        };
-        let (vxi, vyi) = (L::splat(vi.0), L::splat(vi.1));
+    let first_row = LANES * g0;
+    let n_groups = grad.len().div_ceil(LANES);
+    let gwk = nl.group_wall_k();
+    for g in g0..g0 + n_groups {
+        let (r, nr) = lanes_of(nl, g);
+        let (gs, glen) = nl.group(g);
+        let vi = r.map(|i| {
+            if i < nf {
+                (p.vx[i], p.vy[i])
+            } else {
+                wall.own_velocity(i)
+            }
+        });
+        let vxi = L::from_array(vi.map(|v| v.0));
+        let vyi = L::from_array(vi.map(|v| v.1));
         let (mut sxx, mut sxy, mut syx, mut syy) = (z, z, z, z);
         let (mut tx, mut ty, mut cont) = (z, z, z);
         let (mut m00, mut m01x, mut m01y, mut m10x, mut m10y) = (z, z, z, z, z);
         let (mut axx, mut axy, mut ayy) = (z, z, z);
-        let ws = nl.wall_start()[i] as usize;
-        for e in nl.row_padded(i).step_by(4) {
+        let fluid_k = gwk[g] as usize;
+        for k in 0..glen {
+            let e = gs + LANES * k;
             // SAFETY: check_lengths passed (in pass1); indices are below the particle count.
             let (c, v, m, vx, vy) = unsafe {
                 let c = chunk::<L>(nl, pairs, e);
                 let [vx, vy, v, m] =
                     L::transpose4(c.j.map(|j| pack1.as_ptr().add(j) as *const f64));
-                // The neighbours' velocities as row i sees them (a padding lane's neighbour
-                // is row i itself, whose weights are zero).
-                let (vx, vy) = if e + 4 <= ws {
+                // The neighbours' velocities as each row sees them (a padding entry points at
+                // a row of the group and has zero weights).
+                let (vx, vy) = if k < fluid_k {
                     (vx, vy)
                 } else {
-                    let (mut ax, mut ay) = ([0.0; 4], [0.0; 4]);
-                    for l in 0..4 {
+                    let (mut ax, mut ay) = (L::to_array(vx), L::to_array(vy));
+                    for l in 0..nr {
                         let j = c.j[l];
-                        (ax[l], ay[l]) = if j < nf || j == i {
-                            (p.vx[j], p.vy[j])
-                        } else {
-                            wall.velocity(p, i, j, vi)
-                        };
+                        if j >= nf && k < nl.row_len(r[l]).0 {
+                            (ax[l], ay[l]) = wall.velocity(p, r[l], j, vi[l]);
+                        }
                     }
                     (L::from_array(ax), L::from_array(ay))
                 };
@@ -477,44 +547,50 @@ fn pass1_rows<L: Lanes, C: Correction, W: WallModel>(
                 cont = L::acc(cont, L::mul(m, c.f), dot);
             }
         }
-        let sx = [L::sum(sxx), L::sum(sxy)];
-        let sy = [L::sum(syx), L::sum(syy)];
-        let mo = Moments {
-            // self term: x_ii = 0, grad W_ii = 0
-            m00: if C::VALUE {
-                w0[i] * vol[i] + L::sum(m00)
-            } else {
-                0.0
-            },
-            m01: [L::sum(m01x), L::sum(m01y)],
-            m10: [L::sum(m10x), L::sum(m10y)],
-            a: [L::sum(axx), L::sum(axy), L::sum(ayy)],
-        };
-        let to_grad = |gx: [f64; 2], gy: [f64; 2]| VelocityGradient {
-            dvx_dx: gx[0],
-            dvx_dy: gx[1],
-            dvy_dx: gy[0],
-            dvy_dy: gy[1],
-        };
-        match C::operator(&mo, p.h[i], cond_limit) {
-            Some((op, c)) => {
-                let g = to_grad(
-                    C::gradient(&op, L::sum(tx), sx),
-                    C::gradient(&op, L::sum(ty), sy),
-                );
-                drho[k] = if C::SPH_FORMS {
-                    -L::sum(cont) // eq. 14
+        let a = |v: L::V| L::to_array(v);
+        let (sxx, sxy, syx, syy) = (a(sxx), a(sxy), a(syx), a(syy));
+        let (tx, ty, cont) = (a(tx), a(ty), a(cont));
+        let (m00, m01x, m01y, m10x, m10y) = (a(m00), a(m01x), a(m01y), a(m10x), a(m10y));
+        let (axx, axy, ayy) = (a(axx), a(axy), a(ayy));
+        for l in 0..nr {
+            let i = r[l];
+            let k = i - first_row;
+            let sx = [sxx[l], sxy[l]];
+            let sy = [syx[l], syy[l]];
+            let mo = Moments {
+                // self term: x_ii = 0, grad W_ii = 0
+                m00: if C::VALUE {
+                    w0[i] * vol[i] + m00[l]
                 } else {
-                    -p.rho[i] * g.div() // eq. 11, D rho / Dt = -rho div v
-                };
-                (grad[k], cond[k], fell_back[k], ops[k]) = (g, c, false, op);
-            }
-            None => {
-                // The documented fallback: conventional SPH for this row and step.
-                let cont = sph_continuity(wall, p, nl, pairs, i, vi);
-                grad[k] = to_grad(sx, sy);
-                drho[k] = -cont;
-                (cond[k], fell_back[k], ops[k]) = (f64::INFINITY, true, C::Op::default());
+                    0.0
+                },
+                m01: [m01x[l], m01y[l]],
+                m10: [m10x[l], m10y[l]],
+                a: [axx[l], axy[l], ayy[l]],
+            };
+            let to_grad = |gx: [f64; 2], gy: [f64; 2]| VelocityGradient {
+                dvx_dx: gx[0],
+                dvx_dy: gx[1],
+                dvy_dx: gy[0],
+                dvy_dy: gy[1],
+            };
+            match C::operator(&mo, p.h[i], cond_limit) {
+                Some((op, c)) => {
+                    let gr = to_grad(C::gradient(&op, tx[l], sx), C::gradient(&op, ty[l], sy));
+                    drho[k] = if C::SPH_FORMS {
+                        -cont[l] // eq. 14
+                    } else {
+                        -p.rho[i] * gr.div() // eq. 11, D rho / Dt = -rho div v
+                    };
+                    (grad[k], cond[k], fell_back[k], ops[k]) = (gr, c, false, op);
+                }
+                None => {
+                    // The documented fallback: conventional SPH for this row and step.
+                    let cont = sph_continuity(wall, p, nl, pairs, i, vi[l]);
+                    grad[k] = to_grad(sx, sy);
+                    drho[k] = -cont;
+                    (cond[k], fell_back[k], ops[k]) = (f64::INFINITY, true, C::Op::default());
+                }
             }
         }
     }
@@ -558,50 +634,81 @@ fn pass1<C: Correction, W: WallModel>(
     check_lengths(nl, pairs, p, vol);
     assert_eq!(pack1.len(), p.len());
     let lim = params.cond_limit;
-    if params.parallel {
-        let t = ROWS_PER_TASK;
-        bufs.grad
-            .par_chunks_mut(t)
-            .zip(bufs.drho.par_chunks_mut(t))
-            .zip(bufs.cond.par_chunks_mut(t))
-            .zip(bufs.fell_back.par_chunks_mut(t))
-            .zip(ops.par_chunks_mut(t))
-            .enumerate()
-            .for_each(|(c, ((((g, d), co), fb), op))| {
-                dispatch!(pass1_rows::<C, W>(
-                    wall,
-                    p,
-                    nl,
-                    pairs,
-                    vol,
-                    pack1,
-                    w0,
-                    lim,
-                    c * t,
-                    g,
-                    d,
-                    co,
-                    fb,
-                    op
-                ))
-            });
-    } else {
-        let (g, d, co, fb) = (
-            &mut bufs.grad[..],
-            &mut bufs.drho[..],
-            &mut bufs.cond[..],
-            &mut bufs.fell_back[..],
-        );
-        dispatch!(pass1_rows::<C, W>(
-            wall, p, nl, pairs, vol, pack1, w0, lim, 0, g, d, co, fb, ops
-        ));
-    }
+    over_groups!(
+        params.parallel,
+        nl.n_groups(),
+        (bufs.grad, bufs.drho, bufs.cond, bufs.fell_back, ops),
+        |g0, (gr, dr, co, fb, op)| {
+            pass1_any::<C, W>(
+                wall, p, nl, pairs, vol, pack1, w0, lim, g0, gr, dr, co, fb, op,
+            )
+        }
+    );
 }
 
-/// Pass 2 of fluid rows first.., one per output slot: div sigma / rho.
+/// Pass 2 of one fluid row, entry by entry: eq. 14's form when `sph`, the corrected one
+/// otherwise (a group with a row that fell back).
+#[allow(clippy::too_many_arguments)]
+fn pass2_row<C: Correction, W: WallModel>(
+    wall: &W,
+    p: &Particles,
+    nl: &NeighbourList,
+    pairs: &Pairs,
+    vol: &[f64],
+    sf: &StressFields,
+    op: &C::Op,
+    sph: bool,
+    i: usize,
+) -> [f64; 2] {
+    let field = if sph { sf.s_rho2 } else { sf.stress };
+    let si = field[i];
+    let (mut s, mut t) = ([[0.0; 2]; 3], [0.0; 3]);
+    let (mut ax, mut ay) = (0.0, 0.0);
+    for e in nl.row(i) {
+        let j = nl.j()[e] as usize;
+        let sj = if j < p.n_fluid {
+            field[j]
+        } else if sph {
+            wall.s_rho2(p, i, j, sf)
+        } else {
+            wall.stress(p, i, j, sf)
+        };
+        let (dx, dy, f) = (pairs.dx[e], pairs.dy[e], pairs.f[e]);
+        if sph {
+            let tt = p.mass[j] * f;
+            let (xx, xy, yy) = (sj.xx + si.xx, sj.xy + si.xy, sj.yy + si.yy);
+            ax += tt * (xx * dx + xy * dy);
+            ay += tt * (xy * dx + yy * dy);
+        } else {
+            let vf = vol[j] * f;
+            let (gx, gy) = (vf * dx, vf * dy);
+            let om = vol[j] * pairs.w[e];
+            for (c, d) in [sj.xx - si.xx, sj.xy - si.xy, sj.yy - si.yy]
+                .into_iter()
+                .enumerate()
+            {
+                s[c][0] += d * gx;
+                s[c][1] += d * gy;
+                t[c] += d * om;
+            }
+        }
+    }
+    if sph {
+        return [ax, ay];
+    }
+    let tv = |c: usize| if C::VALUE { t[c] } else { 0.0 };
+    let gxx = C::gradient(op, tv(0), s[0]);
+    let gxy = C::gradient(op, tv(1), s[1]);
+    let gyy = C::gradient(op, tv(2), s[2]);
+    let rho = p.rho[i];
+    [(gxx[0] + gxy[1]) / rho, (gxy[0] + gyy[1]) / rho]
+}
+
+/// Pass 2 of the fluid groups from g0 on, one output slot per row: div sigma / rho, a lane per
+/// row.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn pass2_rows<L: Lanes, C: Correction, W: WallModel>(
+fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
     wall: &W,
     p: &Particles,
     nl: &NeighbourList,
@@ -611,60 +718,72 @@ fn pass2_rows<L: Lanes, C: Correction, W: WallModel>(
     sf: &StressFields,
     ops: &[C::Op],
     fell_back: &[bool],
-    first: usize,
+    g0: usize,
     out: &mut [[f64; 2]],
 ) {
     let z = L::zero();
-    for (k, o) in out.iter_mut().enumerate() {
-        let i = first + k;
-        let ws = nl.wall_start()[i] as usize;
-        let sph = C::SPH_FORMS || fell_back[i];
-        // sigma (corrected) or sigma / rho^2 (eq. 14) of the neighbours as row i sees them.
-        let field = if sph { sf.s_rho2 } else { sf.stress };
-        let si = field[i];
-        let s_i = [L::splat(si.xx), L::splat(si.xy), L::splat(si.yy)];
+    let first_row = LANES * g0;
+    let n_groups = out.len().div_ceil(LANES);
+    let gwk = nl.group_wall_k();
+    let nf = p.n_fluid;
+    for g in g0..g0 + n_groups {
+        let (r, nr) = lanes_of(nl, g);
+        // Only fluid rows take pass 2 (the output holds n_fluid rows).
+        let nr = nr.min(first_row + out.len() - LANES * g);
+        if !C::SPH_FORMS && r[..nr].iter().any(|&i| fell_back[i]) {
+            for &i in &r[..nr] {
+                out[i - first_row] =
+                    pass2_row::<C, W>(wall, p, nl, pairs, vol, sf, &ops[i], fell_back[i], i);
+            }
+            continue;
+        }
+        let (gs, glen) = nl.group(g);
+        let field = if C::SPH_FORMS { sf.s_rho2 } else { sf.stress };
+        let si = r.map(|i| field[i]);
+        let s_i = [
+            L::from_array(si.map(|s| s.xx)),
+            L::from_array(si.map(|s| s.xy)),
+            L::from_array(si.map(|s| s.yy)),
+        ];
         let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = (z, z, z, z, z, z);
         let (mut txx, mut txy, mut tyy) = (z, z, z);
-        for e in nl.row_padded(i).step_by(4) {
+        let fluid_k = gwk[g] as usize;
+        for k in 0..glen {
+            let e = gs + LANES * k;
             // SAFETY: check_lengths passed (in pass2); indices are below the particle count.
             let (c, sj, aux) = unsafe {
                 let c = chunk::<L>(nl, pairs, e);
-                if e + 4 <= ws && sph == C::SPH_FORMS {
-                    // The packed [s, a] of fluid neighbours (the pack holds this row's form).
-                    let [xx, xy, yy, a] =
-                        L::transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
+                // The packed [s, a] of the neighbours, where a = m (eq. 14) or V (corrected).
+                let [xx, xy, yy, a] =
+                    L::transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
+                if k < fluid_k {
                     (c, [xx, xy, yy], a)
                 } else {
-                    let sj = if e + 4 <= ws {
-                        gather_stress::<L>(field, c.j)
-                    } else {
-                        let mut a = [[0.0; 4]; 3];
-                        for (l, &j) in c.j.iter().enumerate() {
-                            let s = if j < p.n_fluid || j == i {
-                                field[j]
-                            } else if sph {
-                                wall.s_rho2(p, i, j, sf)
+                    // Walls show the stress of their treatment, with their own mass or volume
+                    // (a wall that is no row has no packed slot); padding entries have zero
+                    // weights.
+                    let mut q = [
+                        L::to_array(xx),
+                        L::to_array(xy),
+                        L::to_array(yy),
+                        L::to_array(a),
+                    ];
+                    for l in 0..nr {
+                        let (i, j) = (r[l], c.j[l]);
+                        if j >= nf && k < nl.row_len(i).0 {
+                            let (s, aux) = if C::SPH_FORMS {
+                                (wall.s_rho2(p, i, j, sf), p.mass[j])
                             } else {
-                                wall.stress(p, i, j, sf)
+                                (wall.stress(p, i, j, sf), vol[j])
                             };
-                            (a[0][l], a[1][l], a[2][l]) = (s.xx, s.xy, s.yy);
+                            (q[0][l], q[1][l], q[2][l], q[3][l]) = (s.xx, s.xy, s.yy, aux);
                         }
-                        [
-                            L::from_array(a[0]),
-                            L::from_array(a[1]),
-                            L::from_array(a[2]),
-                        ]
-                    };
-                    // m_j for eq. 14, V_j for the corrected form.
-                    let aux = if sph {
-                        L::gather(p.mass.as_ptr(), c.j)
-                    } else {
-                        L::gather(vol.as_ptr(), c.j)
-                    };
-                    (c, sj, aux)
+                    }
+                    let v = q.map(|x| L::from_array(x));
+                    (c, [v[0], v[1], v[2]], v[3])
                 }
             };
-            if sph {
+            if C::SPH_FORMS {
                 // Eq. 14: sum_j m_j (s_i + s_j) . grad_i W_ij with s = sigma / rho^2.
                 let t = L::mul(aux, c.f);
                 let (xx, xy, yy) = (
@@ -696,17 +815,24 @@ fn pass2_rows<L: Lanes, C: Correction, W: WallModel>(
                 }
             }
         }
-        *o = if sph {
-            [L::sum(a0), L::sum(a1)]
-        } else {
-            // Corrected: div sigma from the corrected gradients of sigma_xx, sigma_xy, sigma_yy.
-            let op = &ops[i];
-            let gxx = C::gradient(op, L::sum(txx), [L::sum(a0), L::sum(a1)]);
-            let gxy = C::gradient(op, L::sum(txy), [L::sum(a2), L::sum(a3)]);
-            let gyy = C::gradient(op, L::sum(tyy), [L::sum(a4), L::sum(a5)]);
-            let rho = p.rho[i];
-            [(gxx[0] + gxy[1]) / rho, (gxy[0] + gyy[1]) / rho]
-        };
+        let a = |v: L::V| L::to_array(v);
+        let (a0, a1, a2, a3, a4, a5) = (a(a0), a(a1), a(a2), a(a3), a(a4), a(a5));
+        let (txx, txy, tyy) = (a(txx), a(txy), a(tyy));
+        for l in 0..nr {
+            let i = r[l];
+            out[i - first_row] = if C::SPH_FORMS {
+                [a0[l], a1[l]]
+            } else {
+                // Corrected: div sigma from the corrected gradients of sigma_xx, sigma_xy,
+                // sigma_yy.
+                let op = &ops[i];
+                let gxx = C::gradient(op, txx[l], [a0[l], a1[l]]);
+                let gxy = C::gradient(op, txy[l], [a2[l], a3[l]]);
+                let gyy = C::gradient(op, tyy[l], [a4[l], a5[l]]);
+                let rho = p.rho[i];
+                [(gxx[0] + gxy[1]) / rho, (gxy[0] + gyy[1]) / rho]
+            };
+        }
     }
 }
 
@@ -726,29 +852,8 @@ fn pass2<C: Correction, W: WallModel>(
     };
     let (vol, fb, pack2) = (&bufs.vol[..], &bufs.fell_back[..], &bufs.pack2[..]);
     check_lengths(nl, pairs, p, vol);
-    assert_eq!(pack2.len(), p.len());
-    assert!(bufs.stress.len() == p.len() && bufs.s_rho2.len() == p.len());
-    if params.parallel {
-        let t = ROWS_PER_TASK;
-        bufs.div.par_chunks_mut(t).enumerate().for_each(|(c, out)| {
-            dispatch!(pass2_rows::<C, W>(
-                wall,
-                p,
-                nl,
-                pairs,
-                vol,
-                pack2,
-                &sf,
-                ops,
-                fb,
-                c * t,
-                out
-            ))
-        });
-    } else {
-        let out = &mut bufs.div[..];
-        dispatch!(pass2_rows::<C, W>(
-            wall, p, nl, pairs, vol, pack2, &sf, ops, fb, 0, out
-        ));
-    }
+    assert!(pack2.len() == p.len() && sf.stress.len() == p.len() && sf.s_rho2.len() == p.len());
+    over_groups!(params.parallel, nl.n_groups(), (bufs.div), |g0, (out)| {
+        pass2_any::<C, W>(wall, p, nl, pairs, vol, pack2, &sf, ops, fb, g0, out)
+    });
 }

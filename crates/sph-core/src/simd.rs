@@ -404,32 +404,45 @@ pub fn wide<R>(f: impl FnOnce() -> R) -> R {
     }
 }
 
-/// Call the `#[inline(always)]` function `f::<L, ...>(args)`, generic over `L: Lanes` first,
-/// with the widest backend the CPU has: `dispatch!(f::<C, W>(args))`. The same arithmetic in
-/// each, so the same bits.
-macro_rules! dispatch {
-    ($f:ident :: < $($g:ty),* > ( $($a:expr),* $(,)? )) => {{
-        #[cfg(target_arch = "x86_64")]
-        {
-            #[target_feature(enable = "avx512f,avx512vl,avx2")]
-            unsafe fn wide<R, F: FnOnce() -> R>(f: F) -> R { f() }
-            #[target_feature(enable = "avx2")]
-            unsafe fn avx2<R, F: FnOnce() -> R>(f: F) -> R { f() }
-            match $crate::simd::Isa::detect() {
-                // SAFETY: the CPU has the features (tested just above).
-                $crate::simd::Isa::Avx512 => unsafe {
-                    wide(|| $f::<$crate::simd::Avx2, $($g),*>($($a),*))
-                },
-                $crate::simd::Isa::Avx2 => unsafe {
-                    avx2(|| $f::<$crate::simd::Avx2, $($g),*>($($a),*))
-                },
-                $crate::simd::Isa::Portable => $f::<$crate::simd::Portable, $($g),*>($($a),*),
+/// Declare `fn name<G...>(args) -> R` that runs the `#[inline(always)]` function
+/// `body::<L, G...>(args)`, generic over `L: Lanes` first, with the widest backend the CPU has.
+/// Each backend gets an entry point compiled for its instruction set that calls the body
+/// directly, so the body and the intrinsics in it are inlined there (a closure handed to such
+/// an entry point would be compiled apart from it). The same arithmetic in each, so the same
+/// bits.
+macro_rules! dispatched {
+    (
+        $(#[$meta:meta])*
+        $vis:vis fn $name:ident < $($g:ident : $b:path),* > ( $($a:ident : $t:ty),* $(,)? ) $(-> $r:ty)?
+            => $body:ident
+    ) => {
+        $(#[$meta])*
+        #[allow(clippy::too_many_arguments)]
+        $vis fn $name<$($g: $b),*>($($a: $t),*) $(-> $r)? {
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f,avx512vl,avx2")]
+                #[allow(clippy::too_many_arguments)]
+                unsafe fn wide<$($g: $b),*>($($a: $t),*) $(-> $r)? {
+                    $body::<$crate::simd::Avx2, $($g),*>($($a),*)
+                }
+                #[target_feature(enable = "avx2")]
+                #[allow(clippy::too_many_arguments)]
+                unsafe fn avx2<$($g: $b),*>($($a: $t),*) $(-> $r)? {
+                    $body::<$crate::simd::Avx2, $($g),*>($($a),*)
+                }
+                match $crate::simd::Isa::detect() {
+                    // SAFETY: the CPU has the features (tested in detect).
+                    $crate::simd::Isa::Avx512 => unsafe { wide::<$($g),*>($($a),*) },
+                    $crate::simd::Isa::Avx2 => unsafe { avx2::<$($g),*>($($a),*) },
+                    $crate::simd::Isa::Portable => $body::<$crate::simd::Portable, $($g),*>($($a),*),
+                }
+            }
+            #[cfg(not(target_arch = "x86_64"))]
+            {
+                $body::<$crate::simd::Portable, $($g),*>($($a),*)
             }
         }
-        #[cfg(not(target_arch = "x86_64"))]
-        {
-            $f::<$crate::simd::Portable, $($g),*>($($a),*)
-        }
-    }};
+    };
 }
-pub(crate) use dispatch;
+pub(crate) use dispatched;

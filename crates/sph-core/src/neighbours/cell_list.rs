@@ -68,11 +68,11 @@ pub fn build_cell_list(
             ([0, 1, 2], ncx)
         }
     };
-    list.offsets.clear();
-    list.j.clear();
-    list.offsets.push(0);
+    list.csr_off.clear();
+    list.csr_j.clear();
+    list.csr_off.push(0);
     for i in 0..n_rows {
-        let row_start = list.j.len();
+        let row_start = list.csr_j.len();
         let (cx, cy) = cell_of(i);
         for cyy in cy.saturating_sub(1)..=(cy + 1).min(ncy - 1) {
             let (cols, ncols) = x_cols(cx);
@@ -81,13 +81,13 @@ pub fn build_cell_list(
                 for &j in &sorted[start[c] as usize..start[c + 1] as usize] {
                     let j = j as usize;
                     if j != i && within(p, domain, i, j, kappa, skin) {
-                        list.j.push(j as u32);
+                        list.csr_j.push(j as u32);
                     }
                 }
             }
         }
-        list.j[row_start..].sort_unstable();
-        list.offsets.push(list.j.len() as u32);
+        list.csr_j[row_start..].sort_unstable();
+        list.csr_off.push(list.csr_j.len() as u32);
     }
     list.finish(p);
 }

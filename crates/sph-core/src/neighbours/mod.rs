@@ -1,16 +1,21 @@
-//! Neighbour search: a cell list with a skin, producing a CSR (compressed sparse row) list.
+//! Neighbour search: a cell list with a skin, producing the neighbour list in sliced ELLPACK
+//! form with slices of four rows (SELL-4).
 //!
-//! Rows are the particles whose sums the solver evaluates (the fluid, and the walls when their
-//! own stress is needed); columns are all particles. A pair (i, j) is listed when
-//! r_ij < kappa h_ij + skin, with h_ij = (h_i + h_j) / 2. Each row is sorted by j, so the
-//! traversal order, and with it every floating-point sum, is fixed. The list stays valid while
-//! no particle has moved more than skin / 2 since the build (then no pair can have closed the
-//! gap of one skin); [`NeighbourList::needs_rebuild`] checks exactly that.
+//! Rows are the particles whose sums the solver evaluates (the fluid, and the walls when they
+//! gather sums of their own); columns are all particles. A pair (i, j) is listed when
+//! r_ij < kappa h_ij + skin, with h_ij = (h_i + h_j) / 2. Each row is sorted by j, fluid
+//! neighbours before wall neighbours, so the traversal order, and with it every floating-point
+//! sum, is fixed. The list stays valid while no particle has moved more than skin / 2 since the
+//! build (then no pair can have closed the gap of one skin); [`NeighbourList::needs_rebuild`]
+//! checks exactly that.
 //!
-//! Each row is padded to a multiple of [`LANES`] entries with entries (i, i) after its real
-//! ones, so that the passes take a row four entries at a time without a remainder; the pair
-//! pass gives a padding entry zero weight and zero gradient, so it adds exact zeros.
-//! [`NeighbourList::row`] is the real entries; [`NeighbourList::row_padded`] the whole row.
+//! Layout: rows 4g..4g + 4 form group g. Its entries are stored entry by entry, the k-th
+//! entries of its four rows side by side: slot `group_start(g) + 4 k + (i mod 4)` holds row i's
+//! k-th neighbour. A group is as long as its longest row; the shorter rows (and the missing rows
+//! of a last, partial group) are padded with entries pointing at a row of the group itself,
+//! which the pair pass puts beyond every kernel's support, so that they add exact zeros. The
+//! passes then take a group four rows at a time, a lane per row, and each row's sums are plain
+//! sums over its entries in order. [`NeighbourList::row`] iterates a row's real entries.
 //!
 //! [`brute_force`] is the O(N^2) oracle the tests compare against.
 
@@ -21,33 +26,38 @@ pub use cell_list::build_cell_list;
 use crate::domain::Domain;
 use crate::particles::Particles;
 
-/// Entries per chunk of the passes: every row's length is a multiple of it.
+/// Rows per group, and lanes of the passes.
 pub const LANES: usize = 4;
 
 /// Marker of an entry without an earlier mirror.
 pub const NO_MIRROR: u32 = u32::MAX;
 
-/// CSR neighbour list. Its arrays are read through accessors: the list is only ever made by
+/// The iterator over a row's slots.
+pub type Slots = std::iter::StepBy<std::ops::Range<usize>>;
+
+/// The neighbour list. Its arrays are read through accessors: the list is only ever made by
 /// [`build_cell_list`] or [`brute_force`], so every index in it is a particle of the set it was
-/// built for (`n_particles`), which the pair pass relies on.
+/// built for (`n_particles`), which the passes rely on.
 #[derive(Clone, Debug, Default)]
 pub struct NeighbourList {
-    /// Row i holds entries offsets[i]..offsets[i + 1].
-    pub(crate) offsets: Vec<u32>,
-    /// Neighbour index j of each entry.
+    /// The real entries row by row (compressed sparse rows), as built: row i is
+    /// csr_j[csr_off[i]..csr_off[i + 1]].
+    pub(crate) csr_off: Vec<u32>,
+    pub(crate) csr_j: Vec<u32>,
+    /// Slot offset of each group, and one past the last.
+    pub(crate) group_off: Vec<u32>,
+    /// Neighbour index j of each slot (padding: a row of the group).
     pub(crate) j: Vec<u32>,
-    /// The row of each entry (entry e belongs to row row_of[e]): the pair pass runs over all
-    /// entries as one flat loop.
-    pub(crate) row_of: Vec<u32>,
-    /// Per row: the first entry whose j is a wall particle (j >= n_fluid). Rows are sorted by j
-    /// and walls come last, so a row is its fluid neighbours, then its wall neighbours.
-    pub(crate) wall_start: Vec<u32>,
-    /// Per row: the first padding entry (the end of the real entries).
-    pub(crate) pad_start: Vec<u32>,
+    /// Per row: real entries, and the index k of the first wall neighbour (the number of fluid
+    /// neighbours).
+    pub(crate) len: Vec<u32>,
+    pub(crate) wall_k: Vec<u32>,
+    /// Per group: the smallest wall_k of its rows (entries below it are fluid in every lane).
+    pub(crate) group_wall_k: Vec<u32>,
     /// Real (not padding) entries in all.
     pub(crate) n_real: usize,
-    /// For an entry (i, j) with j < i and j a row: the slot of (j, i) in row j, an earlier
-    /// row; [`NO_MIRROR`] otherwise (j > i, j not a row, or padding).
+    /// For a slot (i, j) with j < i and j a row: the slot of (j, i) in row j; [`NO_MIRROR`]
+    /// otherwise (j > i, j not a row, or padding).
     pub(crate) mirror: Vec<u32>,
     /// The fluid rows that list a wall particle.
     pub(crate) wall_rows: Vec<u32>,
@@ -65,20 +75,89 @@ pub struct NeighbourList {
 }
 
 impl NeighbourList {
-    /// Neighbour index j of every entry.
+    pub fn n_rows(&self) -> usize {
+        self.len.len()
+    }
+
+    pub fn n_groups(&self) -> usize {
+        self.group_off.len().saturating_sub(1)
+    }
+
+    /// Real entries (directed pairs) of the list.
+    pub fn n_entries(&self) -> usize {
+        self.n_real
+    }
+
+    /// Slots including the padding: the length of the per-entry arrays.
+    pub fn n_slots(&self) -> usize {
+        self.j.len()
+    }
+
+    /// Group g's first slot and its length in entries per row.
+    #[inline(always)]
+    pub fn group(&self, g: usize) -> (usize, usize) {
+        let (a, b) = (self.group_off[g] as usize, self.group_off[g + 1] as usize);
+        (a, (b - a) / LANES)
+    }
+
+    /// The rows of group g.
+    #[inline(always)]
+    pub fn group_rows(&self, g: usize) -> std::ops::Range<usize> {
+        LANES * g..(LANES * g + LANES).min(self.n_rows())
+    }
+
+    /// Per group: the smallest index k at which one of its rows lists a wall particle.
+    #[inline(always)]
+    pub fn group_wall_k(&self) -> &[u32] {
+        &self.group_wall_k
+    }
+
+    /// The slot of row i's k-th entry.
+    #[inline(always)]
+    pub fn slot(&self, i: usize, k: usize) -> usize {
+        self.group_off[i / LANES] as usize + LANES * k + i % LANES
+    }
+
+    /// Row i's real entries, as slots into `j` and the per-entry arrays.
+    #[inline(always)]
+    pub fn row(&self, i: usize) -> Slots {
+        let s = self.slot(i, 0);
+        (s..s + LANES * self.len[i] as usize).step_by(LANES)
+    }
+
+    /// Row i's slots with its padding (as long as its group).
+    #[inline(always)]
+    pub fn row_padded(&self, i: usize) -> Slots {
+        let s = self.slot(i, 0);
+        let (_, l) = self.group(i / LANES);
+        (s..s + LANES * l).step_by(LANES)
+    }
+
+    /// Row i's real entries split into its fluid-neighbour and wall-neighbour slots.
+    #[inline(always)]
+    pub fn row_split(&self, i: usize) -> (Slots, Slots) {
+        let s = self.slot(i, 0);
+        let (w, l) = (self.wall_k[i] as usize, self.len[i] as usize);
+        (
+            (s..s + LANES * w).step_by(LANES),
+            (s + LANES * w..s + LANES * l).step_by(LANES),
+        )
+    }
+
+    /// Row i's real entries: the number of neighbours, and the index of the first wall one.
+    pub fn row_len(&self, i: usize) -> (usize, usize) {
+        (self.len[i] as usize, self.wall_k[i] as usize)
+    }
+
+    /// Neighbours of row i (sorted ascending).
+    pub fn neighbours(&self, i: usize) -> &[u32] {
+        &self.csr_j[self.csr_off[i] as usize..self.csr_off[i + 1] as usize]
+    }
+
+    /// Neighbour index j of every slot.
     #[inline(always)]
     pub fn j(&self) -> &[u32] {
         &self.j
-    }
-
-    /// Row offsets: row i holds entries offsets[i]..offsets[i + 1].
-    pub fn offsets(&self) -> &[u32] {
-        &self.offsets
-    }
-
-    /// The fluid rows that list at least one wall particle.
-    pub fn wall_rows(&self) -> &[u32] {
-        &self.wall_rows
     }
 
     /// Per slot: the slot of the same pair in an earlier row, or [`NO_MIRROR`].
@@ -86,14 +165,9 @@ impl NeighbourList {
         &self.mirror
     }
 
-    /// The row of every entry.
-    pub fn row_of(&self) -> &[u32] {
-        &self.row_of
-    }
-
-    /// Per row, the first entry whose neighbour is a wall particle.
-    pub fn wall_start(&self) -> &[u32] {
-        &self.wall_start
+    /// The fluid rows that list at least one wall particle.
+    pub fn wall_rows(&self) -> &[u32] {
+        &self.wall_rows
     }
 
     /// The skin (m) the list was built with.
@@ -116,48 +190,6 @@ impl NeighbourList {
         self.builds
     }
 
-    pub fn n_rows(&self) -> usize {
-        self.offsets.len().saturating_sub(1)
-    }
-
-    /// Real entries (directed pairs) of the list.
-    pub fn n_entries(&self) -> usize {
-        self.n_real
-    }
-
-    /// Entries including the padding: the length of the per-entry arrays.
-    pub fn n_slots(&self) -> usize {
-        self.j.len()
-    }
-
-    /// Row i's real entries as a range into `j` and the per-pair arrays.
-    #[inline(always)]
-    pub fn row(&self, i: usize) -> std::ops::Range<usize> {
-        self.offsets[i] as usize..self.pad_start[i] as usize
-    }
-
-    /// Row i's entries with its padding: a multiple of [`LANES`] long.
-    #[inline(always)]
-    pub fn row_padded(&self, i: usize) -> std::ops::Range<usize> {
-        self.offsets[i] as usize..self.offsets[i + 1] as usize
-    }
-
-    /// Row i split into its fluid-neighbour and wall-neighbour entries.
-    #[inline(always)]
-    pub fn row_split(&self, i: usize) -> (std::ops::Range<usize>, std::ops::Range<usize>) {
-        let (a, b, c) = (
-            self.offsets[i] as usize,
-            self.wall_start[i] as usize,
-            self.pad_start[i] as usize,
-        );
-        (a..b, b..c)
-    }
-
-    /// Neighbours of row i (sorted ascending).
-    pub fn neighbours(&self, i: usize) -> &[u32] {
-        &self.j[self.row(i)]
-    }
-
     /// Has any particle moved more than skin / 2 since the last build?
     pub fn needs_rebuild(&self, p: &Particles, domain: &Domain) -> bool {
         if self.x0.len() != p.len() {
@@ -167,7 +199,7 @@ impl NeighbourList {
         // Only fluid particles move. No early exit, so that the loop vectorises; a NaN
         // counts as moved.
         let nf = p.n_fluid;
-        let moved = p.x[..nf]
+        p.x[..nf]
             .iter()
             .zip(&p.y[..nf])
             .zip(self.x0[..nf].iter().zip(&self.y0[..nf]))
@@ -176,52 +208,62 @@ impl NeighbourList {
                 let dy = y - y0;
                 let d2 = dx * dx + dy * dy;
                 m | !(d2 <= lim2)
-            });
-        moved
+            })
     }
 
-    /// Pad the rows, record where each row's wall neighbours and padding start, the row of each
-    /// entry, and the build positions. `offsets` and `j` hold the real entries, rows sorted by j.
+    /// Lay the rows built in `csr_off` and `csr_j` (sorted by j) out in groups, with their
+    /// padding, wall boundaries and mirrors, and remember the build positions.
     fn finish(&mut self, p: &Particles) {
-        let n_rows = self.n_rows();
-        let real = std::mem::take(&mut self.j);
-        let offsets = std::mem::take(&mut self.offsets);
-        self.n_real = real.len();
-        self.wall_start.clear();
-        self.pad_start.clear();
-        self.row_of.clear();
-        self.j.reserve(real.len() + LANES * n_rows);
-        self.offsets.push(0);
+        let n_rows = self.csr_off.len().saturating_sub(1);
+        let nf = p.n_fluid;
+        let csr = |i: usize| &self.csr_j[self.csr_off[i] as usize..self.csr_off[i + 1] as usize];
+        self.n_real = self.csr_j.len();
+        self.len.clear();
+        self.wall_k.clear();
         for i in 0..n_rows {
-            let row = &real[offsets[i] as usize..offsets[i + 1] as usize];
-            let start = self.j.len();
-            let first_wall = row.partition_point(|&j| (j as usize) < p.n_fluid);
-            self.wall_start.push((start + first_wall) as u32);
-            self.j.extend_from_slice(row);
-            self.pad_start.push(self.j.len() as u32);
-            let padded = row.len().div_ceil(LANES) * LANES;
+            let row = csr(i);
+            self.len.push(row.len() as u32);
+            self.wall_k
+                .push(row.partition_point(|&j| (j as usize) < nf) as u32);
+        }
+        let n_groups = n_rows.div_ceil(LANES);
+        self.group_off.clear();
+        self.group_wall_k.clear();
+        self.j.clear();
+        self.group_off.push(0);
+        for g in 0..n_groups {
+            let rows = LANES * g..(LANES * g + LANES).min(n_rows);
+            let l = rows.clone().map(|i| self.len[i]).max().unwrap_or(0) as usize;
+            self.group_wall_k
+                .push(rows.clone().map(|i| self.wall_k[i]).min().unwrap_or(0));
+            let base = self.j.len();
+            // Padding points at a row of the group: its own row where there is one.
             self.j
-                .extend(std::iter::repeat_n(i as u32, padded - row.len()));
-            self.offsets.push(self.j.len() as u32);
-            self.row_of.extend(std::iter::repeat_n(i as u32, padded));
+                .extend((0..LANES * l).map(|s| (LANES * g + (s % LANES)).min(rows.end - 1) as u32));
+            for i in rows {
+                for (k, &j) in csr(i).iter().enumerate() {
+                    self.j[base + LANES * k + i % LANES] = j;
+                }
+            }
+            self.group_off.push(self.j.len() as u32);
         }
         self.wall_rows.clear();
         self.wall_rows.extend(
-            (0..n_rows.min(p.n_fluid))
-                .filter(|&i| self.wall_start[i] < self.pad_start[i])
+            (0..n_rows.min(nf))
+                .filter(|&i| self.wall_k[i] < self.len[i])
                 .map(|i| i as u32),
         );
         self.mirror.clear();
         self.mirror.resize(self.j.len(), NO_MIRROR);
         for i in 0..n_rows {
-            for e in self.row(i) {
-                let j = self.j[e] as usize;
+            for (k, &j) in csr(i).iter().enumerate() {
+                let j = j as usize;
                 if j < i {
-                    let r = self.row(j);
-                    let pos = self.j[r.clone()]
+                    let pos = csr(j)
                         .binary_search(&(i as u32))
                         .expect("neighbour relation must be symmetric among rows");
-                    self.mirror[e] = (r.start + pos) as u32;
+                    let (mine, theirs) = (self.slot(i, k), self.slot(j, pos));
+                    self.mirror[mine] = theirs as u32;
                 }
             }
         }
@@ -261,14 +303,14 @@ pub fn brute_force(
         kappa,
         ..Default::default()
     };
-    list.offsets.push(0);
+    list.csr_off.push(0);
     for i in 0..n_rows {
         for j in 0..p.len() {
             if j != i && within(p, domain, i, j, kappa, skin) {
-                list.j.push(j as u32);
+                list.csr_j.push(j as u32);
             }
         }
-        list.offsets.push(list.j.len() as u32);
+        list.csr_off.push(list.csr_j.len() as u32);
     }
     list.finish(p);
     list
