@@ -48,6 +48,12 @@ struct Out<'a> {
 }
 
 impl Pairs {
+    /// Heap memory of the pair data (bytes).
+    pub fn heap_bytes(&self) -> usize {
+        (self.dx.capacity() + self.dy.capacity() + self.w.capacity() + self.f.capacity()) * 8
+            + self.pos.capacity() * 32
+    }
+
     /// Evaluate `K` at every entry of `nl` for the current positions; in parallel when
     /// `parallel` (the results are the same).
     pub fn update<K: Kernel>(

@@ -41,6 +41,24 @@ impl Particles {
         self.x.is_empty()
     }
 
+    /// Heap memory of the arrays (bytes).
+    pub fn heap_bytes(&self) -> usize {
+        [
+            &self.x,
+            &self.y,
+            &self.vx,
+            &self.vy,
+            &self.rho,
+            &self.mass,
+            &self.h,
+            &self.wall_depth,
+        ]
+        .iter()
+        .map(|v| v.capacity() * 8)
+        .sum::<usize>()
+            + self.side.capacity() * std::mem::size_of::<Option<Side>>()
+    }
+
     pub fn n_wall(&self) -> usize {
         self.len() - self.n_fluid
     }

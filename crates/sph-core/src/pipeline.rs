@@ -64,6 +64,27 @@ pub struct Buffers {
 }
 
 impl Buffers {
+    /// Heap memory of the buffers (bytes).
+    pub fn heap_bytes(&self) -> usize {
+        use std::mem::size_of;
+        [
+            &self.vol,
+            &self.pres,
+            &self.drho,
+            &self.cond,
+            &self.wall_rho,
+            &self.rho_new,
+        ]
+        .iter()
+        .map(|v| v.capacity() * 8)
+        .sum::<usize>()
+            + (self.stress.capacity() + self.s_rho2.capacity()) * size_of::<Stress>()
+            + self.grad.capacity() * size_of::<VelocityGradient>()
+            + self.fell_back.capacity()
+            + self.div.capacity() * 16
+            + (self.pack1.capacity() + self.pack2.capacity()) * 32
+    }
+
     pub fn new(n: usize, n_rows: usize, n_fluid: usize) -> Self {
         Buffers {
             vol: vec![0.0; n],
@@ -115,6 +136,8 @@ pub trait Rates: Send {
     fn evaluate(&mut self, cx: Ctx, imposed: &Imposed);
     /// The wall model, for the rate terms that need what a wall shows.
     fn wall(&self) -> &dyn WallModel;
+    /// Heap memory of the per-row operators (bytes).
+    fn heap_bytes(&self) -> usize;
 }
 
 /// The rates for correction `C` and wall `W`.
@@ -177,6 +200,33 @@ unsafe fn chunk<L: Lanes>(nl: &NeighbourList, pairs: &Pairs, e: usize) -> Chunk<
     }
 }
 
+/// Apply `f(i, &mut a[i], &mut b[i])` to every index: across threads in chunks when
+/// `parallel`, compiled for the CPU's widest instruction set either way. Element-wise, so the
+/// split changes nothing.
+fn for_each2<A: Send, B: Send>(
+    parallel: bool,
+    a: &mut [A],
+    b: &mut [B],
+    f: impl Fn(usize, &mut A, &mut B) + Sync,
+) {
+    const CHUNK: usize = 4096;
+    let run = |start: usize, a: &mut [A], b: &mut [B]| {
+        simd::wide(|| {
+            for (k, (x, y)) in a.iter_mut().zip(b.iter_mut()).enumerate() {
+                f(start + k, x, y)
+            }
+        })
+    };
+    if parallel {
+        a.par_chunks_mut(CHUNK)
+            .zip(b.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(c, (a, b))| run(c * CHUNK, a, b));
+    } else {
+        run(0, a, b);
+    }
+}
+
 /// Groups of rows per parallel task.
 const GROUPS_PER_TASK: usize = 256;
 
@@ -213,6 +263,10 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
 
     fn wall(&self) -> &dyn WallModel {
         &self.wall
+    }
+
+    fn heap_bytes(&self) -> usize {
+        self.ops.capacity() * std::mem::size_of::<C::Op>()
     }
 
     fn evaluate(&mut self, cx: Ctx, imposed: &Imposed) {
@@ -252,41 +306,52 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
             self.wall.prepare(&mut prep);
         }
         p.rho[nf..].copy_from_slice(&bufs.wall_rho);
-        simd::wide(|| {
-            let it = bufs.vol.iter_mut().zip(bufs.pack1.iter_mut());
-            let src = p.mass.iter().zip(&p.rho).zip(p.vx.iter().zip(&p.vy));
-            for ((v, k), ((&m, &r), (&vx, &vy))) in it.zip(src) {
-                *v = m / r;
-                *k = [vx, vy, *v, m];
-            }
-        });
+        {
+            let pp: &Particles = p;
+            for_each2(
+                params.parallel,
+                &mut bufs.vol,
+                &mut bufs.pack1,
+                |i, v, k| {
+                    let m = pp.mass[i];
+                    *v = m / pp.rho[i];
+                    *k = [pp.vx[i], pp.vy[i], *v, m];
+                },
+            );
+        }
         // Stage 4: pass 1.
         pass1::<C, W>(&self.wall, p, nl, pairs, w0, &params, bufs, &mut self.ops);
         // Stage 5: stress of every row (eq. 12-13), and what pass 2 reads of it.
         let n_rows = nl.n_rows();
         let mu = params.mu;
-        for i in 0..n_rows {
-            bufs.stress[i] = newtonian(&bufs.grad[i], bufs.pres[i], mu);
+        {
+            let pres = &bufs.pres;
+            for_each2(
+                params.parallel,
+                &mut bufs.stress[..n_rows],
+                &mut bufs.grad[..n_rows],
+                |i, s, g| *s = newtonian(g, pres[i], mu),
+            );
         }
         if let Some(f) = imposed.stress {
             for i in 0..nf {
                 bufs.stress[i] = f(p.x[i], p.y[i]);
             }
         }
-        simd::wide(|| {
-            let it = bufs.s_rho2[..n_rows]
-                .iter_mut()
-                .zip(bufs.pack2[..n_rows].iter_mut());
-            let src = bufs.stress[..n_rows]
-                .iter()
-                .zip(p.rho[..n_rows].iter().zip(&p.mass[..n_rows]))
-                .zip(&bufs.vol[..n_rows]);
-            for ((s2, k), ((s, (&r, &m)), &v)) in it.zip(src) {
-                *s2 = s.scaled(1.0 / (r * r));
-                let (t, a) = if C::SPH_FORMS { (*s2, m) } else { (*s, v) };
+        {
+            let (stress, vol, pp) = (&bufs.stress, &bufs.vol, &*p);
+            let (s2, k2) = (&mut bufs.s_rho2[..n_rows], &mut bufs.pack2[..n_rows]);
+            for_each2(params.parallel, s2, k2, |i, s2, k| {
+                let r = pp.rho[i];
+                *s2 = stress[i].scaled(1.0 / (r * r));
+                let (t, a) = if C::SPH_FORMS {
+                    (*s2, pp.mass[i])
+                } else {
+                    (stress[i], vol[i])
+                };
                 *k = [t.xx, t.xy, t.yy, a];
-            }
-        });
+            });
+        }
         // Stage 6: pass 2.
         pass2::<C, W>(&self.wall, p, nl, pairs, &params, bufs, &self.ops);
     }

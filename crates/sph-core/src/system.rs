@@ -445,6 +445,28 @@ impl System {
         &self.bufs.fell_back
     }
 
+    /// Heap memory held by the run's arrays (bytes): particles, neighbour list, pair data and
+    /// every per-step buffer, by their capacities.
+    pub fn heap_bytes(&self) -> usize {
+        self.p.heap_bytes()
+            + self.nl.heap_bytes()
+            + self.pairs.heap_bytes()
+            + self.bufs.heap_bytes()
+            + self.rates.heap_bytes()
+            + [
+                &self.half.vx,
+                &self.half.vy,
+                &self.half.rho,
+                &self.w0,
+                &self.ax,
+                &self.ay,
+                &self.drho,
+            ]
+            .iter()
+            .map(|v| v.capacity() * 8)
+            .sum::<usize>()
+    }
+
     /// Velocity of wall particle j as row i sees it, at the last evaluation.
     pub fn wall_velocity_seen(&self, i: usize, j: usize) -> (f64, f64) {
         let vi = if i < self.p.n_fluid {

@@ -5,8 +5,8 @@
 //! Reports fluid particle-steps per second and pair evaluations (neighbour-list entries
 //! processed) per second, best of `repeats` timed runs after an untimed warm-up, with the CPU
 //! model, the core count and the commit. The scale rows add seconds per step, the speed-up of
-//! all threads over one, and the peak memory per particle (the process's peak resident set,
-//! reset before each case, less what it held before).
+//! all threads over one, and the memory per particle: the run's own arrays counted exactly,
+//! and the process's peak resident set (reset before each case) less what it held before.
 
 use crate::report::Provenance;
 use serde::Serialize;
@@ -86,8 +86,12 @@ pub struct ScaleRow {
     pub threads: usize,
     pub s_per_step_all: f64,
     pub speedup: f64,
-    /// Peak resident memory of the case over its fluid particles (bytes).
-    pub peak_bytes_per_particle: f64,
+    /// Heap memory of the run's arrays over its fluid particles (bytes), counted exactly.
+    pub heap_bytes_per_particle: f64,
+    /// Peak resident memory of the process during the case, less what it held before, over the
+    /// fluid particles (bytes): the operating system's view, an upper bound on the above plus
+    /// the allocator's slack.
+    pub peak_rss_bytes_per_particle: f64,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -216,7 +220,7 @@ pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<
             }
             // About 2 s of work per timing at ~1e7 particle-steps/s.
             let steps = (20_000_000 / n).clamp(3, 5000) as u64;
-            let time = |pool: &rayon::ThreadPool| -> anyhow::Result<(f64, f64)> {
+            let time = |pool: &rayon::ThreadPool| -> anyhow::Result<(f64, f64, f64)> {
                 pool.install(|| {
                     let (before, _) = rss();
                     reset_peak();
@@ -228,11 +232,12 @@ pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<
                     }
                     let el = t0.elapsed().as_secs_f64() / steps as f64;
                     let (_, peak) = rss();
-                    Ok((el, (peak - before).max(0.0) / n as f64))
+                    let heap = sys.heap_bytes() as f64 / n as f64;
+                    Ok((el, heap, (peak - before).max(0.0) / n as f64))
                 })
             };
-            let (s1, mem) = time(&one)?;
-            let (sa, _) = time(&all)?;
+            let (s1, heap, rss_pp) = time(&one)?;
+            let (sa, _, _) = time(&all)?;
             let row = ScaleRow {
                 scheme,
                 nx: cfg.scene.nx,
@@ -245,11 +250,12 @@ pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<
                 threads,
                 s_per_step_all: sa,
                 speedup: s1 / sa,
-                peak_bytes_per_particle: mem,
+                heap_bytes_per_particle: heap,
+                peak_rss_bytes_per_particle: rss_pp,
             };
             log(&format!(
-                "scale {}: N = {:>7} ({} x {}): {:.3e} s/step, {:.3e} particle-steps/s, {} threads {:.3e} s/step ({:.2} x), {:.0} bytes/particle",
-                row.scheme, row.n_fluid, row.nx, row.ny, row.s_per_step, row.particle_steps_per_s, row.threads, row.s_per_step_all, row.speedup, row.peak_bytes_per_particle
+                "scale {}: N = {:>7} ({} x {}): {:.3e} s/step, {:.3e} particle-steps/s, {} threads {:.3e} s/step ({:.2} x), heap {:.0} bytes/particle (peak resident {:.0})",
+                row.scheme, row.n_fluid, row.nx, row.ny, row.s_per_step, row.particle_steps_per_s, row.threads, row.s_per_step_all, row.speedup, row.heap_bytes_per_particle, row.peak_rss_bytes_per_particle
             ));
             rows.push(row);
         }

@@ -190,6 +190,25 @@ impl NeighbourList {
         self.builds
     }
 
+    /// Heap memory of the list (bytes).
+    pub fn heap_bytes(&self) -> usize {
+        [
+            &self.csr_off,
+            &self.csr_j,
+            &self.group_off,
+            &self.j,
+            &self.len,
+            &self.wall_k,
+            &self.group_wall_k,
+            &self.mirror,
+            &self.wall_rows,
+        ]
+        .iter()
+        .map(|v| v.capacity() * 4)
+        .sum::<usize>()
+            + (self.x0.capacity() + self.y0.capacity()) * 8
+    }
+
     /// Has any particle moved more than skin / 2 since the last build?
     pub fn needs_rebuild(&self, p: &Particles, domain: &Domain) -> bool {
         if self.x0.len() != p.len() {
