@@ -24,12 +24,11 @@ pub fn check(p: &Particles, gap: f64) -> Health {
     // A vectorisable scan for any offender first; the search for the first one only then.
     let nf = p.n_fluid;
     let ok = |x: f64, y: f64, vx: f64, vy: f64, r: f64| {
-        (x - x) == 0.0
-            && (vx - vx) == 0.0
-            && (vy - vy) == 0.0
-            && (r - r) == 0.0
-            && y >= 0.0
-            && y <= gap
+        x.is_finite()
+            && vx.is_finite()
+            && vy.is_finite()
+            && r.is_finite()
+            && (0.0..=gap).contains(&y)
     };
     let all_ok = crate::simd::wide(|| {
         p.x[..nf]

@@ -544,7 +544,6 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
     let z = L::zero();
     let first_row = LANES * g0;
     let n_groups = grad.len().div_ceil(LANES);
-    let gwk = nl.group_wall_k();
     for g in g0..g0 + n_groups {
         let (r, nr) = lanes_of(nl, g);
         let (gs, glen) = nl.group(g);
@@ -561,7 +560,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
         let (mut tx, mut ty, mut cont) = (z, z, z);
         let (mut m00, mut m01x, mut m01y, mut m10x, mut m10y) = (z, z, z, z, z);
         let (mut axx, mut axy, mut ayy) = (z, z, z);
-        let fluid_k = gwk[g] as usize;
+        let fluid_k = nl.group_wall_k()[g] as usize;
         for k in 0..glen {
             let e = gs + LANES * k;
             // SAFETY: check_lengths passed (in pass1); indices are below the particle count.
@@ -789,7 +788,6 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
     let z = L::zero();
     let first_row = LANES * g0;
     let n_groups = out.len().div_ceil(LANES);
-    let gwk = nl.group_wall_k();
     let nf = p.n_fluid;
     for g in g0..g0 + n_groups {
         let (r, nr) = lanes_of(nl, g);
@@ -812,7 +810,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
         ];
         let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = (z, z, z, z, z, z);
         let (mut txx, mut txy, mut tyy) = (z, z, z);
-        let fluid_k = gwk[g] as usize;
+        let fluid_k = nl.group_wall_k()[g] as usize;
         for k in 0..glen {
             let e = gs + LANES * k;
             // SAFETY: check_lengths passed (in pass2); indices are below the particle count.

@@ -8,7 +8,7 @@ use std::ffi::OsString;
 use std::path::Path;
 use std::process::ExitCode;
 
-fn sphx(args: &[&str]) -> ExitCode {
+pub(crate) fn sphx(args: &[&str]) -> ExitCode {
     main_with(
         std::iter::once("sphx")
             .chain(args.iter().copied())
@@ -16,12 +16,12 @@ fn sphx(args: &[&str]) -> ExitCode {
     )
 }
 
-fn s(p: &Path) -> &str {
+pub(crate) fn s(p: &Path) -> &str {
     p.to_str().expect("temp paths are UTF-8")
 }
 
 /// Nothing at all under `dir` (it may not even exist).
-fn assert_no_output(dir: &Path, what: &str) {
+pub(crate) fn assert_no_output(dir: &Path, what: &str) {
     if dir.exists() {
         let files: Vec<_> = std::fs::read_dir(dir)
             .unwrap()
@@ -31,7 +31,7 @@ fn assert_no_output(dir: &Path, what: &str) {
     }
 }
 
-fn read_json(path: &Path) -> Value {
+pub(crate) fn read_json(path: &Path) -> Value {
     let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON: {e}", path.display()))
 }
@@ -381,4 +381,214 @@ fn search_runs_the_selected_grid_points_and_classifies_them() {
         sphx(&["search", "--only", "no-such-setup", "--out", s(&out)]),
         ExitCode::from(2)
     );
+}
+
+/// `sphx <args> --out <tmp>`: refused as invalid input (code 2) before writing anything.
+fn assert_refused(args: &[&str]) {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let mut all = args.to_vec();
+    all.extend(["--out", s(&out), "--quiet"]);
+    let what = args.join(" ");
+    assert_eq!(sphx(&all), ExitCode::from(2), "sphx {what}");
+    assert_no_output(&out, &what);
+}
+
+/// `sphx reproduce <args> --out <tmp>`: exits 0; returns the `case.config` of `<json>`.
+fn reproduce_config(args: &[&str], json: &str) -> Value {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let mut all = vec!["reproduce"];
+    all.extend(args);
+    all.extend(["--out", s(&out), "--quiet"]);
+    let what = args.join(" ");
+    assert_eq!(sphx(&all), ExitCode::SUCCESS, "sphx reproduce {what}");
+    read_json(&out.join(json))["case"]["config"].clone()
+}
+
+#[test]
+fn seed_is_refused_where_every_run_is_on_the_lattice() {
+    // The short end time keeps a refusal that does not happen cheap.
+    for which in ["fig3", "fig6"] {
+        assert_refused(&["reproduce", which, "--seed", "3", "--t-end", "0.001"]);
+    }
+    // A lattice chosen on the command line replaces the seeded mesh of fig7 and the spectrum.
+    assert_refused(&[
+        "reproduce",
+        "fig7",
+        "--layout",
+        "lattice",
+        "--seed",
+        "3",
+        "--t-end",
+        "0.001",
+    ]);
+    assert_refused(&[
+        "spectrum", "--layout", "lattice", "--seed", "3", "--times", "0",
+    ]);
+}
+
+#[test]
+fn seed_is_taken_where_a_run_has_a_seeded_layout() {
+    let c = reproduce_config(&["fig7", "--seed", "3", "--t-end", "0.001"], "fig7.json");
+    assert_eq!(c["layout"]["kind"], "mesh");
+    assert_eq!(c["layout"]["seed"], 3);
+    let c = reproduce_config(
+        &[
+            "fig3", "--layout", "jittered", "--seed", "3", "--t-end", "0.001",
+        ],
+        "fig3.json",
+    );
+    assert_eq!(c["layout"]["kind"], "jittered");
+    assert_eq!(c["layout"]["seed"], 3);
+    let c = reproduce_config(
+        &[
+            "fig6", "--layout", "mesh", "--seed", "3", "--t-end", "0.001",
+        ],
+        "fig6.json",
+    );
+    assert_eq!(c["layout"]["kind"], "mesh");
+    assert_eq!(c["layout"]["seed"], 3);
+}
+
+#[test]
+fn seed_is_taken_by_all_since_some_of_its_runs_are_on_the_mesh() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("reports");
+    let code = sphx(&[
+        "reproduce",
+        "all",
+        "--seed",
+        "3",
+        "--t-end",
+        "0.001",
+        "--out",
+        s(&out),
+        "--quiet",
+    ]);
+    assert_eq!(code, ExitCode::SUCCESS);
+    // The mesh runs have the seed, the lattice runs stay on the lattice.
+    let c = &read_json(&out.join("fig7/fig7.json"))["case"]["config"];
+    assert_eq!(c["layout"]["seed"], 3);
+    let c = &read_json(&out.join("fig3/fig3.json"))["case"]["config"];
+    assert_eq!(c["layout"]["kind"], "lattice");
+}
+
+#[test]
+fn wall_d_is_refused_without_repulsive_walls() {
+    for wall in ["morris", "adami"] {
+        assert_refused(&[
+            "reproduce",
+            "fig3",
+            "--wall",
+            wall,
+            "--wall-d",
+            "0.02",
+            "--t-end",
+            "0.001",
+        ]);
+    }
+    // The variant's Morris walls, too.
+    assert_refused(&[
+        "reproduce",
+        "fig3",
+        "--variant",
+        "morris-offset-summation",
+        "--wall-d",
+        "0.02",
+        "--t-end",
+        "0.001",
+    ]);
+    assert_refused(&[
+        "spectrum", "--wall", "morris", "--wall-d", "0.02", "--times", "0",
+    ]);
+}
+
+#[test]
+fn wall_d_is_taken_with_repulsive_walls() {
+    // The default walls are repulsive, so naming them is not needed.
+    for args in [
+        &["fig3", "--wall-d", "0.02", "--t-end", "0.001"][..],
+        &[
+            "fig3",
+            "--wall",
+            "repulsive",
+            "--wall-d",
+            "0.02",
+            "--t-end",
+            "0.001",
+        ],
+    ] {
+        let c = reproduce_config(args, "fig3.json");
+        let t = &c["wall"]["treatment"];
+        assert_eq!(t["kind"], "repulsive", "{args:?}");
+        assert_eq!(t["repulsion"]["d"], 0.02, "{args:?}");
+    }
+}
+
+#[test]
+fn jitter_is_refused_without_the_jittered_layout() {
+    for which in ["fig3", "fig7"] {
+        assert_refused(&["reproduce", which, "--jitter", "0.2", "--t-end", "0.001"]);
+        assert_refused(&[
+            "reproduce",
+            which,
+            "--layout",
+            "mesh",
+            "--jitter",
+            "0.2",
+            "--t-end",
+            "0.001",
+        ]);
+    }
+    assert_refused(&["spectrum", "--jitter", "0.2", "--times", "0"]);
+    // With the jittered layout it is the amplitude.
+    let c = reproduce_config(
+        &[
+            "fig3", "--layout", "jittered", "--jitter", "0.2", "--t-end", "0.001",
+        ],
+        "fig3.json",
+    );
+    assert_eq!(c["layout"]["kind"], "jittered");
+    assert_eq!(c["layout"]["amplitude"], 0.2);
+}
+
+#[test]
+fn spectrum_has_no_end_time() {
+    // Its end is the last of --times; --t-end is an unknown argument to clap.
+    assert_refused(&["spectrum", "--t-end", "1", "--times", "0"]);
+    assert_refused(&["spectrum", "--t-end=1", "--times", "0"]);
+}
+
+#[test]
+fn fig6_records_the_chosen_wall_scheme_and_kernel() {
+    for (flag, value, pointer) in [
+        ("--wall", "adami", "/wall/treatment/kind"),
+        ("--scheme", "kgc", "/scheme"),
+        ("--scheme", "cspm", "/scheme"),
+        ("--kernel", "quintic-spline", "/kernel"),
+        ("--kernel", "wendland-c4", "/kernel"),
+        ("--kernel", "gaussian", "/kernel"),
+    ] {
+        let c = reproduce_config(&["fig6", flag, value, "--t-end", "0.002"], "fig6.json");
+        assert_eq!(
+            c.pointer(pointer),
+            Some(&Value::from(value)),
+            "{flag} {value}"
+        );
+        // The other choices stay fig6's.
+        if flag != "--scheme" {
+            assert_eq!(c["scheme"], "fpm", "{flag} {value}");
+        }
+        if flag != "--wall" {
+            assert_eq!(
+                c["wall"]["treatment"]["kind"], "repulsive",
+                "{flag} {value}"
+            );
+        }
+        if flag != "--kernel" {
+            assert_eq!(c["kernel"], "cubic-spline", "{flag} {value}");
+        }
+        assert_eq!(c["layout"]["kind"], "lattice", "{flag} {value}");
+    }
 }

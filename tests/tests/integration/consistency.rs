@@ -104,7 +104,7 @@ fn seam_free(sys: &System, i: usize) -> bool {
 /// Does row i list a wall particle?
 fn sees_wall(sys: &System, i: usize) -> bool {
     let (_, walls) = sys.nl.row_split(i);
-    !walls.is_empty()
+    walls.len() > 0
 }
 
 /// Distance to the nearer wall.

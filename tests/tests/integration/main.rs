@@ -1,6 +1,7 @@
 //! Integration tests of the workspace, one module per area.
 
 mod analytic;
+mod choices;
 mod cli;
 mod config;
 mod consistency;
@@ -10,8 +11,10 @@ mod disorder;
 mod divergence;
 mod drift;
 mod fpm_matrix;
+mod health;
 mod kernel;
 mod layout;
 mod neighbours;
 mod spectrum;
 mod transient;
+mod walls;

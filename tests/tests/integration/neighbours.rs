@@ -1,8 +1,8 @@
 //! The cell-list neighbour search against the O(N^2) oracle, across the periodic seam, after
 //! particles move, for every wall treatment and for periods only a few cells wide; and the
-//! padding of the rows that the passes rely on.
+//! grouped layout with its padding that the passes rely on.
 
-use sph_core::neighbours::{brute_force, build_cell_list, NeighbourList, LANES};
+use sph_core::neighbours::{brute_force, build_cell_list, NeighbourList, LANES, NO_MIRROR};
 use sph_core::wall::WallKind;
 use sph_core::{RunConfig, System};
 use sph_tests::jittered;
@@ -17,9 +17,15 @@ fn assert_same(cell: &NeighbourList, oracle: &NeighbourList, what: &str) {
             "{what}: neighbours of row {i}"
         );
     }
-    assert_eq!(cell.offsets(), oracle.offsets(), "{what}: offsets");
-    assert_eq!(cell.j(), oracle.j(), "{what}: entries");
-    assert_eq!(cell.wall_start(), oracle.wall_start(), "{what}: wall_start");
+    assert_eq!(cell.j(), oracle.j(), "{what}: slots");
+    assert_eq!(cell.mirror(), oracle.mirror(), "{what}: mirrors");
+    for i in 0..oracle.n_rows() {
+        assert_eq!(
+            cell.row_len(i),
+            oracle.row_len(i),
+            "{what}: row {i} lengths"
+        );
+    }
     assert_eq!(cell.n_entries(), oracle.n_entries(), "{what}: entry count");
 }
 
@@ -35,12 +41,13 @@ fn assert_well_formed(sys: &System, what: &str) {
         );
         assert!(!row.contains(&(i as u32)), "{what}: row {i} lists itself");
         let (fluid, walls) = nl.row_split(i);
+        let (fluid, walls): (Vec<usize>, Vec<usize>) = (fluid.collect(), walls.collect());
         assert!(
-            fluid.clone().all(|e| (nl.j()[e] as usize) < nf),
+            fluid.iter().all(|&e| (nl.j()[e] as usize) < nf),
             "{what}: row {i}: wall particle before wall_start"
         );
         assert!(
-            walls.clone().all(|e| (nl.j()[e] as usize) >= nf),
+            walls.iter().all(|&e| (nl.j()[e] as usize) >= nf),
             "{what}: row {i}: fluid particle after wall_start"
         );
         // The relation is symmetric among rows.
@@ -53,24 +60,52 @@ fn assert_well_formed(sys: &System, what: &str) {
                 );
             }
         }
-        // Padding: the real entries, then (i, i) up to a multiple of LANES.
-        let (real, padded) = (nl.row(i), nl.row_padded(i));
-        assert_eq!(real.start, padded.start, "{what}: row {i} padding first");
-        assert_eq!(padded.len() % LANES, 0, "{what}: row {i} not padded");
-        assert!(
-            padded.len() - real.len() < LANES,
-            "{what}: row {i} over-padded"
+        // The grouped layout: row i's k-th entry at its group's start + LANES k + i mod LANES,
+        // in the order of the row; then padding pointing at row i, up to the group's length.
+        let slots: Vec<usize> = nl.row(i).collect();
+        let listed: Vec<u32> = slots.iter().map(|&e| nl.j()[e]).collect();
+        assert_eq!(listed, row, "{what}: row {i} slots out of order");
+        let (start, len) = nl.group(i / LANES);
+        for (k, e) in nl.row_padded(i).enumerate() {
+            assert_eq!(e, start + LANES * k + i % LANES, "{what}: row {i} slot {k}");
+            if k >= row.len() {
+                assert_eq!(nl.j()[e] as usize, i, "{what}: row {i}: padding not (i, i)");
+            }
+        }
+        assert!(len >= row.len(), "{what}: group of row {i} shorter than it");
+        assert_eq!(
+            nl.row_len(i),
+            (row.len(), fluid.len()),
+            "{what}: row {i} lengths"
         );
-        assert!(
-            (real.end..padded.end).all(|e| nl.j()[e] as usize == i),
-            "{what}: row {i}: padding that is not (i, i)"
-        );
+        // Mirrors: the slot of (j, i) in row j for j < i, nothing otherwise.
+        for (k, &e) in slots.iter().enumerate() {
+            let j = row[k] as usize;
+            let m = nl.mirror()[e];
+            if j < i {
+                assert_eq!(
+                    nl.j()[m as usize] as usize,
+                    i,
+                    "{what}: mirror of ({i}, {j})"
+                );
+                assert!(
+                    nl.row(j).any(|s| s == m as usize),
+                    "{what}: mirror outside row {j}"
+                );
+            } else {
+                assert_eq!(m, NO_MIRROR, "{what}: ({i}, {j}) has a mirror");
+            }
+        }
     }
     let real: usize = (0..nl.n_rows()).map(|i| nl.row(i).len()).sum();
     assert_eq!(
         real,
         nl.n_entries(),
         "{what}: n_entries counts the real entries"
+    );
+    assert!(
+        nl.n_slots() >= real && nl.n_slots().is_multiple_of(LANES),
+        "{what}: slots"
     );
 }
 

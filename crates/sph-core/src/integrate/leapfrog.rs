@@ -94,6 +94,16 @@ fn update<const FIRST: bool, const SUMMED: bool>(
     for (x, &v) in p.x[..nf].iter_mut().zip(&half.vx[..nf]) {
         *x = domain.wrap_x(*x + dt * v);
     }
+    // A particle that moved more than a period in one step (a blow-up) is wrapped whole
+    // periods back, so that every x stays in [0, width] for the neighbour search.
+    let w = domain.width;
+    if p.x[..nf].iter().any(|&x| !(0.0..=w).contains(&x)) {
+        for x in &mut p.x[..nf] {
+            if x.is_finite() && !(0.0..=w).contains(x) {
+                *x = x.rem_euclid(w);
+            }
+        }
+    }
     for (y, &v) in p.y[..nf].iter_mut().zip(&half.vy[..nf]) {
         *y += dt * v;
     }

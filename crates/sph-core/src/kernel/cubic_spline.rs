@@ -18,7 +18,7 @@ impl Kernel for CubicSpline {
 
     #[inline(always)]
     fn w(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         let s = SIGMA_2D / (h * h);
         if q < 1.0 {
             s * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
@@ -32,7 +32,7 @@ impl Kernel for CubicSpline {
 
     #[inline(always)]
     fn dw_dr(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         let s = SIGMA_2D / (h * h * h);
         if q < 1.0 {
             s * (-3.0 * q + 2.25 * q * q)

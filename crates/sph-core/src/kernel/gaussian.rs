@@ -23,7 +23,7 @@ impl Kernel for Gaussian {
 
     #[inline(always)]
     fn w(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         if q >= 3.0 {
             return 0.0;
         }
@@ -32,7 +32,7 @@ impl Kernel for Gaussian {
 
     #[inline(always)]
     fn dw_dr(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         if q >= 3.0 {
             return 0.0;
         }

@@ -33,7 +33,7 @@ impl Kernel for QuinticSpline {
 
     #[inline(always)]
     fn w(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         if q >= 3.0 {
             return 0.0;
         }
@@ -43,7 +43,7 @@ impl Kernel for QuinticSpline {
 
     #[inline(always)]
     fn dw_dr(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         if q >= 3.0 {
             return 0.0;
         }

@@ -17,7 +17,7 @@ impl Kernel for WendlandC2 {
 
     #[inline(always)]
     fn w(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         if q >= 2.0 {
             return 0.0;
         }
@@ -27,7 +27,7 @@ impl Kernel for WendlandC2 {
 
     #[inline(always)]
     fn dw_dr(&self, r: f64, h: f64) -> f64 {
-        let q = r / h;
+        let q = r * (1.0 / h);
         if q >= 2.0 {
             return 0.0;
         }

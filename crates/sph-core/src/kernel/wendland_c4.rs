@@ -20,7 +20,7 @@ impl Kernel for WendlandC4 {
 
     #[inline(always)]
     fn w(&self, r: f64, h: f64) -> f64 {
-        let u = 0.5 * r / h;
+        let u = 0.5 * (r * (1.0 / h));
         if u >= 1.0 {
             return 0.0;
         }
@@ -31,7 +31,7 @@ impl Kernel for WendlandC4 {
 
     #[inline(always)]
     fn dw_dr(&self, r: f64, h: f64) -> f64 {
-        let u = 0.5 * r / h;
+        let u = 0.5 * (r * (1.0 / h));
         if u >= 1.0 {
             return 0.0;
         }

@@ -226,7 +226,7 @@ impl NeighbourList {
                 let dx = domain.wrap_dx(x - x0);
                 let dy = y - y0;
                 let d2 = dx * dx + dy * dy;
-                m | !(d2 <= lim2)
+                m | d2.is_nan() | (d2 > lim2)
             })
     }
 

@@ -1,0 +1,302 @@
+//! The run-time choices (`choice!`): one name per option, the same in JSON, in `FromStr`/Display
+//! and on the command line; the wall treatment's tag; `RunConfig`'s JSON form.
+
+use super::cli::{assert_no_output, read_json, s, sphx};
+use sph_core::kernel::KernelKind;
+use sph_core::physics::eos::Eos;
+use sph_core::scene::{Layout, LayoutKind};
+use sph_core::wall::{MorrisStress, RepulsiveStress, WallKind, WallTreatment};
+use sph_core::{DensityModel, RunConfig, Scheme, Viscosity};
+use std::collections::HashSet;
+use std::process::ExitCode;
+
+/// Lower-case kebab-case: `[a-z0-9]+(-[a-z0-9]+)*`.
+fn is_kebab(name: &str) -> bool {
+    !name.is_empty()
+        && name.split('-').all(|w| {
+            !w.is_empty()
+                && w.chars()
+                    .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit())
+        })
+}
+
+#[test]
+fn kebab_check_refuses_what_it_should() {
+    for ok in ["sph", "wendland-c2", "cubic-spline"] {
+        assert!(is_kebab(ok), "{ok}");
+    }
+    for bad in [
+        "",
+        "Sph",
+        "cubic_spline",
+        "-sph",
+        "sph-",
+        "a--b",
+        "leap frog",
+    ] {
+        assert!(!is_kebab(bad), "{bad:?}");
+    }
+}
+
+/// Every value of a choice enum: its names are `expected` in order, unique and kebab-case; JSON,
+/// Display and FromStr all use `name()`; unknown names are refused.
+macro_rules! check_choice {
+    ($t:ty, [$($name:literal),+ $(,)?]) => {{
+        let expected: &[&str] = &[$($name),+];
+        let names: Vec<&str> = <$t>::ALL.iter().map(|v| v.name()).collect();
+        assert_eq!(names, expected, "{}::ALL", stringify!($t));
+        let unique: HashSet<&str> = names.iter().copied().collect();
+        assert_eq!(unique.len(), names.len(), "{}: names repeat", stringify!($t));
+        for &v in <$t>::ALL {
+            let name = v.name();
+            assert!(is_kebab(name), "{}: {name:?} is not kebab-case", stringify!($t));
+            let json = serde_json::to_string(&v).unwrap();
+            assert_eq!(json, format!("\"{name}\""), "{v:?} in JSON");
+            let back: $t = serde_json::from_str(&json)
+                .unwrap_or_else(|e| panic!("{json} does not parse back: {e}"));
+            assert_eq!(back, v, "{json}");
+            assert_eq!(v.to_string(), name, "Display of {v:?}");
+            assert_eq!(name.parse::<$t>(), Ok(v), "FromStr of {name:?}");
+            // Names are exact: not the Rust variant's spelling, not upper case.
+            let debug = format!("{v:?}");
+            if debug != name {
+                assert!(debug.parse::<$t>().is_err(), "FromStr accepts {debug:?}");
+                assert!(
+                    serde_json::from_str::<$t>(&format!("\"{debug}\"")).is_err(),
+                    "JSON accepts {debug:?}"
+                );
+            }
+            let upper = name.to_uppercase();
+            assert!(upper.parse::<$t>().is_err(), "FromStr accepts {upper:?}");
+        }
+        let e = "no-such-choice".parse::<$t>().expect_err("an unknown name");
+        for name in expected {
+            assert!(e.contains(name), "error lists {name}: {e}");
+        }
+        assert!(serde_json::from_str::<$t>("\"no-such-choice\"").is_err());
+    }};
+}
+
+#[test]
+fn every_choice_has_one_name_in_json_display_and_from_str() {
+    check_choice!(Scheme, ["sph", "cspm", "kgc", "fpm"]);
+    check_choice!(
+        KernelKind,
+        [
+            "cubic-spline",
+            "quintic-spline",
+            "wendland-c2",
+            "wendland-c4",
+            "gaussian"
+        ]
+    );
+    check_choice!(WallKind, ["repulsive", "morris", "adami"]);
+    check_choice!(Eos, ["linear", "offset"]);
+    check_choice!(DensityModel, ["continuity", "summation"]);
+    check_choice!(Viscosity, ["stress", "morris"]);
+    check_choice!(LayoutKind, ["lattice", "jittered", "mesh"]);
+    check_choice!(RepulsiveStress, ["own", "mirror"]);
+    check_choice!(MorrisStress, ["extrapolated", "mirror"]);
+}
+
+#[test]
+fn wall_treatment_is_tagged_with_its_kind_name() {
+    for &k in WallKind::ALL {
+        let t = WallTreatment::of(k);
+        assert_eq!(t.kind(), k);
+        assert_eq!(t.name(), k.name());
+        let v = serde_json::to_value(t).unwrap();
+        assert_eq!(v["kind"], k.name(), "{v}");
+        let back: WallTreatment = serde_json::from_value(v.clone()).unwrap();
+        assert_eq!(back, t, "{v}");
+        assert_eq!(back.kind(), k);
+    }
+    // The documented form of a Morris wall.
+    let t: WallTreatment = serde_json::from_str(
+        r#"{"kind":"morris","rows":null,"beta_max":1.5,"stress":"extrapolated"}"#,
+    )
+    .unwrap();
+    assert_eq!(t, WallTreatment::of(WallKind::Morris));
+}
+
+#[test]
+fn layout_is_tagged_with_its_kind_name() {
+    let layouts = [
+        Layout::Lattice,
+        Layout::Jittered {
+            amplitude: 0.2,
+            seed: 5,
+        },
+        Layout::mesh(3),
+    ];
+    let kinds: Vec<LayoutKind> = layouts.iter().map(|l| l.kind()).collect();
+    assert_eq!(kinds, LayoutKind::ALL);
+    for l in layouts {
+        let v = serde_json::to_value(l).unwrap();
+        assert_eq!(v["kind"], l.kind().name(), "{v}");
+        assert_eq!(serde_json::from_value::<Layout>(v).unwrap(), l);
+    }
+}
+
+#[test]
+fn a_config_naming_the_removed_integrator_is_refused() {
+    // Only leap-frog exists, so the field is gone: naming it is an error, not a silent no-op.
+    let e = serde_json::from_str::<RunConfig>(r#"{"integrator": "leap-frog"}"#)
+        .expect_err("integrator is not a field");
+    assert!(e.to_string().contains("integrator"), "{e}");
+    // Beside valid fields too; without it the same text is a valid configuration.
+    let with = r#"{"dt": 0.0001, "integrator": "leap-frog", "scheme": "fpm"}"#;
+    let e = serde_json::from_str::<RunConfig>(with).expect_err("integrator is not a field");
+    assert!(e.to_string().contains("integrator"), "{e}");
+    let without: RunConfig = serde_json::from_str(r#"{"dt": 0.0001, "scheme": "fpm"}"#).unwrap();
+    assert_eq!(without.scheme, Scheme::Fpm);
+    assert_eq!(
+        serde_json::from_str::<RunConfig>("{}").unwrap(),
+        RunConfig::default()
+    );
+}
+
+#[test]
+fn a_config_survives_json_unchanged() {
+    let d = RunConfig::default();
+    let mut configs = vec![d];
+    // Every choice away from its default, on one or another configuration.
+    let mut c = RunConfig {
+        scheme: Scheme::Kgc,
+        kernel: KernelKind::WendlandC4,
+        eos: Eos::Offset,
+        density: DensityModel::Summation,
+        viscosity: Viscosity::Morris,
+        layout: Layout::Jittered {
+            amplitude: 0.25,
+            seed: 7,
+        },
+        sound_speed: Some(0.0125),
+        density_diffusion: 0.1,
+        shifting: 0.05,
+        h_ratio: 1.3,
+        ..d
+    };
+    c.wall = c.wall.with_kind(WallKind::Morris);
+    if let WallTreatment::Morris(m) = &mut c.wall.treatment {
+        m.rows = Some(3);
+        m.stress = MorrisStress::Mirror;
+    }
+    c.wall.x_offset = 0.5;
+    configs.push(c);
+    let mut c = RunConfig {
+        scheme: Scheme::Cspm,
+        kernel: KernelKind::Gaussian,
+        layout: Layout::mesh(11),
+        ..d
+    };
+    c.wall = c.wall.with_kind(WallKind::Adami);
+    configs.push(c);
+    let mut c = RunConfig {
+        scheme: Scheme::Fpm,
+        ..d
+    };
+    if let WallTreatment::Repulsive(r) = &mut c.wall.treatment {
+        r.stress = RepulsiveStress::Mirror;
+        r.repulsion.d = 0.02;
+    }
+    configs.push(c);
+    for c in configs {
+        let json = serde_json::to_string(&c).unwrap();
+        let back: RunConfig = serde_json::from_str(&json).unwrap_or_else(|e| panic!("{json}: {e}"));
+        assert_eq!(back, c, "{json}");
+    }
+}
+
+/// `reproduce fig3 --<flag> <name> --t-end 0.001`: accepted, and the report's configuration
+/// holds `name` at `pointer`; the clap value of each choice is its serde name.
+fn cli_takes_every_name(flag: &str, names: &[&str], pointer: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    for &name in names {
+        let out = tmp.path().join(name);
+        let code = sphx(&[
+            "reproduce",
+            "fig3",
+            &format!("--{flag}"),
+            name,
+            "--t-end",
+            "0.001",
+            "--out",
+            s(&out),
+            "--quiet",
+        ]);
+        assert_eq!(code, ExitCode::SUCCESS, "--{flag} {name}");
+        let config = &read_json(&out.join("fig3.json"))["case"]["config"];
+        assert_eq!(
+            config.pointer(pointer),
+            Some(&serde_json::Value::from(name)),
+            "--{flag} {name}"
+        );
+    }
+    // Not a name: a parse error, nothing run.
+    let upper = names[0].to_uppercase();
+    for bad in ["no-such-choice", upper.as_str()] {
+        let out = tmp.path().join("bad");
+        let code = sphx(&[
+            "reproduce",
+            "fig3",
+            &format!("--{flag}"),
+            bad,
+            "--out",
+            s(&out),
+        ]);
+        assert_eq!(code, ExitCode::from(2), "--{flag} {bad}");
+        assert_no_output(&out, &format!("--{flag} {bad}"));
+    }
+}
+
+fn names<T: Copy>(all: &[T], name: fn(T) -> &'static str) -> Vec<&'static str> {
+    all.iter().map(|&v| name(v)).collect()
+}
+
+#[test]
+fn cli_scheme_values_are_the_serde_names() {
+    cli_takes_every_name("scheme", &names(Scheme::ALL, Scheme::name), "/scheme");
+}
+
+#[test]
+fn cli_kernel_values_are_the_serde_names() {
+    cli_takes_every_name(
+        "kernel",
+        &names(KernelKind::ALL, KernelKind::name),
+        "/kernel",
+    );
+}
+
+#[test]
+fn cli_wall_values_are_the_serde_names() {
+    cli_takes_every_name(
+        "wall",
+        &names(WallKind::ALL, WallKind::name),
+        "/wall/treatment/kind",
+    );
+}
+
+#[test]
+fn cli_eos_density_viscosity_values_are_the_serde_names() {
+    cli_takes_every_name("eos", &names(Eos::ALL, Eos::name), "/eos");
+    cli_takes_every_name(
+        "density",
+        &names(DensityModel::ALL, DensityModel::name),
+        "/density",
+    );
+    cli_takes_every_name(
+        "viscosity",
+        &names(Viscosity::ALL, Viscosity::name),
+        "/viscosity",
+    );
+}
+
+#[test]
+fn cli_layout_values_are_the_serde_names() {
+    cli_takes_every_name(
+        "layout",
+        &names(LayoutKind::ALL, LayoutKind::name),
+        "/layout/kind",
+    );
+}
