@@ -214,3 +214,139 @@ fn run_loop_equals_stepping_by_hand() {
     assert_eq!(trace.0.len(), 5);
     assert_eq!(trace.0, hand.0);
 }
+
+/// The state after some steps of every scheme and wall treatment, on a jittered lattice and on
+/// the mesh, hashed (FNV-1a over the bits of positions, velocities and densities).
+fn state_hashes() -> Vec<(String, u64)> {
+    use sph_core::scene::Layout;
+    use sph_core::wall::WallKind;
+    let mut out = Vec::new();
+    for scheme in Scheme::ALL.iter().copied() {
+        for layout in [jittered(0.3, 4).layout, Layout::mesh(0)] {
+            for kind in WallKind::ALL.iter().copied() {
+                let mut cfg = RunConfig {
+                    scheme,
+                    layout,
+                    ..RunConfig::default()
+                };
+                cfg.wall = cfg.wall.with_kind(kind);
+                let mut sys = System::new(cfg).unwrap();
+                for _ in 0..60 {
+                    sys.advance();
+                }
+                let p = &sys.p;
+                let mut h = 0xcbf2_9ce4_8422_2325_u64;
+                for v in
+                    p.x.iter()
+                        .chain(&p.y)
+                        .chain(&p.vx)
+                        .chain(&p.vy)
+                        .chain(&p.rho)
+                {
+                    h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3);
+                }
+                out.push((format!("{scheme} {} {kind}", layout.name()), h));
+            }
+        }
+    }
+    out
+}
+
+/// Printed by a child process of this test binary (see the next test).
+#[test]
+#[ignore = "run as a child process by every_simd_backend_gives_the_same_bits"]
+fn print_state_hashes() {
+    for (name, h) in state_hashes() {
+        println!("state {name}: {h:016x}");
+    }
+}
+
+#[test]
+fn every_simd_backend_gives_the_same_bits() {
+    // The passes run on AVX-512, AVX2 or plain arrays, chosen once per process from the CPU
+    // (or the SPH_SIMD variable); the lanes are the same and nothing is fused, so a run must
+    // not depend on the choice. Each backend runs in a child process of this test binary.
+    let exe = std::env::current_exe().unwrap();
+    let hashes = |simd: &str| {
+        let out = std::process::Command::new(&exe)
+            .args([
+                "--ignored",
+                "--exact",
+                "determinism::print_state_hashes",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env("SPH_SIMD", simd)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{simd}: child failed");
+        let text = String::from_utf8(out.stdout).unwrap();
+        // The harness may print its own "test ... " before the first line.
+        let lines: Vec<String> = text
+            .lines()
+            .filter_map(|l| l.find("state ").map(|k| l[k..].to_string()))
+            .collect();
+        assert_eq!(lines.len(), 24, "{simd}: {text}");
+        lines
+    };
+    let best = hashes("best");
+    for simd in ["avx2", "portable"] {
+        assert_eq!(hashes(simd), best, "{simd} against the widest backend");
+    }
+    // The hashes do tell runs apart.
+    let mut distinct = best
+        .iter()
+        .map(|l| l.split(": ").nth(1))
+        .collect::<Vec<_>>();
+    distinct.sort();
+    distinct.dedup();
+    assert_eq!(
+        distinct.len(),
+        best.len(),
+        "two configurations hashed alike"
+    );
+}
+
+#[test]
+fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
+    // 100 x 200 fluid particles: above the size from which a run splits its rows across the
+    // threads it has; every pass is a gather in a fixed order, so the split changes nothing.
+    use sph_core::scene::Poiseuille;
+    for scheme in [Scheme::Sph, Scheme::Fpm] {
+        let mut cfg = RunConfig {
+            scene: Poiseuille {
+                nx: 100,
+                ny: 200,
+                ..Poiseuille::default()
+            },
+            scheme,
+            ..jittered(0.2, 3)
+        };
+        cfg.dt = 0.9 * cfg.step_limits().min();
+        let state = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| {
+                let mut sys = System::new(cfg).unwrap();
+                assert!(sys.n_rows() >= sph_core::system::PARALLEL_MIN_ROWS);
+                for _ in 0..5 {
+                    sys.advance();
+                }
+                let p = &sys.p;
+                [
+                    bits(&p.x),
+                    bits(&p.y),
+                    bits(&p.vx),
+                    bits(&p.vy),
+                    bits(&p.rho),
+                ]
+                .concat()
+            })
+        };
+        let one = state(1);
+        assert_eq!(one, state(2), "{scheme}: 1 thread vs 2");
+        assert_eq!(one, state(3), "{scheme}: 1 thread vs 3");
+    }
+}
