@@ -43,9 +43,23 @@ fig3-matrix: reproduce-fig3
 test:
     cargo test --release --workspace
 
-# Solver speed on the fig3 case, one thread, SPH and FPM
+# Solver speed on the fig3 case, one thread, every scheme; then the refined scenes to 819 200
+# particles on one thread and on all (a few minutes)
 bench:
-    cargo run --release -p sph-experiments -- bench --json reports/bench.json
+    cargo run --release -p sph-experiments -- bench --scale --json reports/bench.json
+
+# Fig. 6 (FPM, lattice) with every other scheme, kernel and the Adami walls, into
+# reports/fig6-<option>-<value>/
+fig6-choices:
+    cargo run --release -p sph-experiments -- reproduce fig6 --scheme sph --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --scheme cspm --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --scheme kgc --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel quintic-spline --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel wendland-c2 --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel wendland-c4 --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel gaussian --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --wall adami --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --wall morris --quiet
 
 # Formatting, lints and tests, as CI runs them
 check:

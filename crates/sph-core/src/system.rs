@@ -42,8 +42,21 @@ pub struct Counters {
 }
 
 /// Rows at and above which one run splits its passes across threads (when it has more than
-/// one). Below it a step is too short for the split to pay.
+/// one). Below it a step is too short for the split to pay (measured: `sphx bench --scale`).
+/// The environment variable `SPH_PARALLEL_MIN_ROWS` overrides it, for that measurement; the
+/// results are the same bits either way.
 pub const PARALLEL_MIN_ROWS: usize = 20_000;
+
+/// The threshold in force: [`PARALLEL_MIN_ROWS`] or the environment's (read once).
+pub fn parallel_min_rows() -> usize {
+    static N: std::sync::OnceLock<usize> = std::sync::OnceLock::new();
+    *N.get_or_init(|| {
+        std::env::var("SPH_PARALLEL_MIN_ROWS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(PARALLEL_MIN_ROWS)
+    })
+}
 
 /// The kernel as the step uses it, monomorphised once.
 #[derive(Clone, Copy)]
@@ -281,7 +294,7 @@ impl System {
     /// Split the passes of this run across threads? Only for large runs, and never changing a
     /// result: every pass is a gather.
     fn parallel(&self) -> bool {
-        self.n_rows >= PARALLEL_MIN_ROWS && rayon::current_num_threads() > 1
+        self.n_rows >= parallel_min_rows() && rayon::current_num_threads() > 1
     }
 
     /// Rebuild the neighbour list if needed and recompute the pair data for the current

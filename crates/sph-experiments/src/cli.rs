@@ -222,6 +222,37 @@ impl CaseOpts {
         Ok(())
     }
 
+    /// The options given, as a folder-name suffix (`morris-offset-summation`,
+    /// `scheme-kgc-kernel-gaussian`, ...), or `None` for the literal setup.
+    pub fn suffix(&self) -> Option<String> {
+        let mut parts: Vec<String> = Vec::new();
+        if let Some(v) = self.variant.filter(|&v| v != VariantArg::Literal) {
+            parts.push(v.name());
+        }
+        let mut named = |key: &str, value: Option<String>| {
+            if let Some(v) = value {
+                parts.push(format!("{key}-{v}"));
+            }
+        };
+        named("scheme", self.scheme.map(|v| v.to_string()));
+        named("wall", self.wall.map(|v| v.to_string()));
+        named("eos", self.eos.map(|v| v.to_string()));
+        named("density", self.density.map(|v| v.to_string()));
+        named("viscosity", self.viscosity.map(|v| v.to_string()));
+        named("density-diffusion", self.density_diffusion.map(|v| v.to_string()));
+        named("shifting", self.shifting.map(|v| v.to_string()));
+        named("kernel", self.kernel.map(|v| v.to_string()));
+        named("dt", self.dt.map(|v| v.to_string()));
+        named("h-ratio", self.h_ratio.map(|v| v.to_string()));
+        named("sound-speed", self.sound_speed.map(|v| v.to_string()));
+        named("wall-offset", self.wall_offset.map(|v| v.to_string()));
+        named("wall-d", self.wall_d.map(|v| v.to_string()));
+        named("layout", self.layout.map(|v| v.to_string()));
+        named("seed", self.seed.map(|v| v.to_string()));
+        named("jitter", self.jitter.map(|v| v.to_string()));
+        (!parts.is_empty()).then(|| parts.join("-"))
+    }
+
     /// Refuse an option that took effect on none of the runs it was given for.
     pub fn refuse_unused(&self, applied: Applied) -> Result<(), ConfigError> {
         if let (Some(s), false) = (self.seed, applied.seed) {
@@ -356,15 +387,13 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 .fold(Applied::default(), |a, c| a.or(opts.apply(c).1));
             opts.refuse_unused(applied)?;
             // A variant writes beside the literal results, not over them.
-            let out = out.unwrap_or_else(|| match opts.variant {
-                Some(v) if v != VariantArg::Literal => {
-                    let name = v.name();
-                    match which {
-                        Which::All => PathBuf::from("reports").join(format!("variant-{name}")),
-                        w => PathBuf::from("reports").join(format!("{}-{name}", w.name())),
-                    }
-                }
-                _ => which.default_out(),
+            // A run with options writes beside the literal results, not over them.
+            let out = out.unwrap_or_else(|| match opts.suffix() {
+                Some(suffix) => match which {
+                    Which::All => PathBuf::from("reports").join(format!("all-{suffix}")),
+                    w => PathBuf::from("reports").join(format!("{}-{suffix}", w.name())),
+                },
+                None => which.default_out(),
             });
             let progress = Progress::new(opts.quiet);
             let adjust = |c: RunConfig| opts.apply(c).0;

@@ -1,4 +1,4 @@
-//! The scripted search over the choices the paper leaves open (issue 3): conventional SPH on
+//! The scripted search over the choices the paper leaves open: conventional SPH on
 //! the lattice, run long, for every combination of wall treatment (and wall-particle offset),
 //! equation of state, density model and time step, each classified against the paper's
 //! behaviour (accurate to about 1 s, drifting after about 10 s).

@@ -330,7 +330,7 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
                 .unwrap();
             pool.install(|| {
                 let mut sys = System::new(cfg).unwrap();
-                assert!(sys.n_rows() >= sph_core::system::PARALLEL_MIN_ROWS);
+                assert!(sys.n_rows() >= sph_core::system::parallel_min_rows());
                 for _ in 0..5 {
                     sys.advance();
                 }

@@ -1,8 +1,8 @@
 //! The paper's irregular layout (section 3.3, Fig. 2b): one particle at the centroid of each
 //! triangle of a quality Delaunay mesh of the fluid rectangle.
 //!
-//! The paper meshed with the Matlab PDE toolbox; any quality mesh with about 1040 triangles
-//! serves (PAPER.md note 5). This one is `spade`'s constrained Delaunay refinement (Ruppert-type:
+//! The paper meshed with the Matlab PDE toolbox, which is not available; any quality mesh with
+//! about 1040 triangles (the paper's count) serves. This one is `spade`'s constrained Delaunay refinement (Ruppert-type:
 //! minimum-angle and maximum-area limits, robust predicates, no unsafe code), chosen because it
 //! is pure Rust, deterministic and guarantees the angle bound it is given.
 //!

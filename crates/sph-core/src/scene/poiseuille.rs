@@ -6,7 +6,8 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Physical parameters of the scene (SI units). Defaults are the paper's, with F = 2e-4 m/s^2
-/// (PAPER.md note 1: the printed 2e-2 contradicts the paper's own v0 and Re).
+/// (the paper, section 3.3, prints 2e-2, which contradicts its own v0 = F l^2 / (8 nu) =
+/// 2.5e-5 m/s and Re = 2.5e-2; 2e-4 is Morris et al.'s 1997 value, consistent with both).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Poiseuille {
