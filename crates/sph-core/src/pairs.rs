@@ -130,8 +130,8 @@ dispatched! {
 /// The entries of groups o.groups into o, a lane per row. A chunk (the k-th entries of a
 /// group's rows) whose mirrors (j, i) all lie in this task takes their values (dx and dy
 /// negated: the same bits as computing them); those mirrors are upper entries (i > j), whose
-/// chunks are computed. So the computed chunks go first, two at a time (two independent
-/// chains of square root, kernel and division in flight), then the copies.
+/// chunks are computed. So the computed chunks of each group go first, two at a time (two
+/// independent chains of square root, kernel and division in flight), then the copies.
 #[inline(always)]
 fn groups<L: Lanes, K: Kernel>(
     nl: &NeighbourList,
@@ -146,86 +146,104 @@ fn groups<L: Lanes, K: Kernel>(
         [o.dy.len(), o.w.len(), o.f.len()] == [o.dx.len(); 3]
             && end <= nl.n_slots()
             && nl.mirror().len() == nl.n_slots()
+            && nl.chunk_mirrored().len() * LANES == nl.n_slots()
             && pos.len() == nl.n_particles()
     );
-    let mirror = nl.mirror();
-    // SAFETY (both closures): e is a chunk of a group of this task, so e + 4 <= end <=
-    // mirror.len().
-    let mirrors = |e: usize| unsafe {
-        let mp = mirror.as_ptr().add(e);
-        [*mp, *mp.add(1), *mp.add(2), *mp.add(3)]
-    };
+    let (mirror, mirrored) = (nl.mirror(), nl.chunk_mirrored());
+    // The first slot a mirror may point at: before it, another task writes.
     let copied = |e: usize| {
-        mirrors(e)
-            .iter()
-            .all(|&m| (m as usize) >= base && (m as usize) < end)
+        mirrored[e / LANES] && {
+            // SAFETY: e + 4 <= end <= mirror.len().
+            let m = unsafe { [0, 1, 2, 3].map(|l| *mirror.get_unchecked(e + l)) };
+            (m[0].min(m[1]).min(m[2]).min(m[3]) as usize) >= base
+        }
     };
-    let ctx = Computing::<L, K>::new(nl, pos, domain, uniform_inv_h);
-    let mut pending: Option<Pending<L>> = None;
+    let c = Computing::<L, K>::new(nl, pos, domain, uniform_inv_h);
     for g in o.groups.clone() {
         let (gs, glen) = nl.group(g);
         let rows = nl.group_rows(g);
-        let r = [0, 1, 2, 3].map(|l| (rows.start + l).min(rows.end - 1));
-        // SAFETY: r[l] < n_rows <= pos.len() (checked above).
-        let [xi, yi, hi, _] =
-            unsafe { L::transpose4(r.map(|i| pos.as_ptr().add(i) as *const f64)) };
-        let lens = [0, 1, 2, 3].map(|l| {
+        let last = rows.end - 1;
+        let r = [
+            rows.start,
+            (rows.start + 1).min(last),
+            (rows.start + 2).min(last),
+            (rows.start + 3).min(last),
+        ];
+        let len = |l: usize| {
             if rows.start + l < rows.end {
                 nl.row_len(rows.start + l).0
             } else {
                 0
             }
-        });
-        for k in 0..glen {
-            let e = gs + LANES * k;
-            if copied(e) {
-                continue;
-            }
-            let this = Pending {
+        };
+        let lens = [len(0), len(1), len(2), len(3)];
+        let min_len = lens[0].min(lens[1]).min(lens[2]).min(lens[3]);
+        // SAFETY: r[l] < n_rows <= pos.len() (checked above).
+        let row = unsafe {
+            let [xi, yi, hi, _] = L::transpose4([
+                pos.as_ptr().add(r[0]) as *const f64,
+                pos.as_ptr().add(r[1]) as *const f64,
+                pos.as_ptr().add(r[2]) as *const f64,
+                pos.as_ptr().add(r[3]) as *const f64,
+            ]);
+            RowVectors {
                 xi,
                 yi,
                 hi,
                 lens,
-                k,
-                e,
-            };
+                min_len,
+            }
+        };
+        let mut pending: Option<usize> = None;
+        for k in 0..glen {
+            if copied(gs + LANES * k) {
+                continue;
+            }
             match pending.take() {
-                None => pending = Some(this),
-                // SAFETY: both chunks lie in this task's slots (see `Computing::two`).
-                Some(a) => unsafe { ctx.two(&a, &this, base, &mut o) },
+                None => pending = Some(k),
+                // SAFETY: both chunks lie in this task's slots.
+                Some(k0) => unsafe { c.two(&row, gs, k0, k, base, &mut o) },
             }
         }
+        if let Some(k0) = pending {
+            // SAFETY: as above.
+            unsafe { c.two(&row, gs, k0, k0, base, &mut o) };
+        }
     }
-    if let Some(a) = pending {
-        // SAFETY: as above.
-        unsafe { ctx.two(&a, &a, base, &mut o) };
-    }
+    let zero = L::zero();
     for e in (base..end).step_by(LANES) {
         if copied(e) {
-            let mc = mirrors(e).map(|m| m as usize - base);
-            let zero = L::zero();
-            // SAFETY: the mirrors lie in base..end (checked by `copied`), the chunk too.
+            // SAFETY: the mirrors lie in base..e (earlier rows of this task), the chunk in
+            // base..end.
             unsafe {
-                let g4 = |a: &[f64]| L::gather(a.as_ptr(), mc);
+                let mp = mirror.as_ptr().add(e);
+                let mc = [
+                    *mp as usize - base,
+                    *mp.add(1) as usize - base,
+                    *mp.add(2) as usize - base,
+                    *mp.add(3) as usize - base,
+                ];
                 let c = e - base;
-                L::store(o.dx.as_mut_ptr().add(c), L::sub(zero, g4(o.dx)));
-                L::store(o.dy.as_mut_ptr().add(c), L::sub(zero, g4(o.dy)));
-                L::store(o.w.as_mut_ptr().add(c), g4(o.w));
-                L::store(o.f.as_mut_ptr().add(c), g4(o.f));
+                let dx = L::sub(zero, L::gather(o.dx.as_ptr(), mc));
+                let dy = L::sub(zero, L::gather(o.dy.as_ptr(), mc));
+                let w = L::gather(o.w.as_ptr(), mc);
+                let f = L::gather(o.f.as_ptr(), mc);
+                L::store(o.dx.as_mut_ptr().add(c), dx);
+                L::store(o.dy.as_mut_ptr().add(c), dy);
+                L::store(o.w.as_mut_ptr().add(c), w);
+                L::store(o.f.as_mut_ptr().add(c), f);
             }
         }
     }
 }
 
-/// A chunk waiting to be computed: its rows' positions and lengths, its index k in the
-/// group and its first slot e.
-struct Pending<L: Lanes> {
+/// A group's rows as lanes: positions, smoothing lengths and real lengths.
+struct RowVectors<L: Lanes> {
     xi: L::V,
     yi: L::V,
     hi: L::V,
     lens: [usize; 4],
-    k: usize,
-    e: usize,
+    min_len: usize,
 }
 
 /// What computing a chunk needs.
@@ -260,24 +278,20 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
         }
     }
 
-    /// The separation and 1/h_ij of a chunk, padding lanes beyond every support.
+    /// The separation and 1/h_ij of chunk k of a group starting at slot gs, padding lanes
+    /// beyond every support.
     ///
     /// # Safety
-    /// c.e is chunk c.k of a group of the list.
+    /// gs is a group's first slot and k < its length.
     #[inline(always)]
-    unsafe fn geometry(&self, c: &Pending<L>) -> (L::V, L::V, Lane<L>) {
+    unsafe fn geometry(&self, row: &RowVectors<L>, gs: usize, k: usize) -> (L::V, L::V, Lane<L>) {
         let (nl, pos) = (self.nl, self.pos);
         // SAFETY: the list's indices are below pos.len() (checked in `groups`).
         unsafe {
-            let jp = nl.j().as_ptr().add(c.e);
-            let j = [
-                *jp as usize,
-                *jp.add(1) as usize,
-                *jp.add(2) as usize,
-                *jp.add(3) as usize,
-            ];
-            let [xj, yj, hj, _] = L::transpose4(j.map(|j| pos.as_ptr().add(j) as *const f64));
-            let d = L::sub(c.xi, xj);
+            let jp = nl.j().as_ptr().add(gs + LANES * k);
+            let pj = |l: usize| pos.as_ptr().add(*jp.add(l) as usize) as *const f64;
+            let [xj, yj, hj, _] = L::transpose4([pj(0), pj(1), pj(2), pj(3)]);
+            let d = L::sub(row.xi, xj);
             // Minimum image, to the bit the value of Domain::wrap_dx: d - width, d + width or
             // d - 0.
             let zero = L::zero();
@@ -288,11 +302,11 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
                 L::select_gt(self.neg_half, d, self.neg_width, zero),
             );
             let mut dx = L::sub(d, t);
-            if c.lens.iter().any(|&n| c.k >= n) {
+            if k >= row.min_len {
                 // Padding entries lie beyond every kernel's support: W = f = 0.
                 let mut a = L::to_array(dx);
-                for (v, &n) in a.iter_mut().zip(&c.lens) {
-                    if c.k >= n {
+                for (v, &n) in a.iter_mut().zip(&row.lens) {
+                    if k >= n {
                         *v = PADDING_DX;
                     }
                 }
@@ -301,7 +315,7 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
             let inv = match self.uniform_inv_h {
                 Some(v) => Lane(L::splat(v)),
                 None => {
-                    let s = L::to_array(L::add(c.hi, hj));
+                    let s = L::to_array(L::add(row.hi, hj));
                     Lane(L::from_array([
                         2.0 / s[0],
                         2.0 / s[1],
@@ -310,33 +324,40 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
                     ]))
                 }
             };
-            (dx, L::sub(c.yi, yj), inv)
+            (dx, L::sub(row.yi, yj), inv)
         }
     }
 
-    /// Compute chunks a and b (possibly the same) into o.
+    /// Compute chunks ka and kb (possibly the same) of the group starting at slot gs into o.
     ///
     /// # Safety
-    /// Both are chunks of groups of the task whose slots start at `base` and whose outputs
-    /// are `o`.
+    /// The group lies in the task whose slots start at `base` and whose outputs are `o`.
     #[inline(always)]
-    unsafe fn two(&self, a: &Pending<L>, b: &Pending<L>, base: usize, o: &mut Out) {
+    unsafe fn two(
+        &self,
+        row: &RowVectors<L>,
+        gs: usize,
+        ka: usize,
+        kb: usize,
+        base: usize,
+        o: &mut Out,
+    ) {
         unsafe {
-            let (dxa, dya, inva) = self.geometry(a);
-            let (dxb, dyb, invb) = self.geometry(b);
+            let (dxa, dya, inva) = self.geometry(row, gs, ka);
+            let (dxb, dyb, invb) = self.geometry(row, gs, kb);
             let ra = Lane::<L>(L::add(L::mul(dxa, dxa), L::mul(dya, dya))).sqrt();
             let rb = Lane::<L>(L::add(L::mul(dxb, dxb), L::mul(dyb, dyb))).sqrt();
             let (wa, fa) = self.k.pair_r(ra, inva);
             let (wb, fb) = self.k.pair_r(rb, invb);
-            for (c, dx, dy, w, f) in [
-                (a.e - base, dxa, dya, wa, fa),
-                (b.e - base, dxb, dyb, wb, fb),
-            ] {
-                L::store(o.dx.as_mut_ptr().add(c), dx);
-                L::store(o.dy.as_mut_ptr().add(c), dy);
-                L::store(o.w.as_mut_ptr().add(c), w.0);
-                L::store(o.f.as_mut_ptr().add(c), f.0);
-            }
+            let (ca, cb) = (gs + LANES * ka - base, gs + LANES * kb - base);
+            L::store(o.dx.as_mut_ptr().add(ca), dxa);
+            L::store(o.dy.as_mut_ptr().add(ca), dya);
+            L::store(o.w.as_mut_ptr().add(ca), wa.0);
+            L::store(o.f.as_mut_ptr().add(ca), fa.0);
+            L::store(o.dx.as_mut_ptr().add(cb), dxb);
+            L::store(o.dy.as_mut_ptr().add(cb), dyb);
+            L::store(o.w.as_mut_ptr().add(cb), wb.0);
+            L::store(o.f.as_mut_ptr().add(cb), fb.0);
         }
     }
 }

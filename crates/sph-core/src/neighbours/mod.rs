@@ -59,6 +59,8 @@ pub struct NeighbourList {
     /// For a slot (i, j) with j < i and j a row: the slot of (j, i) in row j; [`NO_MIRROR`]
     /// otherwise (j > i, j not a row, or padding).
     pub(crate) mirror: Vec<u32>,
+    /// Per chunk (slot / LANES): do all four of its slots have a mirror?
+    pub(crate) chunk_mirrored: Vec<bool>,
     /// The fluid rows that list a wall particle.
     pub(crate) wall_rows: Vec<u32>,
     /// Skin (m) the list was built with.
@@ -165,6 +167,11 @@ impl NeighbourList {
         &self.mirror
     }
 
+    /// Per chunk of four slots (slot / LANES): do all its slots have a mirror?
+    pub fn chunk_mirrored(&self) -> &[bool] {
+        &self.chunk_mirrored
+    }
+
     /// The fluid rows that list at least one wall particle.
     pub fn wall_rows(&self) -> &[u32] {
         &self.wall_rows
@@ -206,6 +213,7 @@ impl NeighbourList {
         .iter()
         .map(|v| v.capacity() * 4)
         .sum::<usize>()
+            + self.chunk_mirrored.capacity()
             + (self.x0.capacity() + self.y0.capacity()) * 8
     }
 
@@ -286,6 +294,12 @@ impl NeighbourList {
                 }
             }
         }
+        self.chunk_mirrored.clear();
+        self.chunk_mirrored.extend(
+            self.mirror
+                .chunks_exact(LANES)
+                .map(|c| c.iter().all(|&m| m != NO_MIRROR)),
+        );
         self.x0.clone_from(&p.x);
         self.y0.clone_from(&p.y);
         self.n_particles = p.len();
