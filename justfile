@@ -66,3 +66,19 @@ check:
     cargo fmt --all -- --check
     cargo clippy --release --workspace --all-targets -- -D warnings
     cargo test --release --workspace
+
+# Every committed reference result in reports/, from one build (about 45 minutes on 2 cores):
+# the choices, studies and variants first, so that reproduce all's index links them
+regenerate:
+    cargo build --release -p sph-experiments
+    just fig6-choices
+    cargo run --release -p sph-experiments -- search --quiet
+    cargo run --release -p sph-experiments -- spectrum --times 0,5,10,15,16.5,17,17.2,17.4 --quiet
+    cargo run --release -p sph-experiments -- spectrum --scheme kgc --layout lattice --times 0,2,4,5,5.5,5.9 --quiet
+    just fig3-matrix
+    cargo run --release -p sph-experiments -- reproduce fig3 --variant morris-offset-summation --quiet
+    cargo run --release -p sph-experiments -- reproduce fig5 --variant morris-offset-summation --quiet
+    cargo run --release -p sph-experiments -- reproduce fig7 --density-diffusion 0.1 --out reports/fig7-density-diffusion --quiet
+    cargo run --release -p sph-experiments -- reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --quiet
+    cargo run --release -p sph-experiments -- reproduce all --quiet
+    just bench

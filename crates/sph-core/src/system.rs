@@ -42,10 +42,12 @@ pub struct Counters {
 }
 
 /// Rows at and above which one run splits its passes across threads (when it has more than
-/// one). Below it a step is too short for the split to pay (measured: `sphx bench --scale`).
+/// one). Measured on two cores with every run split (`SPH_PARALLEL_MIN_ROWS=0 sphx bench
+/// --scale`): no gain at 800 fluid particles (one task), 1.2-1.3 x at 3 200, 1.2-1.5 x at
+/// 12 800, 1.7-2.0 x at 51 200.
 /// The environment variable `SPH_PARALLEL_MIN_ROWS` overrides it, for that measurement; the
 /// results are the same bits either way.
-pub const PARALLEL_MIN_ROWS: usize = 20_000;
+pub const PARALLEL_MIN_ROWS: usize = 2_500;
 
 /// The threshold in force: [`PARALLEL_MIN_ROWS`] or the environment's (read once).
 pub fn parallel_min_rows() -> usize {

@@ -66,9 +66,10 @@ pub enum Command {
         /// Times (s) at which to take the spectrum.
         #[arg(long, value_delimiter = ',', default_value = "0,5,10,15,17")]
         times: Vec<f64>,
-        /// Output directory.
-        #[arg(long, default_value = "reports/spectrum")]
-        out: PathBuf,
+        /// Output directory [default: reports/spectrum, or reports/spectrum-<option>-<value>...
+        /// with options].
+        #[arg(long)]
+        out: Option<PathBuf>,
         #[command(flatten)]
         opts: CaseOpts,
     },
@@ -239,7 +240,10 @@ impl CaseOpts {
         named("eos", self.eos.map(|v| v.to_string()));
         named("density", self.density.map(|v| v.to_string()));
         named("viscosity", self.viscosity.map(|v| v.to_string()));
-        named("density-diffusion", self.density_diffusion.map(|v| v.to_string()));
+        named(
+            "density-diffusion",
+            self.density_diffusion.map(|v| v.to_string()),
+        );
         named("shifting", self.shifting.map(|v| v.to_string()));
         named("kernel", self.kernel.map(|v| v.to_string()));
         named("dt", self.dt.map(|v| v.to_string()));
@@ -471,6 +475,10 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             let base = crate::reproduce::Run::FpmMesh.config();
             let (cfg, applied) = opts.apply(base);
             opts.refuse_unused(applied)?;
+            let out = out.unwrap_or_else(|| match opts.suffix() {
+                Some(suffix) => PathBuf::from("reports").join(format!("spectrum-{suffix}")),
+                None => PathBuf::from("reports/spectrum"),
+            });
             let progress = Progress::new(opts.quiet);
             let r = crate::spectrum::spectrum(cfg, &times, &out, &progress)?;
             for s in &r.times {

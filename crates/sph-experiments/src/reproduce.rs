@@ -519,6 +519,74 @@ fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
+/// Fig. 6's case run with another scheme, kernel or wall (`reports/fig6-<option>-<value>/`, as
+/// `just fig6-choices` writes them), if any are in `out`: one row per run, from its JSON.
+fn choices_table(out: &Path) -> String {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(out)
+        .map(|rd| {
+            rd.filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| {
+                    p.file_name()
+                        .and_then(|n| n.to_str())
+                        .is_some_and(|n| n.starts_with("fig6-"))
+                        && p.join("fig6.json").is_file()
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    dirs.sort();
+    if dirs.is_empty() {
+        return String::new();
+    }
+    let mut h = String::from(
+        "<h2>Fig. 6's case with other schemes, kernels and walls</h2>\n<p>The lattice, the paper's EOS and density model; one choice changed per row (<code>just fig6-choices</code>). L-inf error of v_x over v0.</p>\n<table><tr><th>run</th><th>scheme</th><th>kernel</th><th>wall</th><th>at 1 s</th><th>at 10 s</th><th>at 30 s</th><th>verdict</th><th>wall time</th></tr>\n",
+    );
+    let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
+    for d in dirs {
+        let Ok(text) = std::fs::read_to_string(d.join("fig6.json")) else {
+            continue;
+        };
+        let Ok(r) = serde_json::from_str::<serde_json::Value>(&text) else {
+            continue;
+        };
+        let c = &r["case"]["config"];
+        let at = |t: f64| {
+            r["samples"].as_array().and_then(|s| {
+                s.iter()
+                    .find(|x| x["t"].as_f64().is_some_and(|u| (u - t).abs() < 1e-9))
+                    .and_then(|x| x["linf_rel"].as_f64())
+            })
+        };
+        let d_name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        let drift = &r["drift"];
+        let verdict = match (drift["status"].as_str(), drift["diverged_at_s"].as_f64()) {
+            (_, Some(t)) => format!("diverged at {t:.2} s"),
+            (Some("drifted"), _) => format!(
+                "drift from {:.1} s",
+                drift["onset_s"].as_f64().unwrap_or(f64::NAN)
+            ),
+            _ if drift["accurate_when_developed"].as_bool() == Some(false) => {
+                "stable about a wrong state".to_string()
+            }
+            _ => "stable".to_string(),
+        };
+        h += &format!(
+            "<tr><td style=\"text-align:left\"><a href=\"{0}/fig6.json\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td><td>{7}</td><td>{8:.0} s</td></tr>\n",
+            esc(d_name),
+            esc(c["scheme"].as_str().unwrap_or("")),
+            esc(c["kernel"].as_str().unwrap_or("")),
+            esc(c["wall"]["treatment"]["kind"].as_str().unwrap_or("")),
+            pct(at(1.0)),
+            pct(at(10.0)),
+            pct(at(30.0)),
+            esc(&verdict),
+            r["perf"]["wall_s"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    h += "</table>\n";
+    h
+}
+
 /// A plain page linking every figure, with the runs' verdicts and Table 1.
 fn index_html(
     reports: &[RunReport],
@@ -652,6 +720,7 @@ fn index_html(
             h += &format!("<a href=\"{dir}/{f}\"><img src=\"{dir}/{f}\" alt=\"{dir} {f}\"></a>\n");
         }
     }
+    h += &choices_table(out);
     // The studies, if they have been run into the same folder.
     let studies: Vec<&str> = [
         "search/search.md",
@@ -659,12 +728,13 @@ fn index_html(
         "search/search.svg",
         "search/search-morrisvisc.svg",
         "spectrum/spectrum.json",
+        "spectrum-scheme-kgc-layout-lattice/spectrum.json",
     ]
     .into_iter()
     .filter(|f| out.join(f).is_file())
     .collect();
     if !studies.is_empty() {
-        h += "<h2>Studies</h2>\n<p>The search over the paper's open choices (<code>sphx search</code>) and the linear stability of FPM from the mesh (<code>sphx spectrum</code>).</p>\n<ul>\n";
+        h += "<h2>Studies</h2>\n<p>The search over the paper's open choices (<code>sphx search</code>), and the linear stability (<code>sphx spectrum</code>) of FPM from the mesh and of KGC on the lattice.</p>\n<ul>\n";
         for f in &studies {
             h += &format!("<li><a href=\"{f}\">{f}</a></li>\n");
         }

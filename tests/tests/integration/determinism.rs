@@ -309,14 +309,15 @@ fn every_simd_backend_gives_the_same_bits() {
 
 #[test]
 fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
-    // 100 x 200 fluid particles: above the size from which a run splits its rows across the
-    // threads it has; every pass is a gather in a fixed order, so the split changes nothing.
+    // 40 x 80 fluid particles: above the size from which a run splits its rows across the
+    // threads it has (in several tasks); every pass is a gather in a fixed order, so the split
+    // changes nothing.
     use sph_core::scene::Poiseuille;
     for scheme in [Scheme::Sph, Scheme::Fpm] {
         let mut cfg = RunConfig {
             scene: Poiseuille {
-                nx: 100,
-                ny: 200,
+                nx: 40,
+                ny: 80,
                 ..Poiseuille::default()
             },
             scheme,
