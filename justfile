@@ -48,8 +48,8 @@ test:
 bench:
     cargo run --release -p sph-experiments -- bench --scale --json reports/bench.json
 
-# Fig. 6 (FPM, lattice) with every other scheme, kernel and the Adami walls, into
-# reports/fig6-<option>-<value>/
+# Fig. 6 (FPM, lattice) with every other scheme, kernel and wall treatment (Morris, Adami),
+# into reports/fig6-<option>-<value>/
 fig6-choices:
     cargo run --release -p sph-experiments -- reproduce fig6 --scheme sph --quiet
     cargo run --release -p sph-experiments -- reproduce fig6 --scheme cspm --quiet

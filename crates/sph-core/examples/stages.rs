@@ -42,7 +42,7 @@ fn main() {
         us(best[1] - best[0]),
         us(best[2] - best[1]),
         us(best[2]),
-        800.0 / best[2] / 1e6
+        sys.p.n_fluid as f64 / best[2] / 1e6
     );
     println!(
         "  {} entries, {} slots; pair pass {:.2} ns/slot",

@@ -68,8 +68,10 @@ pub struct RunConfig {
     /// reaches it carries 8 dead entries per particle through every pass; particles move about
     /// 1e-4 dx per step, so a 0.02 h skin is rebuilt only every ~100 steps.
     pub skin_ratio: f64,
-    /// CSPM, KGC and FPM: a row whose correction matrix has a condition number above this
-    /// (1-norm; FPM's in scaled form) falls back to conventional SPH for that step.
+    /// CSPM, KGC and FPM: a row whose correction has a condition number above this falls back
+    /// to conventional SPH for that step. The number is the scheme's own: CSPM max/min of the
+    /// diagonal moments A_xx, A_yy; KGC the 1-norm condition number of A; FPM that of eq. 22's
+    /// matrix in scaled form.
     pub cond_limit: f64,
 }
 

@@ -148,14 +148,20 @@ fn groups<L: Lanes, K: Kernel>(
             && nl.mirror().len() == nl.n_slots()
             && nl.chunk_mirrored().len() * LANES == nl.n_slots()
             && pos.len() == nl.n_particles()
+            && nl.n_rows() <= pos.len()
     );
     let (mirror, mirrored) = (nl.mirror(), nl.chunk_mirrored());
-    // The first slot a mirror may point at: before it, another task writes.
+    // A chunk is copied when its four mirrors lie in this task's slots (before base another
+    // task writes).
     let copied = |e: usize| {
         mirrored[e / LANES] && {
             // SAFETY: e + 4 <= end <= mirror.len().
             let m = unsafe { [0, 1, 2, 3].map(|l| *mirror.get_unchecked(e + l)) };
-            (m[0].min(m[1]).min(m[2]).min(m[3]) as usize) >= base
+            let (lo, hi) = (
+                m[0].min(m[1]).min(m[2]).min(m[3]),
+                m[0].max(m[1]).max(m[2]).max(m[3]),
+            );
+            lo as usize >= base && (hi as usize) < end
         }
     };
     let c = Computing::<L, K>::new(nl, pos, domain, uniform_inv_h);
@@ -178,7 +184,7 @@ fn groups<L: Lanes, K: Kernel>(
         };
         let lens = [len(0), len(1), len(2), len(3)];
         let min_len = lens[0].min(lens[1]).min(lens[2]).min(lens[3]);
-        // SAFETY: r[l] < n_rows <= pos.len() (checked above).
+        // SAFETY: r[l] < n_rows <= pos.len() (asserted above).
         let row = unsafe {
             let [xi, yi, hi, _] = L::transpose4([
                 pos.as_ptr().add(r[0]) as *const f64,
@@ -213,8 +219,9 @@ fn groups<L: Lanes, K: Kernel>(
     let zero = L::zero();
     for e in (base..end).step_by(LANES) {
         if copied(e) {
-            // SAFETY: the mirrors lie in base..e (earlier rows of this task), the chunk in
-            // base..end.
+            // SAFETY: the mirrors lie in base..end (checked by `copied`), the chunk too. Each
+            // mirror is an upper entry (i > j) with no mirror of its own, so its chunk was
+            // computed in the loop above (possibly in a later chunk of the same group).
             unsafe {
                 let mp = mirror.as_ptr().add(e);
                 let mc = [

@@ -5,8 +5,9 @@
 //!
 //! Stages (each a function below):
 //! 1. density summation, if chosen: rho_i from the correction's value operator;
-//! 2. volumes V = m / rho and the fluid's pressure from the equation of state (paper eq. 15);
-//! 3. the wall takes its state from the fluid ([`WallModel::prepare`]);
+//! 2. the fluid's pressure from the equation of state (paper eq. 15);
+//! 3. the wall takes its state from the fluid ([`WallModel::prepare`]); then the volumes
+//!    V = m / rho of every particle;
 //! 4. pass 1, every row: moments -> the correction's operator; velocity gradient and density rate;
 //! 5. stress of every row (eq. 12-13);
 //! 6. pass 2, every fluid row: div sigma / rho.
@@ -233,7 +234,7 @@ const GROUPS_PER_TASK: usize = 256;
 /// Run `f(first_group, rows_of_outputs...)` over the groups, split across threads when
 /// `parallel`: the outputs are per-row slices, cut at group boundaries.
 macro_rules! over_groups {
-    ($parallel:expr, $n_groups:expr, ($($out:expr),+), |$g0:ident, ($($o:ident),+)| $body:expr) => {{
+    ($parallel:expr, ($($out:expr),+), |$g0:ident, ($($o:ident),+)| $body:expr) => {{
         let t = GROUPS_PER_TASK * LANES;
         if $parallel {
             over_groups!(@zip t, $($out),+)
@@ -248,7 +249,6 @@ macro_rules! over_groups {
             let ($($o),+) = ($(&mut $out[..]),+);
             $body
         }
-        let _ = $n_groups;
     }};
     (@zip $t:ident, $a:expr) => { $a.par_chunks_mut($t) };
     (@zip $t:ident, $a:expr, $($rest:expr),+) => { $a.par_chunks_mut($t).zip(over_groups!(@zip $t, $($rest),+)) };
@@ -380,7 +380,6 @@ fn density_summation<C: Correction>(
     let lim = params.cond_limit;
     over_groups!(
         params.parallel,
-        nl.n_groups(),
         (bufs.rho_new),
         |g0, (out)| density_any::<C>(pp, nl, pairs, vol, w0, lim, g0, out)
     );
@@ -458,7 +457,7 @@ fn density_groups<L: Lanes, C: Correction>(
     g0: usize,
     out: &mut [f64],
 ) {
-    let corrected = C::A || C::VALUE;
+    let corrected = C::VALUE_CORRECTED;
     let z = L::zero();
     let first_row = LANES * g0;
     let n_groups = out.len().div_ceil(LANES);
@@ -593,7 +592,9 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
             syy = L::acc(syy, dvy, gy);
             if C::A {
                 axx = L::dec(axx, gx, c.dx);
-                axy = L::dec(axy, gx, c.dy);
+                if C::A_XY {
+                    axy = L::dec(axy, gx, c.dy);
+                }
                 ayy = L::dec(ayy, gy, c.dy);
             }
             if C::VALUE {
@@ -700,7 +701,6 @@ fn pass1<C: Correction, W: WallModel>(
     let lim = params.cond_limit;
     over_groups!(
         params.parallel,
-        nl.n_groups(),
         (bufs.grad, bufs.drho, bufs.cond, bufs.fell_back, ops),
         |g0, (gr, dr, co, fb, op)| {
             pass1_any::<C, W>(
@@ -916,7 +916,7 @@ fn pass2<C: Correction, W: WallModel>(
     let (vol, fb, pack2) = (&bufs.vol[..], &bufs.fell_back[..], &bufs.pack2[..]);
     check_lengths(nl, pairs, p, vol);
     assert!(pack2.len() == p.len() && sf.stress.len() == p.len() && sf.s_rho2.len() == p.len());
-    over_groups!(params.parallel, nl.n_groups(), (bufs.div), |g0, (out)| {
+    over_groups!(params.parallel, (bufs.div), |g0, (out)| {
         pass2_any::<C, W>(wall, p, nl, pairs, vol, pack2, &sf, ops, fb, g0, out)
     });
 }

@@ -1,14 +1,13 @@
-//! Four f64 lanes in a fixed order, for the row sums of the passes.
-//!
-//! A row's entries are taken four at a time (rows are padded to a multiple of four with
-//! entries that add exact zeros): entry k of the row always adds into lane k mod 4, and the
-//! lanes are summed as (l0 + l1) + (l2 + l3) at the end. The arithmetic is written once, over
-//! the [`Lanes`] trait, and runs on one of two backends with the same bits: [`Avx2`] (x86-64
-//! intrinsics, chosen at run time when the CPU has AVX2) and [`Portable`] (plain arrays).
-//! Neither fuses a multiply with an add, so the rounding is the same in both.
+//! Four f64 lanes for the passes: a lane per row of a group of the neighbour list, so that
+//! each row's sums are plain sums over its entries in order, with no reduction across lanes.
+//! The arithmetic is written once, over the crate's `Lanes` trait, and runs on one of two
+//! backends with the same bits: AVX2 intrinsics (chosen at run time when the CPU has AVX2) and
+//! plain arrays. Neither fuses a multiply with an add, so the rounding is the same in both.
+//! [`Real`] lets a formula (a kernel) be written once for one value or four lanes.
 
-/// A backend of four f64 lanes.
-pub trait Lanes: Copy + 'static {
+/// A backend of four f64 lanes. Crate-private: the AVX2 backend may only run where the
+/// feature test passed, which only `dispatched!` and [`wide`] ensure.
+pub(crate) trait Lanes: Copy + 'static {
     type V: Copy;
     fn zero() -> Self::V;
     fn splat(x: f64) -> Self::V;
@@ -52,17 +51,11 @@ pub trait Lanes: Copy + 'static {
     fn dec(a: Self::V, x: Self::V, y: Self::V) -> Self::V {
         Self::sub(a, Self::mul(x, y))
     }
-    /// The lanes' sum in the fixed order (l0 + l1) + (l2 + l3).
-    #[inline(always)]
-    fn sum(a: Self::V) -> f64 {
-        let [x, y, z, w] = Self::to_array(a);
-        (x + y) + (z + w)
-    }
 }
 
 /// Plain arrays: any CPU.
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Portable;
+pub(crate) struct Portable;
 
 impl Lanes for Portable {
     type V = [f64; 4];
@@ -135,7 +128,7 @@ impl Lanes for Portable {
 /// inside functions compiled for AVX2, after the feature test.
 #[cfg(target_arch = "x86_64")]
 #[derive(Clone, Copy, Debug, Default)]
-pub struct Avx2;
+pub(crate) struct Avx2;
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
@@ -269,7 +262,7 @@ impl Real for f64 {
 
 /// Four lanes of a backend as a [`Real`].
 #[derive(Clone, Copy)]
-pub struct Lane<L: Lanes>(pub L::V);
+pub(crate) struct Lane<L: Lanes>(pub L::V);
 
 impl<L: Lanes> std::ops::Add for Lane<L> {
     type Output = Self;
@@ -338,7 +331,8 @@ pub enum Isa {
 
 impl Isa {
     /// The backend in force: the widest the CPU has, or a narrower one named by the environment
-    /// variable `SPH_SIMD` (`avx512`, `avx2` or `portable`; read once), for tests and timing.
+    /// variable `SPH_SIMD` (`best`, `avx2` or `portable`; read once; any other value, or a
+    /// backend the CPU lacks, means the widest), for tests and timing.
     #[inline]
     pub fn detect() -> Isa {
         static CHOSEN: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
@@ -358,6 +352,7 @@ impl Isa {
         {
             if std::arch::is_x86_feature_detected!("avx512f")
                 && std::arch::is_x86_feature_detected!("avx512vl")
+                && std::arch::is_x86_feature_detected!("avx2")
             {
                 return Isa::Avx512;
             }

@@ -112,7 +112,10 @@ impl CorrectionVisitor for MakeRates<'_> {
     }
 }
 
-/// One run's particles and solver state.
+/// One run's particles and solver state. `cfg` is the configuration the run was built from:
+/// the run's choices are fixed in [`System::new`], and changing `cfg` afterwards changes nothing
+/// but what the diagnostics read of it. The particle arrays are open to probes and tests, which
+/// set states on purpose.
 pub struct System {
     pub cfg: RunConfig,
     pub domain: Domain,
@@ -137,6 +140,10 @@ pub struct System {
     n_rows: usize,
     skin: f64,
     repulsion_r0: Option<f64>,
+    /// The settings the step reads, frozen at construction like everything else of the run.
+    dt: f64,
+    shifting: f64,
+    summed: bool,
 }
 
 impl System {
@@ -204,6 +211,17 @@ impl System {
             WallTreatment::Repulsive(r) => Some(r.r0(fluid_wall)),
             _ => None,
         };
+        // The force acts over the listed pairs only: a cut-off beyond the smallest fluid-wall
+        // listing radius would be cut short silently.
+        let h_fluid_min = sites.iter().fold(h, |m, s| m.min(s.h));
+        if let Some(r0) = repulsion_r0 {
+            ConfigError::check(
+                r0 <= kappa * 0.5 * (h_fluid_min + h),
+                "wall.treatment.repulsion.r0",
+                r0,
+                "at most the kernel's reach kappa (h_fluid + h_wall) / 2",
+            )?;
+        }
         let w0 = p.h.iter().map(|&h| (kernel.w)(0.0, h)).collect();
         let params = Params {
             eos: cfg.eos,
@@ -239,6 +257,9 @@ impl System {
             n_rows,
             skin: cfg.skin_ratio * h,
             repulsion_r0,
+            dt: cfg.dt,
+            shifting: cfg.shifting,
+            summed: cfg.density == DensityModel::Summation,
             p,
         };
         sys.rebuild_neighbours();
@@ -247,7 +268,7 @@ impl System {
 
     /// Simulated time t = step dt (s).
     pub fn time(&self) -> f64 {
-        self.step as f64 * self.cfg.dt
+        self.step as f64 * self.dt
     }
 
     /// Kernel support in units of h.
@@ -322,19 +343,18 @@ impl System {
             ax: &self.ax,
             ay: &self.ay,
         };
-        let summed = self.cfg.density == DensityModel::Summation;
         let first = self.step == 0;
         leapfrog::step(
             &mut self.p,
             &mut self.half,
             &rates,
-            self.cfg.dt,
+            self.dt,
             first,
-            summed,
+            self.summed,
             &self.domain,
         );
         self.health = check(&self.p, self.domain.gap);
-        if self.cfg.shifting > 0.0 && self.health == Health::Ok {
+        if self.shifting > 0.0 && self.health == Health::Ok {
             let kappa = self.kappa();
             shifting::shift(
                 &mut self.p,
@@ -342,9 +362,9 @@ impl System {
                 &self.nl,
                 &self.domain,
                 &self.bufs.grad,
-                self.cfg.shifting,
+                self.shifting,
                 kappa,
-                self.cfg.dt,
+                self.dt,
             );
             self.health = check(&self.p, self.domain.gap);
         }
@@ -376,7 +396,6 @@ impl System {
         self.drho.copy_from_slice(&self.bufs.drho[..nf]);
         let ctx = TermCtx {
             p: &self.p,
-            domain: &self.domain,
             nl: &self.nl,
             pairs: &self.pairs,
             vol: &self.bufs.vol,
@@ -397,7 +416,9 @@ impl System {
     }
 
     /// Evaluate the rates of the current state as a step would (pair data refreshed first),
-    /// without stepping.
+    /// without stepping. Like a step's first half it sets what the evaluation derives from the
+    /// state: the fluid's densities under density summation, the walls' density, pressure and
+    /// (Adami) ghost velocities.
     pub fn evaluate(&mut self) {
         self.refresh_pairs();
         self.rates(&Imposed::default());
@@ -450,7 +471,7 @@ impl System {
     }
 
     /// Per row at the last evaluation: the correction's condition number (0 for SPH,
-    /// infinity where it fell back).
+    /// infinity where it fell back; each scheme's own, see `RunConfig::cond_limit`).
     pub fn conditioning(&self) -> &[f64] {
         &self.bufs.cond
     }
@@ -482,8 +503,12 @@ impl System {
             .sum::<usize>()
     }
 
-    /// Velocity of wall particle j as row i sees it, at the last evaluation.
+    /// Velocity of wall particle j (j >= n_fluid) as row i sees it, at the last evaluation.
     pub fn wall_velocity_seen(&self, i: usize, j: usize) -> (f64, f64) {
+        assert!(
+            j >= self.p.n_fluid && j < self.p.len(),
+            "{j} is not a wall particle"
+        );
         let vi = if i < self.p.n_fluid {
             (self.p.vx[i], self.p.vy[i])
         } else {

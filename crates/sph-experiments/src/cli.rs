@@ -384,15 +384,21 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             opts,
         } => {
             opts.check()?;
+            let t_end_given = t_end;
             let t_end = t_end.unwrap_or(which.default_t_end());
             let applied = which
                 .base_configs()
                 .into_iter()
                 .fold(Applied::default(), |a, c| a.or(opts.apply(c).1));
             opts.refuse_unused(applied)?;
-            // A variant writes beside the literal results, not over them.
-            // A run with options writes beside the literal results, not over them.
-            let out = out.unwrap_or_else(|| match opts.suffix() {
+            // A run with options (or another end time) writes beside the literal results, not
+            // over them.
+            let t_suffix = t_end_given.map(|t| format!("t-end-{t}"));
+            let suffix = match (opts.suffix(), t_suffix) {
+                (Some(a), Some(b)) => Some(format!("{a}-{b}")),
+                (a, b) => a.or(b),
+            };
+            let out = out.unwrap_or_else(|| match suffix {
                 Some(suffix) => match which {
                     Which::All => PathBuf::from("reports").join(format!("all-{suffix}")),
                     w => PathBuf::from("reports").join(format!("{}-{suffix}", w.name())),

@@ -313,7 +313,15 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
     // threads it has (in several tasks); every pass is a gather in a fixed order, so the split
     // changes nothing.
     use sph_core::scene::Poiseuille;
-    for scheme in [Scheme::Sph, Scheme::Fpm] {
+    use sph_core::wall::WallKind;
+    // Walls that are rows (repulsive, Adami: groups mixing fluid and wall rows) and walls that
+    // are not (Morris).
+    for (scheme, kind) in [
+        (Scheme::Sph, WallKind::Repulsive),
+        (Scheme::Fpm, WallKind::Repulsive),
+        (Scheme::Fpm, WallKind::Adami),
+        (Scheme::Kgc, WallKind::Morris),
+    ] {
         let mut cfg = RunConfig {
             scene: Poiseuille {
                 nx: 40,
@@ -323,6 +331,7 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
             scheme,
             ..jittered(0.2, 3)
         };
+        cfg.wall = cfg.wall.with_kind(kind);
         cfg.dt = 0.9 * cfg.step_limits().min();
         let state = |threads: usize| {
             let pool = rayon::ThreadPoolBuilder::new()
@@ -347,7 +356,7 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
             })
         };
         let one = state(1);
-        assert_eq!(one, state(2), "{scheme}: 1 thread vs 2");
-        assert_eq!(one, state(3), "{scheme}: 1 thread vs 3");
+        assert_eq!(one, state(2), "{scheme}, {kind}: 1 thread vs 2");
+        assert_eq!(one, state(3), "{scheme}, {kind}: 1 thread vs 3");
     }
 }

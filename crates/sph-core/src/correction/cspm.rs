@@ -34,7 +34,9 @@ pub struct CspmOp {
 impl Correction for Cspm {
     const SCHEME: Scheme = Scheme::Cspm;
     const SPH_FORMS: bool = false;
+    const VALUE_CORRECTED: bool = true;
     const A: bool = true;
+    const A_XY: bool = false;
     const VALUE: bool = false;
     type Op = CspmOp;
 
@@ -45,10 +47,11 @@ impl Correction for Cspm {
             return None;
         }
         let cond = axx.max(ayy) / axx.min(ayy);
-        (cond <= cond_limit).then_some((
+        let (ix, iy) = (1.0 / axx, 1.0 / ayy);
+        (cond <= cond_limit && ix.is_finite() && iy.is_finite()).then_some((
             CspmOp {
-                inv_axx: 1.0 / axx,
-                inv_ayy: 1.0 / ayy,
+                inv_axx: ix,
+                inv_ayy: iy,
             },
             cond,
         ))

@@ -60,7 +60,7 @@ pub fn invert3(m: &[f64; 9]) -> Option<([f64; 9], f64)> {
         (m[0] * m[4] - m[1] * m[3]) * r,
     ];
     let cond = norm1_3(m) * norm1_3(&inv);
-    cond.is_finite().then_some((inv, cond))
+    (cond.is_finite() && inv.iter().all(|v| v.is_finite())).then_some((inv, cond))
 }
 
 /// Row i's scaled moment matrix (eq. 22, left-hand side; rows 2-3 times h, columns 2-3 over h),
@@ -83,6 +83,7 @@ pub fn scaled_matrix(m: &Moments, h: f64) -> [f64; 9] {
 impl Correction for Fpm {
     const SCHEME: Scheme = Scheme::Fpm;
     const SPH_FORMS: bool = false;
+    const VALUE_CORRECTED: bool = true;
     const A: bool = true;
     const VALUE: bool = true;
     type Op = FpmOp;
@@ -104,7 +105,10 @@ impl Correction for Fpm {
             s[7],
             s[8],
         ];
-        Some((FpmOp { inv }, cond))
+        // A near-singular matrix can give an infinite or NaN entry that the norm misses.
+        inv.iter()
+            .all(|v| v.is_finite())
+            .then_some((FpmOp { inv }, cond))
     }
 
     #[inline(always)]

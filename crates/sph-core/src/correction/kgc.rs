@@ -27,6 +27,7 @@ pub struct KgcOp {
 impl Correction for Kgc {
     const SCHEME: Scheme = Scheme::Kgc;
     const SPH_FORMS: bool = false;
+    const VALUE_CORRECTED: bool = false;
     const A: bool = true;
     const VALUE: bool = false;
     type Op = KgcOp;
@@ -42,7 +43,8 @@ impl Correction for Kgc {
         let l = [yy * r, -xy * r, xx * r];
         let norm = |a: f64, b: f64, c: f64| (a.abs() + b.abs()).max(b.abs() + c.abs());
         let cond = norm(xx, xy, yy) * norm(l[0], l[1], l[2]);
-        (cond.is_finite() && cond <= cond_limit).then_some((KgcOp { l }, cond))
+        let finite = l.iter().all(|v| v.is_finite());
+        (finite && cond.is_finite() && cond <= cond_limit).then_some((KgcOp { l }, cond))
     }
 
     #[inline(always)]

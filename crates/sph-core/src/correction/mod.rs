@@ -60,27 +60,6 @@ pub struct Moments {
     pub a: [f64; 3],
 }
 
-impl Moments {
-    /// One neighbour: value weight `omega` = V_j W_ij, gradient weight `g` = V_j grad_i W_ij,
-    /// separation `d` = x_i - x_j. `a` and `value` say which moments to keep (constants at
-    /// every call, so the others compile away).
-    #[inline(always)]
-    pub fn add(&mut self, a: bool, value: bool, omega: f64, g: [f64; 2], d: [f64; 2]) {
-        if a {
-            self.a[0] -= g[0] * d[0];
-            self.a[1] -= g[0] * d[1];
-            self.a[2] -= g[1] * d[1];
-        }
-        if value {
-            self.m00 += omega;
-            self.m01[0] -= omega * d[0];
-            self.m01[1] -= omega * d[1];
-            self.m10[0] += g[0];
-            self.m10[1] += g[1];
-        }
-    }
-}
-
 /// A consistency correction. The per-entry work is the same for all (see the module comment);
 /// what differs is which moments they need and how they turn them into an operator.
 pub trait Correction: Copy + Default + Send + Sync + 'static {
@@ -90,6 +69,10 @@ pub trait Correction: Copy + Default + Send + Sync + 'static {
     const SPH_FORMS: bool;
     /// Needs A.
     const A: bool;
+    /// Needs A's off-diagonal entry (only CSPM does not).
+    const A_XY: bool = true;
+    /// Does density summation's value differ from the plain sum (CSPM, FPM)?
+    const VALUE_CORRECTED: bool;
     /// Needs the value moments and value sums (the coupled 3 x 3 system).
     const VALUE: bool;
     /// What a row keeps of its operator from pass 1 to pass 2.

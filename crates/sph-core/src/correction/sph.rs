@@ -4,8 +4,8 @@
 //!   sums S as they are);
 //! - continuity:        D rho_i / Dt = sum_j m_j (v_i - v_j) . grad_i W_ij;
 //! - momentum:          D v_i^a / Dt = sum_j m_j (sigma_i^ab / rho_i^2 + sigma_j^ab / rho_j^2)
-//!   dW_ij/dx_i^b. (The seed prints a leading minus sign and sigma_j / rho_j; both are print
-//!   errors: the pressure part must push particles apart.)
+//!   dW_ij/dx_i^b. (Eq. 14 as printed has a leading minus sign and sigma_j / rho_j; both are
+//!   print errors: the pressure part must push particles apart.)
 //! - density summation: rho_i = sum_j m_j W_ij (Monaghan 1992, eq. 2.6).
 //!
 //! Reproduces exactly: the gradient of a constant (the difference form), nothing else in
@@ -23,6 +23,7 @@ pub struct Sph;
 impl Correction for Sph {
     const SCHEME: Scheme = Scheme::Sph;
     const SPH_FORMS: bool = true;
+    const VALUE_CORRECTED: bool = false;
     const A: bool = false;
     const VALUE: bool = false;
     type Op = ();

@@ -242,6 +242,8 @@ impl NeighbourList {
     /// padding, wall boundaries and mirrors, and remember the build positions.
     fn finish(&mut self, p: &Particles) {
         let n_rows = self.csr_off.len().saturating_sub(1);
+        // Rows are particles: padding points at rows, so they must exist.
+        assert!(n_rows <= p.len(), "more rows than particles");
         let nf = p.n_fluid;
         let csr = |i: usize| &self.csr_j[self.csr_off[i] as usize..self.csr_off[i + 1] as usize];
         self.n_real = self.csr_j.len();

@@ -19,10 +19,8 @@ impl VelocityGradient {
     }
 }
 
-/// The three independent components of the symmetric 2-D stress tensor (Pa). `repr(C)`: the
-/// passes read the components of a neighbour's stress at offsets 0, 1 and 2.
+/// The three independent components of the symmetric 2-D stress tensor (Pa).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-#[repr(C)]
 pub struct Stress {
     pub xx: f64,
     pub xy: f64,

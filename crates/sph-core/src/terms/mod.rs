@@ -11,7 +11,6 @@
 pub mod density_diffusion;
 pub mod morris_viscosity;
 
-use crate::domain::Domain;
 use crate::neighbours::NeighbourList;
 use crate::pairs::Pairs;
 use crate::particles::Particles;
@@ -23,7 +22,6 @@ pub use morris_viscosity::MorrisViscosity;
 /// What a term reads.
 pub struct TermCtx<'a> {
     pub p: &'a Particles,
-    pub domain: &'a Domain,
     pub nl: &'a NeighbourList,
     pub pairs: &'a Pairs,
     /// V = m / rho of every particle.

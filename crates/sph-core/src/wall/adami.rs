@@ -5,7 +5,11 @@
 //! - pressure (their eq. 27): p_w = (sum_f p_f W_wf + (g - a_w) . sum_f rho_f r_wf W_wf)
 //!   / sum_f W_wf, over the fluid neighbours f, with r_wf = x_w - x_f, g the body force
 //!   (F along x here) and a_w = 0 for walls at rest; the body-force term makes the extrapolation
-//!   exact for a pressure field in equilibrium with g;
+//!   exact for a pressure field in equilibrium with g (as PySPH's `SolidWallPressureBC`, with
+//!   gx = F in its Poiseuille example). In this flow the pressure is uniform and F is balanced by
+//!   the wall shear, so the term cancels only where a wall particle's fluid neighbours are
+//!   symmetric in x (the lattice); on a disordered layout it adds rho F times their weighted
+//!   mean x offset, of order rho F dx, to the wall pressure;
 //! - density (eq. 28): the equation of state inverted at p_w;
 //! - no-slip velocity (eq. 22-23): u_w = 2 u_wall - sum_f v_f W_wf / sum_f W_wf, with
 //!   u_wall = 0; a fluid particle sees this velocity in every sum of pass 1 (velocity gradient

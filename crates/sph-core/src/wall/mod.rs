@@ -210,8 +210,9 @@ pub struct StressFields<'a> {
     pub pres: &'a [f64],
 }
 
-/// What a wall model may read and set before pass 1 of a step: the fluid's state is current;
-/// the wall slots of `rho`, `vol` and `pres` are the wall's to fill.
+/// What a wall model may read and set before pass 1 of a step: the fluid's state and pressure
+/// are current (the pressure from the equation of state, or imposed by a test); `wall_rho` and
+/// the wall slots of `pres` are the wall's to fill.
 pub struct WallPrep<'a> {
     pub p: &'a Particles,
     pub nl: &'a NeighbourList,
