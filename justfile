@@ -48,7 +48,8 @@ test:
 bench:
     cargo run --release -p sph-experiments -- bench --scale --json reports/bench.json
 
-# Fig. 6 (FPM, lattice) with every other scheme, kernel and wall treatment (Morris, Adami),
+# Fig. 6 (FPM, lattice) with every other scheme, kernel and wall treatment (Morris, Adami; Adami
+# with Morris's Laplacian viscosity),
 # into reports/fig6-<option>-<value>/
 fig6-choices:
     cargo run --release -p sph-experiments -- reproduce fig6 --scheme sph --quiet
@@ -60,6 +61,7 @@ fig6-choices:
     cargo run --release -p sph-experiments -- reproduce fig6 --kernel gaussian --quiet
     cargo run --release -p sph-experiments -- reproduce fig6 --wall adami --quiet
     cargo run --release -p sph-experiments -- reproduce fig6 --wall morris --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --wall adami --viscosity morris --quiet
 
 # Formatting, lints and tests, as CI runs them
 check:
