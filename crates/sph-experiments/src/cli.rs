@@ -568,26 +568,13 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
 fn summary(r: &crate::report::RunReport) -> String {
     let last = r.samples.last();
     format!(
-        "{}: {} to t = {:.2} s in {:.1} s ({:.2e} particle-steps/s); drift: {:?}{}{}; final L-inf error {:.3} %, vmax {:.6e} m/s",
+        "{}: {} to t = {:.2} s in {:.1} s ({:.2e} particle-steps/s); drift: {}; final L-inf error {:.3} %, vmax {:.6e} m/s",
         r.name,
         r.outcome,
         last.map_or(0.0, |s| s.t),
         r.perf.wall_s,
         r.perf.particle_steps_per_s,
-        r.drift.status,
-        match (r.drift.onset_s, r.drift.diverged_at_s) {
-            (Some(o), Some(d)) if o < d => format!(" at {d:.2} s, after drifting from {o:.1} s"),
-            (_, Some(d)) => format!(" at {d:.2} s"),
-            (Some(o), None) => format!(" from {o:.1} s"),
-            (None, None) => String::new(),
-        },
-        match r.drift.accurate_when_developed {
-            Some(false) => format!(
-                " (about a wrong state: median L-inf error {:.1} % in the developed flow)",
-                100.0 * r.drift.baseline_median.unwrap_or(f64::NAN)
-            ),
-            _ => String::new(),
-        },
+        r.drift.summary,
         last.map_or(f64::NAN, |s| 100.0 * s.linf_rel),
         last.map_or(f64::NAN, |s| s.vmax),
     )

@@ -541,7 +541,7 @@ fn arrow(p: Pt, d: Pt) -> Option<[Vec<Pt>; 2]> {
 /// negative or non-finite cannot sit on a log axis and break the line instead (the t = 0
 /// sample is exactly 0). The range covers the data in whole decades, its lower end no
 /// lower than 1e-8. `onset` adds a vertical dashed line "drift onset", `threshold` a
-/// horizontal dotted line "threshold".
+/// horizontal dotted line, the drift detector's departure tolerance.
 pub fn errors_svg(
     path: &Path,
     title: &str,
@@ -549,8 +549,11 @@ pub fn errors_svg(
     onset: Option<f64>,
     threshold: Option<f64>,
 ) -> Result<()> {
-    let series: [(&str, Field); 4] = [
+    let series: [(&str, Field); 5] = [
         ("L∞ error / v0", |s| s.linf_rel),
+        ("departure from the developed state / v0", |s| {
+            s.departure.unwrap_or(f64::NAN)
+        }),
         ("RMS error / v0", |s| s.rms_rel),
         ("RMS v_y / v0", |s| s.vy_rms_rel),
         ("NN-distance spread / dx", |s| s.disorder),
@@ -684,7 +687,7 @@ fn time_series_svg(
                 4,
                 BLACK.stroke_width(1),
             ))?
-            .label(format!("threshold ({})", fmt_sig(v)))
+            .label(format!("departure tolerance ({})", fmt_sig(v)))
             .legend(dashed(2, 4));
     }
     chart
@@ -973,6 +976,7 @@ mod tests {
             cond_p99: 0.0,
             fell_back_now: 0,
             fallbacks: 0,
+            departure: Some(0.2 * e),
         }
     }
 
@@ -1057,7 +1061,8 @@ mod tests {
         assert!(s.contains("Error history"));
         assert!(s.contains("L∞ error / v0"));
         assert!(s.contains("drift onset"));
-        assert!(s.contains("threshold"));
+        assert!(s.contains("departure tolerance"));
+        assert!(s.contains("departure from the developed state"));
         assert!(s.contains("t (s)"));
     }
 

@@ -8,7 +8,7 @@ use sph_core::RunConfig;
 use std::path::Path;
 
 /// Bumped whenever a field changes meaning or disappears.
-pub const SCHEMA_VERSION: u32 = 2;
+pub const SCHEMA_VERSION: u32 = 3;
 
 /// Crate version and git commit of the code that produced a report.
 #[derive(Clone, Debug, Serialize)]

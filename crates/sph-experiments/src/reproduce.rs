@@ -348,7 +348,7 @@ pub fn write_figure(which: Which, r: &RunReport, out: &Path) -> anyhow::Result<(
         &format!("{title}: error against time"),
         &r.samples,
         r.drift.onset_s,
-        r.drift.threshold,
+        Some(r.drift.criterion.departure_tol),
     )?;
     Ok(())
 }
@@ -559,17 +559,7 @@ fn choices_table(out: &Path) -> String {
         };
         let d_name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
         let drift = &r["drift"];
-        let verdict = match (drift["status"].as_str(), drift["diverged_at_s"].as_f64()) {
-            (_, Some(t)) => format!("diverged at {t:.2} s"),
-            (Some("drifted"), _) => format!(
-                "drift from {:.1} s",
-                drift["onset_s"].as_f64().unwrap_or(f64::NAN)
-            ),
-            _ if drift["accurate_when_developed"].as_bool() == Some(false) => {
-                "stable about a wrong state".to_string()
-            }
-            _ => "stable".to_string(),
-        };
+        let verdict = drift["summary"].as_str().unwrap_or("?").to_string();
         h += &format!(
             "<tr><td style=\"text-align:left\"><a href=\"{0}/fig6.json\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td><td>{7}</td><td>{8:.0} s</td></tr>\n",
             esc(d_name),
@@ -607,21 +597,13 @@ fn index_html(
     }
     h += "<h2>Runs</h2>\n<table><tr><th>run</th><th>configuration</th><th>outcome</th><th>drift</th><th>L-inf error at 0.1 s</th><th>at 1 s</th><th>at the end</th><th>wall time</th></tr>\n";
     for r in reports {
-        let d = &r.drift;
-        let drift = match (d.onset_s, d.diverged_at_s) {
-            (_, Some(t)) => format!("diverged at {t:.2} s"),
-            (Some(t), None) => format!("drift from {t:.1} s"),
-            (None, None) => match d.accurate_when_developed {
-                Some(false) => "stable about a wrong state".to_string(),
-                _ => "stable".to_string(),
-            },
-        };
+        let drift = &r.drift.summary;
         h += &format!(
             "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0} s</td></tr>\n",
             esc(&r.name),
             esc(&setup(&r.case.config)),
             esc(&r.outcome),
-            esc(&drift),
+            esc(drift),
             pct(error_at(r, 0.1)),
             pct(error_at(r, 1.0)),
             pct(r.samples.last().map(|s| s.linf_rel)),

@@ -1,12 +1,14 @@
 //! Running cases: one run with its recorder and progress bar, and ensembles of runs in
-//! parallel (rayon, one run per task, each run single-threaded and so bit-identical whatever
-//! the thread count). A run that panics or blows up is recorded as diverged; the rest of the
+//! parallel (rayon, one run per task; a run's own passes are gathers in a fixed order, so its
+//! record is bit-identical whatever the thread count). A run that panics or blows up is recorded as diverged; the rest of the
 //! ensemble keeps its finished work.
 
 use crate::progress::Progress;
 use crate::report::{Case, Perf, Provenance, RunReport, SCHEMA_VERSION};
 use rayon::prelude::*;
-use sph_core::diagnostics::{self, assess, DriftCriterion, Profile, Sample, Snapshot};
+use sph_core::diagnostics::{
+    self, assess, Divergence, DriftCriterion, Profile, Sample, Snapshot, Watch,
+};
 use sph_core::run::{run, Control, Observer, Schedule};
 use sph_core::scene::{fluid_layout, layout_stats};
 use sph_core::system::Health;
@@ -43,6 +45,7 @@ impl CaseSpec {
     /// Check the configuration and the run's own parameters.
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.config.validate()?;
+        self.drift.validate()?;
         let bad = |field, value: f64, allowed| ConfigError {
             field,
             value: value.to_string(),
@@ -69,6 +72,7 @@ impl CaseSpec {
 struct Recorder<'a> {
     spec: &'a CaseSpec,
     samples: Vec<Sample>,
+    watch: Vec<Watch>,
     profiles: Vec<Profile>,
     snapshots: Vec<Snapshot>,
     sample_every: u64,
@@ -85,7 +89,14 @@ impl Observer for Recorder<'_> {
             || sys.health != Health::Ok
             || at(&[self.spec.t_end], sys.step, dt)
         {
-            self.samples.push(diagnostics::sample(sys));
+            let s = diagnostics::sample(sys);
+            self.watch.push(Watch {
+                t: s.t,
+                linf_rel: s.linf_rel,
+                vy_rms_rel: s.vy_rms_rel,
+                profile: diagnostics::banded_profile(sys),
+            });
+            self.samples.push(s);
         }
         if at(&self.spec.profile_times, sys.step, dt) {
             self.profiles.push(diagnostics::profile(sys));
@@ -104,6 +115,14 @@ fn describe(h: Health) -> String {
         Health::Escaped { particle, y } => {
             format!("fluid particle {particle} crossed a wall (y = {y:.6e} m)")
         }
+    }
+}
+
+/// The first offending fluid particle of an unhealthy state.
+fn offender(h: Health) -> Option<usize> {
+    match h {
+        Health::Ok => None,
+        Health::NonFinite { particle } | Health::Escaped { particle, .. } => Some(particle),
     }
 }
 
@@ -147,6 +166,7 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
     let mut rec = Recorder {
         spec,
         samples: Vec::new(),
+        watch: Vec::new(),
         profiles: Vec::new(),
         snapshots: Vec::new(),
         sample_every: ((spec.sample_interval / cfg.dt).round() as u64).max(1),
@@ -158,22 +178,32 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
     }));
     let wall_s = start.elapsed().as_secs_f64();
     bar.finish();
-    let (outcome, diverged_at) = match &ended {
+    let diverged = |reason: String, particle| Divergence {
+        t: sys.time(),
+        step: Some(sys.step),
+        reason,
+        particle,
+    };
+    let (outcome, divergence) = match &ended {
         Ok(end) if end.health == Health::Ok => ("ok".to_string(), None),
-        Ok(end) => (describe(end.health), Some(sys.time())),
+        Ok(end) => (
+            describe(end.health),
+            Some(diverged(describe(end.health), offender(end.health))),
+        ),
         Err(panic) => {
             let msg = panic
                 .downcast_ref::<String>()
                 .cloned()
                 .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-            (
-                format!("solver panicked: {}", msg.unwrap_or_default()),
-                Some(sys.time()),
-            )
+            let reason = format!("solver panicked: {}", msg.unwrap_or_default());
+            (reason.clone(), Some(diverged(reason, None)))
         }
     };
-    let series: Vec<(f64, f64)> = rec.samples.iter().map(|s| (s.t, s.linf_rel)).collect();
-    let drift = assess(&series, &spec.drift, diverged_at);
+    let judged = assess(&rec.watch, &spec.drift, divergence);
+    for (s, d) in rec.samples.iter_mut().zip(&judged.departure) {
+        s.departure = d.is_finite().then_some(*d);
+    }
+    let drift = judged.verdict;
     let steps = sys.step;
     let perf = Perf {
         wall_s,

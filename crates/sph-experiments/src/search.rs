@@ -12,6 +12,7 @@ use crate::report::{write_atomic, write_json, Provenance, RunReport, SCHEMA_VERS
 use crate::runner::{run_ensemble, CaseSpec};
 use anyhow::Context;
 use serde::Serialize;
+use sph_core::diagnostics::DriftStatus;
 use sph_core::physics::eos::Eos;
 use sph_core::wall::WallKind;
 use sph_core::{DensityModel, RunConfig, Viscosity};
@@ -34,7 +35,8 @@ pub enum Verdict {
     LateDrift,
     /// Accurate at 1 s and no drift to the end.
     Accurate,
-    /// Ended (healthy) before 1 s: too short to say.
+    /// Ended (healthy) before 1 s, or before the detector could judge the developed flow: too
+    /// short to say.
     TooShort,
 }
 
@@ -50,15 +52,28 @@ pub fn error_at(r: &RunReport, t: f64) -> Option<f64> {
 /// Classify one run.
 pub fn classify(r: &RunReport) -> Verdict {
     let d = &r.drift;
-    match (error_at(r, 1.0), d.onset_s, d.diverged_at_s) {
+    classify_parts(error_at(r, 1.0), d.status, d.onset_s, d.diverged_at_s())
+}
+
+/// Classify from the L-inf error at 1 s, the detector's status, its drift onset and the
+/// divergence time. A run that diverges with no drift onset before it counts its divergence
+/// as the onset.
+pub fn classify_parts(
+    error_1s: Option<f64>,
+    status: DriftStatus,
+    onset: Option<f64>,
+    diverged: Option<f64>,
+) -> Verdict {
+    match (error_1s, onset.or(diverged), diverged) {
         (_, _, Some(t)) if t < 1.0 => Verdict::DivergedEarly,
         (None, _, Some(_)) => Verdict::DivergedEarly,
         (None, _, None) => Verdict::TooShort,
         (Some(e), _, _) if e.is_nan() || e > EARLY_TOLERANCE => Verdict::WrongFromStart,
-        (_, Some(t), _) | (_, None, Some(t)) if t < PAPER_ONSET.0 => Verdict::EarlyDrift,
-        (_, Some(t), _) | (_, None, Some(t)) if t <= PAPER_ONSET.1 => Verdict::PaperLike,
-        (_, Some(_), _) | (_, None, Some(_)) => Verdict::LateDrift,
-        (_, None, None) => Verdict::Accurate,
+        (_, Some(t), _) if t < PAPER_ONSET.0 => Verdict::EarlyDrift,
+        (_, Some(t), _) if t <= PAPER_ONSET.1 => Verdict::PaperLike,
+        (_, Some(_), _) => Verdict::LateDrift,
+        (_, None, _) if status == DriftStatus::Undetermined => Verdict::TooShort,
+        (_, None, _) => Verdict::Accurate,
     }
 }
 
@@ -219,7 +234,7 @@ pub fn search(
             error_end: error_at(r, t_end),
             t_reached: r.samples.last().map_or(0.0, |s| s.t),
             drift_onset_s: r.drift.onset_s,
-            diverged_at_s: r.drift.diverged_at_s,
+            diverged_at_s: r.drift.diverged_at_s(),
             wall_s: r.perf.wall_s,
             particle_steps_per_s: r.perf.particle_steps_per_s,
             series: r.samples.iter().map(|s| (s.t, s.linf_rel)).collect(),

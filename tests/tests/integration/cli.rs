@@ -137,7 +137,7 @@ fn check_fig6(t_end: &str) {
     );
     let t_end: f64 = t_end.parse().unwrap();
     let r = read_json(&out.join("fig6.json"));
-    assert_eq!(r["schema_version"], 2);
+    assert_eq!(r["schema_version"], 3);
     assert_eq!(r["name"], "fpm-lattice");
     assert_eq!(r["outcome"], "ok");
     for key in ["git_commit", "crate_version"] {
@@ -184,7 +184,9 @@ fn check_fig6(t_end: &str) {
         assert_eq!(p["vx"].as_array().unwrap().len(), 800);
         assert_eq!(p["y"].as_array().unwrap().len(), 800);
     }
-    assert_eq!(r["drift"]["status"], "stable");
+    // Too short for the drift detector to judge the developed flow (from 1 s, for 1.5 s).
+    assert_eq!(r["drift"]["status"], "undetermined");
+    assert_eq!(r["drift"]["criterion"]["departure_tol"], 0.01);
     finite_positive(
         &r["perf"]["particle_steps_per_s"],
         "perf.particle_steps_per_s",

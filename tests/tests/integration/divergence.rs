@@ -39,15 +39,29 @@ fn check_diverged(name: &str, cfg: RunConfig, t_end: f64, sample_interval: f64) 
         "{name}: outcome {}",
         r.outcome
     );
-    let onset = r.drift.onset_s.expect("a diverged run has an onset");
+    let div = r
+        .drift
+        .divergence
+        .as_ref()
+        .expect("a diverged run says how it diverged");
+    let onset = div.t;
     assert!(
         onset.is_finite() && onset > 0.0 && onset < t_end,
-        "{name}: onset {onset}"
+        "{name}: divergence at {onset}"
+    );
+    assert_eq!(div.step, Some(r.perf.steps), "{name}: divergence step");
+    assert!(
+        div.particle.is_some_and(|p| p < r.case.n_fluid) && r.outcome == div.reason,
+        "{name}: {div:?}"
     );
     assert_eq!(
-        r.drift.diverged_at_s,
-        Some(onset),
-        "{name}: before 1 s no drift can be detected, so onset is the divergence"
+        r.drift.onset_s, None,
+        "{name}: the flow never developed, so no drift onset can be judged"
+    );
+    assert!(
+        r.drift.summary.starts_with("diverged at"),
+        "{}",
+        r.drift.summary
     );
     // The run stopped at the divergence: fewer steps than planned, the time of the last step.
     let planned = (t_end / cfg.dt).round() as u64;

@@ -1,170 +1,289 @@
-//! The drift detector on synthetic error series. Times are k / 10 (not k * 0.1) so that the
-//! sample at 7 s is exactly 7.0.
+//! The drift detector on synthetic histories, one per case it must tell apart. Times are k / 10
+//! (not k * 0.1) so that the sample at 7 s is exactly 7.0. The profile of a history is 40
+//! bands at 1 - e(t) (plus noise where stated), so that its departure from the 1-2 s mean is
+//! |e(t) - mean of e over 1-2 s|.
 
-use sph_core::diagnostics::{assess, DriftCriterion, DriftStatus};
+use sph_core::diagnostics::{assess, Assessment, Divergence, DriftCriterion, DriftStatus, Watch};
 
-/// Samples every 0.1 s over [0, 15] s of the error `e(t)`.
-fn series(e: impl Fn(f64) -> f64) -> Vec<(f64, f64)> {
-    (0..=150)
+const BANDS: usize = 40;
+
+/// Samples every 0.1 s over [0, t_end] of the error e(t), v_y = 1e-3 v0 throughout.
+fn history(t_end: f64, e: impl Fn(f64) -> f64) -> Vec<Watch> {
+    (0..=(t_end * 10.0).round() as usize)
         .map(|k| k as f64 / 10.0)
-        .map(|t| (t, e(t)))
+        .map(|t| Watch {
+            t,
+            linf_rel: e(t),
+            vy_rms_rel: 1e-3,
+            profile: vec![1.0 - e(t); BANDS],
+        })
         .collect()
 }
 
-fn crit() -> DriftCriterion {
-    DriftCriterion::default()
+fn judge(h: &[Watch]) -> Assessment {
+    assess(h, &DriftCriterion::default(), None)
 }
 
 #[test]
-fn default_criterion_is_the_documented_one() {
-    let c = crit();
+fn the_default_criterion_is_the_documented_one_and_bad_values_are_named() {
+    let c = DriftCriterion::default();
     assert_eq!(
         (
             c.developed_s,
-            c.baseline_from_s,
-            c.baseline_to_s,
-            c.floor,
-            c.factor,
-            c.persist_s
+            c.reference_from_s,
+            c.reference_to_s,
+            c.accuracy_tol,
+            c.departure_tol,
+            c.persist_s,
+            c.trend_confidence
         ),
-        (1.0, 1.0, 2.0, 0.05, 3.0, 0.5)
+        (1.0, 1.0, 2.0, 0.05, 0.01, 0.5, 0.95)
     );
-    assert!(
-        c.describe().contains("0.05") && c.describe().contains("0.5 s"),
-        "{}",
-        c.describe()
-    );
+    assert!(c.validate().is_ok());
+    let bad = DriftCriterion {
+        departure_tol: f64::NAN,
+        ..c
+    };
+    let err = bad.validate().unwrap_err();
+    assert_eq!(err.field, "drift.departure_tol", "{err}");
+    let bad = DriftCriterion {
+        reference_to_s: 0.5,
+        ..c
+    };
+    assert_eq!(bad.validate().unwrap_err().field, "drift.reference_to_s");
+    // Every parameter is written into the verdict.
+    let v = judge(&history(15.0, |_| 0.01)).verdict;
+    assert_eq!(v.criterion, c);
+    assert!(v.criterion_text.contains("0.01 v0"), "{}", v.criterion_text);
 }
 
 #[test]
-fn flat_series_is_stable() {
-    let v = assess(&series(|_| 0.01), &crit(), None);
-    assert_eq!(v.status, DriftStatus::Stable);
-    assert_eq!(v.onset_s, None);
-    assert_eq!(v.baseline_median, Some(0.01));
-    // Threshold = max(floor 5 %, 3 x 1 %) = 5 %.
-    assert_eq!(v.threshold, Some(0.05));
-    assert_eq!(v.diverged_at_s, None);
+fn a_flat_accurate_history_is_stable() {
+    let a = judge(&history(15.0, |_| 0.01));
+    let v = &a.verdict;
+    assert_eq!(v.status, DriftStatus::Stable, "{v:?}");
+    assert_eq!((v.onset_s, v.onset_confirmed), (None, None));
+    let acc = v.accuracy.as_ref().unwrap();
+    assert_eq!((acc.reference_median, acc.accurate), (0.01, true));
+    // (The reference mean of eleven equal values is that value to rounding.)
+    assert!(v.max_departure.unwrap() < 1e-15, "{:?}", v.max_departure);
+    assert!(!v.trend.as_ref().unwrap().rising);
     assert_eq!(v.assessed_until_s, 15.0);
+    assert_eq!(v.summary, "stable");
+    // One departure per sample, none before the flow developed.
+    assert_eq!(a.departure.len(), 151);
+    assert!(a.departure[..10].iter().all(|d| d.is_nan()));
+    assert!(a.departure[10..].iter().all(|&d| d < 1e-15));
 }
 
 #[test]
-fn a_lasting_jump_is_drift_with_its_onset() {
-    let v = assess(
-        &series(|t| if t >= 7.0 { 0.2 } else { 0.01 }),
-        &crit(),
-        None,
-    );
-    assert_eq!(v.status, DriftStatus::Drifted, "{v:?}");
-    assert_eq!(v.onset_s, Some(7.0));
-    // A slow ramp through the threshold: onset at the first sample above 5 %.
-    let v = assess(
-        &series(|t| 0.01 * (1.0 + (t - 6.0).max(0.0) * 2.0)),
-        &crit(),
-        None,
-    );
-    assert_eq!(v.status, DriftStatus::Drifted, "{v:?}");
-    let onset = v.onset_s.unwrap();
+fn a_large_flat_error_is_stable_about_a_wrong_state() {
+    let v = judge(&history(15.0, |t| if t < 0.95 { 0.8 } else { 0.14 })).verdict;
+    assert_eq!(v.status, DriftStatus::StableWrongState, "{v:?}");
+    assert!(!v.accuracy.as_ref().unwrap().accurate);
     assert!(
-        (onset - 8.1).abs() < 1e-9,
-        "ramp crosses 0.05 just after t = 8: onset {onset}"
+        v.summary.contains("wrong state") && v.summary.contains("14.0 %"),
+        "{}",
+        v.summary
     );
 }
 
 #[test]
-fn a_single_spike_or_a_short_excursion_is_not_drift() {
-    let v = assess(
-        &series(|t| if t == 7.0 { 0.5 } else { 0.01 }),
-        &crit(),
-        None,
+fn a_large_developed_error_does_not_lift_the_bar() {
+    // 4.9 % over 1-2 s, then 14 % from 5 s on. A threshold scaled by the baseline (3 x 4.9 %)
+    // would call this stable; the departure from the developed state is 9.1 % of v0.
+    let v = judge(&history(15.0, |t| if t < 5.0 { 0.049 } else { 0.14 })).verdict;
+    assert_eq!(v.status, DriftStatus::Drifting, "{v:?}");
+    assert_eq!((v.onset_s, v.onset_confirmed), (Some(5.0), Some(true)));
+    assert!(
+        v.accuracy.as_ref().unwrap().accurate,
+        "accurate when developed"
     );
+    // The same jump from a wrong developed state is a drift too, and says both.
+    let v = judge(&history(15.0, |t| if t < 5.0 { 0.3 } else { 0.6 })).verdict;
+    assert_eq!(v.status, DriftStatus::Drifting, "{v:?}");
+    assert!(v.summary.contains("drifting from 5.0 s") && v.summary.contains("wrong state"));
+}
+
+#[test]
+fn slow_growth_from_one_percent_is_drift_and_a_rising_trend() {
+    // 1 % to 2 s, then + 0.3 % of v0 per second: the departure passes 1 % at 5.33 s, long
+    // before the error reaches a 5 % floor (at 15.3 s, after this record ends).
+    let e = |t: f64| 0.01 + 0.003 * (t - 2.0).max(0.0);
+    let v = judge(&history(15.0, e)).verdict;
+    assert_eq!(v.status, DriftStatus::Drifting, "{v:?}");
+    assert_eq!(v.onset_s, Some(5.4));
+    let tr = v.trend.as_ref().unwrap();
+    assert!(tr.rising, "{tr:?}");
+    assert!(
+        tr.ci_low > 0.0 && (tr.slope_per_s - 0.003).abs() < 1e-12,
+        "{tr:?}"
+    );
+    // Half that rate for a shorter record: the departure stays under 1 % (0.75 % at 7 s), the
+    // verdict is stable, and the trend says rising.
+    let slow = |t: f64| 0.01 + 0.0015 * (t - 2.0).max(0.0);
+    let v = judge(&history(7.0, slow)).verdict;
+    assert_eq!(v.status, DriftStatus::Stable, "{v:?}");
+    assert!(v.trend.as_ref().unwrap().rising, "{:?}", v.trend);
+}
+
+#[test]
+fn growth_in_the_last_window_is_reported_unconfirmed() {
+    // Above from 14.8 s to the end (15.0 s): shorter than persist_s, but not hidden.
+    let v = judge(&history(15.0, |t| if t >= 14.75 { 0.2 } else { 0.01 })).verdict;
+    assert_eq!(v.status, DriftStatus::Drifting, "{v:?}");
+    assert_eq!((v.onset_s, v.onset_confirmed), (Some(14.8), Some(false)));
+    assert!(v.summary.contains("unconfirmed"), "{}", v.summary);
+    // A single last sample is not enough to report.
+    let v = judge(&history(15.0, |t| if t >= 14.95 { 0.2 } else { 0.01 })).verdict;
+    assert_eq!(v.status, DriftStatus::Stable, "{v:?}");
+}
+
+#[test]
+fn spikes_and_short_excursions_are_not_drift() {
+    let v = judge(&history(15.0, |t| if t == 7.0 { 0.5 } else { 0.01 })).verdict;
     assert_eq!(v.status, DriftStatus::Stable, "one-sample spike: {v:?}");
-    assert_eq!(v.onset_s, None);
     // Above for 0.4 s (< persist 0.5 s): not drift; for 0.5 s (7.0 ..= 7.5): drift.
-    let v = assess(
-        &series(|t| if (7.0..7.45).contains(&t) { 0.2 } else { 0.01 }),
-        &crit(),
-        None,
-    );
+    let v = judge(&history(15.0, |t| {
+        if (7.0..7.45).contains(&t) {
+            0.2
+        } else {
+            0.01
+        }
+    }))
+    .verdict;
     assert_eq!(v.status, DriftStatus::Stable, "0.4 s excursion: {v:?}");
-    let v = assess(
-        &series(|t| if (7.0..7.55).contains(&t) { 0.2 } else { 0.01 }),
-        &crit(),
-        None,
-    );
-    assert_eq!(v.status, DriftStatus::Drifted, "0.5 s excursion: {v:?}");
-    assert_eq!(v.onset_s, Some(7.0));
-    // A jump in the last 0.3 s cannot be confirmed as persistent within the samples.
-    let v = assess(
-        &series(|t| if t >= 14.75 { 0.2 } else { 0.01 }),
-        &crit(),
-        None,
-    );
-    assert_eq!(
-        v.status,
-        DriftStatus::Stable,
-        "unconfirmed jump at the end: {v:?}"
-    );
+    let v = judge(&history(15.0, |t| {
+        if (7.0..7.55).contains(&t) {
+            0.2
+        } else {
+            0.01
+        }
+    }))
+    .verdict;
+    assert_eq!(v.status, DriftStatus::Drifting, "0.5 s excursion: {v:?}");
+    assert_eq!((v.onset_s, v.onset_confirmed), (Some(7.0), Some(true)));
 }
 
 #[test]
-fn start_up_errors_before_development_are_ignored() {
-    // Large errors while the flow develops (t < 1 s) are the transient, not drift.
-    let v = assess(
-        &series(|t| if t < 0.95 { 0.8 } else { 0.01 }),
-        &crit(),
-        None,
-    );
+fn the_start_up_transient_is_not_drift() {
+    let v = judge(&history(15.0, |t| if t < 0.95 { 0.8 } else { 0.01 })).verdict;
     assert_eq!(v.status, DriftStatus::Stable, "{v:?}");
 }
 
 #[test]
-fn threshold_scales_with_the_baseline() {
-    // Baseline 4 % over 1-2 s: threshold max(5 %, 12 %) = 12 %. A rise to 10 % is not drift,
-    // a rise to 15 % is.
-    let v = assess(
-        &series(|t| if t < 7.0 { 0.04 } else { 0.10 }),
-        &crit(),
-        None,
-    );
-    assert_eq!(v.threshold, Some(3.0 * 0.04));
+fn noisy_but_stationary_is_stable() {
+    // Each band and v_y jitter by up to +-0.4 % of v0 about a 2 % error (a fixed LCG).
+    let mut state = 12345u64;
+    let mut noise = move || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((state >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.008
+    };
+    let h: Vec<Watch> = (0..=300)
+        .map(|k| k as f64 / 10.0)
+        .map(|t| Watch {
+            t,
+            linf_rel: 0.02 + noise().abs(),
+            vy_rms_rel: 0.01 + noise(),
+            profile: (0..BANDS).map(|_| 0.98 + noise()).collect(),
+        })
+        .collect();
+    let v = judge(&h).verdict;
     assert_eq!(v.status, DriftStatus::Stable, "{v:?}");
-    let v = assess(
-        &series(|t| if t < 7.0 { 0.04 } else { 0.15 }),
-        &crit(),
-        None,
-    );
-    assert_eq!(v.status, DriftStatus::Drifted, "{v:?}");
-    assert_eq!(v.onset_s, Some(7.0));
+    let d = v.max_departure.unwrap();
+    assert!(d > 0.004 && d < 0.01, "departure {d}");
+    assert!(!v.trend.as_ref().unwrap().rising, "{:?}", v.trend);
 }
 
 #[test]
-fn divergence_is_diverged() {
-    // Diverged at 3.3 s on an otherwise flat series: onset is the divergence.
-    let s: Vec<(f64, f64)> = series(|_| 0.01)
+fn a_change_in_v_y_alone_is_drift() {
+    // The profile holds; the cross-channel velocity grows from 0.1 % to 5 % of v0 at 8 s.
+    let h: Vec<Watch> = history(15.0, |_| 0.01)
         .into_iter()
-        .filter(|p| p.0 <= 3.3)
+        .map(|w| Watch {
+            vy_rms_rel: if w.t >= 8.0 { 0.05 } else { 1e-3 },
+            ..w
+        })
         .collect();
-    let v = assess(&s, &crit(), Some(3.3));
-    assert_eq!(v.status, DriftStatus::Diverged);
-    assert_eq!(v.onset_s, Some(3.3));
-    assert_eq!(v.diverged_at_s, Some(3.3));
-    // Diverged before the flow ever developed: no threshold, still diverged.
-    let s: Vec<(f64, f64)> = series(|_| 0.01)
-        .into_iter()
-        .filter(|p| p.0 <= 0.5)
-        .collect();
-    let v = assess(&s, &crit(), Some(0.5));
-    assert_eq!(v.status, DriftStatus::Diverged);
-    assert_eq!(v.threshold, None);
-    assert_eq!(v.onset_s, Some(0.5));
-    // Drift first, divergence later: diverged, keeping the earlier drift onset.
-    let s: Vec<(f64, f64)> = series(|t| if t >= 7.0 { 0.2 } else { 0.01 })
-        .into_iter()
-        .filter(|p| p.0 <= 9.0)
-        .collect();
-    let v = assess(&s, &crit(), Some(9.0));
+    let v = judge(&h).verdict;
+    assert_eq!(v.status, DriftStatus::Drifting, "{v:?}");
+    assert_eq!(v.onset_s, Some(8.0));
+}
+
+#[test]
+fn nan_in_the_record_is_divergence() {
+    for field in ["linf", "vy"] {
+        let h: Vec<Watch> = history(15.0, |_| 0.01)
+            .into_iter()
+            .map(|w| {
+                let bad = w.t >= 6.0;
+                Watch {
+                    linf_rel: if bad && field == "linf" {
+                        f64::NAN
+                    } else {
+                        w.linf_rel
+                    },
+                    vy_rms_rel: if bad && field == "vy" {
+                        f64::NAN
+                    } else {
+                        w.vy_rms_rel
+                    },
+                    ..w
+                }
+            })
+            .collect();
+        let a = judge(&h);
+        let v = &a.verdict;
+        assert_eq!(v.status, DriftStatus::Diverged, "{field}: {v:?}");
+        let d = v.divergence.as_ref().unwrap();
+        assert_eq!((d.t, d.step, d.particle), (6.0, None, None), "{field}");
+        assert_eq!(v.onset_s, None, "{field}: stable up to the NaN");
+        assert_eq!(a.departure.len(), h.len());
+        assert!(a.departure[60..].iter().all(|d| d.is_nan()));
+    }
+}
+
+#[test]
+fn too_short_is_undetermined() {
+    // Ends inside the reference window, or before persist_s after it.
+    for t_end in [0.5, 1.5, 2.3] {
+        let v = judge(&history(t_end, |_| 0.01)).verdict;
+        assert_eq!(v.status, DriftStatus::Undetermined, "{t_end} s: {v:?}");
+        assert!(v.summary.starts_with("undetermined"), "{}", v.summary);
+    }
+    let v = judge(&history(2.5, |_| 0.01)).verdict;
+    assert_eq!(v.status, DriftStatus::Stable, "2.5 s: {v:?}");
+}
+
+#[test]
+fn divergence_keeps_an_earlier_drift_onset() {
+    let div = |t: f64| Divergence {
+        t,
+        step: Some((t * 1e4).round() as u64),
+        reason: "fluid particle 7 crossed a wall".into(),
+        particle: Some(7),
+    };
+    let c = DriftCriterion::default();
+    // Drift from 7 s, a particle through the wall at 9 s.
+    let v = assess(
+        &history(9.0, |t| if t >= 7.0 { 0.2 } else { 0.01 }),
+        &c,
+        Some(div(9.0)),
+    )
+    .verdict;
     assert_eq!(v.status, DriftStatus::Diverged);
     assert_eq!(v.onset_s, Some(7.0));
-    assert_eq!(v.diverged_at_s, Some(9.0));
+    assert_eq!(v.divergence, Some(div(9.0)));
+    assert_eq!(v.summary, "diverged at 9.00 s, after drifting from 7.0 s");
+    // Diverged at 3.3 s on a flat history: no drift before it.
+    let v = assess(&history(3.3, |_| 0.01), &c, Some(div(3.3))).verdict;
+    assert_eq!((v.status, v.onset_s), (DriftStatus::Diverged, None));
+    assert!(v.accuracy.as_ref().unwrap().accurate);
+    // Before the flow developed: no accuracy, no onset, still diverged.
+    let v = assess(&history(0.5, |_| 0.01), &c, Some(div(0.5))).verdict;
+    assert_eq!(v.status, DriftStatus::Diverged);
+    assert_eq!((v.onset_s, v.accuracy.is_none()), (None, true));
+    assert_eq!(v.summary, "diverged at 0.50 s");
 }

@@ -2,6 +2,7 @@
 
 mod analytic;
 mod choices;
+mod classify;
 mod cli;
 mod config;
 mod consistency;

@@ -1,84 +1,270 @@
-//! The drift detector: when does a developed flow leave its steady state?
+//! The drift detector: is the developed flow right, and does it stay where it settled?
 //!
-//! Criterion (defaults): the flow has developed by t = 1 s (one viscous time l^2/nu: the slowest
-//! transient mode has decayed to exp(-pi^2) = 5e-5 of its start). The threshold is
-//! max(5 %, 3 x the median L-infinity error over 1-2 s), the developed state's own level; onset
-//! is the first sample time t >= 1 s at which the L-infinity error exceeds the threshold and
-//! stays above it for 0.5 s. A run that stopped unhealthy (NaN, a particle through a wall) is
-//! "diverged" at its last time. A run can be stable about a wrong state (a flow that froze):
-//! `accurate_when_developed` says whether the baseline itself is within the 5 % floor.
+//! Two questions, answered apart in every verdict:
+//!
+//! - **Accuracy**, against the analytic solution: the median L-infinity error of v_x over v0 in
+//!   the reference window (default 1-2 s: the flow has developed by one viscous time l^2/nu,
+//!   when the slowest transient mode has decayed to exp(-pi^2) = 5e-5 of its start). Accurate
+//!   when that median is within `accuracy_tol`.
+//! - **Stability**, against the run's own developed state: the departure d(t) is the largest
+//!   change, over v0, of the channel's velocity profile (v_x averaged over each lattice row's
+//!   band of y) from its mean over the reference window, or of the RMS v_y from its reference
+//!   mean. The flow drifts from the first time d(t) exceeds `departure_tol` and stays above it
+//!   for `persist_s`; a rise that lasts to the end of the record but not `persist_s` is still
+//!   reported, as unconfirmed. The departure does not depend on the error level, so a large but
+//!   steady error neither hides a drift nor counts as one, and a slow growth from a small error
+//!   is seen once it has moved the profile by `departure_tol`.
+//!
+//! The trend of d(t) after the reference window is reported beside the verdict: the
+//! least-squares slope with its confidence interval, the standard error widened for the
+//! samples' lag-1 autocorrelation (effective sample size n (1 - r1) / (1 + r1); Santer et al.
+//! 2000, J. Geophys. Res. 105(D6)).
+//!
+//! Verdicts: stable, stable about a wrong state (steady but inaccurate), drifting (with its
+//! onset), diverged (NaN or a particle through a wall: time, step, reason, particle; an earlier
+//! drift onset is kept), and undetermined (the record ends before the reference window and
+//! `persist_s` after it). A non-finite value in the record counts as a divergence at its sample.
 
 use serde::{Deserialize, Serialize};
+use statrs::distribution::{ContinuousCDF, StudentsT};
 
-/// Parameters of the criterion.
+/// Parameters of the criterion; every one is written into each verdict.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DriftCriterion {
     /// The flow counts as developed from this time (s).
     pub developed_s: f64,
-    /// Window of the baseline median (s).
-    pub baseline_from_s: f64,
-    pub baseline_to_s: f64,
-    /// Threshold floor (relative error).
-    pub floor: f64,
-    /// Threshold factor on the baseline median.
-    pub factor: f64,
-    /// How long the error must stay above the threshold (s).
+    /// The reference window of the developed state (s).
+    pub reference_from_s: f64,
+    pub reference_to_s: f64,
+    /// Accurate when the reference median L-inf error is at most this (relative to v0).
+    pub accuracy_tol: f64,
+    /// Drift when the departure from the reference state exceeds this (relative to v0).
+    pub departure_tol: f64,
+    /// How long the departure must stay above `departure_tol` to confirm a drift (s).
     pub persist_s: f64,
+    /// Two-sided confidence level of the trend's interval.
+    pub trend_confidence: f64,
 }
 
 impl Default for DriftCriterion {
     fn default() -> Self {
         DriftCriterion {
             developed_s: 1.0,
-            baseline_from_s: 1.0,
-            baseline_to_s: 2.0,
-            floor: 0.05,
-            factor: 3.0,
+            reference_from_s: 1.0,
+            reference_to_s: 2.0,
+            accuracy_tol: 0.05,
+            departure_tol: 0.01,
             persist_s: 0.5,
+            trend_confidence: 0.95,
         }
     }
 }
 
 impl DriftCriterion {
+    /// Check the parameters; the error names the field and its allowed range.
+    pub fn validate(&self) -> Result<(), crate::ConfigError> {
+        let bad = |field, value: f64, allowed| {
+            Err(crate::ConfigError {
+                field,
+                value: value.to_string(),
+                allowed,
+            })
+        };
+        let c = self;
+        if !(c.developed_s.is_finite() && c.developed_s >= 0.0) {
+            return bad("drift.developed_s", c.developed_s, ">= 0 s");
+        }
+        if !(c.reference_from_s.is_finite() && c.reference_from_s >= c.developed_s) {
+            return bad(
+                "drift.reference_from_s",
+                c.reference_from_s,
+                ">= developed_s",
+            );
+        }
+        if !(c.reference_to_s.is_finite() && c.reference_to_s > c.reference_from_s) {
+            return bad(
+                "drift.reference_to_s",
+                c.reference_to_s,
+                "> reference_from_s",
+            );
+        }
+        if !(c.accuracy_tol.is_finite() && c.accuracy_tol > 0.0) {
+            return bad("drift.accuracy_tol", c.accuracy_tol, "> 0");
+        }
+        if !(c.departure_tol.is_finite() && c.departure_tol > 0.0) {
+            return bad("drift.departure_tol", c.departure_tol, "> 0");
+        }
+        if !(c.persist_s.is_finite() && c.persist_s >= 0.0) {
+            return bad("drift.persist_s", c.persist_s, ">= 0 s");
+        }
+        if !(c.trend_confidence > 0.0 && c.trend_confidence < 1.0) {
+            return bad("drift.trend_confidence", c.trend_confidence, "0 < c < 1");
+        }
+        Ok(())
+    }
+
     pub fn describe(&self) -> String {
         format!(
-            "onset = first t >= {} s at which linf_rel > max({}, {} x median(linf_rel over {}-{} s)) and stays above for {} s; NaN or a particle through a wall = diverged",
-            self.developed_s, self.floor, self.factor, self.baseline_from_s, self.baseline_to_s, self.persist_s
+            "accurate: median L-inf over {}-{} s <= {}; drift: the profile (or RMS v_y) departs from its {}-{} s mean by > {} v0 from t >= {} s for {} s; NaN or a particle through a wall: diverged",
+            self.reference_from_s,
+            self.reference_to_s,
+            self.accuracy_tol,
+            self.reference_from_s,
+            self.reference_to_s,
+            self.departure_tol,
+            self.developed_s,
+            self.persist_s
         )
     }
 }
 
+/// One sample of the record, as the detector reads it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Watch {
+    /// Time (s).
+    pub t: f64,
+    /// L-inf error of v_x over v0.
+    pub linf_rel: f64,
+    /// RMS v_y over v0.
+    pub vy_rms_rel: f64,
+    /// The velocity profile over v0: mean v_x in each band of y (NaN for an empty band).
+    pub profile: Vec<f64>,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "lowercase")]
+#[serde(rename_all = "kebab-case")]
 pub enum DriftStatus {
     Stable,
-    Drifted,
+    /// Steady, but the developed state is not within `accuracy_tol` of the analytic solution.
+    StableWrongState,
+    Drifting,
     Diverged,
+    /// Too short to judge.
+    Undetermined,
+}
+
+/// How and when a run stopped unhealthy.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Divergence {
+    /// Time (s) and step of the unhealthy state.
+    pub t: f64,
+    pub step: Option<u64>,
+    pub reason: String,
+    /// The first offending fluid particle, if known.
+    pub particle: Option<usize>,
+}
+
+/// The accuracy of the developed flow.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Accuracy {
+    /// Median L-inf error over the reference window.
+    pub reference_median: f64,
+    pub accurate: bool,
+    /// Largest and last L-inf error from `developed_s` on.
+    pub developed_max: f64,
+    pub last: f64,
+}
+
+/// The least-squares trend of the departure after the reference window.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Trend {
+    /// Slope (v0 per second) and its confidence interval.
+    pub slope_per_s: f64,
+    pub ci_low: f64,
+    pub ci_high: f64,
+    /// Samples, and the effective number after the lag-1 autocorrelation.
+    pub n: usize,
+    pub n_eff: f64,
+    /// Slope times the span of the fit (v0).
+    pub rise: f64,
+    /// The interval excludes zero on the rising side and the rise exceeds half the departure
+    /// tolerance.
+    pub rising: bool,
 }
 
 /// The detector's verdict on a run.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DriftVerdict {
     pub status: DriftStatus,
-    /// Drift onset or divergence time (s).
+    /// Drift onset (s), also kept when the run diverged later.
     pub onset_s: Option<f64>,
-    /// The threshold in force (relative error); `None` if the run never developed.
-    pub threshold: Option<f64>,
-    /// Median L-infinity error over the baseline window.
-    pub baseline_median: Option<f64>,
-    /// Did the developed flow agree with the analytic one (baseline median <= floor)? A run can
-    /// be "stable" about a wrong state: this says whether the state it holds is right.
-    pub accurate_when_developed: Option<bool>,
-    pub criterion: String,
-    /// Time the run stopped unhealthy (s), if it did.
-    pub diverged_at_s: Option<f64>,
+    /// Did the departure stay above the tolerance for `persist_s` (false: it rose within the
+    /// record's last `persist_s`)?
+    pub onset_confirmed: Option<bool>,
+    pub accuracy: Option<Accuracy>,
+    /// Largest departure from the reference state over the developed record (v0).
+    pub max_departure: Option<f64>,
+    pub trend: Option<Trend>,
+    pub divergence: Option<Divergence>,
+    pub criterion: DriftCriterion,
+    pub criterion_text: String,
     /// Last sample time the verdict covers (s).
     pub assessed_until_s: f64,
+    /// The verdict in words, e.g. "diverged at 17.94 s, after drifting from 12.3 s".
+    pub summary: String,
 }
 
-/// Strictly above the threshold (a NaN error is not).
-fn exceeds(e: f64, th: f64) -> bool {
-    e > th
+impl DriftVerdict {
+    /// The verdict in words.
+    fn describe(&self) -> String {
+        let onset = |o: f64| {
+            let unconfirmed = if self.onset_confirmed == Some(false) {
+                ", unconfirmed"
+            } else {
+                ""
+            };
+            format!("{o:.1} s{unconfirmed}")
+        };
+        let wrong = match &self.accuracy {
+            Some(a) if !a.accurate => format!(
+                " (about a wrong state: median L-inf {:.1} % over {}-{} s)",
+                100.0 * a.reference_median,
+                self.criterion.reference_from_s,
+                self.criterion.reference_to_s
+            ),
+            _ => String::new(),
+        };
+        match self.status {
+            DriftStatus::Stable => "stable".into(),
+            DriftStatus::StableWrongState => format!("stable{wrong}"),
+            DriftStatus::Drifting => format!(
+                "drifting from {}{wrong}",
+                onset(self.onset_s.unwrap_or(f64::NAN))
+            ),
+            DriftStatus::Undetermined => format!(
+                "undetermined (record ends at {:.2} s)",
+                self.assessed_until_s
+            ),
+            DriftStatus::Diverged => {
+                let t = self.diverged_at_s().unwrap_or(f64::NAN);
+                match self.onset_s {
+                    Some(o) if o < t => {
+                        format!("diverged at {t:.2} s, after drifting from {}", onset(o))
+                    }
+                    _ => format!("diverged at {t:.2} s"),
+                }
+            }
+        }
+    }
+
+    /// The divergence time, if the run diverged.
+    pub fn diverged_at_s(&self) -> Option<f64> {
+        self.divergence.as_ref().map(|d| d.t)
+    }
+
+    /// The developed state's accuracy, if it was measured.
+    pub fn accurate(&self) -> Option<bool> {
+        self.accuracy.as_ref().map(|a| a.accurate)
+    }
+}
+
+/// The verdict and the departure of every sample (NaN before the flow developed or without a
+/// reference).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Assessment {
+    pub verdict: DriftVerdict,
+    pub departure: Vec<f64>,
 }
 
 fn median(mut v: Vec<f64>) -> Option<f64> {
@@ -94,66 +280,177 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
     })
 }
 
-/// Judge a run from its (t, linf_rel) samples, in time order. `diverged_at` is the time the
-/// run stopped unhealthy, if it did.
-pub fn assess(
-    samples: &[(f64, f64)],
-    c: &DriftCriterion,
-    diverged_at: Option<f64>,
-) -> DriftVerdict {
-    let until = samples.last().map_or(0.0, |s| s.0);
-    let eps = 1e-9;
-    let developed: Vec<(f64, f64)> = samples
-        .iter()
-        .cloned()
-        .filter(|s| s.0 >= c.developed_s - eps)
-        .collect();
-    let mut base: Vec<f64> = developed
-        .iter()
-        .filter(|s| s.0 <= c.baseline_to_s + eps && s.0 >= c.baseline_from_s - eps)
-        .map(|s| s.1)
-        .collect();
-    if base.is_empty() {
-        base = developed.iter().map(|s| s.1).collect();
+fn finite(w: &Watch) -> bool {
+    w.t.is_finite() && w.linf_rel.is_finite() && w.vy_rms_rel.is_finite()
+}
+
+/// Least-squares slope of (t, d) with its interval, widened for lag-1 autocorrelation.
+fn trend(pts: &[(f64, f64)], c: &DriftCriterion) -> Option<Trend> {
+    let n = pts.len();
+    if n < 4 {
+        return None;
     }
-    let baseline = median(base.into_iter().filter(|v| v.is_finite()).collect());
-    let threshold = baseline.map(|m| c.floor.max(c.factor * m));
-    let mut verdict = DriftVerdict {
-        status: DriftStatus::Stable,
-        onset_s: None,
-        threshold,
-        baseline_median: baseline,
-        accurate_when_developed: baseline.map(|m| m <= c.floor),
-        criterion: c.describe(),
-        diverged_at_s: diverged_at,
-        assessed_until_s: until,
+    let nf = n as f64;
+    let tm = pts.iter().map(|p| p.0).sum::<f64>() / nf;
+    let dm = pts.iter().map(|p| p.1).sum::<f64>() / nf;
+    let stt = pts.iter().map(|p| (p.0 - tm) * (p.0 - tm)).sum::<f64>();
+    if stt <= 0.0 {
+        return None;
+    }
+    let slope = pts.iter().map(|p| (p.0 - tm) * (p.1 - dm)).sum::<f64>() / stt;
+    let res: Vec<f64> = pts.iter().map(|p| p.1 - dm - slope * (p.0 - tm)).collect();
+    let ss = res.iter().map(|r| r * r).sum::<f64>();
+    let r1 = if ss > 0.0 {
+        (res.windows(2).map(|w| w[0] * w[1]).sum::<f64>() / ss).clamp(-0.99, 0.99)
+    } else {
+        0.0
     };
-    if let Some(th) = threshold {
-        'outer: for (k, &(t, e)) in developed.iter().enumerate() {
-            if !exceeds(e, th) {
+    // Santer et al. (2000) eq. 6: n_eff = n (1 - r1) / (1 + r1), at least 3 (one degree of
+    // freedom left).
+    let n_eff = (nf * (1.0 - r1) / (1.0 + r1)).clamp(3.0, nf);
+    let se = (ss / (n_eff - 2.0) / stt).sqrt();
+    let q = StudentsT::new(0.0, 1.0, n_eff - 2.0)
+        .map(|t| t.inverse_cdf(0.5 + 0.5 * c.trend_confidence))
+        .unwrap_or(f64::INFINITY);
+    let (lo, hi) = (slope - q * se, slope + q * se);
+    let rise = slope * (pts[n - 1].0 - pts[0].0);
+    Some(Trend {
+        slope_per_s: slope,
+        ci_low: lo,
+        ci_high: hi,
+        n,
+        n_eff,
+        rise,
+        rising: lo > 0.0 && rise > 0.5 * c.departure_tol,
+    })
+}
+
+/// Judge a run from its samples, in time order. `divergence` says how the run stopped
+/// unhealthy, if it did.
+pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence>) -> Assessment {
+    let eps = 1e-9;
+    let len = track.len();
+    let until = track.last().map_or(0.0, |s| s.t);
+    // A non-finite value in the record is a divergence at its sample.
+    let bad = track.iter().position(|w| !finite(w));
+    let divergence = divergence.or_else(|| {
+        bad.map(|k| Divergence {
+            t: track[k].t,
+            step: None,
+            reason: "non-finite value in the record".into(),
+            particle: None,
+        })
+    });
+    let track = &track[..bad.unwrap_or(track.len())];
+    let in_ref = |w: &&Watch| w.t >= c.reference_from_s - eps && w.t <= c.reference_to_s + eps;
+    let refs: Vec<&Watch> = track.iter().filter(in_ref).collect();
+    let reached_ref = track.last().is_some_and(|w| w.t >= c.reference_to_s - eps);
+    let mut departure = vec![f64::NAN; track.len()];
+    let mut verdict = DriftVerdict {
+        status: DriftStatus::Undetermined,
+        onset_s: None,
+        onset_confirmed: None,
+        accuracy: None,
+        max_departure: None,
+        trend: None,
+        divergence: None,
+        criterion: *c,
+        criterion_text: c.describe(),
+        assessed_until_s: until,
+        summary: String::new(),
+    };
+    if reached_ref && !refs.is_empty() {
+        let developed: Vec<usize> = (0..track.len())
+            .filter(|&k| track[k].t >= c.developed_s - eps)
+            .collect();
+        let linf: Vec<f64> = developed.iter().map(|&k| track[k].linf_rel).collect();
+        let reference_median = median(refs.iter().map(|w| w.linf_rel).collect()).unwrap();
+        verdict.accuracy = Some(Accuracy {
+            reference_median,
+            accurate: reference_median <= c.accuracy_tol,
+            developed_max: linf.iter().cloned().fold(0.0, f64::max),
+            last: *linf.last().unwrap(),
+        });
+        // The reference state: the mean profile and RMS v_y over the window.
+        let bands = refs[0].profile.len();
+        let mut mean = vec![0.0; bands];
+        let mut count = vec![0usize; bands];
+        for w in &refs {
+            for (b, &v) in w.profile.iter().enumerate().take(bands) {
+                if v.is_finite() {
+                    mean[b] += v;
+                    count[b] += 1;
+                }
+            }
+        }
+        for b in 0..bands {
+            mean[b] = if count[b] == refs.len() {
+                mean[b] / count[b] as f64
+            } else {
+                f64::NAN // a band empty at some time of the window is not compared
+            };
+        }
+        let vy_ref = refs.iter().map(|w| w.vy_rms_rel).sum::<f64>() / refs.len() as f64;
+        for &k in &developed {
+            let w = &track[k];
+            let mut d = (w.vy_rms_rel - vy_ref).abs();
+            for (b, &v) in w.profile.iter().enumerate().take(bands) {
+                if mean[b].is_finite() {
+                    // A band that emptied since is skipped; a non-finite value in a band that
+                    // has particles was caught as a divergence above.
+                    if v.is_finite() {
+                        d = d.max((v - mean[b]).abs());
+                    }
+                }
+            }
+            departure[k] = d;
+        }
+        verdict.max_departure = developed.iter().map(|&k| departure[k]).reduce(f64::max);
+        // Onset: the first developed sample above the tolerance that stays above for
+        // persist_s, or to the end of the record (then unconfirmed, if at least two samples).
+        let above = |k: usize| departure[k] > c.departure_tol;
+        for (a, &k) in developed.iter().enumerate() {
+            if !above(k) {
                 continue;
             }
-            // The error must stay above for persist_s, within the samples we have.
-            if developed.last().is_none_or(|l| l.0 < t + c.persist_s - eps) {
+            let t0 = track[k].t;
+            let run_end = developed[a..]
+                .iter()
+                .take_while(|&&j| above(j))
+                .last()
+                .copied()
+                .unwrap();
+            let held = track[run_end].t - t0;
+            if held >= c.persist_s - eps {
+                verdict.onset_s = Some(t0);
+                verdict.onset_confirmed = Some(true);
                 break;
             }
-            for &(t2, e2) in &developed[k..] {
-                if t2 > t + c.persist_s + eps {
-                    break;
-                }
-                if !exceeds(e2, th) {
-                    continue 'outer;
-                }
+            if run_end == *developed.last().unwrap() && run_end > k {
+                verdict.onset_s = Some(t0);
+                verdict.onset_confirmed = Some(false);
+                break;
             }
-            verdict.status = DriftStatus::Drifted;
-            verdict.onset_s = Some(t);
-            break;
         }
+        let after: Vec<(f64, f64)> = developed
+            .iter()
+            .filter(|&&k| track[k].t >= c.reference_to_s - eps)
+            .map(|&k| (track[k].t, departure[k]))
+            .collect();
+        verdict.trend = trend(&after, c);
+        let judged = until >= c.reference_to_s + c.persist_s - eps;
+        verdict.status = match (verdict.onset_s, judged, reference_median <= c.accuracy_tol) {
+            (Some(_), _, _) => DriftStatus::Drifting,
+            (None, false, _) => DriftStatus::Undetermined,
+            (None, true, true) => DriftStatus::Stable,
+            (None, true, false) => DriftStatus::StableWrongState,
+        };
     }
-    if let Some(td) = diverged_at {
-        // Keep an earlier drift onset; otherwise the divergence is the onset.
+    if let Some(d) = divergence {
         verdict.status = DriftStatus::Diverged;
-        verdict.onset_s = Some(verdict.onset_s.unwrap_or(td));
+        verdict.divergence = Some(d);
     }
-    verdict
+    verdict.summary = verdict.describe();
+    departure.resize(len, f64::NAN);
+    Assessment { verdict, departure }
 }

@@ -8,7 +8,10 @@ pub mod spectrum;
 use crate::system::System;
 use serde::Serialize;
 
-pub use drift::{assess, DriftCriterion, DriftStatus, DriftVerdict};
+pub use drift::{
+    assess, Accuracy, Assessment, Divergence, DriftCriterion, DriftStatus, DriftVerdict, Trend,
+    Watch,
+};
 
 /// One diagnostic sample at time t.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -48,6 +51,10 @@ pub struct Sample {
     pub fell_back_now: u64,
     /// Fluid particle-steps that fell back to SPH so far.
     pub fallbacks: u64,
+    /// Departure of the velocity profile from the run's developed state (over v0), set by the
+    /// drift detector once the run is judged ([`drift::assess`]); `None` before the flow
+    /// developed.
+    pub departure: Option<f64>,
 }
 
 /// Take a sample of the current state.
@@ -101,7 +108,28 @@ pub fn sample(sys: &System) -> Sample {
         cond_p99,
         fell_back_now: sys.fell_back()[..nf].iter().filter(|&&b| b).count() as u64,
         fallbacks: sys.counters.fallbacks,
+        departure: None,
     }
+}
+
+/// The velocity profile the drift detector watches: the mean v_x over v0 of the fluid
+/// particles in each of `ny` equal bands of y across the gap (one per lattice row), NaN for
+/// an empty band. A particle outside the gap counts in the band at its edge.
+pub fn banded_profile(sys: &System) -> Vec<f64> {
+    let p = &sys.p;
+    let scene = &sys.cfg.scene;
+    let bands = scene.ny.max(1);
+    let (mut sum, mut count) = (vec![0.0; bands], vec![0usize; bands]);
+    for i in 0..p.n_fluid {
+        let b = ((p.y[i] / scene.gap * bands as f64).floor().max(0.0) as usize).min(bands - 1);
+        sum[b] += p.vx[i];
+        count[b] += 1;
+    }
+    let v0 = scene.v0();
+    sum.iter()
+        .zip(&count)
+        .map(|(&s, &c)| if c > 0 { s / c as f64 / v0 } else { f64::NAN })
+        .collect()
 }
 
 /// Largest value and 99th percentile (nearest rank) of a set of condition numbers.
