@@ -84,3 +84,18 @@ regenerate:
     cargo run --release -p sph-experiments -- reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --quiet
     cargo run --release -p sph-experiments -- reproduce all --quiet
     just bench
+
+# A study file from experiments/ (e.g. `just study quick`) into reports/studies/<name>/
+study NAME *ARGS:
+    cargo run --release -p sph-experiments -- study experiments/{{NAME}}.toml {{ARGS}}
+
+# The smoke study the tests use (8 members, a few seconds)
+study-quick:
+    cargo run --release -p sph-experiments -- study experiments/quick.toml
+
+# A study's N shards side by side on this machine with GNU parallel (`apt install parallel`),
+# one thread each, then merged into reports/studies/<name>/
+study-shards NAME N:
+    cargo build --release -p sph-experiments
+    seq 1 {{N}} | parallel -j {{N}} --line-buffer target/release/sphx study experiments/{{NAME}}.toml --shard {}/{{N}} --jobs 1 --quiet --out reports/studies/{{NAME}}-shard-{}-of-{{N}}
+    target/release/sphx merge reports/studies/{{NAME}}-shard-*-of-{{N}} --out reports/studies/{{NAME}}

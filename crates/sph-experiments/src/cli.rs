@@ -73,6 +73,43 @@ pub enum Command {
         #[command(flatten)]
         opts: CaseOpts,
     },
+    /// Run a study file (experiments/*.toml): its members in parallel, each record written
+    /// atomically to DIR/members/, then DIR/summary.json and DIR/index.html.
+    Study {
+        /// The study file.
+        file: PathBuf,
+        /// Output directory [default: reports/studies/<name>].
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Members run at once, one per thread [default: the machine's cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Skip the members whose records are complete (verified); rerun the others.
+        #[arg(long)]
+        resume: bool,
+        /// Run shard K of N (K/N, 1-based): every N-th member from the K-th.
+        #[arg(long)]
+        shard: Option<String>,
+        /// End a member once its drift is confirmed.
+        #[arg(long)]
+        stop_on_drift: bool,
+        /// List the members and the estimated wall time, and run nothing.
+        #[arg(long)]
+        dry_run: bool,
+        /// Hide the progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
+    /// Write DIR/summary.json and DIR/index.html from a study directory's member records (a
+    /// partial or merged study too).
+    Summarize { dir: PathBuf },
+    /// Combine the member records of shard directories of one study into --out; refuses
+    /// directories of different study definitions.
+    Merge {
+        dirs: Vec<PathBuf>,
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Measure solver speed on the fig3 case, one thread, every scheme; with --scale, steps of
     /// the same scene refined up to 819 200 fluid particles.
     Bench {
@@ -367,6 +404,9 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
             if let Some(ce) = e.downcast_ref::<ConfigError>() {
                 eprintln!("sphx: error: {ce}");
                 ExitCode::from(2)
+            } else if let Some(se) = e.downcast_ref::<crate::study::StudyError>() {
+                eprintln!("sphx: error: {se}");
+                ExitCode::from(2)
             } else {
                 eprintln!("sphx: error: {e:#}");
                 ExitCode::from(1)
@@ -375,8 +415,100 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
     }
 }
 
+/// Parse `K/N` with 1 <= K <= N.
+fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
+    let bad = || ConfigError {
+        field: "shard",
+        value: s.to_string(),
+        allowed: "K/N with 1 <= K <= N, e.g. 2/4",
+    };
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if k >= 1 && k <= n {
+        Ok((k, n))
+    } else {
+        Err(bad())
+    }
+}
+
 fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
+        Command::Study {
+            file,
+            out,
+            jobs,
+            resume,
+            shard,
+            stop_on_drift,
+            dry_run,
+            quiet,
+        } => {
+            let shard = shard.as_deref().map(parse_shard).transpose()?;
+            if jobs == Some(0) {
+                return Err(ConfigError {
+                    field: "jobs",
+                    value: "0".into(),
+                    allowed: ">= 1",
+                }
+                .into());
+            }
+            let study = crate::study::Study::load(&file)?;
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            let out = out.unwrap_or_else(|| PathBuf::from("reports/studies").join(&study.name));
+            if dry_run {
+                let members: Vec<_> = match shard {
+                    Some((k, n)) => study.shard(k, n),
+                    None => study.members.iter().collect(),
+                };
+                for m in &members {
+                    println!("{} {:>5} {} seed {}", m.id, m.index, m.cell, m.seed);
+                }
+                println!(
+                    "{}: {} members, estimated {:.0} s on {jobs} jobs (measured throughput; an upper bound with --stop-on-drift)",
+                    study.name,
+                    members.len(),
+                    crate::study::estimate(&study, &members, jobs)
+                );
+                return Ok(());
+            }
+            let start = std::time::Instant::now();
+            crate::study::run(
+                &study,
+                &crate::study::RunOpts {
+                    out: out.clone(),
+                    jobs,
+                    resume,
+                    shard,
+                    stop_on_drift,
+                    quiet,
+                },
+            )?;
+            println!(
+                "{}: wrote {} in {:.1} s",
+                study.name,
+                out.display(),
+                start.elapsed().as_secs_f64()
+            );
+            Ok(())
+        }
+        Command::Summarize { dir } => {
+            let s = crate::summary::summarize(&dir)?;
+            println!(
+                "{}: {} of {} members recorded, {} cells; wrote {}",
+                s.study,
+                s.recorded,
+                s.members,
+                s.cells.len(),
+                dir.join("summary.json").display()
+            );
+            Ok(())
+        }
+        Command::Merge { dirs, out } => {
+            let n = crate::study::merge(&dirs, &out)?;
+            println!("merged {n} member records into {}", out.display());
+            Ok(())
+        }
         Command::Reproduce {
             which,
             out,

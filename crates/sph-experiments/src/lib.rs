@@ -13,3 +13,6 @@ pub mod reproduce;
 pub mod runner;
 pub mod search;
 pub mod spectrum;
+pub mod stats;
+pub mod study;
+pub mod summary;

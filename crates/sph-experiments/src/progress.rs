@@ -50,6 +50,22 @@ impl Progress {
         Bar { pb }
     }
 
+    /// The overall bar of a study: finished members out of `n`, with an ETA.
+    pub fn overall(&self, name: &str, n: u64) -> Overall {
+        let pb = if self.enabled {
+            self.multi.insert(0, ProgressBar::new(n))
+        } else {
+            ProgressBar::hidden()
+        };
+        pb.set_style(
+            ProgressStyle::with_template("{prefix:>24} [{bar:30}] {pos}/{len} members, eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        pb.set_prefix(name.to_string());
+        Overall { pb }
+    }
+
     /// Print a line without tearing the bars.
     pub fn println(&self, line: &str) {
         if self.enabled {
@@ -94,5 +110,20 @@ impl Observer for BarObserver {
         self.pb.set_position(sys.step);
         self.pb.set_message(format!("{:.1} s", sys.time()));
         Control::Continue
+    }
+}
+
+/// A study's overall bar.
+pub struct Overall {
+    pb: ProgressBar,
+}
+
+impl Overall {
+    pub fn inc(&self) {
+        self.pb.inc(1);
+    }
+
+    pub fn finish(&self) {
+        self.pb.finish_and_clear();
     }
 }

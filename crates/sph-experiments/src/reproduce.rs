@@ -116,6 +116,19 @@ impl Run {
     }
 }
 
+/// The case a study starts from, by reproduction name: fig3 (SPH, lattice), fig5 (SPH, mesh),
+/// fig6 (FPM, lattice) or fig7 (FPM, mesh).
+pub fn base_config(name: &str) -> Option<RunConfig> {
+    let run = match name {
+        "fig3" => Run::SphLattice,
+        "fig5" => Run::SphMesh,
+        "fig6" => Run::FpmLattice,
+        "fig7" => Run::FpmMesh,
+        _ => return None,
+    };
+    Some(run.config())
+}
+
 impl Which {
     pub fn name(self) -> &'static str {
         match self {

@@ -7,7 +7,7 @@ use crate::progress::Progress;
 use crate::report::{Case, Perf, Provenance, RunReport, SCHEMA_VERSION};
 use rayon::prelude::*;
 use sph_core::diagnostics::{
-    self, assess, Divergence, DriftCriterion, Profile, Sample, Snapshot, Watch,
+    self, assess, Divergence, DriftCriterion, DriftStatus, Profile, Sample, Snapshot, Watch,
 };
 use sph_core::run::{run, Control, Observer, Schedule};
 use sph_core::scene::{fluid_layout, layout_stats};
@@ -27,6 +27,8 @@ pub struct CaseSpec {
     /// Times at which particle positions are kept.
     pub snapshot_times: Vec<f64>,
     pub drift: DriftCriterion,
+    /// End the run once the detector confirms a drift (to save the night in studies).
+    pub stop_on_drift: bool,
 }
 
 impl CaseSpec {
@@ -39,6 +41,7 @@ impl CaseSpec {
             profile_times: Vec::new(),
             snapshot_times: Vec::new(),
             drift: DriftCriterion::default(),
+            stop_on_drift: false,
         }
     }
 
@@ -76,6 +79,8 @@ struct Recorder<'a> {
     profiles: Vec<Profile>,
     snapshots: Vec<Snapshot>,
     sample_every: u64,
+    /// Set when the run was ended by a confirmed drift.
+    stopped_on_drift: bool,
 }
 
 fn at(times: &[f64], step: u64, dt: f64) -> bool {
@@ -97,6 +102,14 @@ impl Observer for Recorder<'_> {
                 profile: diagnostics::banded_profile(sys),
             });
             self.samples.push(s);
+            let c = &self.spec.drift;
+            if self.spec.stop_on_drift && sys.time() >= c.reference_to_s + c.persist_s - 1e-9 {
+                let v = assess(&self.watch, c, None).verdict;
+                if v.status == DriftStatus::Drifting && v.onset_confirmed == Some(true) {
+                    self.stopped_on_drift = true;
+                    return Control::Stop;
+                }
+            }
         }
         if at(&self.spec.profile_times, sys.step, dt) {
             self.profiles.push(diagnostics::profile(sys));
@@ -170,6 +183,7 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         profiles: Vec::new(),
         snapshots: Vec::new(),
         sample_every: ((spec.sample_interval / cfg.dt).round() as u64).max(1),
+        stopped_on_drift: false,
     };
     let mut tick = bar.observer();
     let start = Instant::now();
@@ -185,6 +199,9 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         particle,
     };
     let (outcome, divergence) = match &ended {
+        Ok(end) if end.health == Health::Ok && rec.stopped_on_drift => {
+            ("stopped on a confirmed drift".to_string(), None)
+        }
         Ok(end) if end.health == Health::Ok => ("ok".to_string(), None),
         Ok(end) => (
             describe(end.health),

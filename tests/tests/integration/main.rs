@@ -17,5 +17,7 @@ mod kernel;
 mod layout;
 mod neighbours;
 mod spectrum;
+mod stats;
+mod study;
 mod transient;
 mod walls;

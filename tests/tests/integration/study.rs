@@ -1,0 +1,303 @@
+//! Studies: the shipped quick study gives the same member records on one thread and on two,
+//! sharded and merged, and after a kill and `--resume`; bad study files are refused before
+//! anything runs, naming the file, the field, the value and the allowed range.
+
+use crate::cli::{assert_no_output, read_json, s, sphx};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+fn quick() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/quick.toml")
+}
+
+/// Every member record of a study directory, by file name, with the timing (`perf`) and the
+/// provenance left out.
+fn records(dir: &Path) -> Vec<(String, Value)> {
+    let mut v: Vec<(String, Value)> = std::fs::read_dir(dir.join("members"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .map(|p| {
+            let mut r = read_json(&p);
+            let rep = r["report"].as_object_mut().expect("a finished member");
+            rep.remove("perf");
+            (p.file_name().unwrap().to_string_lossy().into_owned(), r)
+        })
+        .collect();
+    v.sort_by(|a, b| a.0.cmp(&b.0));
+    v
+}
+
+fn run(args: &[&str]) {
+    assert_eq!(sphx(args), ExitCode::SUCCESS, "sphx {args:?}");
+}
+
+#[test]
+fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shards() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&one),
+        "--jobs",
+        "1",
+        "--quiet",
+    ]);
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&two),
+        "--jobs",
+        "2",
+        "--quiet",
+    ]);
+    let a = records(&one);
+    assert!(a.len() >= 8, "{} members", a.len());
+    assert_eq!(a, records(&two), "--jobs 1 and --jobs 2");
+    // What the shipped study must contain: more than one axis, a member that diverges.
+    let study = read_json(&one.join("study.json"));
+    assert!(study["study"]["axes"].as_array().unwrap().len() > 1);
+    let statuses: Vec<&str> = a
+        .iter()
+        .map(|(_, r)| r["report"]["drift"]["status"].as_str().unwrap())
+        .collect();
+    assert!(statuses.contains(&"diverged"), "{statuses:?}");
+    assert!(statuses.contains(&"stable"), "{statuses:?}");
+    // Two shards, merged, equal the unsharded study, summary included.
+    let (s1, s2, merged) = (
+        tmp.path().join("s1"),
+        tmp.path().join("s2"),
+        tmp.path().join("merged"),
+    );
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&s1),
+        "--shard",
+        "1/2",
+        "--quiet",
+    ]);
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&s2),
+        "--shard",
+        "2/2",
+        "--quiet",
+    ]);
+    let (n1, n2) = (records(&s1).len(), records(&s2).len());
+    assert!(n1 > 0 && n2 > 0 && n1 + n2 == a.len(), "{n1} + {n2}");
+    run(&["merge", s(&s1), s(&s2), "--out", s(&merged)]);
+    assert_eq!(records(&merged), a, "merged shards");
+    let strip = |dir: &Path| {
+        let mut v = read_json(&dir.join("summary.json"));
+        v.as_object_mut().unwrap().remove("members_per_thread_hour");
+        for c in v["cells"].as_array_mut().unwrap() {
+            let c = c.as_object_mut().unwrap();
+            c.remove("wall_s");
+            c.remove("mean_wall_s");
+        }
+        v
+    };
+    assert_eq!(strip(&merged), strip(&one), "summaries");
+    // The summary counts every member once, in its cell.
+    let sum = read_json(&one.join("summary.json"));
+    let cells = sum["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 4);
+    let total: u64 = cells.iter().map(|c| c["recorded"].as_u64().unwrap()).sum();
+    assert_eq!(total as usize, a.len());
+    assert!(one.join("index.html").exists());
+    // Shards of another study definition are refused.
+    let other = tmp.path().join("other.toml");
+    std::fs::write(
+        &other,
+        std::fs::read_to_string(quick())
+            .unwrap()
+            .replace("horizon_s = 3.0", "horizon_s = 2.5"),
+    )
+    .unwrap();
+    let s3 = tmp.path().join("s3");
+    run(&[
+        "study",
+        s(&other),
+        "--out",
+        s(&s3),
+        "--shard",
+        "1/4",
+        "--quiet",
+    ]);
+    assert_ne!(
+        sphx(&["merge", s(&s1), s(&s3), "--out", s(&tmp.path().join("bad"))]),
+        ExitCode::SUCCESS
+    );
+}
+
+/// Runs the study named by SPHX_STUDY_ARGS (space-separated), as a child process of this test
+/// binary, so that the next test can kill it.
+#[test]
+#[ignore = "run as a child process by a_killed_study_resumes_to_the_same_records"]
+fn child_runs_a_study() {
+    let args = std::env::var("SPHX_STUDY_ARGS").expect("SPHX_STUDY_ARGS");
+    let args: Vec<&str> = args.split(' ').collect();
+    run(&args);
+}
+
+#[test]
+fn a_killed_study_resumes_to_the_same_records() {
+    let tmp = tempfile::tempdir().unwrap();
+    // The quick study, run longer so that a kill lands part way.
+    let file = tmp.path().join("slow.toml");
+    std::fs::write(
+        &file,
+        std::fs::read_to_string(quick())
+            .unwrap()
+            .replace("horizon_s = 3.0", "horizon_s = 6.0"),
+    )
+    .unwrap();
+    let (whole, killed) = (tmp.path().join("whole"), tmp.path().join("killed"));
+    run(&[
+        "study",
+        s(&file),
+        "--out",
+        s(&whole),
+        "--jobs",
+        "1",
+        "--quiet",
+    ]);
+    let expect = records(&whole);
+    let mut child = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--ignored",
+            "--exact",
+            "study::child_runs_a_study",
+            "--nocapture",
+        ])
+        .env(
+            "SPHX_STUDY_ARGS",
+            format!("study {} --out {} --jobs 1 --quiet", s(&file), s(&killed)),
+        )
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let members = killed.join("members");
+    let done = |d: &Path| {
+        std::fs::read_dir(d).map_or(0, |e| {
+            e.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "json"))
+            })
+            .count()
+        })
+    };
+    let t0 = std::time::Instant::now();
+    while done(&members) < 2 && t0.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(5));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let at_kill = done(&members);
+    assert!(
+        at_kill >= 2 && at_kill < expect.len(),
+        "killed with {at_kill} of {} records",
+        expect.len()
+    );
+    // A record broken in the meantime is run again, not trusted.
+    let first = std::fs::read_dir(&members)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "json"))
+        .unwrap();
+    std::fs::write(&first, "{\"schema_version\": 1, \"trunc").unwrap();
+    run(&[
+        "study",
+        s(&file),
+        "--out",
+        s(&killed),
+        "--jobs",
+        "2",
+        "--resume",
+        "--quiet",
+    ]);
+    assert_eq!(records(&killed), expect, "resumed after a kill");
+}
+
+#[test]
+fn bad_study_files_are_refused_before_anything_runs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let text = std::fs::read_to_string(quick()).unwrap();
+    let cases = [
+        ("horizon_s = 3.0", "horizon_s = -3.0"),
+        ("horizon_s = 3.0", "horizon_s = nan"),
+        ("seeds = 2", "seeds = 2.5"),
+        ("[axes]", "[axes]\nkernel = [\"cubic-spline\", \"octic\"]"),
+        ("[axes]", "[axes]\nh_ratio = [1.2, -1.0]"),
+        ("[axes]", "[axes]\nno_such_field = [1, 2]"),
+        (
+            "[axes]",
+            "[axes]\nwall_d = [0.01, 0.02]\nwall = [\"morris\"]",
+        ),
+        ("[study]", "[study]\ncolour = \"red\""),
+        ("[drift]", "[drift]\npersist_seconds = 1.0"),
+        ("layout = \"jittered\"", "layout = \"lattice\""),
+    ];
+    for (from, to) in cases {
+        assert!(text.contains(from), "{from}");
+        let file = tmp.path().join("bad.toml");
+        std::fs::write(&file, text.replacen(from, to, 1)).unwrap();
+        let out = tmp.path().join("out");
+        assert_eq!(
+            sphx(&["study", s(&file), "--out", s(&out), "--quiet"]),
+            ExitCode::from(2),
+            "{to}"
+        );
+        assert_no_output(&out, to);
+        // The message names the file and the field.
+        let e = sph_experiments::study::Study::load(&file).unwrap_err();
+        let e = e
+            .downcast_ref::<sph_experiments::study::StudyError>()
+            .unwrap_or_else(|| panic!("{to}: {e}"));
+        assert!(e.file.ends_with("bad.toml"), "{to}: {e}");
+        assert!(!e.field.is_empty() && !e.allowed.is_empty(), "{to}: {e}");
+    }
+}
+
+#[test]
+fn stop_on_drift_ends_a_drifting_member_and_only_that() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("stop");
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&out),
+        "--stop-on-drift",
+        "--quiet",
+    ]);
+    let recs = records(&out);
+    let mut stopped = 0;
+    for (name, r) in &recs {
+        let rep = &r["report"];
+        let last = rep["samples"].as_array().unwrap().last().unwrap()["t"]
+            .as_f64()
+            .unwrap();
+        match rep["drift"]["status"].as_str().unwrap() {
+            "drifting" => {
+                // Judged as soon as it can be: 0.5 s after the 1-2 s reference window.
+                assert_eq!(rep["outcome"], "stopped on a confirmed drift", "{name}");
+                assert!((2.5..2.7).contains(&last), "{name}: stopped at {last}");
+                assert_eq!(rep["drift"]["onset_confirmed"], true, "{name}");
+                stopped += 1;
+            }
+            "stable" => assert!((last - 3.0).abs() < 0.1, "{name}: ended at {last}"),
+            _ => {}
+        }
+    }
+    assert!(stopped > 0, "no member drifted");
+}
