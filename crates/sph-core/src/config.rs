@@ -56,6 +56,9 @@ pub struct RunConfig {
     pub density_diffusion: f64,
     /// C of Xu et al. (2009) particle shifting (they use 0.01-0.1); 0, the paper's, is off.
     pub shifting: f64,
+    /// eps of XSPH velocity averaging in the position update (Monaghan 1989; Liu & Liu's code
+    /// uses 0.3); 0, the paper's, is off.
+    pub xsph: f64,
     /// Sound speed c (m/s). `None`: Morris's estimate, paper eq. 17, with `delta`.
     pub sound_speed: Option<f64>,
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
@@ -88,6 +91,7 @@ impl Default for RunConfig {
             viscosity: Viscosity::Stress,
             density_diffusion: 0.0,
             shifting: 0.0,
+            xsph: 0.0,
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),
@@ -253,6 +257,12 @@ impl RunConfig {
             "shifting",
             self.shifting,
             "0..=10 (C of Xu et al. 2009; 0 is off)",
+        )?;
+        check(
+            self.xsph.is_finite() && (0.0..=1.0).contains(&self.xsph),
+            "xsph",
+            self.xsph,
+            "0..=1 (eps of Monaghan's XSPH; 0 is off)",
         )?;
         check(
             self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),

@@ -31,6 +31,7 @@ pub mod simd;
 pub mod system;
 pub mod terms;
 pub mod wall;
+pub mod xsph;
 
 pub use config::{ConfigError, DensityModel, RunConfig, Viscosity};
 pub use correction::Scheme;

@@ -143,6 +143,9 @@ pub struct System {
     /// The settings the step reads, frozen at construction like everything else of the run.
     dt: f64,
     shifting: f64,
+    xsph: f64,
+    /// XSPH's velocity correction of the last step.
+    xsph_dv: (Vec<f64>, Vec<f64>),
     summed: bool,
 }
 
@@ -259,6 +262,8 @@ impl System {
             repulsion_r0,
             dt: cfg.dt,
             shifting: cfg.shifting,
+            xsph: cfg.xsph,
+            xsph_dv: (Vec::new(), Vec::new()),
             summed: cfg.density == DensityModel::Summation,
             p,
         };
@@ -338,10 +343,24 @@ impl System {
         self.refresh_pairs();
         self.counters.pair_evals += self.nl.n_entries() as u64;
         self.rates(&Imposed::default());
+        if self.xsph > 0.0 {
+            let nf = self.p.n_fluid;
+            self.xsph_dv.0.resize(nf, 0.0);
+            self.xsph_dv.1.resize(nf, 0.0);
+            crate::xsph::correction(
+                &self.p,
+                &self.nl,
+                &self.pairs,
+                self.xsph,
+                &mut self.xsph_dv.0,
+                &mut self.xsph_dv.1,
+            );
+        }
         let rates = StepRates {
             drho: &self.drho,
             ax: &self.ax,
             ay: &self.ay,
+            xsph: (self.xsph > 0.0).then_some((&self.xsph_dv.0[..], &self.xsph_dv.1[..])),
         };
         let first = self.step == 0;
         leapfrog::step(
@@ -497,6 +516,8 @@ impl System {
                 &self.ax,
                 &self.ay,
                 &self.drho,
+                &self.xsph_dv.0,
+                &self.xsph_dv.1,
             ]
             .iter()
             .map(|v| v.capacity() * 8)

@@ -198,6 +198,10 @@ pub struct CaseOpts {
     /// C of Xu et al. (2009) particle shifting (0: off, the paper's).
     #[arg(long)]
     pub shifting: Option<f64>,
+    /// eps of XSPH velocity averaging in the position update (Monaghan 1989; 0: off, the
+    /// paper's; Liu & Liu's code: 0.3).
+    #[arg(long)]
+    pub xsph: Option<f64>,
     #[arg(long, value_enum)]
     pub kernel: Option<KernelKind>,
     /// Time step (s).
@@ -282,6 +286,7 @@ impl CaseOpts {
             self.density_diffusion.map(|v| v.to_string()),
         );
         named("shifting", self.shifting.map(|v| v.to_string()));
+        named("xsph", self.xsph.map(|v| v.to_string()));
         named("kernel", self.kernel.map(|v| v.to_string()));
         named("dt", self.dt.map(|v| v.to_string()));
         named("h-ratio", self.h_ratio.map(|v| v.to_string()));
@@ -361,6 +366,9 @@ impl CaseOpts {
         }
         if let Some(v) = self.shifting {
             c.shifting = v;
+        }
+        if let Some(v) = self.xsph {
+            c.xsph = v;
         }
         if let Some(k) = self.kernel {
             c.kernel = k;

@@ -21,3 +21,4 @@ mod stats;
 mod study;
 mod transient;
 mod walls;
+mod xsph;

@@ -4,7 +4,8 @@
 //!
 //! - first step:   rho^{1/2} = rho^0 + dt/2 drho^0,  v^{1/2} = v^0 + dt/2 a^0
 //! - later steps:  rho^{n+1/2} = rho^{n-1/2} + dt drho^n,  v^{n+1/2} = v^{n-1/2} + dt a^n
-//! - positions:    x^{n+1} = x^n + dt v^{n+1/2}
+//! - positions:    x^{n+1} = x^n + dt (v^{n+1/2} + dv_xsph^n), the XSPH correction
+//!   (Monaghan 1989) of the rates' state when chosen, as in Liu & Liu's code
 //! - prediction of the whole-step state for the next rates (and for every diagnostic):
 //!   rho^{n+1} = rho^{n+1/2} + dt/2 drho^n,  v^{n+1} = v^{n+1/2} + dt/2 a^n.
 //!
@@ -39,6 +40,8 @@ pub(crate) struct StepRates<'a> {
     pub drho: &'a [f64],
     pub ax: &'a [f64],
     pub ay: &'a [f64],
+    /// XSPH's velocity correction of the position update, if chosen.
+    pub xsph: Option<(&'a [f64], &'a [f64])>,
 }
 
 /// One leap-frog step of the fluid; densities are left alone when they come from summation.
@@ -91,8 +94,17 @@ fn update<const FIRST: bool, const SUMMED: bool>(
     {
         kick::<FIRST>(h, w, a, dt);
     }
-    for (x, &v) in p.x[..nf].iter_mut().zip(&half.vx[..nf]) {
-        *x = domain.wrap_x(*x + dt * v);
+    match r.xsph {
+        None => {
+            for (x, &v) in p.x[..nf].iter_mut().zip(&half.vx[..nf]) {
+                *x = domain.wrap_x(*x + dt * v);
+            }
+        }
+        Some((dvx, _)) => {
+            for ((x, &v), &d) in p.x[..nf].iter_mut().zip(&half.vx[..nf]).zip(&dvx[..nf]) {
+                *x = domain.wrap_x(*x + dt * (v + d));
+            }
+        }
     }
     // A particle that moved more than a period in one step (a blow-up) is wrapped whole
     // periods back, so that every x stays in [0, width] for the neighbour search.
@@ -104,7 +116,16 @@ fn update<const FIRST: bool, const SUMMED: bool>(
             }
         }
     }
-    for (y, &v) in p.y[..nf].iter_mut().zip(&half.vy[..nf]) {
-        *y += dt * v;
+    match r.xsph {
+        None => {
+            for (y, &v) in p.y[..nf].iter_mut().zip(&half.vy[..nf]) {
+                *y += dt * v;
+            }
+        }
+        Some((_, dvy)) => {
+            for ((y, &v), &d) in p.y[..nf].iter_mut().zip(&half.vy[..nf]).zip(&dvy[..nf]) {
+                *y += dt * (v + d);
+            }
+        }
     }
 }
