@@ -890,6 +890,221 @@ pub fn runs_svg(
     finish(root, path)
 }
 
+/// Survival curves of the drift onset: for each group, the Kaplan-Meier step function S(t)
+/// (solid) and its pointwise band (thin dashed, same colour), over `[0, horizon]`. A group
+/// with no step stays at S = 1 to the horizon (every member censored).
+pub fn survival_svg(
+    path: &Path,
+    title: &str,
+    curves: &[(String, &crate::stats::KaplanMeier)],
+    horizon: f64,
+) -> Result<()> {
+    let t1 = if horizon.is_finite() && horizon > 0.0 {
+        horizon
+    } else {
+        1.0
+    };
+    let root = canvas(path, (900, 560))?;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(45)
+        .y_label_area_size(70)
+        .caption(title, (FONT, TITLE_SIZE))
+        .build_cartesian_2d(0.0..t1, 0.0..1.05)?;
+    let tf = tick_labels(0.0, t1);
+    chart
+        .configure_mesh()
+        .x_desc("drift onset t (s)")
+        .y_desc("fraction not yet drifted")
+        .x_label_formatter(&tf)
+        .label_style((FONT, LABEL_SIZE))
+        .light_line_style(BLACK.mix(0.04))
+        .draw()?;
+    // A right-continuous step function through (t, value) changes, from (0, 1).
+    let steps = |vals: &[(f64, f64)]| {
+        let mut pts = vec![(0.0, 1.0)];
+        let mut last = 1.0;
+        for &(t, v) in vals {
+            if t.is_finite() && v.is_finite() {
+                pts.push((t.min(t1), last));
+                pts.push((t.min(t1), v));
+                last = v;
+            }
+        }
+        pts.push((t1, last));
+        pts
+    };
+    for (i, (name, km)) in curves.iter().enumerate() {
+        let c = colour(i);
+        let s: Vec<(f64, f64)> = km.steps.iter().map(|k| (k.t, k.survival)).collect();
+        let lo: Vec<(f64, f64)> = km.steps.iter().map(|k| (k.t, k.low)).collect();
+        let hi: Vec<(f64, f64)> = km.steps.iter().map(|k| (k.t, k.high)).collect();
+        let style = c.stroke_width(2);
+        chart
+            .draw_series(std::iter::once(PathElement::new(steps(&s), style)))?
+            .label(format!("{name} ({} members, {} drifted)", km.n, km.events))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        for band in [lo, hi] {
+            chart.draw_series(std::iter::once(DashedPathElement::new(
+                steps(&band),
+                4,
+                4,
+                c.mix(0.6).stroke_width(1),
+            )))?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerLeft)
+        .label_font((FONT, LABEL_SIZE))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    finish(root, path)
+}
+
+/// One group's error band: (t, q10, median, q90) on the sampling grid.
+pub type Band = Vec<(f64, f64, f64, f64)>;
+
+/// Error against time per group: the median (solid) and the 10-90 % range (thin, same colour)
+/// of the members' L-infinity error, on a log axis. `bands` is (label, Vec<(t, q10, median,
+/// q90)>); values that are not finite and positive break the lines.
+pub fn bands_svg(path: &Path, title: &str, bands: &[(String, Band)]) -> Result<()> {
+    let (mut ts, mut vs) = (Extent::EMPTY, Extent::EMPTY);
+    for (_, b) in bands {
+        for &(t, a, m, c) in b {
+            ts.add(t);
+            for v in [a, m, c] {
+                if v > 0.0 {
+                    vs.add(v);
+                }
+            }
+        }
+    }
+    let (t0, t1) = ts.range(0.0, (0.0, 1.0));
+    let (lo, hi) = log_range(&vs);
+    let root = canvas(path, (900, 560))?;
+    let missing: Vec<String> = if vs.is_empty() {
+        vec!["no samples".into()]
+    } else {
+        Vec::new()
+    };
+    let mut chart = log_chart(
+        &root,
+        Some(&caption(title, &missing)),
+        (t0, t1),
+        (lo, hi),
+        "L∞ error / v0",
+    )?;
+    for (i, (name, b)) in bands.iter().enumerate() {
+        let c = colour(i);
+        let median = stretches(b.iter().map(|x| (x.0, x.2)), (lo, hi));
+        let style = c.stroke_width(2);
+        chart
+            .draw_series(median.iter().map(|r| PathElement::new(r.clone(), style)))?
+            .label(name.as_str())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+        for q in [1, 3] {
+            let line = stretches(
+                b.iter().map(|x| (x.0, if q == 1 { x.1 } else { x.3 })),
+                (lo, hi),
+            );
+            chart.draw_series(
+                line.iter()
+                    .map(|r| PathElement::new(r.clone(), c.mix(0.5).stroke_width(1))),
+            )?;
+        }
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font((FONT, LABEL_SIZE))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
+    finish(root, path)
+}
+
+/// A heat map over two axes: one cell per (x, y) value pair, shaded from white (0) to dark blue
+/// (`vmax`) and labelled with its value; a cell without a value is grey and says "n/a".
+pub fn heatmap_svg(
+    path: &Path,
+    title: &str,
+    (x_name, x_labels): (&str, &[String]),
+    (y_name, y_labels): (&str, &[String]),
+    values: &[Vec<Option<f64>>],
+    value_fmt: &dyn Fn(f64) -> String,
+    vmax: f64,
+) -> Result<()> {
+    let (nx, ny) = (x_labels.len().max(1), y_labels.len().max(1));
+    let root = canvas(path, (900, 140 + 60 * ny as u32))?;
+    let mut chart = ChartBuilder::on(&root)
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(150)
+        .caption(title, (FONT, TITLE_SIZE))
+        .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)?;
+    let xl = |v: &f64| {
+        let k = (v - 0.5).round();
+        if (v - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
+            x_labels.get(k as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    let yl = |v: &f64| {
+        let k = (v - 0.5).round();
+        if (v - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
+            y_labels.get(k as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_name)
+        .y_desc(y_name)
+        .x_labels(2 * nx + 1)
+        .y_labels(2 * ny + 1)
+        .x_label_formatter(&xl)
+        .y_label_formatter(&yl)
+        .label_style((FONT, LABEL_SIZE))
+        .draw()?;
+    let vmax = if vmax.is_finite() && vmax > 0.0 {
+        vmax
+    } else {
+        1.0
+    };
+    for (j, row) in values.iter().enumerate() {
+        for (i, v) in row.iter().enumerate() {
+            let (x, y) = (i as f64, j as f64);
+            let fill = match v {
+                Some(v) if v.is_finite() => {
+                    let a = (v / vmax).clamp(0.0, 1.0);
+                    let mix = |w: u8, b: u8| (w as f64 + (b as f64 - w as f64) * a).round() as u8;
+                    RGBColor(mix(255, 31), mix(255, 119), mix(255, 180))
+                }
+                _ => RGBColor(210, 210, 210),
+            };
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x, y), (x + 1.0, y + 1.0)],
+                fill.filled(),
+            )))?;
+            let text = v.filter(|v| v.is_finite()).map_or("n/a".into(), value_fmt);
+            let dark = v.is_some_and(|v| v / vmax > 0.6);
+            chart.draw_series(std::iter::once(Text::new(
+                text,
+                (x + 0.5, y + 0.5),
+                TextStyle::from((FONT, LABEL_SIZE).into_font())
+                    .color(if dark { &WHITE } else { &BLACK })
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+            )))?;
+        }
+    }
+    finish(root, path)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

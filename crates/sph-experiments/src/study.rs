@@ -30,6 +30,16 @@
 //!
 //! [drift]                    # DriftCriterion fields; the others keep their defaults
 //! departure_tol = 0.01
+//!
+//! [[compare]]                # a log-rank test of the onset between two selections
+//! name = "SPH against FPM"
+//! a = { scheme = "sph" }
+//! b = { scheme = "fpm" }
+//!
+//! [plots]                    # survival curves per value of one axis; a heat map over two
+//! survival_by = "scheme"
+//! heatmap = ["scheme", "dt_factor"]
+//! heatmap_value = "stable_fraction"   # or "median_onset"
 //! ```
 //!
 //! Keys of `[base]`, `[axes]` and `[[exclude]]`: any field of the run configuration by its
@@ -99,6 +109,10 @@ pub struct Study {
     pub axes: Vec<(String, Vec<Value>)>,
     pub exclude: Vec<BTreeMap<String, Value>>,
     pub drift: DriftCriterion,
+    /// Log-rank comparisons of the drift onset between two selections of members.
+    pub compare: Vec<Compare>,
+    /// Which axes the page's plots use.
+    pub plots: Plots,
     /// Hash of everything above: shards of one study share it.
     pub definition_hash: String,
     pub members: Vec<Member>,
@@ -139,6 +153,136 @@ fn label(v: &Value) -> String {
     }
 }
 
+/// A log-rank comparison: the members whose axis values match `a`, against those matching `b`.
+#[derive(Clone, Debug, Serialize)]
+pub struct Compare {
+    pub name: String,
+    pub a: BTreeMap<String, Value>,
+    pub b: BTreeMap<String, Value>,
+}
+
+/// The axes of the page's plots: survival curves per value of `survival_by`, a heat map over
+/// `heatmap` (two axes) of `heatmap_value` (`stable_fraction` or `median_onset`).
+#[derive(Clone, Debug, Serialize)]
+pub struct Plots {
+    pub survival_by: Option<String>,
+    pub heatmap: Option<(String, String)>,
+    pub heatmap_value: String,
+}
+
+fn compares(doc: &toml::Table, axes: &[String], file: &str) -> Result<Vec<Compare>, StudyError> {
+    let err = |field: String, value: String, allowed: &str| StudyError {
+        file: file.to_string(),
+        field,
+        value,
+        allowed: allowed.to_string(),
+    };
+    let Some(v) = doc.get("compare") else {
+        return Ok(Vec::new());
+    };
+    let toml::Value::Array(list) = v else {
+        return Err(err(
+            "compare".into(),
+            v.to_string(),
+            "an array of tables ([[compare]])",
+        ));
+    };
+    let mut out = Vec::new();
+    for (i, t) in list.iter().enumerate() {
+        let toml::Value::Table(t) = t else {
+            return Err(err(
+                format!("compare[{i}]"),
+                t.to_string(),
+                "a table with name, a and b",
+            ));
+        };
+        for k in t.keys() {
+            if !["name", "a", "b"].contains(&k.as_str()) {
+                return Err(err(
+                    format!("compare[{i}].{k}"),
+                    t[k].to_string(),
+                    "name, a or b",
+                ));
+            }
+        }
+        let side = |k: &str| -> Result<BTreeMap<String, Value>, StudyError> {
+            match t.get(k) {
+                Some(toml::Value::Table(s)) if !s.is_empty() => {
+                    for key in s.keys() {
+                        if !axes.contains(key) {
+                            return Err(err(
+                                format!("compare[{i}].{k}.{key}"),
+                                s[key].to_string(),
+                                "the name of an axis",
+                            ));
+                        }
+                    }
+                    Ok(s.iter().map(|(k, v)| (k.clone(), to_json(v))).collect())
+                }
+                other => Err(err(
+                    format!("compare[{i}].{k}"),
+                    other.map_or("(missing)".into(), |v| v.to_string()),
+                    "a non-empty table of axis values, e.g. { scheme = \"sph\" }",
+                )),
+            }
+        };
+        let name = match t.get("name") {
+            Some(toml::Value::String(s)) => s.clone(),
+            None => format!("comparison {}", i + 1),
+            Some(v) => return Err(err(format!("compare[{i}].name"), v.to_string(), "a string")),
+        };
+        out.push(Compare {
+            name,
+            a: side("a")?,
+            b: side("b")?,
+        });
+    }
+    Ok(out)
+}
+
+fn plots(t: &toml::Table, axes: &[String], file: &str) -> Result<Plots, StudyError> {
+    let err = |field: &str, value: String, allowed: &str| StudyError {
+        file: file.to_string(),
+        field: format!("plots.{field}"),
+        value,
+        allowed: allowed.to_string(),
+    };
+    let axis = |k: &str, v: &toml::Value| -> Result<String, StudyError> {
+        match v {
+            toml::Value::String(s) if axes.contains(s) => Ok(s.clone()),
+            other => Err(err(k, other.to_string(), "the name of an axis")),
+        }
+    };
+    let mut p = Plots {
+        survival_by: axes.first().cloned(),
+        heatmap: (axes.len() >= 2).then(|| (axes[0].clone(), axes[1].clone())),
+        heatmap_value: "stable_fraction".into(),
+    };
+    for (k, v) in t {
+        match k.as_str() {
+            "survival_by" => p.survival_by = Some(axis(k, v)?),
+            "heatmap" => match v {
+                toml::Value::Array(a) if a.len() == 2 => {
+                    p.heatmap = Some((axis(k, &a[0])?, axis(k, &a[1])?))
+                }
+                other => return Err(err(k, other.to_string(), "two axis names")),
+            },
+            "heatmap_value" => match v.as_str() {
+                Some(s @ ("stable_fraction" | "median_onset")) => p.heatmap_value = s.into(),
+                _ => return Err(err(k, v.to_string(), "stable_fraction or median_onset")),
+            },
+            _ => {
+                return Err(err(
+                    k,
+                    v.to_string(),
+                    "survival_by, heatmap or heatmap_value",
+                ))
+            }
+        }
+    }
+    Ok(p)
+}
+
 /// Keys that are not configuration paths.
 const SHORTHANDS: [&str; 6] = [
     "wall",
@@ -173,11 +317,15 @@ impl Study {
             )
         })?;
         for k in doc.keys() {
-            if !["study", "base", "axes", "exclude", "drift"].contains(&k.as_str()) {
+            if ![
+                "study", "base", "axes", "exclude", "drift", "compare", "plots",
+            ]
+            .contains(&k.as_str())
+            {
                 return Err(err(
                     k,
                     "(table)".into(),
-                    "one of [study], [base], [axes], [[exclude]], [drift]",
+                    "one of [study], [base], [axes], [[exclude]], [drift], [[compare]], [plots]",
                 )
                 .into());
             }
@@ -339,6 +487,7 @@ impl Study {
             }
             obj.insert(k.clone(), to_json(v));
         }
+        let axes_names: Vec<String> = axes.iter().map(|(k, _)| k.clone()).collect();
         let drift: DriftCriterion = serde_json::from_value(crit.clone())
             .map_err(|e| err("drift", crit.to_string(), &format!("numbers ({e})")))?;
         drift
@@ -356,6 +505,8 @@ impl Study {
             axes,
             exclude,
             drift,
+            compare: compares(&doc, &axes_names, file)?,
+            plots: plots(table("plots")?, &axes_names, file)?,
             definition_hash: String::new(),
             members: Vec::new(),
         };

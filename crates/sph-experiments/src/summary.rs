@@ -4,9 +4,11 @@
 //! still stable at the end of their record right-censored) with its median, and error quantiles
 //! at chosen times. Written to `DIR/summary.json` and `DIR/index.html`.
 
+use crate::plot;
 use crate::report::{write_atomic, write_json};
 use crate::stats::{
-    kaplan_meier, quantile, wilson, Interval, KaplanMeier, MedianTime, Observation,
+    kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
+    Observation,
 };
 use anyhow::Context;
 use serde::Serialize;
@@ -54,10 +56,24 @@ pub struct Cell {
     pub onset: KaplanMeier,
     pub median_onset: MedianTime,
     pub linf: Vec<ErrorQuantiles>,
+    /// The L-inf error's 10 %, 50 % and 90 % quantiles on the sampling grid: (t, q10, median,
+    /// q90).
+    pub band: plot::Band,
     /// Members' wall time: total and mean (s).
     pub wall_s: f64,
     pub mean_wall_s: f64,
     pub member_ids: Vec<String>,
+}
+
+/// A log-rank comparison of the onset between two selections of members.
+#[derive(Clone, Debug, Serialize)]
+pub struct Comparison {
+    pub name: String,
+    pub a: Value,
+    pub b: Value,
+    pub n: [usize; 2],
+    pub median_onset: [MedianTime; 2],
+    pub test: LogRank,
 }
 
 #[derive(Clone, Debug, Serialize)]
@@ -68,11 +84,39 @@ pub struct Summary {
     pub members: usize,
     pub recorded: usize,
     pub cells: Vec<Cell>,
+    pub comparisons: Vec<Comparison>,
     /// Members per hour of one thread (the members' own wall times).
     pub members_per_thread_hour: f64,
 }
 
-/// Read `dir/study.json` and the member records; write `summary.json` and `index.html`.
+/// The onset observation of a finished, judged record: the drift onset, else the divergence,
+/// as an event; otherwise censored at the end of its record.
+fn observation(r: &Value, horizon: f64) -> Option<Observation> {
+    if r["status"] != "finished" {
+        return None;
+    }
+    let d = &r["report"]["drift"];
+    match (
+        d["status"].as_str(),
+        d["onset_s"].as_f64().or(d["divergence"]["t"].as_f64()),
+    ) {
+        (Some("undetermined") | None, _) => None,
+        (_, Some(t)) => Some(Observation { t, event: true }),
+        (_, None) => Some(Observation {
+            t: d["assessed_until_s"].as_f64().unwrap_or(horizon),
+            event: false,
+        }),
+    }
+}
+
+/// Does a member's cell match every (axis, value) of `sel`?
+fn selects(member: &Value, sel: &Value) -> bool {
+    sel.as_object()
+        .is_some_and(|o| o.iter().all(|(k, v)| member["values"][k] == *v))
+}
+
+/// Read `dir/study.json` and the member records; write `summary.json`, `index.html` and the
+/// plots (`survival.svg`, `heatmap.svg`, `bands.svg`).
 pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     let head: Value = serde_json::from_str(
         &std::fs::read_to_string(dir.join("study.json"))
@@ -147,16 +191,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             wall += w;
             total_wall += w;
             finished += 1;
-            // The onset: the drift's, else the divergence's; censored at the record's end.
-            let onset = d["onset_s"].as_f64().or(d["divergence"]["t"].as_f64());
-            match (status, onset) {
-                ("undetermined", _) => {}
-                (_, Some(t)) => obs.push(Observation { t, event: true }),
-                (_, None) => obs.push(Observation {
-                    t: d["assessed_until_s"].as_f64().unwrap_or(horizon),
-                    event: false,
-                }),
-            }
+            obs.extend(observation(r, horizon));
         }
         let judged: usize = counts
             .iter()
@@ -194,6 +229,38 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                 }
             })
             .collect();
+        let series: Vec<Vec<(f64, f64)>> = recs
+            .iter()
+            .filter_map(|r| r["report"]["samples"].as_array())
+            .map(|s| {
+                s.iter()
+                    .filter_map(|x| {
+                        Some((x["t"].as_f64()?, x["linf_rel"].as_f64().unwrap_or(f64::NAN)))
+                    })
+                    .collect()
+            })
+            .collect();
+        let steps = (horizon / interval).round().max(0.0) as usize;
+        let band = (0..=steps)
+            .filter_map(|k| {
+                let t = k as f64 * interval;
+                let v: Vec<f64> = series
+                    .iter()
+                    .filter_map(|s| {
+                        s.iter()
+                            .filter(|(u, _)| (u - t).abs() <= 0.5 * interval + 1e-12)
+                            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
+                            .map(|x| x.1)
+                    })
+                    .collect();
+                Some((
+                    t,
+                    quantile(&v, 0.1)?,
+                    quantile(&v, 0.5)?,
+                    quantile(&v, 0.9)?,
+                ))
+            })
+            .collect();
         let n_rec = recs.len();
         cells.push(Cell {
             cell: c.clone(),
@@ -207,6 +274,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             median_onset: km.median(),
             onset: km,
             linf,
+            band,
             wall_s: wall,
             mean_wall_s: wall / (n_rec - errors).max(1) as f64,
             member_ids: ms
@@ -215,6 +283,37 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                 .collect(),
         });
     }
+    // Observations of the members a selection picks.
+    let pick = |sel: &Value| -> Vec<Observation> {
+        members
+            .iter()
+            .filter(|m| selects(m, sel))
+            .filter_map(|m| m["id"].as_str().and_then(|id| records.get(id)))
+            .filter_map(|r| observation(r, horizon))
+            .collect()
+    };
+    let comparisons = study["compare"]
+        .as_array()
+        .map(|cs| {
+            cs.iter()
+                .map(|c| {
+                    let (a, b) = (pick(&c["a"]), pick(&c["b"]));
+                    Comparison {
+                        name: c["name"].as_str().unwrap_or("").to_string(),
+                        a: c["a"].clone(),
+                        b: c["b"].clone(),
+                        n: [a.len(), b.len()],
+                        median_onset: [
+                            kaplan_meier(&a, CONFIDENCE).median(),
+                            kaplan_meier(&b, CONFIDENCE).median(),
+                        ],
+                        test: log_rank(&a, &b),
+                    }
+                })
+                .collect()
+        })
+        .unwrap_or_default();
+    plots(dir, study, &cells, &pick, horizon)?;
     let summary = Summary {
         study: study["name"].as_str().unwrap_or("").to_string(),
         definition_hash: hash,
@@ -222,6 +321,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         members: members.len(),
         recorded: records.len(),
         cells,
+        comparisons,
         members_per_thread_hour: if total_wall > 0.0 {
             finished as f64 * 3600.0 / total_wall
         } else {
@@ -229,8 +329,115 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         },
     };
     write_json(&dir.join("summary.json"), &summary)?;
-    write_atomic(&dir.join("index.html"), page(&head, &summary).as_bytes())?;
+    write_atomic(
+        &dir.join("index.html"),
+        page(&head, &summary, dir).as_bytes(),
+    )?;
     Ok(summary)
+}
+
+/// The values an axis takes, in the study file's order.
+fn axis_values(study: &Value, axis: &str) -> Vec<Value> {
+    study["axes"]
+        .as_array()
+        .and_then(|a| a.iter().find(|x| x[0] == axis))
+        .and_then(|x| x[1].as_array().cloned())
+        .unwrap_or_default()
+}
+
+fn label(v: &Value) -> String {
+    match v {
+        Value::String(s) => s.clone(),
+        other => other.to_string(),
+    }
+}
+
+/// The page's plots: survival curves per value of one axis (pooled over the others), a heat
+/// map over two axes, and each cell's error band.
+fn plots(
+    dir: &Path,
+    study: &Value,
+    cells: &[Cell],
+    pick: &dyn Fn(&Value) -> Vec<Observation>,
+    horizon: f64,
+) -> anyhow::Result<()> {
+    let name = study["name"].as_str().unwrap_or("");
+    let p = &study["plots"];
+    if let Some(axis) = p["survival_by"].as_str() {
+        let kms: Vec<(String, KaplanMeier)> = axis_values(study, axis)
+            .iter()
+            .map(|v| {
+                let sel = serde_json::json!({ axis: v });
+                (
+                    format!("{axis} = {}", label(v)),
+                    kaplan_meier(&pick(&sel), CONFIDENCE),
+                )
+            })
+            .collect();
+        let curves: Vec<(String, &KaplanMeier)> = kms.iter().map(|(n, k)| (n.clone(), k)).collect();
+        plot::survival_svg(
+            &dir.join("survival.svg"),
+            &format!("{name}: drift onset by {axis} (Kaplan-Meier, 95 % band)"),
+            &curves,
+            horizon,
+        )?;
+    }
+    if let (Some(xa), Some(ya)) = (p["heatmap"][0].as_str(), p["heatmap"][1].as_str()) {
+        let (xs, ys) = (axis_values(study, xa), axis_values(study, ya));
+        let onset = p["heatmap_value"] == "median_onset";
+        let values: Vec<Vec<Option<f64>>> = ys
+            .iter()
+            .map(|y| {
+                xs.iter()
+                    .map(|x| {
+                        let obs = pick(&serde_json::json!({ xa: x, ya: y }));
+                        if obs.is_empty() {
+                            None
+                        } else if onset {
+                            kaplan_meier(&obs, CONFIDENCE).median().estimate
+                        } else {
+                            let stable = obs.iter().filter(|o| !o.event).count();
+                            Some(stable as f64 / obs.len() as f64)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let xl: Vec<String> = xs.iter().map(label).collect();
+        let yl: Vec<String> = ys.iter().map(label).collect();
+        let (what, fmt, vmax): (&str, Box<dyn Fn(f64) -> String>, f64) = if onset {
+            (
+                "median drift onset (s)",
+                Box::new(|v| format!("{v:.1} s")),
+                horizon,
+            )
+        } else {
+            (
+                "fraction without drift or divergence",
+                Box::new(|v| format!("{:.0} %", 100.0 * v)),
+                1.0,
+            )
+        };
+        plot::heatmap_svg(
+            &dir.join("heatmap.svg"),
+            &format!("{name}: {what}"),
+            (xa, &xl),
+            (ya, &yl),
+            &values,
+            &*fmt,
+            vmax,
+        )?;
+    }
+    let bands: Vec<(String, plot::Band)> = cells
+        .iter()
+        .map(|c| (c.cell.clone(), c.band.clone()))
+        .collect();
+    plot::bands_svg(
+        &dir.join("bands.svg"),
+        &format!("{name}: L-inf error, median and 10-90 % per cell"),
+        &bands,
+    )?;
+    Ok(())
 }
 
 fn esc(s: &str) -> String {
@@ -257,8 +464,9 @@ fn time(t: Option<f64>) -> String {
     t.map_or("—".into(), |t| format!("{t:.1}"))
 }
 
-/// The self-contained page: the definition, the table of cells, links to every record.
-fn page(head: &Value, s: &Summary) -> String {
+/// The self-contained page: the definition, the plots (inlined), the comparisons, the table
+/// of cells, links to every record.
+fn page(head: &Value, s: &Summary, dir: &Path) -> String {
     let study = &head["study"];
     let mut h = format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>study {0}</title>\n<style>body{{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}pre{{background:#f6f6f6;padding:.5em}}</style></head><body>\n<h1>Study {0}</h1>\n<p>{1}</p>\n",
@@ -284,6 +492,8 @@ fn page(head: &Value, s: &Summary) -> String {
         "seeds": study["seeds"],
         "sample_interval_s": study["sample_interval_s"],
         "drift": study["drift"],
+        "compare": study["compare"],
+        "plots": study["plots"],
     });
     h += &format!(
         "<h2>Definition</h2>\n<pre>{}</pre>\n",
@@ -298,7 +508,7 @@ fn page(head: &Value, s: &Summary) -> String {
             .map(|id| format!("<a href=\"members/{0}.json\">{0}</a>", esc(id)))
             .collect();
         h += &format!(
-            "<tr><td style=\"text-align:left\">{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{} [{}, {}]</td><td>{}</td><td>{}</td><td>{:.0} s</td><td style=\"text-align:left\">{}</td></tr>\n",
+            "<tr><td style=\"text-align:left\">{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{} [{}, {}]</td><td>{}</td><td>{}</td><td>{:.1} s</td><td style=\"text-align:left\">{}</td></tr>\n",
             esc(&c.cell),
             c.recorded,
             c.members,
@@ -318,6 +528,42 @@ fn page(head: &Value, s: &Summary) -> String {
             links.join(" ")
         );
     }
-    h += "</table>\n</body></html>\n";
+    h += "</table>\n";
+    if !s.comparisons.is_empty() {
+        h += "<h2>Comparisons</h2>\n<p>Log-rank test of the onset (drift, or divergence when no drift came first; stable members right-censored) between two selections of members.</p>\n<table><tr><th>comparison</th><th>a</th><th>b</th><th>members</th><th>drifted: observed / expected</th><th>median onset a (s)</th><th>median onset b (s)</th><th>chi-square</th><th>p</th></tr>\n";
+        for c in &s.comparisons {
+            let m = |x: &MedianTime| {
+                format!("{} [{}, {}]", time(x.estimate), time(x.low), time(x.high))
+            };
+            h += &format!(
+                "<tr><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{} / {:.1}, {} / {:.1}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.2e}</td></tr>\n",
+                esc(&c.name),
+                esc(&c.a.to_string()),
+                esc(&c.b.to_string()),
+                c.n[0],
+                c.n[1],
+                c.test.observed[0],
+                c.test.expected[0],
+                c.test.observed[1],
+                c.test.expected[1],
+                m(&c.median_onset[0]),
+                m(&c.median_onset[1]),
+                c.test.chi2,
+                c.test.p_value
+            );
+        }
+        h += "</table>\n";
+    }
+    h += "<h2>Plots</h2>\n";
+    for f in ["survival.svg", "heatmap.svg", "bands.svg"] {
+        if let Ok(svg) = std::fs::read_to_string(dir.join(f)) {
+            // Inlined, so that the page stands alone; the file is kept beside it.
+            let body = svg.find("<svg").map_or(svg.as_str(), |k| &svg[k..]);
+            h += &format!(
+                "<figure>{body}<figcaption><a href=\"{f}\">{f}</a></figcaption></figure>\n"
+            );
+        }
+    }
+    h += "</body></html>\n";
     h
 }

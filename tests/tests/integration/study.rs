@@ -112,7 +112,14 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     assert_eq!(cells.len(), 4);
     let total: u64 = cells.iter().map(|c| c["recorded"].as_u64().unwrap()).sum();
     assert_eq!(total as usize, a.len());
-    assert!(one.join("index.html").exists());
+    for f in ["index.html", "survival.svg", "heatmap.svg", "bands.svg"] {
+        assert!(one.join(f).exists(), "{f}");
+    }
+    // The shipped comparison: SPH drifts or freezes on the coarse channel, FPM holds.
+    let cmp = &sum["comparisons"][0];
+    assert_eq!(cmp["n"], serde_json::json!([2, 2]));
+    assert_eq!(cmp["test"]["observed"], serde_json::json!([2, 0]));
+    assert!(cmp["test"]["p_value"].as_f64().unwrap() < 0.1);
     // Shards of another study definition are refused.
     let other = tmp.path().join("other.toml");
     std::fs::write(
@@ -246,6 +253,15 @@ fn bad_study_files_are_refused_before_anything_runs() {
         ("[study]", "[study]\ncolour = \"red\""),
         ("[drift]", "[drift]\npersist_seconds = 1.0"),
         ("layout = \"jittered\"", "layout = \"lattice\""),
+        ("survival_by = \"scheme\"", "survival_by = \"kernel\""),
+        (
+            "heatmap_value = \"stable_fraction\"",
+            "heatmap_value = \"colour\"",
+        ),
+        (
+            "a = { scheme = \"sph\", dt_factor = 0.9 }",
+            "a = { kernel = \"gaussian\" }",
+        ),
     ];
     for (from, to) in cases {
         assert!(text.contains(from), "{from}");
