@@ -103,7 +103,7 @@ impl Observer for Recorder<'_> {
             });
             self.samples.push(s);
             let c = &self.spec.drift;
-            if self.spec.stop_on_drift && sys.time() >= c.reference_to_s + c.persist_s - 1e-9 {
+            if self.spec.stop_on_drift && sys.time() >= c.reference_to_s - 1e-9 {
                 let v = assess(&self.watch, c, None).verdict;
                 if v.status == DriftStatus::Drifting && v.onset_confirmed == Some(true) {
                     self.stopped_on_drift = true;

@@ -24,6 +24,10 @@
 //! scheme = ["sph", "fpm"]
 //! dt_factor = [0.5, 0.9]
 //!
+//! [one_at_a_time]            # each value alone from the base, in product with [axes]
+//! kernel = ["wendland-c2"]
+//! h_ratio = [1.3, 1.5]
+//!
 //! [[exclude]]                # combinations left out
 //! scheme = "fpm"
 //! dt_factor = 0.9
@@ -91,6 +95,8 @@ pub struct Member {
     /// The cell's axis values, and its label.
     pub values: BTreeMap<String, Value>,
     pub cell: String,
+    /// The one-at-a-time change of this member ("base" when none, or when the study has none).
+    pub variant: String,
     pub seed: u64,
     pub config: RunConfig,
 }
@@ -105,8 +111,14 @@ pub struct Study {
     pub horizon_s: f64,
     pub sample_interval_s: f64,
     pub seeds: u64,
+    /// End each member once its drift is confirmed (a screening stage); `--stop-on-drift`
+    /// sets it too.
+    pub stop_on_drift: bool,
     pub base: BTreeMap<String, Value>,
     pub axes: Vec<(String, Vec<Value>)>,
+    /// Axes varied one at a time from the base (each value alone, the others at the base),
+    /// in product with `axes`.
+    pub one_at_a_time: Vec<(String, Vec<Value>)>,
     pub exclude: Vec<BTreeMap<String, Value>>,
     pub drift: DriftCriterion,
     /// Log-rank comparisons of the drift onset between two selections of members.
@@ -209,11 +221,11 @@ fn compares(doc: &toml::Table, axes: &[String], file: &str) -> Result<Vec<Compar
             match t.get(k) {
                 Some(toml::Value::Table(s)) if !s.is_empty() => {
                     for key in s.keys() {
-                        if !axes.contains(key) {
+                        if !axes.contains(key) && key != "variant" {
                             return Err(err(
                                 format!("compare[{i}].{k}.{key}"),
                                 s[key].to_string(),
-                                "the name of an axis",
+                                "the name of an axis, or variant (\"base\" or \"key=value\" of a one-at-a-time change)",
                             ));
                         }
                     }
@@ -318,7 +330,14 @@ impl Study {
         })?;
         for k in doc.keys() {
             if ![
-                "study", "base", "axes", "exclude", "drift", "compare", "plots",
+                "study",
+                "base",
+                "axes",
+                "one_at_a_time",
+                "exclude",
+                "drift",
+                "compare",
+                "plots",
             ]
             .contains(&k.as_str())
             {
@@ -348,13 +367,14 @@ impl Study {
                 "horizon_s",
                 "sample_interval_s",
                 "seeds",
+                "stop_on_drift",
             ]
             .contains(&k.as_str())
             {
                 return Err(err(
                     &format!("study.{k}"),
                     meta[k].to_string(),
-                    "a known key: name, description, stage, reproduction, horizon_s, sample_interval_s, seeds",
+                    "a known key: name, description, stage, reproduction, horizon_s, sample_interval_s, seeds, stop_on_drift",
                 )
                 .into());
             }
@@ -427,26 +447,49 @@ impl Study {
             .into());
         }
         let seeds = seeds as u64;
+        let stop_on_drift = match meta.get("stop_on_drift") {
+            None => false,
+            Some(toml::Value::Boolean(b)) => *b,
+            Some(v) => {
+                return Err(err("study.stop_on_drift", v.to_string(), "true or false").into())
+            }
+        };
         let base: BTreeMap<String, Value> = table("base")?
             .iter()
             .map(|(k, v)| (k.clone(), to_json(v)))
             .collect();
         let mut axes = Vec::new();
-        for (k, v) in table("axes")? {
-            match v {
-                toml::Value::Array(a) if !a.is_empty() => {
-                    axes.push((k.clone(), a.iter().map(to_json).collect::<Vec<_>>()))
-                }
-                other => {
-                    return Err(err(
-                        &format!("axes.{k}"),
-                        other.to_string(),
-                        "a non-empty list of values",
-                    )
-                    .into())
+        let mut one_at_a_time = Vec::new();
+        for (name, list) in [("axes", &mut axes), ("one_at_a_time", &mut one_at_a_time)] {
+            for (k, v) in table(name)? {
+                match v {
+                    toml::Value::Array(a) if !a.is_empty() => {
+                        list.push((k.clone(), a.iter().map(to_json).collect::<Vec<_>>()))
+                    }
+                    other => {
+                        return Err(err(
+                            &format!("{name}.{k}"),
+                            other.to_string(),
+                            "a non-empty list of values",
+                        )
+                        .into())
+                    }
                 }
             }
         }
+        if let Some((k, _)) = one_at_a_time
+            .iter()
+            .find(|(k, _)| axes.iter().any(|(a, _)| a == k))
+        {
+            return Err(err(
+                &format!("one_at_a_time.{k}"),
+                "(also in [axes])".into(),
+                "a key in [axes] or in [one_at_a_time], not both",
+            )
+            .into());
+        }
+        let all_axes: Vec<(String, Vec<Value>)> =
+            axes.iter().chain(&one_at_a_time).cloned().collect();
         let exclude: Vec<BTreeMap<String, Value>> = match doc.get("exclude") {
             None => Vec::new(),
             Some(toml::Value::Array(a)) => a
@@ -455,7 +498,7 @@ impl Study {
                 .map(|(i, t)| match t {
                     toml::Value::Table(t) => {
                         for k in t.keys() {
-                            if !axes.iter().any(|(a, _)| a == k) {
+                            if !all_axes.iter().any(|(a, _)| a == k) {
                                 return Err(err(
                                     &format!("exclude[{i}].{k}"),
                                     t[k].to_string(),
@@ -487,7 +530,7 @@ impl Study {
             }
             obj.insert(k.clone(), to_json(v));
         }
-        let axes_names: Vec<String> = axes.iter().map(|(k, _)| k.clone()).collect();
+        let axes_names: Vec<String> = all_axes.iter().map(|(k, _)| k.clone()).collect();
         let drift: DriftCriterion = serde_json::from_value(crit.clone())
             .map_err(|e| err("drift", crit.to_string(), &format!("numbers ({e})")))?;
         drift
@@ -501,8 +544,10 @@ impl Study {
             horizon_s,
             sample_interval_s,
             seeds,
+            stop_on_drift,
             base,
             axes,
+            one_at_a_time,
             exclude,
             drift,
             compare: compares(&doc, &axes_names, file)?,
@@ -531,6 +576,25 @@ impl Study {
                 })
                 .collect();
         }
+        // One at a time: the base of these axes, then each value alone.
+        if !self.one_at_a_time.is_empty() {
+            let mut variants: Vec<Option<(&String, &Value)>> = vec![None];
+            for (k, values) in &self.one_at_a_time {
+                variants.extend(values.iter().map(|v| Some((k, v))));
+            }
+            cells = cells
+                .into_iter()
+                .flat_map(|c| {
+                    variants.iter().map(move |v| {
+                        let mut c = c.clone();
+                        if let Some((k, v)) = v {
+                            c.insert((*k).clone(), (*v).clone());
+                        }
+                        c
+                    })
+                })
+                .collect();
+        }
         cells.retain(|c| {
             !self
                 .exclude
@@ -539,14 +603,29 @@ impl Study {
         });
         let mut members = Vec::new();
         for values in cells {
-            let cell = if values.is_empty() {
+            let mut parts: Vec<String> = self
+                .axes
+                .iter()
+                .chain(&self.one_at_a_time)
+                .filter_map(|(k, _)| values.get(k).map(|v| format!("{k}={}", label(v))))
+                .collect();
+            if !self.one_at_a_time.is_empty()
+                && !self
+                    .one_at_a_time
+                    .iter()
+                    .any(|(k, _)| values.contains_key(k))
+            {
+                parts.push("base".into());
+            }
+            let variant = self
+                .one_at_a_time
+                .iter()
+                .find_map(|(k, _)| values.get(k).map(|v| format!("{k}={}", label(v))))
+                .unwrap_or_else(|| "base".into());
+            let cell = if parts.is_empty() {
                 "base".to_string()
             } else {
-                self.axes
-                    .iter()
-                    .map(|(k, _)| format!("{k}={}", label(&values[k])))
-                    .collect::<Vec<_>>()
-                    .join(" ")
+                parts.join(" ")
             };
             for seed in 0..self.seeds {
                 let mut keys: Vec<(String, Value)> = self
@@ -571,6 +650,7 @@ impl Study {
                     index: members.len(),
                     values: values.clone(),
                     cell: cell.clone(),
+                    variant: variant.clone(),
                     seed,
                     config,
                 });
@@ -760,12 +840,20 @@ struct MemberRecord<'a> {
 }
 
 /// Is the record at `path` a complete one of this member? Reads it back whole.
-pub fn verify_record(path: &Path, study: &Study, m: &Member) -> Result<(), String> {
+/// `stop_on_drift` must be the run's setting: a member ended early is not a finished one of a
+/// study that runs to the horizon.
+pub fn verify_record(
+    path: &Path,
+    study: &Study,
+    m: &Member,
+    stop_on_drift: bool,
+) -> Result<(), String> {
     let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
     let v: Value = serde_json::from_str(&text).map_err(|e| format!("not JSON ({e})"))?;
     let ok = v["schema_version"] == MEMBER_SCHEMA
         && v["definition_hash"] == study.definition_hash.as_str()
         && v["member"]["id"] == m.id.as_str()
+        && v["stop_on_drift"] == stop_on_drift
         && (v["status"] == "finished" && v["report"]["drift"]["status"].is_string()
             || v["status"] == "error");
     if ok {
@@ -827,7 +915,7 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
     for m in &members {
         let path = dir.join(format!("{}.json", m.id));
         if opts.resume && path.exists() {
-            match verify_record(&path, study, m) {
+            match verify_record(&path, study, m, opts.stop_on_drift || study.stop_on_drift) {
                 Ok(()) => continue,
                 Err(why) => progress.println(&format!(
                     "{}: record {} {why}; running it again",
@@ -856,7 +944,7 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
         pending
             .par_iter()
             .filter_map(|m| {
-                let spec = study.spec(m, opts.stop_on_drift);
+                let spec = study.spec(m, opts.stop_on_drift || study.stop_on_drift);
                 let result = run_case(&spec, &progress);
                 let (status, error, report) = match &result {
                     Ok(r) => ("finished", None, Some(r)),
@@ -867,7 +955,7 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
                     study: &study.name,
                     definition_hash: &study.definition_hash,
                     member: m,
-                    stop_on_drift: opts.stop_on_drift,
+                    stop_on_drift: opts.stop_on_drift || study.stop_on_drift,
                     status,
                     error: error.clone(),
                     report,

@@ -109,10 +109,15 @@ fn observation(r: &Value, horizon: f64) -> Option<Observation> {
     }
 }
 
-/// Does a member's cell match every (axis, value) of `sel`?
+/// Does a member's cell match every (axis, value) of `sel`? The key `variant` matches the
+/// member's one-at-a-time change ("base" for none).
 fn selects(member: &Value, sel: &Value) -> bool {
-    sel.as_object()
-        .is_some_and(|o| o.iter().all(|(k, v)| member["values"][k] == *v))
+    sel.as_object().is_some_and(|o| {
+        o.iter().all(|(k, v)| match k.as_str() {
+            "variant" => member["variant"] == *v,
+            _ => member["values"][k] == *v,
+        })
+    })
 }
 
 /// Read `dir/study.json` and the member records; write `summary.json`, `index.html` and the

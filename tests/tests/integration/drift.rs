@@ -34,10 +34,11 @@ fn the_default_criterion_is_the_documented_one_and_bad_values_are_named() {
             c.reference_to_s,
             c.accuracy_tol,
             c.departure_tol,
+            c.return_fraction,
             c.persist_s,
             c.trend_confidence
         ),
-        (1.0, 1.0, 2.0, 0.05, 0.01, 0.5, 0.95)
+        (1.0, 1.0, 2.0, 0.05, 0.01, 0.5, 2.0, 0.95)
     );
     assert!(c.validate().is_ok());
     let bad = DriftCriterion {
@@ -140,29 +141,52 @@ fn growth_in_the_last_window_is_reported_unconfirmed() {
 }
 
 #[test]
-fn spikes_and_short_excursions_are_not_drift() {
+fn spikes_and_excursions_that_return_are_not_drift() {
     let v = judge(&history(15.0, |t| if t == 7.0 { 0.5 } else { 0.01 })).verdict;
     assert_eq!(v.status, DriftStatus::Stable, "one-sample spike: {v:?}");
-    // Above for 0.4 s (< persist 0.5 s): not drift; for 0.5 s (7.0 ..= 7.5): drift.
+    // Five seconds at 20 % of v0 off, then back: an excursion, not a drift.
     let v = judge(&history(15.0, |t| {
-        if (7.0..7.45).contains(&t) {
+        if (5.0..10.0).contains(&t) {
             0.2
         } else {
             0.01
         }
     }))
     .verdict;
-    assert_eq!(v.status, DriftStatus::Stable, "0.4 s excursion: {v:?}");
+    assert_eq!(v.status, DriftStatus::Stable, "5 s excursion: {v:?}");
+    assert!((v.max_departure.unwrap() - 0.19).abs() < 1e-12);
+    // Noise about the tolerance (departure 0.6-1.4 % of v0) that dips below the return level
+    // (0.5 %) now and then is not drift either...
     let v = judge(&history(15.0, |t| {
-        if (7.0..7.55).contains(&t) {
-            0.2
+        let k = (t * 10.0).round() as i64;
+        0.01 + if t < 2.05 {
+            0.0
+        } else if k % 10 == 0 {
+            0.004
         } else {
-            0.01
+            0.006 + 0.008 * ((k % 7) as f64 / 6.0)
         }
     }))
     .verdict;
-    assert_eq!(v.status, DriftStatus::Drifting, "0.5 s excursion: {v:?}");
-    assert_eq!((v.onset_s, v.onset_confirmed), (Some(7.0), Some(true)));
+    assert_eq!(
+        v.status,
+        DriftStatus::Stable,
+        "noise about the tolerance: {v:?}"
+    );
+    // ...but a departure that rises past 1 % and never falls back to 0.5 % is, from its first
+    // crossing after the last return.
+    let v = judge(&history(15.0, |t| {
+        if t < 6.0 {
+            0.01
+        } else if t < 6.95 {
+            0.023
+        } else {
+            0.017
+        }
+    }))
+    .verdict;
+    assert_eq!(v.status, DriftStatus::Drifting, "{v:?}");
+    assert_eq!((v.onset_s, v.onset_confirmed), (Some(6.0), Some(true)));
 }
 
 #[test]
@@ -247,14 +271,14 @@ fn nan_in_the_record_is_divergence() {
 
 #[test]
 fn too_short_is_undetermined() {
-    // Ends inside the reference window, or before persist_s after it.
-    for t_end in [0.5, 1.5, 2.3] {
+    // Ends inside the reference window, or before persist_s (2 s) after it.
+    for t_end in [0.5, 1.5, 2.3, 3.9] {
         let v = judge(&history(t_end, |_| 0.01)).verdict;
         assert_eq!(v.status, DriftStatus::Undetermined, "{t_end} s: {v:?}");
         assert!(v.summary.starts_with("undetermined"), "{}", v.summary);
     }
-    let v = judge(&history(2.5, |_| 0.01)).verdict;
-    assert_eq!(v.status, DriftStatus::Stable, "2.5 s: {v:?}");
+    let v = judge(&history(4.0, |_| 0.01)).verdict;
+    assert_eq!(v.status, DriftStatus::Stable, "4 s: {v:?}");
 }
 
 #[test]

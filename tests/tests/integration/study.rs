@@ -126,7 +126,7 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         &other,
         std::fs::read_to_string(quick())
             .unwrap()
-            .replace("horizon_s = 3.0", "horizon_s = 2.5"),
+            .replace("horizon_s = 5.0", "horizon_s = 4.5"),
     )
     .unwrap();
     let s3 = tmp.path().join("s3");
@@ -164,7 +164,7 @@ fn a_killed_study_resumes_to_the_same_records() {
         &file,
         std::fs::read_to_string(quick())
             .unwrap()
-            .replace("horizon_s = 3.0", "horizon_s = 6.0"),
+            .replace("horizon_s = 5.0", "horizon_s = 9.0"),
     )
     .unwrap();
     let (whole, killed) = (tmp.path().join("whole"), tmp.path().join("killed"));
@@ -240,8 +240,8 @@ fn bad_study_files_are_refused_before_anything_runs() {
     let tmp = tempfile::tempdir().unwrap();
     let text = std::fs::read_to_string(quick()).unwrap();
     let cases = [
-        ("horizon_s = 3.0", "horizon_s = -3.0"),
-        ("horizon_s = 3.0", "horizon_s = nan"),
+        ("horizon_s = 5.0", "horizon_s = -3.0"),
+        ("horizon_s = 5.0", "horizon_s = nan"),
         ("seeds = 2", "seeds = 2.5"),
         ("[axes]", "[axes]\nkernel = [\"cubic-spline\", \"octic\"]"),
         ("[axes]", "[axes]\nh_ratio = [1.2, -1.0]"),
@@ -305,15 +305,78 @@ fn stop_on_drift_ends_a_drifting_member_and_only_that() {
             .unwrap();
         match rep["drift"]["status"].as_str().unwrap() {
             "drifting" => {
-                // Judged as soon as it can be: 0.5 s after the 1-2 s reference window.
+                // Stopped as soon as the drift is confirmed: persist_s (2 s) after its onset,
+                // and not before the 1-2 s reference window is complete.
                 assert_eq!(rep["outcome"], "stopped on a confirmed drift", "{name}");
-                assert!((2.5..2.7).contains(&last), "{name}: stopped at {last}");
+                let onset = rep["drift"]["onset_s"].as_f64().unwrap();
+                let confirmed = (onset + 2.0).max(2.0);
+                assert!(
+                    last >= confirmed - 1e-9 && last < confirmed + 0.15,
+                    "{name}: onset {onset}, stopped at {last}"
+                );
                 assert_eq!(rep["drift"]["onset_confirmed"], true, "{name}");
                 stopped += 1;
             }
-            "stable" => assert!((last - 3.0).abs() < 0.1, "{name}: ended at {last}"),
+            "stable" => assert!((last - 5.0).abs() < 0.1, "{name}: ended at {last}"),
             _ => {}
         }
     }
     assert!(stopped > 0, "no member drifted");
+}
+
+#[test]
+fn the_shipped_studies_parse_to_the_designs_they_state() {
+    use sph_experiments::study::Study;
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments");
+    let load = |name: &str| Study::load(&dir.join(format!("{name}.toml"))).unwrap();
+    // paper-claims: scheme x (the literal setup + 8 single changes) x 5 seeds.
+    let pc = load("paper-claims");
+    assert_eq!(pc.members.len(), 2 * 9 * 5);
+    let variants: std::collections::BTreeSet<&str> =
+        pc.members.iter().map(|m| m.variant.as_str()).collect();
+    assert_eq!(variants.len(), 9, "{variants:?}");
+    assert!(variants.contains("base") && variants.contains("wall=adami"));
+    // One change at a time: an Adami member differs from its base member in the walls only.
+    let pick = |v: &str| {
+        pc.members
+            .iter()
+            .find(|m| m.variant == v && m.seed == 0 && m.cell.starts_with("scheme=sph"))
+            .unwrap()
+    };
+    let (base, adami) = (pick("base"), pick("wall=adami"));
+    assert_ne!(base.config.wall, adami.config.wall);
+    assert_eq!(
+        sph_core::RunConfig {
+            wall: base.config.wall,
+            ..adami.config
+        },
+        base.config
+    );
+    // fig3-calibration: 96 product cells x 4 variants, less D on Morris walls (2 x 48).
+    let fc = load("fig3-calibration");
+    assert_eq!(fc.members.len(), 96 * 4 - 2 * 48);
+    assert!(fc.stop_on_drift);
+    assert!(fc
+        .members
+        .iter()
+        .all(|m| m.config.scheme == sph_core::Scheme::Sph));
+    // Every member id is distinct, and the same file gives the same ids.
+    for name in [
+        "quick",
+        "paper-claims",
+        "fig3-calibration",
+        "fpm-mesh-survival",
+        "overnight",
+    ] {
+        let a = load(name);
+        let ids: std::collections::BTreeSet<&str> =
+            a.members.iter().map(|m| m.id.as_str()).collect();
+        assert_eq!(ids.len(), a.members.len(), "{name}");
+        let b = load(name);
+        assert!(
+            a.members.iter().zip(&b.members).all(|(x, y)| x.id == y.id),
+            "{name}"
+        );
+        assert_eq!(a.definition_hash, b.definition_hash);
+    }
 }

@@ -9,11 +9,13 @@
 //! - **Stability**, against the run's own developed state: the departure d(t) is the largest
 //!   change, over v0, of the channel's velocity profile (v_x averaged over each lattice row's
 //!   band of y) from its mean over the reference window, or of the RMS v_y from its reference
-//!   mean. The flow drifts from the first time d(t) exceeds `departure_tol` and stays above it
-//!   for `persist_s`; a rise that lasts to the end of the record but not `persist_s` is still
-//!   reported, as unconfirmed. The departure does not depend on the error level, so a large but
-//!   steady error neither hides a drift nor counts as one, and a slow growth from a small error
-//!   is seen once it has moved the profile by `departure_tol`.
+//!   mean. The flow drifts from the first time d(t) exceeds `departure_tol` after which it
+//!   never comes back below `return_fraction` x `departure_tol` (hysteresis: an excursion that
+//!   returns, however long, and noise about the tolerance are not drift). The onset is
+//!   confirmed once the departure has held for `persist_s`; a rise in the record's last
+//!   `persist_s` is still reported, as unconfirmed. The departure does not depend on the error
+//!   level, so a large but steady error neither hides a drift nor counts as one, and a slow
+//!   growth from a small error is seen once it has moved the profile by `departure_tol`.
 //!
 //! The trend of d(t) after the reference window is reported beside the verdict: the
 //! least-squares slope with its confidence interval, the standard error widened for the
@@ -39,9 +41,11 @@ pub struct DriftCriterion {
     pub reference_to_s: f64,
     /// Accurate when the reference median L-inf error is at most this (relative to v0).
     pub accuracy_tol: f64,
-    /// Drift when the departure from the reference state exceeds this (relative to v0).
+    /// Drift when the departure from the reference state exceeds this (relative to v0)...
     pub departure_tol: f64,
-    /// How long the departure must stay above `departure_tol` to confirm a drift (s).
+    /// ...and never falls back below this fraction of it.
+    pub return_fraction: f64,
+    /// How long the departure must hold for the onset to be confirmed (s).
     pub persist_s: f64,
     /// Two-sided confidence level of the trend's interval.
     pub trend_confidence: f64,
@@ -55,7 +59,8 @@ impl Default for DriftCriterion {
             reference_to_s: 2.0,
             accuracy_tol: 0.05,
             departure_tol: 0.01,
-            persist_s: 0.5,
+            return_fraction: 0.5,
+            persist_s: 2.0,
             trend_confidence: 0.95,
         }
     }
@@ -95,6 +100,13 @@ impl DriftCriterion {
         if !(c.departure_tol.is_finite() && c.departure_tol > 0.0) {
             return bad("drift.departure_tol", c.departure_tol, "> 0");
         }
+        if !(c.return_fraction.is_finite() && c.return_fraction > 0.0 && c.return_fraction <= 1.0) {
+            return bad(
+                "drift.return_fraction",
+                c.return_fraction,
+                "0 < return_fraction <= 1",
+            );
+        }
         if !(c.persist_s.is_finite() && c.persist_s >= 0.0) {
             return bad("drift.persist_s", c.persist_s, ">= 0 s");
         }
@@ -106,14 +118,15 @@ impl DriftCriterion {
 
     pub fn describe(&self) -> String {
         format!(
-            "accurate: median L-inf over {}-{} s <= {}; drift: the profile (or RMS v_y) departs from its {}-{} s mean by > {} v0 from t >= {} s for {} s; NaN or a particle through a wall: diverged",
+            "accurate: median L-inf over {}-{} s <= {}; drift: from t >= {} s the profile (or RMS v_y) departs from its {}-{} s mean by > {} v0 and never returns below {} v0 (confirmed after {} s); NaN or a particle through a wall: diverged",
             self.reference_from_s,
             self.reference_to_s,
             self.accuracy_tol,
+            self.developed_s,
             self.reference_from_s,
             self.reference_to_s,
             self.departure_tol,
-            self.developed_s,
+            self.return_fraction * self.departure_tol,
             self.persist_s
         )
     }
@@ -406,30 +419,25 @@ pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence
             departure[k] = d;
         }
         verdict.max_departure = developed.iter().map(|&k| departure[k]).reduce(f64::max);
-        // Onset: the first developed sample above the tolerance that stays above for
-        // persist_s, or to the end of the record (then unconfirmed, if at least two samples).
-        let above = |k: usize| departure[k] > c.departure_tol;
-        for (a, &k) in developed.iter().enumerate() {
-            if !above(k) {
-                continue;
-            }
-            let t0 = track[k].t;
-            let run_end = developed[a..]
-                .iter()
-                .take_while(|&&j| above(j))
-                .last()
-                .copied()
-                .unwrap();
-            let held = track[run_end].t - t0;
+        // Onset: the first developed sample above the tolerance after which the departure
+        // never falls back to the return level; confirmed once it has held for persist_s (a
+        // rise at the very end needs two samples to be reported at all).
+        let back = c.return_fraction * c.departure_tol;
+        // The last developed sample at or below the return level, if any: an onset must come
+        // after it.
+        let last_return = developed.iter().rposition(|&k| departure[k] <= back);
+        let from = last_return.map_or(0, |a| a + 1);
+        if let Some(a) =
+            (from..developed.len()).find(|&a| departure[developed[a]] > c.departure_tol)
+        {
+            let (k, end) = (developed[a], *developed.last().unwrap());
+            let held = track[end].t - track[k].t;
             if held >= c.persist_s - eps {
-                verdict.onset_s = Some(t0);
+                verdict.onset_s = Some(track[k].t);
                 verdict.onset_confirmed = Some(true);
-                break;
-            }
-            if run_end == *developed.last().unwrap() && run_end > k {
-                verdict.onset_s = Some(t0);
+            } else if end > k {
+                verdict.onset_s = Some(track[k].t);
                 verdict.onset_confirmed = Some(false);
-                break;
             }
         }
         let after: Vec<(f64, f64)> = developed
