@@ -27,33 +27,35 @@ pub(crate) fn shift(
     let vmax = (0..nf).map(|i| p.vx[i].hypot(p.vy[i])).fold(0.0, f64::max);
     let alpha = c * vmax * dt;
     let pp: &Particles = p;
-    let moves: Vec<(f64, f64)> = (0..nf)
-        .map(|i| {
-            let near = |e: usize| {
-                let j = nl.j[e] as usize;
-                let dx = domain.wrap_dx(pp.x[i] - pp.x[j]);
-                let dy = pp.y[i] - pp.y[j];
-                let r = dx.hypot(dy);
-                (r > 0.0 && r < kappa * 0.5 * (pp.h[i] + pp.h[j])).then_some((dx, dy, r))
-            };
-            let (mut sum, mut n) = (0.0, 0usize);
-            for (_, _, r) in nl.row(i).filter_map(near) {
-                sum += r;
-                n += 1;
+    // One pass over each row collects its neighbours within the support (separation and
+    // distance), the second weighs them: each distance is computed once.
+    let mut near: Vec<(f64, f64, f64)> = Vec::with_capacity(64);
+    let mut moves: Vec<(f64, f64)> = Vec::with_capacity(nf);
+    for i in 0..nf {
+        near.clear();
+        let (xi, yi, hi) = (pp.x[i], pp.y[i], pp.h[i]);
+        for e in nl.row(i) {
+            let j = nl.j[e] as usize;
+            let dx = domain.wrap_dx(xi - pp.x[j]);
+            let dy = yi - pp.y[j];
+            let r = (dx * dx + dy * dy).sqrt();
+            if r > 0.0 && r < kappa * 0.5 * (hi + pp.h[j]) {
+                near.push((dx, dy, r));
             }
-            if n == 0 {
-                return (0.0, 0.0);
-            }
-            let rbar = sum / n as f64;
-            let (mut rx, mut ry) = (0.0, 0.0);
-            for (dx, dy, r) in nl.row(i).filter_map(near) {
-                let w = rbar * rbar / (r * r * r);
-                rx += w * dx;
-                ry += w * dy;
-            }
-            (alpha * rx, alpha * ry)
-        })
-        .collect();
+        }
+        if near.is_empty() {
+            moves.push((0.0, 0.0));
+            continue;
+        }
+        let rbar = near.iter().map(|n| n.2).sum::<f64>() / near.len() as f64;
+        let (mut rx, mut ry) = (0.0, 0.0);
+        for &(dx, dy, r) in &near {
+            let w = rbar * rbar / (r * r * r);
+            rx += w * dx;
+            ry += w * dy;
+        }
+        moves.push((alpha * rx, alpha * ry));
+    }
     for (i, &(sx, sy)) in moves.iter().enumerate() {
         let g = &grad[i];
         let (cx, cy) = (sx * g.dvx_dx + sy * g.dvx_dy, sx * g.dvy_dx + sy * g.dvy_dy);

@@ -738,6 +738,38 @@ fn index_html(
             h += &format!("<a href=\"{f}\"><img src=\"{f}\" alt=\"{f}\"></a>\n");
         }
     }
+    h += &study_table(out);
     h += "</body></html>\n";
     h
+}
+
+/// The studies run into `out/studies/` (`sphx study`), one row each from its summary.
+fn study_table(out: &Path) -> String {
+    let Ok(entries) = std::fs::read_dir(out.join("studies")) else {
+        return String::new();
+    };
+    let mut dirs: Vec<PathBuf> = entries.filter_map(|e| e.ok()).map(|e| e.path()).collect();
+    dirs.sort();
+    let mut rows = String::new();
+    for d in dirs {
+        let Ok(text) = std::fs::read_to_string(d.join("summary.json")) else {
+            continue;
+        };
+        let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else {
+            continue;
+        };
+        let name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        rows += &format!(
+            "<tr><td style=\"text-align:left\"><a href=\"studies/{0}/index.html\">{0}</a></td><td>{1} / {2}</td><td>{3}</td><td>{4}</td></tr>\n",
+            esc(name),
+            v["recorded"].as_u64().unwrap_or(0),
+            v["members"].as_u64().unwrap_or(0),
+            v["cells"].as_array().map_or(0, |c| c.len()),
+            v["comparisons"].as_array().map_or(0, |c| c.len()),
+        );
+    }
+    if rows.is_empty() {
+        return rows;
+    }
+    format!("<h2>Study files</h2>\n<p>Ensembles run with <code>sphx study experiments/&lt;name&gt;.toml</code>; each page gives the verdict fractions with Wilson intervals, the onset survival curves, the log-rank comparisons and every member's record.</p>\n<table><tr><th>study</th><th>members recorded</th><th>cells</th><th>comparisons</th></tr>\n{rows}</table>\n")
 }
