@@ -1044,22 +1044,17 @@ pub fn heatmap_svg(
         .y_label_area_size(150)
         .caption(title, (FONT, TITLE_SIZE))
         .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)?;
-    let xl = |v: &f64| {
+    // A cell's label at its centre (k + 1/2), nothing at the edges.
+    let at_centre = |labels: &[String], v: f64| {
         let k = (v - 0.5).round();
         if (v - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
-            x_labels.get(k as usize).cloned().unwrap_or_default()
+            labels.get(k as usize).cloned().unwrap_or_default()
         } else {
             String::new()
         }
     };
-    let yl = |v: &f64| {
-        let k = (v - 0.5).round();
-        if (v - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
-            y_labels.get(k as usize).cloned().unwrap_or_default()
-        } else {
-            String::new()
-        }
-    };
+    let xl = |v: &f64| at_centre(x_labels, *v);
+    let yl = |v: &f64| at_centre(y_labels, *v);
     chart
         .configure_mesh()
         .disable_mesh()

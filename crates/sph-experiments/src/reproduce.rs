@@ -17,7 +17,7 @@
 use crate::plot;
 use crate::progress::Progress;
 use crate::report::{
-    write_atomic, write_json, Provenance, RunReport, Table1, Table1Row, SCHEMA_VERSION,
+    esc, write_atomic, write_json, Provenance, RunReport, Table1, Table1Row, SCHEMA_VERSION,
 };
 use crate::runner::{run_ensemble, CaseSpec};
 use crate::search::error_at;
@@ -523,13 +523,6 @@ fn table1_markdown(t: &Table1) -> String {
         );
     }
     s
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 /// Fig. 6's case run with another scheme, kernel or wall (`reports/fig6-<option>-<value>/`, as

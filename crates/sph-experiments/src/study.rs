@@ -158,7 +158,8 @@ fn to_json(v: &toml::Value) -> Value {
     }
 }
 
-fn label(v: &Value) -> String {
+/// An axis value as shown in cell names: strings bare, numbers as written.
+pub fn label(v: &Value) -> String {
     match v {
         Value::String(s) => s.clone(),
         other => other.to_string(),
@@ -1012,6 +1013,21 @@ impl<'a> StudyHeader<'a> {
     }
 }
 
+/// The member record files of a study directory (`DIR/members/*.json`), in name order; none if
+/// the folder is missing.
+pub fn member_files(dir: &Path) -> Vec<PathBuf> {
+    let Ok(entries) = std::fs::read_dir(dir.join("members")) else {
+        return Vec::new();
+    };
+    let mut paths: Vec<PathBuf> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().and_then(|e| e.to_str()) == Some("json"))
+        .collect();
+    paths.sort();
+    paths
+}
+
 /// Copy the member records of shard directories of one study into `out`, with its
 /// `study.json`, and summarize; refuses directories whose study definitions differ. Returns
 /// the number of records.
@@ -1045,15 +1061,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
     write_atomic(&out.join("study.json"), text.as_bytes())?;
     let mut n = 0;
     for d in dirs {
-        let Ok(entries) = std::fs::read_dir(d.join("members")) else {
-            continue;
-        };
-        let mut paths: Vec<_> = entries.filter_map(|e| e.ok()).map(|e| e.path()).collect();
-        paths.sort();
-        for p in paths {
-            if p.extension().and_then(|e| e.to_str()) != Some("json") {
-                continue;
-            }
+        for p in member_files(d) {
             let Ok(rec) = std::fs::read_to_string(&p) else {
                 continue;
             };

@@ -5,11 +5,12 @@
 //! at chosen times. Written to `DIR/summary.json` and `DIR/index.html`.
 
 use crate::plot;
-use crate::report::{write_atomic, write_json};
+use crate::report::{esc, write_atomic, write_json};
 use crate::stats::{
     kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
     Observation,
 };
+use crate::study::{label, member_files};
 use anyhow::Context;
 use serde::Serialize;
 use serde_json::Value;
@@ -133,23 +134,16 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     let horizon = study["horizon_s"].as_f64().unwrap_or(f64::NAN);
     let interval = study["sample_interval_s"].as_f64().unwrap_or(0.1);
     let mut records: BTreeMap<String, Value> = BTreeMap::new();
-    if let Ok(entries) = std::fs::read_dir(dir.join("members")) {
-        let mut paths: Vec<_> = entries.filter_map(|e| e.ok()).map(|e| e.path()).collect();
-        paths.sort();
-        for p in paths {
-            if p.extension().and_then(|e| e.to_str()) != Some("json") {
-                continue;
-            }
-            let Ok(text) = std::fs::read_to_string(&p) else {
-                continue;
-            };
-            let Ok(v) = serde_json::from_str::<Value>(&text) else {
-                continue;
-            };
-            if v["definition_hash"] == hash.as_str() {
-                if let Some(id) = v["member"]["id"].as_str() {
-                    records.insert(id.to_string(), v);
-                }
+    for p in member_files(dir) {
+        let Ok(text) = std::fs::read_to_string(&p) else {
+            continue;
+        };
+        let Ok(v) = serde_json::from_str::<Value>(&text) else {
+            continue;
+        };
+        if v["definition_hash"] == hash.as_str() {
+            if let Some(id) = v["member"]["id"].as_str() {
+                records.insert(id.to_string(), v);
             }
         }
     }
@@ -350,13 +344,6 @@ fn axis_values(study: &Value, axis: &str) -> Vec<Value> {
         .unwrap_or_default()
 }
 
-fn label(v: &Value) -> String {
-    match v {
-        Value::String(s) => s.clone(),
-        other => other.to_string(),
-    }
-}
-
 /// The page's plots: survival curves per value of one axis (pooled over the others), a heat
 /// map over two axes, and each cell's error band.
 fn plots(
@@ -443,13 +430,6 @@ fn plots(
         &bands,
     )?;
     Ok(())
-}
-
-fn esc(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
 }
 
 fn interval(i: &Interval) -> String {
