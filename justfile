@@ -34,10 +34,10 @@ spectrum *ARGS:
 # Fig. 3 with both wall treatments and both equations of state: the default (repulsive, linear)
 # into reports/fig3/, the other three into reports/fig3-<wall>-<eos>/
 fig3-matrix: reproduce-fig3
-    cargo run --release -p sph-experiments -- reproduce fig3 --wall repulsive --eos offset --out reports/fig3-repulsive-offset
-    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos linear --out reports/fig3-morris-linear
-    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos offset --out reports/fig3-morris-offset
-    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos offset --viscosity morris --out reports/fig3-morris-offset-morrisvisc
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall repulsive --eos offset --out reports/fig3-repulsive-offset --slim
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos linear --out reports/fig3-morris-linear --slim
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos offset --out reports/fig3-morris-offset --slim
+    cargo run --release -p sph-experiments -- reproduce fig3 --wall morris --eos offset --viscosity morris --out reports/fig3-morris-offset-morrisvisc --slim
 
 # Run the test suite (release mode: the numerics need it)
 test:
@@ -52,16 +52,16 @@ bench:
 # with Morris's Laplacian viscosity),
 # into reports/fig6-<option>-<value>/
 fig6-choices:
-    cargo run --release -p sph-experiments -- reproduce fig6 --scheme sph --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --scheme cspm --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --scheme kgc --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --kernel quintic-spline --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --kernel wendland-c2 --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --kernel wendland-c4 --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --kernel gaussian --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --wall adami --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --wall morris --quiet
-    cargo run --release -p sph-experiments -- reproduce fig6 --wall adami --viscosity morris --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --scheme sph --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --scheme cspm --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --scheme kgc --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel quintic-spline --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel wendland-c2 --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel wendland-c4 --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --kernel gaussian --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --wall adami --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --wall morris --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig6 --wall adami --viscosity morris --slim --quiet
 
 # Formatting, lints and tests, as CI runs them
 check:
@@ -69,19 +69,25 @@ check:
     cargo clippy --release --workspace --all-targets -- -D warnings
     cargo test --release --workspace
 
-# Every committed reference result in reports/, from one build (about 45 minutes on 2 cores):
-# the choices, studies and variants first, so that reproduce all's index links them
+# Every committed reference result in reports/, from one build (about 2.5 hours on 2 cores):
+# the study files, the choices, the search and the variants first, so that reproduce all's
+# index links them; the overnight study as one shard of 120 (its throughput)
 regenerate:
     cargo build --release -p sph-experiments
+    rm -rf reports/studies
+    cargo run --release -p sph-experiments -- study experiments/paper-claims.toml --quiet
+    cargo run --release -p sph-experiments -- study experiments/fig3-calibration.toml --quiet
+    cargo run --release -p sph-experiments -- study experiments/fpm-mesh-survival.toml --quiet
+    cargo run --release -p sph-experiments -- study experiments/overnight.toml --shard 1/120 --quiet
     just fig6-choices
     cargo run --release -p sph-experiments -- search --quiet
     cargo run --release -p sph-experiments -- spectrum --times 0,5,10,15,16.5,17,17.2,17.4 --quiet
     cargo run --release -p sph-experiments -- spectrum --scheme kgc --layout lattice --times 0,2,4,5,5.5,5.9 --quiet
     just fig3-matrix
-    cargo run --release -p sph-experiments -- reproduce fig3 --variant morris-offset-summation --quiet
-    cargo run --release -p sph-experiments -- reproduce fig5 --variant morris-offset-summation --quiet
-    cargo run --release -p sph-experiments -- reproduce fig7 --density-diffusion 0.1 --out reports/fig7-density-diffusion --quiet
-    cargo run --release -p sph-experiments -- reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --quiet
+    cargo run --release -p sph-experiments -- reproduce fig3 --variant morris-offset-summation --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig5 --variant morris-offset-summation --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig7 --density-diffusion 0.1 --out reports/fig7-density-diffusion --slim --quiet
+    cargo run --release -p sph-experiments -- reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --slim --quiet
     cargo run --release -p sph-experiments -- reproduce all --quiet
     just bench
 

@@ -231,6 +231,10 @@ pub struct CaseOpts {
     /// Hide the progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Write the runs' JSON without the per-particle profiles and snapshots (the figures are
+    /// still drawn from them): for variants kept beside the literal results.
+    #[arg(long)]
+    pub slim: bool,
 }
 
 /// Which of the options that apply to some setups only took effect on a run.
@@ -562,7 +566,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 }
             }
             let start = std::time::Instant::now();
-            let reports = reproduce(which, &adjust, t_end, &out, &progress)?;
+            let reports = reproduce(which, &adjust, t_end, &out, opts.slim, &progress)?;
             for r in &reports {
                 println!("{}", summary(r));
             }

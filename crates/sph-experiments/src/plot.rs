@@ -119,7 +119,7 @@ fn trim_decimal(s: &str) -> &str {
 }
 
 /// A number to 4 significant figures, plainly in [1e-2, 1e4) and as `1.25e-5` outside.
-fn fmt_sig(v: f64) -> String {
+pub fn fmt_sig(v: f64) -> String {
     if !v.is_finite() || v == 0.0 {
         return format!("{v}");
     }
@@ -264,14 +264,29 @@ pub fn profiles_svg(
 
     for (i, label) in labels.iter().enumerate() {
         let c = colour(i);
+        // One marker per pixel and series: the particles of a lattice row (and the analytic
+        // values at their heights) land on the same pixel, and a second marker there would be
+        // invisible.
+        let mut seen = std::collections::HashSet::new();
+        let dots: Vec<Pt> = sim[i]
+            .iter()
+            .copied()
+            .filter(|p| seen.insert(chart.backend_coord(p)))
+            .collect();
+        seen.clear();
+        let rings: Vec<Pt> = analytic[i]
+            .iter()
+            .copied()
+            .filter(|p| seen.insert(chart.backend_coord(p)))
+            .collect();
         chart
-            .draw_series(sim[i].iter().map(|&p| Circle::new(p, 2, c.filled())))?
+            .draw_series(dots.into_iter().map(|p| Circle::new(p, 2, c.filled())))?
             .label(label.as_str())
             .legend(move |(x, y)| Circle::new((x + 10, y), 3, c.filled()));
         chart.draw_series(
-            analytic[i]
-                .iter()
-                .map(|&p| Circle::new(p, 5, c.stroke_width(1))),
+            rings
+                .into_iter()
+                .map(|p| Circle::new(p, 5, c.stroke_width(1))),
         )?;
     }
     if !profiles.is_empty() {

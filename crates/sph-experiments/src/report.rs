@@ -136,9 +136,106 @@ pub fn esc(s: &str) -> String {
         .replace('"', "&quot;")
 }
 
-/// Serialize to pretty JSON and write atomically. Non-finite floats become null.
+/// Significant digits kept for the measured series of a report (samples, profiles,
+/// snapshots, table values): far below any error they carry (the drift tolerance is 1e-2, the
+/// finest Table 1 figure 1e-6 m/s), and half the bytes of full precision.
+pub const SERIES_DIGITS: usize = 7;
+
+/// Objects whose numbers are kept exact: the definition of a run (its configuration and
+/// derived parameters), the study and member definitions, and the drift assessment (onset
+/// times, criterion).
+const EXACT_KEYS: [&str; 6] = ["case", "config", "drift", "member", "study", "definition"];
+
+/// `x` rounded to `digits` significant digits (NaN and infinities unchanged).
+pub fn round_sig(x: f64, digits: usize) -> f64 {
+    if !x.is_finite() || x == 0.0 {
+        return x;
+    }
+    format!("{x:.*e}", digits.saturating_sub(1))
+        .parse()
+        .unwrap_or(x)
+}
+
+/// The JSON text of a report: compact; every array of sample objects stored as columns
+/// (`"samples": {"t": [...], "linf_rel": [...], ...}`, one array per field), and measured
+/// numbers rounded to [`SERIES_DIGITS`] outside the objects named in `EXACT_KEYS`. Non-finite floats become null.
+pub fn json_text<T: Serialize>(value: &T) -> anyhow::Result<String> {
+    let mut v = serde_json::to_value(value)?;
+    compact_tree(&mut v, false);
+    Ok(serde_json::to_string(&v)?)
+}
+
+fn compact_tree(v: &mut serde_json::Value, exact: bool) {
+    use serde_json::Value;
+    match v {
+        Value::Number(n) if !exact => {
+            if let Some(x) = n.as_f64().filter(|_| n.is_f64()) {
+                if let Some(r) = serde_json::Number::from_f64(round_sig(x, SERIES_DIGITS)) {
+                    *n = r;
+                }
+            }
+        }
+        Value::Array(a) => a.iter_mut().for_each(|x| compact_tree(x, exact)),
+        Value::Object(o) => {
+            for (k, x) in o.iter_mut() {
+                if k == "samples" {
+                    if let Some(cols) = columns(x) {
+                        *x = cols;
+                    }
+                }
+                compact_tree(x, exact || EXACT_KEYS.contains(&k.as_str()));
+            }
+        }
+        _ => {}
+    }
+}
+
+/// An array of objects with the same keys, as one array per key; None for anything else.
+fn columns(v: &serde_json::Value) -> Option<serde_json::Value> {
+    let rows = v.as_array()?;
+    let keys: Vec<&String> = rows.first()?.as_object()?.keys().collect();
+    let mut out = serde_json::Map::new();
+    for k in keys {
+        let col: Option<Vec<serde_json::Value>> = rows
+            .iter()
+            .map(|r| r.as_object().and_then(|o| o.get(k)).cloned())
+            .collect();
+        out.insert(k.clone(), serde_json::Value::Array(col?));
+    }
+    Some(serde_json::Value::Object(out))
+}
+
+/// One column of a report's `samples` (as [`json_text`] writes them), as numbers (None where
+/// null).
+pub fn sample_column(samples: &serde_json::Value, key: &str) -> Vec<Option<f64>> {
+    samples[key]
+        .as_array()
+        .map(|a| a.iter().map(|x| x.as_f64()).collect())
+        .unwrap_or_default()
+}
+
+/// The value of column `key` at the sample nearest `t` within `tol`, from a report's `samples`
+/// (NaN where the value is null); None if no sample lies within `tol`.
+pub fn sample_near(samples: &serde_json::Value, key: &str, t: f64, tol: f64) -> Option<f64> {
+    let ts = sample_column(samples, "t");
+    let i = ts
+        .iter()
+        .enumerate()
+        .filter_map(|(i, u)| Some((i, (u.as_ref()? - t).abs())))
+        .filter(|&(_, d)| d <= tol)
+        .min_by(|a, b| a.1.total_cmp(&b.1))?
+        .0;
+    Some(
+        sample_column(samples, key)
+            .get(i)
+            .copied()
+            .flatten()
+            .unwrap_or(f64::NAN),
+    )
+}
+
+/// Write [`json_text`] atomically.
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
-    let text = serde_json::to_string_pretty(value)?;
-    write_atomic(path, text.as_bytes())?;
+    write_atomic(path, json_text(value)?.as_bytes())?;
     Ok(())
 }

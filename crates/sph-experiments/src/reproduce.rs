@@ -17,7 +17,8 @@
 use crate::plot;
 use crate::progress::Progress;
 use crate::report::{
-    esc, write_atomic, write_json, Provenance, RunReport, Table1, Table1Row, SCHEMA_VERSION,
+    esc, sample_near, write_atomic, write_json, Provenance, RunReport, Table1, Table1Row,
+    SCHEMA_VERSION,
 };
 use crate::runner::{run_ensemble, CaseSpec};
 use crate::search::error_at;
@@ -180,12 +181,14 @@ impl Which {
 }
 
 /// Run reproduction `which` to `t_end`, each run's configuration passed through `adjust` (the
-/// command line's options), and write its files into `out`. Returns the runs' reports.
+/// command line's options), and write its files into `out` (`slim`: the runs' JSON without
+/// per-particle profiles and snapshots). Returns the runs' reports.
 pub fn reproduce(
     which: Which,
     adjust: &dyn Fn(RunConfig) -> RunConfig,
     t_end: f64,
     out: &Path,
+    slim: bool,
     progress: &Progress,
 ) -> anyhow::Result<Vec<RunReport>> {
     let runs = which.runs();
@@ -231,7 +234,7 @@ pub fn reproduce(
     ] {
         if which == w || which == Which::All {
             if let Some(r) = get(run) {
-                write_figure(w, r, &dir(w)?)?;
+                write_figure(w, r, &dir(w)?, slim)?;
             }
         }
     }
@@ -317,13 +320,22 @@ fn setup(c: &RunConfig) -> String {
     s
 }
 
-/// Write one run's JSON and figures as Fig. 3, 5, 6 or 7.
-pub fn write_figure(which: Which, r: &RunReport, out: &Path) -> anyhow::Result<()> {
+/// Write one run's JSON and figures as Fig. 3, 5, 6 or 7; `slim` leaves the per-particle
+/// profiles and snapshots out of the JSON.
+pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyhow::Result<()> {
     let scene = r.case.config.scene;
     let exact = move |y: f64, t: f64| scene.vx(y, t);
     let title = label(r);
     let stem = which.name();
-    write_json(&out.join(format!("{stem}.json")), r)?;
+    let json = out.join(format!("{stem}.json"));
+    if slim {
+        let mut thin = r.clone();
+        thin.profiles.clear();
+        thin.snapshots.clear();
+        write_json(&json, &thin)?;
+    } else {
+        write_json(&json, r)?;
+    }
     plot::profiles_svg(
         &out.join(format!("{stem}.svg")),
         &format!("{title}: v_x across the channel"),
@@ -556,13 +568,7 @@ fn choices_table(out: &Path) -> String {
             continue;
         };
         let c = &r["case"]["config"];
-        let at = |t: f64| {
-            r["samples"].as_array().and_then(|s| {
-                s.iter()
-                    .find(|x| x["t"].as_f64().is_some_and(|u| (u - t).abs() < 1e-9))
-                    .and_then(|x| x["linf_rel"].as_f64())
-            })
-        };
+        let at = |t: f64| sample_near(&r["samples"], "linf_rel", t, 1e-9);
         let d_name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
         let drift = &r["drift"];
         let verdict = drift["summary"].as_str().unwrap_or("?").to_string();
@@ -631,6 +637,7 @@ fn index_html(
             );
         }
         h += "</table>\n<p><a href=\"table1/table1.json\">table1.json</a> · <a href=\"table1/table1.md\">table1.md</a></p>\n";
+        h += &table1_stabilisers(out);
     }
     let figs: [(&str, &str, &[&str]); 7] = [
         ("fig2", "Fig. 2: initial layouts", &["fig2.svg"]),
@@ -704,6 +711,9 @@ fn index_html(
                 }
             }
         }
+        if dir == "fig3" {
+            h += &fig3_sides(reports, out);
+        }
         for f in files {
             h += &format!("<a href=\"{dir}/{f}\"><img src=\"{dir}/{f}\" alt=\"{dir} {f}\"></a>\n");
         }
@@ -736,6 +746,127 @@ fn index_html(
     h
 }
 
+/// Table 1's irregular rows with stabilisers, from the members of the study
+/// `out/studies/fpm-mesh-survival/`: per cell, v_max at 10, 20 and 30 s on mesh seed 0, and in
+/// how many of the cell's meshes |v_max - v0| / v0 stays within 1 % at all three times (the
+/// paper's claim for FPM on the irregular layout), with its 95 % Wilson interval.
+fn table1_stabilisers(out: &Path) -> String {
+    let dir = out.join("studies").join("fpm-mesh-survival");
+    let Ok(summary) = std::fs::read_to_string(dir.join("summary.json"))
+        .map_err(anyhow::Error::from)
+        .and_then(|t| Ok(serde_json::from_str::<serde_json::Value>(&t)?))
+    else {
+        return String::new();
+    };
+    let mut h = String::from("<h3>Table 1, irregular layout, with stabilisers (study <a href=\"studies/fpm-mesh-survival/index.html\">fpm-mesh-survival</a>)</h3>\n<p>v<sub>max</sub> (1e-5 m/s) and its error on mesh seed 0 (the paper's row is the cell without a stabiliser at c = 1 x Morris's estimate); the last column counts the meshes whose v<sub>max</sub> stays within 1 % of v0 at 10, 20 and 30 s.</p>\n<table><tr><th>cell</th><th>10 s</th><th>20 s</th><th>30 s</th><th>within 1 % at all three</th><th>mean wall time</th></tr>\n");
+    for c in summary["cells"].as_array().into_iter().flatten() {
+        let mut held = 0;
+        let mut judged = 0;
+        let mut seed0 = String::new();
+        for id in c["member_ids"].as_array().into_iter().flatten() {
+            let Some(r) = id
+                .as_str()
+                .and_then(|id| {
+                    std::fs::read_to_string(dir.join("members").join(format!("{id}.json"))).ok()
+                })
+                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            else {
+                continue;
+            };
+            let rep = &r["report"];
+            let v0 = rep["case"]["v0"].as_f64().unwrap_or(f64::NAN);
+            let at: Vec<Option<f64>> = [10.0, 20.0, 30.0]
+                .iter()
+                .map(|&t| sample_near(&rep["samples"], "vmax", t, 0.05))
+                .collect();
+            judged += 1;
+            held += usize::from(
+                at.iter()
+                    .all(|v| v.is_some_and(|v| ((v - v0) / v0).abs() <= 0.01)),
+            );
+            if r["member"]["seed"] == 0 {
+                seed0 = at
+                    .iter()
+                    .map(|v| {
+                        format!(
+                            "<td>{}</td>",
+                            v.map_or("n/a".into(), |v| format!(
+                                "{:.4} ({:+.2} %)",
+                                v * 1e5,
+                                100.0 * (v - v0) / v0
+                            ))
+                        )
+                    })
+                    .collect();
+            }
+        }
+        let w = crate::stats::wilson(held, judged, 0.95);
+        h += &format!(
+            "<tr><td style=\"text-align:left\">{}</td>{}<td>{held} / {judged} [{:.0}, {:.0} %]</td><td>{:.0} s</td></tr>\n",
+            esc(c["cell"].as_str().unwrap_or("")),
+            seed0,
+            100.0 * w.low,
+            100.0 * w.high,
+            c["mean_wall_s"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    h + "</table>\n"
+}
+
+/// Fig. 3 three ways: the paper's description, the literal setup's run, and the cells of the
+/// calibration studies (`out/studies/*/summary.json` with `nearest_fig3`) nearest the paper.
+fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
+    let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
+    let mut h = String::from("<h3>The paper, the literal setup and the calibration</h3>\n<table><tr><th></th><th>setup</th><th>L-inf at 1 s</th><th>drift onset</th><th>at 30 s</th></tr>\n");
+    h += "<tr><td style=\"text-align:left\">the paper (Sec. 4.1, Fig. 3)</td><td style=\"text-align:left\">conventional SPH, eq. 14, repulsive wall row; EOS, density model, c and wall offset not all stated</td><td>close to the analytic profile</td><td>departs between 1 s and 10 s, clearly by 10-11.5 s</td><td>not shown (disordered particles)</td></tr>\n";
+    if let Some(r) = reports.iter().find(|r| r.name == Run::SphLattice.name()) {
+        h += &format!(
+            "<tr><td style=\"text-align:left\">literal (this page's Fig. 3)</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(&setup(&r.case.config)),
+            pct(error_at(r, 1.0)),
+            r.drift
+                .onset_s
+                .map_or("none".to_string(), |t| format!("{t:.1} s")),
+            esc(&r.drift.summary)
+        );
+    }
+    let mut found = false;
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(out.join("studies"))
+        .map(|e| e.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+        .unwrap_or_default();
+    dirs.sort();
+    for d in dirs {
+        let Some(v) = std::fs::read_to_string(d.join("summary.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        else {
+            continue;
+        };
+        let name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
+        for n in v["nearest_fig3"].as_array().into_iter().flatten().take(3) {
+            found = true;
+            h += &format!(
+                "<tr><td style=\"text-align:left\">calibration: <a href=\"studies/{0}/index.html\">{0}</a></td><td style=\"text-align:left\">{1}</td><td>{2} (median)</td><td>{3} (median)</td><td>paper-like in {4:.0} % of the cell's members (distance {5})</td></tr>\n",
+                esc(name),
+                esc(n["cell"].as_str().unwrap_or("")),
+                pct(n["linf_1s"].as_f64()),
+                n["median_onset"]
+                    .as_f64()
+                    .map_or("not reached".to_string(), |t| format!("{} s", crate::plot::fmt_sig(t))),
+                100.0 * n["paper_like"].as_f64().unwrap_or(0.0),
+                n["distance"]
+                    .as_f64()
+                    .map_or("not measured".to_string(), |d| format!("{d:.2}"))
+            );
+        }
+    }
+    h += "</table>\n";
+    if !found {
+        h += "<p>No calibration study in <code>studies/</code> yet (<code>sphx study experiments/fig3-calibration.toml</code>).</p>\n";
+    }
+    h
+}
+
 /// The studies run into `out/studies/` (`sphx study`), one row each from its summary.
 fn study_table(out: &Path) -> String {
     let Ok(entries) = std::fs::read_dir(out.join("studies")) else {
@@ -753,16 +884,19 @@ fn study_table(out: &Path) -> String {
         };
         let name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
         rows += &format!(
-            "<tr><td style=\"text-align:left\"><a href=\"studies/{0}/index.html\">{0}</a></td><td>{1} / {2}</td><td>{3}</td><td>{4}</td></tr>\n",
+            "<tr><td style=\"text-align:left\"><a href=\"studies/{0}/index.html\">{0}</a></td><td>{1} / {2}</td><td>{3}</td><td>{4}</td><td>{5:.0} s</td><td>{6:.0}</td><td>{7:.0} %</td></tr>\n",
             esc(name),
             v["recorded"].as_u64().unwrap_or(0),
             v["members"].as_u64().unwrap_or(0),
             v["cells"].as_array().map_or(0, |c| c.len()),
             v["comparisons"].as_array().map_or(0, |c| c.len()),
+            v["throughput"]["wall_s"].as_f64().unwrap_or(f64::NAN),
+            v["throughput"]["members_per_hour"].as_f64().unwrap_or(f64::NAN),
+            100.0 * v["throughput"]["solver_share"].as_f64().unwrap_or(f64::NAN),
         );
     }
     if rows.is_empty() {
         return rows;
     }
-    format!("<h2>Study files</h2>\n<p>Ensembles run with <code>sphx study experiments/&lt;name&gt;.toml</code>; each page gives the verdict fractions with Wilson intervals, the onset survival curves, the log-rank comparisons and every member's record.</p>\n<table><tr><th>study</th><th>members recorded</th><th>cells</th><th>comparisons</th></tr>\n{rows}</table>\n")
+    format!("<h2>Study files</h2>\n<p>Ensembles run with <code>sphx study experiments/&lt;name&gt;.toml</code>; each page gives the verdict fractions with Wilson intervals, the onset survival curves, the log-rank comparisons and every member's record.</p>\n<table><tr><th>study</th><th>members recorded</th><th>cells</th><th>comparisons</th><th>wall time</th><th>members per hour</th><th>time in the solver</th></tr>\n{rows}</table>\n")
 }

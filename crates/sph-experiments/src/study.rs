@@ -13,6 +13,7 @@
 //! reproduction = "fig3"      # the case it starts from: fig3, fig5, fig6 or fig7
 //! horizon_s = 3.0
 //! sample_interval_s = 0.1
+//! record_interval_s = 1.0    # samples kept in each member's record (default: about 1 s)
 //! seeds = 2                  # per cell: the mesh's or the jitter's seed 0, 1, ...
 //! stage = "screen"           # free text, shown on the page
 //!
@@ -56,7 +57,7 @@
 //! reproduction's value.
 
 use crate::progress::Progress;
-use crate::report::{write_atomic, write_json, Provenance, RunReport};
+use crate::report::{json_text, write_atomic, write_json, Provenance, RunReport};
 use crate::reproduce::base_config;
 use crate::runner::{run_case, CaseSpec};
 use anyhow::{anyhow, bail, Context};
@@ -110,6 +111,10 @@ pub struct Study {
     pub reproduction: String,
     pub horizon_s: f64,
     pub sample_interval_s: f64,
+    /// Interval of the samples kept in a member's record (s), a multiple of
+    /// `sample_interval_s`: the drift is assessed on every sample, the record keeps these and
+    /// the last.
+    pub record_interval_s: f64,
     pub seeds: u64,
     /// End each member once its drift is confirmed (a screening stage); `--stop-on-drift`
     /// sets it too.
@@ -367,6 +372,7 @@ impl Study {
                 "reproduction",
                 "horizon_s",
                 "sample_interval_s",
+                "record_interval_s",
                 "seeds",
                 "stop_on_drift",
             ]
@@ -375,7 +381,7 @@ impl Study {
                 return Err(err(
                     &format!("study.{k}"),
                     meta[k].to_string(),
-                    "a known key: name, description, stage, reproduction, horizon_s, sample_interval_s, seeds, stop_on_drift",
+                    "a known key: name, description, stage, reproduction, horizon_s, sample_interval_s, record_interval_s, seeds, stop_on_drift",
                 )
                 .into());
             }
@@ -435,6 +441,22 @@ impl Study {
                 "study.sample_interval_s",
                 sample_interval_s.to_string(),
                 "0 < sample_interval_s <= horizon_s",
+            )
+            .into());
+        }
+        let default_record =
+            sample_interval_s * (horizon_s.min(1.0) / sample_interval_s).floor().max(1.0);
+        let record_interval_s = number("record_interval_s", Some(default_record))?;
+        let ratio = record_interval_s / sample_interval_s;
+        if !(record_interval_s.is_finite()
+            && ratio >= 1.0 - 1e-9
+            && (ratio - ratio.round()).abs() < 1e-9
+            && record_interval_s <= horizon_s)
+        {
+            return Err(err(
+                "study.record_interval_s",
+                record_interval_s.to_string(),
+                "a whole multiple of sample_interval_s, at most horizon_s",
             )
             .into());
         }
@@ -544,6 +566,7 @@ impl Study {
             reproduction,
             horizon_s,
             sample_interval_s,
+            record_interval_s,
             seeds,
             stop_on_drift,
             base,
@@ -938,18 +961,24 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
         est
     ));
     let overall = progress.overall(&study.name, pending.len() as u64);
+    let started = Instant::now();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
         .build()?;
-    let failures: Vec<String> = pool.install(|| {
+    let outcomes: Vec<(f64, Option<String>)> = pool.install(|| {
         pending
             .par_iter()
-            .filter_map(|m| {
+            .map(|m| {
                 let spec = study.spec(m, opts.stop_on_drift || study.stop_on_drift);
                 let result = run_case(&spec, &progress);
-                let (status, error, report) = match &result {
-                    Ok(r) => ("finished", None, Some(r)),
-                    Err(e) => ("error", Some(e.to_string()), None),
+                let every = (study.record_interval_s / study.sample_interval_s).round() as u64;
+                let thinned = result
+                    .as_ref()
+                    .ok()
+                    .map(|r| thin(r, study.sample_interval_s, every));
+                let (status, error) = match &result {
+                    Ok(_) => ("finished", None),
+                    Err(e) => ("error", Some(e.to_string())),
                 };
                 let rec = MemberRecord {
                     schema_version: MEMBER_SCHEMA,
@@ -959,11 +988,10 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
                     stop_on_drift: opts.stop_on_drift || study.stop_on_drift,
                     status,
                     error: error.clone(),
-                    report,
+                    report: thinned.as_ref(),
                 };
                 let path = dir.join(format!("{}.json", m.id));
-                let written = serde_json::to_string_pretty(&rec)
-                    .map_err(anyhow::Error::from)
+                let written = json_text(&rec)
                     .and_then(|t| write_atomic(&path, t.as_bytes()).map_err(Into::into));
                 overall.inc();
                 let line = match &result {
@@ -974,14 +1002,25 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
                     Err(e) => format!("{} [{}]: error: {e}", spec.name, m.id),
                 };
                 progress.println(&line);
-                match written {
+                let solver_s = result.as_ref().map_or(0.0, |r| r.perf.wall_s);
+                let failure = match written {
                     Err(e) => Some(format!("{}: writing {}: {e}", m.id, path.display())),
                     Ok(()) => error.map(|e| format!("{}: {e}", m.id)),
-                }
+                };
+                (solver_s, failure)
             })
             .collect()
     });
     overall.finish();
+    let session = Session {
+        shard: opts.shard.map(|(k, n)| format!("{k}/{n}")),
+        jobs: opts.jobs.max(1),
+        members_run: pending.len(),
+        wall_s: started.elapsed().as_secs_f64(),
+        solver_s: outcomes.iter().map(|o| o.0).sum(),
+    };
+    record_session(&opts.out, &session)?;
+    let failures: Vec<String> = outcomes.into_iter().filter_map(|o| o.1).collect();
     crate::summary::summarize(&opts.out).context("summarizing the study")?;
     if !failures.is_empty() {
         progress.println(&format!(
@@ -992,6 +1031,54 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
         ));
     }
     Ok(())
+}
+
+/// One invocation of a study's runner, appended to `DIR/sessions.json`: how long it took and
+/// how much of that its members spent in the solver (their runs' own wall time).
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct Session {
+    /// `K/N` for a shard.
+    pub shard: Option<String>,
+    pub jobs: usize,
+    pub members_run: usize,
+    /// Wall time of the session's member runs (s), the progress view and record writes included.
+    pub wall_s: f64,
+    /// Sum of the members' run wall times (s).
+    pub solver_s: f64,
+}
+
+/// The sessions recorded in `dir` (none if there is no readable `sessions.json`).
+pub fn sessions(dir: &Path) -> Vec<Session> {
+    std::fs::read_to_string(dir.join("sessions.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .unwrap_or_default()
+}
+
+fn record_session(dir: &Path, s: &Session) -> anyhow::Result<()> {
+    let mut all = sessions(dir);
+    all.push(s.clone());
+    write_atomic(
+        &dir.join("sessions.json"),
+        serde_json::to_string_pretty(&all)?.as_bytes(),
+    )?;
+    Ok(())
+}
+
+/// A member's report as its record keeps it: every `every`-th sample of the sampling grid (the
+/// samples fall on the time step nearest each multiple of `interval`) and the last one; the
+/// assessment in `drift` was made on all of them.
+fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
+    let n = r.samples.len();
+    let mut out = r.clone();
+    out.samples = r
+        .samples
+        .iter()
+        .enumerate()
+        .filter(|(i, s)| ((s.t / interval).round() as u64) % every.max(1) == 0 || i + 1 == n)
+        .map(|(_, s)| *s)
+        .collect();
+    out
 }
 
 /// `DIR/study.json`: the definition and its members, without their records.
@@ -1059,6 +1146,11 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
     let members = out.join("members");
     std::fs::create_dir_all(&members).with_context(|| format!("creating {}", members.display()))?;
     write_atomic(&out.join("study.json"), text.as_bytes())?;
+    let runs: Vec<Session> = dirs.iter().flat_map(|d| sessions(d)).collect();
+    write_atomic(
+        &out.join("sessions.json"),
+        serde_json::to_string_pretty(&runs)?.as_bytes(),
+    )?;
     let mut n = 0;
     for d in dirs {
         for p in member_files(d) {

@@ -5,7 +5,7 @@
 //! at chosen times. Written to `DIR/summary.json` and `DIR/index.html`.
 
 use crate::plot;
-use crate::report::{esc, write_atomic, write_json};
+use crate::report::{esc, sample_column, sample_near, write_atomic, write_json};
 use crate::stats::{
     kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
     Observation,
@@ -19,6 +19,10 @@ use std::path::Path;
 
 /// Confidence level of every interval.
 pub const CONFIDENCE: f64 = 0.95;
+
+/// The drift onsets (s) of the paper's Fig. 3 behaviour: agreement to about 1 s, a visible
+/// departure by 10 s (Liu & Chang 2010, Sec. 4.1), widened to 5-20 s.
+pub const PAPER_ONSET_S: (f64, f64) = (5.0, 20.0);
 
 /// The verdict classes counted per cell.
 pub const CLASSES: [&str; 5] = [
@@ -53,6 +57,9 @@ pub struct Cell {
     pub fractions: BTreeMap<String, Interval>,
     /// Fraction accurate once developed (of the members whose accuracy was measured).
     pub accurate: Interval,
+    /// Fraction with the paper's Fig. 3 behaviour (of the same members): accurate once
+    /// developed, then a drift onset in [`PAPER_ONSET_S`].
+    pub paper_like: Interval,
     /// Drift onset (or divergence, if no drift came first) as a survival curve.
     pub onset: KaplanMeier,
     pub median_onset: MedianTime,
@@ -88,6 +95,67 @@ pub struct Summary {
     pub comparisons: Vec<Comparison>,
     /// Members per hour of one thread (the members' own wall times).
     pub members_per_thread_hour: f64,
+    /// The runner's sessions (`sessions.json`) and what they add up to.
+    pub throughput: Throughput,
+    /// Cells nearest the paper's Fig. 3 behaviour, nearest first (at most 8; studies of the
+    /// fig3 reproduction only): see [`fig3_distance`].
+    pub nearest_fig3: Vec<Nearest>,
+}
+
+/// Wall time of the study's sessions against the members they ran.
+#[derive(Clone, Debug, Serialize)]
+pub struct Throughput {
+    pub sessions: Vec<crate::study::Session>,
+    pub wall_s: f64,
+    pub members_run: usize,
+    /// Members finished per hour of the sessions' wall time, on their threads.
+    pub members_per_hour: f64,
+    /// Members' run time over the sessions' thread time (wall time x jobs): the rest is the
+    /// estimate, record writing and idle threads at the end.
+    pub solver_share: f64,
+}
+
+impl Throughput {
+    fn of(sessions: Vec<crate::study::Session>) -> Self {
+        let wall_s: f64 = sessions.iter().map(|s| s.wall_s).sum();
+        let thread_s: f64 = sessions.iter().map(|s| s.wall_s * s.jobs as f64).sum();
+        let solver_s: f64 = sessions.iter().map(|s| s.solver_s).sum();
+        let members_run = sessions.iter().map(|s| s.members_run).sum();
+        Throughput {
+            wall_s,
+            members_run,
+            members_per_hour: members_run as f64 * 3600.0 / wall_s,
+            solver_share: solver_s / thread_s,
+            sessions,
+        }
+    }
+}
+
+/// A cell and its distance from the paper's Fig. 3 behaviour.
+#[derive(Clone, Debug, Serialize)]
+pub struct Nearest {
+    pub cell: String,
+    pub paper_like: f64,
+    pub linf_1s: Option<f64>,
+    pub median_onset: Option<f64>,
+    pub distance: f64,
+}
+
+/// How far a cell is from the paper's Fig. 3 (0 inside it): ln(L-inf median at 1 s / 5 %) where
+/// above 5 %, plus the log distance of the median drift onset from [`PAPER_ONSET_S`] (a median
+/// not reached counts as the horizon, or as the window's end if the horizon falls short of it).
+pub fn fig3_distance(linf_1s: Option<f64>, median_onset: Option<f64>, horizon: f64) -> f64 {
+    let acc = linf_1s.map_or(f64::INFINITY, |e| (e / 0.05).ln().max(0.0));
+    let (lo, hi) = PAPER_ONSET_S;
+    let t = median_onset.unwrap_or(horizon.max(hi));
+    let onset = if t < lo {
+        (lo / t).ln()
+    } else if t > hi {
+        (t / hi).ln()
+    } else {
+        0.0
+    };
+    acc + onset
 }
 
 /// The onset observation of a finished, judged record: the drift onset, else the divergence,
@@ -132,7 +200,11 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     let study = &head["study"];
     let hash = study["definition_hash"].as_str().unwrap_or("").to_string();
     let horizon = study["horizon_s"].as_f64().unwrap_or(f64::NAN);
-    let interval = study["sample_interval_s"].as_f64().unwrap_or(0.1);
+    // The records keep a sample every record_interval_s (every sample_interval_s in older ones).
+    let interval = study["record_interval_s"]
+        .as_f64()
+        .or(study["sample_interval_s"].as_f64())
+        .unwrap_or(0.1);
     let mut records: BTreeMap<String, Value> = BTreeMap::new();
     for p in member_files(dir) {
         let Ok(text) = std::fs::read_to_string(&p) else {
@@ -171,7 +243,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         let mut counts: BTreeMap<String, usize> =
             CLASSES.iter().map(|k| (k.to_string(), 0)).collect();
         let mut errors = 0;
-        let (mut acc_yes, mut acc_n) = (0, 0);
+        let (mut acc_yes, mut acc_n, mut paper) = (0, 0, 0);
         let mut obs = Vec::new();
         let mut wall = 0.0;
         for r in &recs {
@@ -185,6 +257,8 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             if let Some(a) = d["accuracy"]["accurate"].as_bool() {
                 acc_n += 1;
                 acc_yes += usize::from(a);
+                let onset = d["onset_s"].as_f64().unwrap_or(f64::NAN);
+                paper += usize::from(a && (PAPER_ONSET_S.0..=PAPER_ONSET_S.1).contains(&onset));
             }
             let w = r["report"]["perf"]["wall_s"].as_f64().unwrap_or(0.0);
             wall += w;
@@ -210,13 +284,12 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                     .filter_map(|r| {
                         // The sample nearest t, within half a sample interval (a member's
                         // samples fall on its own step grid).
-                        r["report"]["samples"].as_array().and_then(|s| {
-                            s.iter()
-                                .filter_map(|x| Some((x["t"].as_f64()?, x)))
-                                .filter(|(u, _)| (u - t).abs() <= 0.5 * interval + 1e-12)
-                                .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
-                                .map(|(_, x)| x["linf_rel"].as_f64().unwrap_or(f64::NAN))
-                        })
+                        sample_near(
+                            &r["report"]["samples"],
+                            "linf_rel",
+                            t,
+                            0.5 * interval + 1e-12,
+                        )
                     })
                     .collect();
                 ErrorQuantiles {
@@ -230,12 +303,13 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             .collect();
         let series: Vec<Vec<(f64, f64)>> = recs
             .iter()
-            .filter_map(|r| r["report"]["samples"].as_array())
-            .map(|s| {
-                s.iter()
-                    .filter_map(|x| {
-                        Some((x["t"].as_f64()?, x["linf_rel"].as_f64().unwrap_or(f64::NAN)))
-                    })
+            .filter(|r| r["report"]["samples"].is_object())
+            .map(|r| {
+                let s = &r["report"]["samples"];
+                sample_column(s, "t")
+                    .into_iter()
+                    .zip(sample_column(s, "linf_rel"))
+                    .filter_map(|(t, v)| Some((t?, v.unwrap_or(f64::NAN))))
                     .collect()
             })
             .collect();
@@ -270,6 +344,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             errors,
             fractions,
             accurate: wilson(acc_yes, acc_n, CONFIDENCE),
+            paper_like: wilson(paper, acc_n, CONFIDENCE),
             median_onset: km.median(),
             onset: km,
             linf,
@@ -313,6 +388,41 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         })
         .unwrap_or_default();
     plots(dir, study, &cells, &pick, horizon)?;
+    let mut nearest_fig3: Vec<Nearest> = if study["reproduction"] == "fig3" {
+        cells
+            .iter()
+            .map(|c| {
+                let linf_1s = c
+                    .linf
+                    .iter()
+                    .find(|q| (q.t - 1.0).abs() < 1e-9)
+                    .and_then(|q| q.median);
+                Nearest {
+                    cell: c.cell.clone(),
+                    paper_like: c.paper_like.estimate,
+                    linf_1s,
+                    median_onset: c.median_onset.estimate,
+                    distance: fig3_distance(linf_1s, c.median_onset.estimate, horizon),
+                }
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    nearest_fig3.sort_by(|a, b| {
+        let pa = if a.paper_like.is_nan() {
+            0.0
+        } else {
+            a.paper_like
+        };
+        let pb = if b.paper_like.is_nan() {
+            0.0
+        } else {
+            b.paper_like
+        };
+        pb.total_cmp(&pa).then(a.distance.total_cmp(&b.distance))
+    });
+    nearest_fig3.truncate(8);
     let summary = Summary {
         study: study["name"].as_str().unwrap_or("").to_string(),
         definition_hash: hash,
@@ -326,6 +436,8 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         } else {
             f64::NAN
         },
+        throughput: Throughput::of(crate::study::sessions(dir)),
+        nearest_fig3,
     };
     write_json(&dir.join("summary.json"), &summary)?;
     write_atomic(
@@ -459,7 +571,7 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
         esc(study["description"].as_str().unwrap_or(""))
     );
     h += &format!(
-        "<p>Stage: {}. {} of {} members recorded; horizon {} s; sphx {} at commit <code>{}</code>; definition hash <code>{}</code>. {:.0} members per thread-hour.</p>\n",
+        "<p>Stage: {}. {} of {} members recorded; horizon {} s; sphx {} at commit <code>{}</code>; definition hash <code>{}</code>. {:.0} members per thread-hour of their own run time.</p>\n",
         esc(study["stage"].as_str().unwrap_or("—")),
         s.recorded,
         s.members,
@@ -476,6 +588,8 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
         "exclude": study["exclude"],
         "seeds": study["seeds"],
         "sample_interval_s": study["sample_interval_s"],
+        "record_interval_s": study["record_interval_s"],
+        "stop_on_drift": study["stop_on_drift"],
         "drift": study["drift"],
         "compare": study["compare"],
         "plots": study["plots"],
@@ -514,6 +628,32 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
         );
     }
     h += "</table>\n";
+    if !s.nearest_fig3.is_empty() {
+        h += &format!("<h2>Nearest the paper's Fig. 3</h2>\n<p>The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = accurate once developed (median L-inf over the reference window at most 5 % of v0) and a drift onset in {}-{} s; distance = ln(L-inf median at 1 s / 5 %) where above 5 %, plus the log distance of the median onset from that window (0 inside).</p>\n<table><tr><th>cell</th><th>paper-like</th><th>L-inf median at 1 s</th><th>median onset (s)</th><th>distance</th></tr>\n", PAPER_ONSET_S.0, PAPER_ONSET_S.1);
+        for n in &s.nearest_fig3 {
+            h += &format!(
+                "<tr><td style=\"text-align:left\">{}</td><td>{:.0} %</td><td>{}</td><td>{}</td><td>{:.2}</td></tr>\n",
+                esc(&n.cell),
+                100.0 * n.paper_like,
+                n.linf_1s.map_or("—".into(), |v| format!("{:.2} %", 100.0 * v)),
+                time(n.median_onset),
+                n.distance
+            );
+        }
+        h += "</table>\n";
+    }
+    let tp = &s.throughput;
+    if !tp.sessions.is_empty() {
+        h += &format!(
+            "<h2>Throughput</h2>\n<p>{} session(s), {} members run in {:.0} s of wall time: {:.0} members per hour on {} thread(s); the members' runs took {:.1} % of the thread time (the rest: the estimate before the start, record writing, threads idle at the end).</p>\n",
+            tp.sessions.len(),
+            tp.members_run,
+            tp.wall_s,
+            tp.members_per_hour,
+            tp.sessions.iter().map(|x| x.jobs).max().unwrap_or(1),
+            100.0 * tp.solver_share
+        );
+    }
     if !s.comparisons.is_empty() {
         h += "<h2>Comparisons</h2>\n<p>Log-rank test of the onset (drift, or divergence when no drift came first; stable members right-censored) between two selections of members.</p>\n<table><tr><th>comparison</th><th>a</th><th>b</th><th>members</th><th>drifted: observed / expected</th><th>median onset a (s)</th><th>median onset b (s)</th><th>chi-square</th><th>p</th></tr>\n";
         for c in &s.comparisons {

@@ -153,20 +153,21 @@ fn check_fig6(t_end: &str) {
     assert_eq!(case["t_end"], t_end);
     assert_eq!(case["n_fluid"], 800);
     assert!(case["dt_limits"]["viscous"].is_number());
-    // Samples: t, errors, vmax, v_y and disorder, from t = 0 to t_end.
-    let samples = r["samples"].as_array().expect("samples");
-    assert!(samples.len() >= 2, "{} samples", samples.len());
-    for smp in samples {
-        for key in ["t", "linf_rel", "rms_rel", "vmax", "vy_rms_rel", "disorder"] {
-            assert!(smp[key].is_number(), "sample key {key}: {smp}");
-        }
+    // Samples, written as columns: t, errors, vmax, v_y and disorder, from t = 0 to t_end.
+    let samples = &r["samples"];
+    let ts = samples["t"].as_array().expect("a t column");
+    assert!(ts.len() >= 2, "{} samples", ts.len());
+    for key in ["t", "linf_rel", "rms_rel", "vmax", "vy_rms_rel", "disorder"] {
+        let col = samples[key].as_array().expect(key);
+        assert_eq!(col.len(), ts.len(), "column {key}");
+        assert!(col.iter().all(|x| x.is_number()), "column {key}: {col:?}");
     }
-    assert_eq!(samples[0]["t"], 0.0);
-    let last = samples.last().unwrap();
-    let last_t = last["t"].as_f64().unwrap();
+    assert_eq!(ts[0], 0.0);
+    let last_t = ts.last().unwrap().as_f64().unwrap();
     assert!((last_t - t_end).abs() < 1e-12, "last sample at {last_t}");
+    let last_linf = samples["linf_rel"].as_array().unwrap().last().unwrap();
     // FPM on the lattice tracks the start-up to 1 % (see transient.rs).
-    assert!(last["linf_rel"].as_f64().unwrap() < 0.01, "{last}");
+    assert!(last_linf.as_f64().unwrap() < 0.01, "{last_linf}");
     // Fig. 6 profiles at 0.01, 0.1, 1 s: those within the run, each with every fluid particle.
     let profiles = r["profiles"].as_array().expect("profiles");
     let expect: Vec<f64> = FIG6_TIMES

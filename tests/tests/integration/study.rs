@@ -98,6 +98,7 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     let strip = |dir: &Path| {
         let mut v = read_json(&dir.join("summary.json"));
         v.as_object_mut().unwrap().remove("members_per_thread_hour");
+        v.as_object_mut().unwrap().remove("throughput");
         for c in v["cells"].as_array_mut().unwrap() {
             let c = c.as_object_mut().unwrap();
             c.remove("wall_s");
@@ -300,7 +301,11 @@ fn stop_on_drift_ends_a_drifting_member_and_only_that() {
     let mut stopped = 0;
     for (name, r) in &recs {
         let rep = &r["report"];
-        let last = rep["samples"].as_array().unwrap().last().unwrap()["t"]
+        let last = rep["samples"]["t"]
+            .as_array()
+            .unwrap()
+            .last()
+            .unwrap()
             .as_f64()
             .unwrap();
         match rep["drift"]["status"].as_str().unwrap() {

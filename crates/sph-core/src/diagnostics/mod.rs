@@ -168,6 +168,9 @@ pub struct Profile {
     pub t: f64,
     pub y: Vec<f64>,
     pub vx: Vec<f64>,
+    /// The analytic solution at each y (Morris et al. 1997, eq. 21), for the plots; not written to reports, where
+    /// it is a function of `y` and `t`.
+    #[serde(skip_serializing)]
     pub vx_exact: Vec<f64>,
 }
 
