@@ -1075,7 +1075,9 @@ fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
         .samples
         .iter()
         .enumerate()
-        .filter(|(i, s)| ((s.t / interval).round() as u64) % every.max(1) == 0 || i + 1 == n)
+        .filter(|(i, s)| {
+            ((s.t / interval).round() as u64).is_multiple_of(every.max(1)) || i + 1 == n
+        })
         .map(|(_, s)| *s)
         .collect();
     out
