@@ -813,8 +813,8 @@ fn table1_stabilisers(out: &Path) -> String {
     h + "</table>\n"
 }
 
-/// Fig. 3 three ways: the paper's description, the literal setup's run, and the cells of the
-/// calibration studies (`out/studies/*/summary.json` with `nearest_fig3`) nearest the paper.
+/// Fig. 3 three ways: the paper's description, the literal setup's run, and the conventional
+/// SPH cells of the studies (`out/studies/*/summary.json`, `nearest_fig3`) nearest the paper.
 fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
     let mut h = String::from("<h3>The paper, the literal setup and the calibration</h3>\n<table><tr><th></th><th>setup</th><th>L-inf at 1 s</th><th>drift onset</th><th>at 30 s</th></tr>\n");
@@ -846,7 +846,7 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
         for n in v["nearest_fig3"].as_array().into_iter().flatten().take(3) {
             found = true;
             h += &format!(
-                "<tr><td style=\"text-align:left\">calibration: <a href=\"studies/{0}/index.html\">{0}</a></td><td style=\"text-align:left\">{1}</td><td>{2} (median)</td><td>{3} (median)</td><td>paper-like in {4:.0} % of the cell's members (distance {5})</td></tr>\n",
+                "<tr><td style=\"text-align:left\">study <a href=\"studies/{0}/index.html\">{0}</a>, a nearest cell</td><td style=\"text-align:left\">{1}</td><td>{2} (median)</td><td>{3} (median)</td><td>paper-like in {4:.0} % of the cell's members (distance {5})</td></tr>\n",
                 esc(name),
                 esc(n["cell"].as_str().unwrap_or("")),
                 pct(n["linf_1s"].as_f64()),

@@ -60,6 +60,9 @@ pub struct Cell {
     /// Fraction with the paper's Fig. 3 behaviour (of the same members): accurate once
     /// developed, then a drift onset in [`PAPER_ONSET_S`].
     pub paper_like: Interval,
+    /// Whether every member is conventional SPH with eq. 14's viscous term, the method of the
+    /// paper's Fig. 3 (only such cells are ranked against it).
+    pub fig3_method: bool,
     /// Drift onset (or divergence, if no drift came first) as a survival curve.
     pub onset: KaplanMeier,
     pub median_onset: MedianTime,
@@ -91,14 +94,17 @@ pub struct Summary {
     pub horizon_s: f64,
     pub members: usize,
     pub recorded: usize,
+    /// The cells with a record; those without one (a shard's, an interrupted study's) are only
+    /// counted.
     pub cells: Vec<Cell>,
+    pub cells_without_records: usize,
     pub comparisons: Vec<Comparison>,
     /// Members per hour of one thread (the members' own wall times).
     pub members_per_thread_hour: f64,
     /// The runner's sessions (`sessions.json`) and what they add up to.
     pub throughput: Throughput,
-    /// Cells nearest the paper's Fig. 3 behaviour, nearest first (at most 8; studies of the
-    /// fig3 reproduction only): see [`fig3_distance`].
+    /// Cells of conventional SPH with eq. 14 nearest the paper's Fig. 3 behaviour, nearest
+    /// first (at most 8; studies of the fig3 reproduction only): see [`fig3_distance`].
     pub nearest_fig3: Vec<Nearest>,
 }
 
@@ -233,6 +239,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     quantile_times.retain(|&t| t < horizon - 1e-9);
     quantile_times.push(horizon);
     let (mut total_wall, mut finished) = (0.0, 0usize);
+    let mut cells_without_records = 0;
     let mut cells = Vec::new();
     for c in &order {
         let ms = &by_cell[c];
@@ -240,6 +247,11 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             .iter()
             .filter_map(|m| m["id"].as_str().and_then(|id| records.get(id)))
             .collect();
+        if recs.is_empty() {
+            // A shard's or an interrupted study's: counted, not tabulated.
+            cells_without_records += 1;
+            continue;
+        }
         let mut counts: BTreeMap<String, usize> =
             CLASSES.iter().map(|k| (k.to_string(), 0)).collect();
         let mut errors = 0;
@@ -345,6 +357,9 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             fractions,
             accurate: wilson(acc_yes, acc_n, CONFIDENCE),
             paper_like: wilson(paper, acc_n, CONFIDENCE),
+            fig3_method: ms
+                .iter()
+                .all(|m| m["config"]["scheme"] == "sph" && m["config"]["viscosity"] == "stress"),
             median_onset: km.median(),
             onset: km,
             linf,
@@ -391,6 +406,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     let mut nearest_fig3: Vec<Nearest> = if study["reproduction"] == "fig3" {
         cells
             .iter()
+            .filter(|c| c.fig3_method)
             .map(|c| {
                 let linf_1s = c
                     .linf
@@ -430,6 +446,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         members: members.len(),
         recorded: records.len(),
         cells,
+        cells_without_records,
         comparisons,
         members_per_thread_hour: if total_wall > 0.0 {
             finished as f64 * 3600.0 / total_wall
@@ -598,6 +615,12 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
         "<h2>Definition</h2>\n<pre>{}</pre>\n",
         esc(&serde_json::to_string_pretty(&def).unwrap_or_default())
     );
+    if s.cells_without_records > 0 {
+        h += &format!(
+            "<p>{} cells have no record yet (a shard, or an interrupted study: <code>--resume</code> completes it) and are left out below.</p>\n",
+            s.cells_without_records
+        );
+    }
     h += "<h2>Cells</h2>\n<p>Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached).</p>\n<table><tr><th>cell</th><th>members</th><th>stable</th><th>stable, wrong state</th><th>drifting</th><th>diverged</th><th>undetermined / error</th><th>accurate</th><th>median onset (s)</th><th>L-inf median at 1 s</th><th>at the end</th><th>mean wall time</th><th>records</th></tr>\n";
     for c in &s.cells {
         let pct = |v: Option<f64>| v.map_or("—".into(), |v| format!("{:.2} %", 100.0 * v));
@@ -629,7 +652,7 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
     }
     h += "</table>\n";
     if !s.nearest_fig3.is_empty() {
-        h += &format!("<h2>Nearest the paper's Fig. 3</h2>\n<p>The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = accurate once developed (median L-inf over the reference window at most 5 % of v0) and a drift onset in {}-{} s; distance = ln(L-inf median at 1 s / 5 %) where above 5 %, plus the log distance of the median onset from that window (0 inside).</p>\n<table><tr><th>cell</th><th>paper-like</th><th>L-inf median at 1 s</th><th>median onset (s)</th><th>distance</th></tr>\n", PAPER_ONSET_S.0, PAPER_ONSET_S.1);
+        h += &format!("<h2>Nearest the paper's Fig. 3</h2>\n<p>The cells of conventional SPH with eq. 14 (the method of the paper's Fig. 3), nearest first. The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = accurate once developed (median L-inf over the reference window at most 5 % of v0) and a drift onset in {}-{} s; distance = ln(L-inf median at 1 s / 5 %) where above 5 %, plus the log distance of the median onset from that window (0 inside).</p>\n<table><tr><th>cell</th><th>paper-like</th><th>L-inf median at 1 s</th><th>median onset (s)</th><th>distance</th></tr>\n", PAPER_ONSET_S.0, PAPER_ONSET_S.1);
         for n in &s.nearest_fig3 {
             h += &format!(
                 "<tr><td style=\"text-align:left\">{}</td><td>{:.0} %</td><td>{}</td><td>{}</td><td>{:.2}</td></tr>\n",

@@ -16,6 +16,7 @@ mod health;
 mod kernel;
 mod layout;
 mod neighbours;
+mod report;
 mod spectrum;
 mod stats;
 mod study;

@@ -58,6 +58,25 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     let a = records(&one);
     assert!(a.len() >= 8, "{} members", a.len());
     assert_eq!(a, records(&two), "--jobs 1 and --jobs 2");
+    // A record keeps a sample a second (the default record_interval_s) and the last one: the
+    // members that reach the 5 s horizon keep t = 0, 1, ..., 5.
+    let full = a
+        .iter()
+        .filter(|(_, r)| r["report"]["drift"]["status"] == "stable")
+        .map(|(_, r)| r["report"]["samples"]["t"].as_array().unwrap().clone())
+        .next()
+        .expect("a stable member");
+    let ts: Vec<f64> = full.iter().map(|t| t.as_f64().unwrap()).collect();
+    assert_eq!(ts.len(), 6, "{ts:?}");
+    for (k, t) in ts.iter().enumerate() {
+        assert!((t - k as f64).abs() < 0.01, "{ts:?}");
+    }
+    // Each session is recorded with its wall time and the members' own run time.
+    let sessions = read_json(&one.join("sessions.json"));
+    let s0 = &sessions[0];
+    assert_eq!(s0["jobs"], 1);
+    assert_eq!(s0["members_run"].as_u64().unwrap() as usize, a.len());
+    assert!(s0["solver_s"].as_f64().unwrap() <= s0["wall_s"].as_f64().unwrap() * 1.0001);
     // What the shipped study must contain: more than one axis, a member that diverges.
     let study = read_json(&one.join("study.json"));
     assert!(study["study"]["axes"].as_array().unwrap().len() > 1);
@@ -365,11 +384,24 @@ fn the_shipped_studies_parse_to_the_designs_they_state() {
         .members
         .iter()
         .all(|m| m.config.scheme == sph_core::Scheme::Sph));
+    // Its ensemble stage: 2 x 2 x 2 cells of conventional SPH with Morris walls, the offset EOS
+    // and density summation, 5 seeds each, run to the horizon.
+    let fe = load("fig3-calibration-ensemble");
+    assert_eq!(fe.members.len(), 8 * 5);
+    assert!(!fe.stop_on_drift);
+    assert!(fe
+        .members
+        .iter()
+        .all(|m| m.config.scheme == sph_core::Scheme::Sph
+            && m.config.eos == sph_core::physics::eos::Eos::Offset
+            && m.config.density == sph_core::DensityModel::Summation
+            && m.config.wall.treatment.kind() == sph_core::wall::WallKind::Morris));
     // Every member id is distinct, and the same file gives the same ids.
     for name in [
         "quick",
         "paper-claims",
         "fig3-calibration",
+        "fig3-calibration-ensemble",
         "fpm-mesh-survival",
         "overnight",
     ] {

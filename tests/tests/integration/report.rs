@@ -1,0 +1,91 @@
+//! The JSON reports as written: samples as columns, measured series to 7 significant digits,
+//! the run's definition and drift assessment exact, and the sample lookups the pages use.
+
+use serde_json::{json, Value};
+use sph_core::{RunConfig, Scheme};
+use sph_experiments::progress::Progress;
+use sph_experiments::report::{json_text, round_sig, sample_column, sample_near, SERIES_DIGITS};
+use sph_experiments::runner::{run_case, CaseSpec};
+use sph_tests::jittered;
+
+#[test]
+fn round_sig_keeps_the_stated_digits() {
+    assert_eq!(round_sig(0.002_812_345_678_9, 7), 0.002_812_346);
+    assert_eq!(round_sig(-123_456_789.0, 3), -123_000_000.0);
+    assert_eq!(round_sig(2.5e-5, 7), 2.5e-5);
+    assert_eq!(round_sig(0.0, 7), 0.0);
+    assert!(round_sig(f64::NAN, 7).is_nan());
+    assert_eq!(round_sig(f64::INFINITY, 7), f64::INFINITY);
+}
+
+#[test]
+fn samples_become_columns_and_only_measured_numbers_are_rounded() {
+    let v = json!({
+        "case": {"dt": 0.000_123_456_789_012_3, "samples": [{"t": 0.1}]},
+        "drift": {"onset_s": 10.123_456_789_012},
+        "samples": [
+            {"t": 0.0, "linf_rel": 0.123_456_789_012, "departure": null},
+            {"t": 0.1, "linf_rel": 1.0e-3, "departure": 0.5},
+        ],
+        "profiles": [{"t": 1.0, "y": [1.234_567_890_123e-4]}],
+        "n": 800,
+    });
+    let out: Value = serde_json::from_str(&json_text(&v).unwrap()).unwrap();
+    // Columns, one per key, in sample order; nulls kept.
+    assert_eq!(out["samples"]["t"], json!([0.0, 0.1]));
+    assert_eq!(out["samples"]["linf_rel"], json!([0.123_456_8, 1.0e-3]));
+    assert_eq!(out["samples"]["departure"], json!([null, 0.5]));
+    // Rounded outside the exact objects, integers untouched.
+    assert_eq!(out["profiles"][0]["y"][0], json!(1.234_568e-4));
+    assert_eq!(out["n"], json!(800));
+    // Exact inside `case` and `drift` (a `samples` key inside them still becomes columns).
+    assert_eq!(out["case"]["dt"], json!(0.000_123_456_789_012_3));
+    assert_eq!(out["drift"]["onset_s"], json!(10.123_456_789_012));
+    assert_eq!(out["case"]["samples"]["t"], json!([0.1]));
+    // Compact: no newline or indentation.
+    assert!(!json_text(&v).unwrap().contains('\n'));
+}
+
+#[test]
+fn a_run_report_reads_back_within_its_rounding_and_exact_where_it_must() {
+    let cfg = RunConfig {
+        scheme: Scheme::Fpm,
+        ..jittered(0.1, 3)
+    };
+    let mut spec = CaseSpec::new("report-fpm", cfg, 0.05);
+    spec.sample_interval = 0.01;
+    spec.profile_times = vec![0.02];
+    spec.snapshot_times = vec![0.05];
+    let r = run_case(&spec, &Progress::new(true)).unwrap();
+    let v: Value = serde_json::from_str(&json_text(&r).unwrap()).unwrap();
+    let ts = sample_column(&v["samples"], "t");
+    assert_eq!(ts.len(), r.samples.len());
+    let linf = sample_column(&v["samples"], "linf_rel");
+    let tol = 10f64.powi(1 - SERIES_DIGITS as i32);
+    for (s, (t, e)) in r.samples.iter().zip(ts.iter().zip(&linf)) {
+        let (t, e) = (t.unwrap(), e.unwrap());
+        assert!((t - s.t).abs() <= tol * s.t.abs(), "t {t} against {}", s.t);
+        assert!(
+            (e - s.linf_rel).abs() <= tol * s.linf_rel.abs(),
+            "L-inf {e} against {}",
+            s.linf_rel
+        );
+    }
+    // The definition is exact: the configuration reads back bit for bit.
+    let back: RunConfig = serde_json::from_value(v["case"]["config"].clone()).unwrap();
+    assert_eq!(back, r.case.config);
+    assert_eq!(v["case"]["v0"].as_f64().unwrap(), r.case.v0);
+    // Profiles keep y and v_x, not the analytic column.
+    let p = &v["profiles"][0];
+    assert_eq!(p["vx"].as_array().unwrap().len(), r.case.n_fluid);
+    assert!(p.get("vx_exact").is_none());
+    // The lookup the pages use: the sample nearest 0.03 s.
+    let k = r
+        .samples
+        .iter()
+        .position(|s| (s.t - 0.03).abs() < 1e-9)
+        .unwrap();
+    let near = sample_near(&v["samples"], "linf_rel", 0.03, 1e-9).unwrap();
+    assert!((near - r.samples[k].linf_rel).abs() <= tol * r.samples[k].linf_rel);
+    assert!(sample_near(&v["samples"], "linf_rel", 7.0, 0.5).is_none());
+}
