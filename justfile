@@ -71,14 +71,15 @@ check:
 
 # Every committed reference result in reports/, from one build (about 2.5 hours on 2 cores):
 # the study files, the choices, the search and the variants first, so that reproduce all's
-# index links them; the overnight study as one shard of 120 (its throughput)
+# index links them; one shard of 120 of the overnight study measures its throughput (not kept)
 regenerate:
     cargo build --release -p sph-experiments
     rm -rf reports/studies
     cargo run --release -p sph-experiments -- study experiments/paper-claims.toml --quiet
     cargo run --release -p sph-experiments -- study experiments/fig3-calibration.toml --quiet
+    cargo run --release -p sph-experiments -- study experiments/fig3-calibration-ensemble.toml --quiet
     cargo run --release -p sph-experiments -- study experiments/fpm-mesh-survival.toml --quiet
-    cargo run --release -p sph-experiments -- study experiments/overnight.toml --shard 1/120 --quiet
+    cargo run --release -p sph-experiments -- study experiments/overnight.toml --shard 1/120 --out reports/scratch/overnight-shard-1-of-120 --quiet
     just fig6-choices
     cargo run --release -p sph-experiments -- search --quiet
     cargo run --release -p sph-experiments -- spectrum --times 0,5,10,15,16.5,17,17.2,17.4 --quiet
