@@ -169,7 +169,61 @@ fn legend_text() -> TextStyle<'static> {
 /// Writes the finished canvas to its file.
 fn finish(root: Svg<'_>, path: &Path) -> Result<()> {
     root.present()
+        .with_context(|| format!("writing {}", path.display()))?;
+    drop(root);
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    crate::report::write_atomic(path, group_circles(&text).as_bytes())
         .with_context(|| format!("writing {}", path.display()))
+}
+
+/// The SVG text with each run of consecutive `<circle>` lines that share their style
+/// (everything but cx, cy and r) written as one `<g>` carrying that style, the circles keeping
+/// only their geometry: a third of the bytes for the particle plots, the same picture.
+pub fn group_circles(svg: &str) -> String {
+    // (cx, cy, r, the other attributes) of a one-line circle element.
+    fn split(line: &str) -> Option<(String, String)> {
+        let body = line.trim().strip_prefix("<circle ")?.strip_suffix("/>")?;
+        let (mut geo, mut style) = (Vec::new(), Vec::new());
+        for attr in body.split_whitespace() {
+            let (name, value) = attr.split_once('=')?;
+            if !(value.starts_with('"') && value.ends_with('"') && value.len() >= 2) {
+                return None;
+            }
+            match name {
+                "cx" | "cy" | "r" => geo.push(attr),
+                _ => style.push(attr),
+            }
+        }
+        (geo.len() == 3).then(|| (geo.join(" "), style.join(" ")))
+    }
+    let mut out = String::with_capacity(svg.len());
+    let mut open: Option<String> = None;
+    for line in svg.lines() {
+        match split(line) {
+            Some((geo, style)) => {
+                if open.as_deref() != Some(style.as_str()) {
+                    if open.is_some() {
+                        out.push_str("</g>\n");
+                    }
+                    out.push_str(&format!("<g {style}>\n"));
+                    open = Some(style);
+                }
+                out.push_str(&format!("<circle {geo}/>\n"));
+            }
+            None => {
+                if open.take().is_some() {
+                    out.push_str("</g>\n");
+                }
+                out.push_str(line);
+                out.push('\n');
+            }
+        }
+    }
+    if open.is_some() {
+        out.push_str("</g>\n");
+    }
+    out
 }
 
 /// Velocity profiles across the channel, after the paper's Fig. 3.

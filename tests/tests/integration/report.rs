@@ -89,3 +89,27 @@ fn a_run_report_reads_back_within_its_rounding_and_exact_where_it_must() {
     assert!((near - r.samples[k].linf_rel).abs() <= tol * r.samples[k].linf_rel);
     assert!(sample_near(&v["samples"], "linf_rel", 7.0, 0.5).is_none());
 }
+
+#[test]
+fn circles_are_grouped_by_style_and_nothing_else_changes() {
+    use sph_experiments::plot::group_circles;
+    let svg = "<svg>\n<rect x=\"0\" y=\"0\" fill=\"#FFFFFF\"/>\n\
+        <circle cx=\"1\" cy=\"2\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n\
+        <circle cx=\"3\" cy=\"4\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n\
+        <circle cx=\"5\" cy=\"6\" r=\"5\" opacity=\"1\" fill=\"none\" stroke=\"#FF7F0E\"/>\n\
+        <text x=\"1\">t = 1 s</text>\n\
+        <circle cx=\"7\" cy=\"8\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n</svg>\n";
+    let out = group_circles(svg);
+    assert_eq!(
+        out,
+        "<svg>\n<rect x=\"0\" y=\"0\" fill=\"#FFFFFF\"/>\n\
+        <g opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\">\n\
+        <circle cx=\"1\" cy=\"2\" r=\"4\"/>\n<circle cx=\"3\" cy=\"4\" r=\"4\"/>\n</g>\n\
+        <g opacity=\"1\" fill=\"none\" stroke=\"#FF7F0E\">\n<circle cx=\"5\" cy=\"6\" r=\"5\"/>\n</g>\n\
+        <text x=\"1\">t = 1 s</text>\n\
+        <g opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\">\n<circle cx=\"7\" cy=\"8\" r=\"4\"/>\n</g>\n</svg>\n"
+    );
+    // A circle it cannot read whole is left as it was.
+    let odd = "<circle cx=\"1\" cy=\"2\" fill=\"red\"/>\n";
+    assert_eq!(group_circles(odd), odd);
+}
