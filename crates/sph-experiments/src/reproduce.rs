@@ -831,18 +831,8 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
         );
     }
     let mut found = false;
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(out.join("studies"))
-        .map(|e| e.filter_map(|e| e.ok()).map(|e| e.path()).collect())
-        .unwrap_or_default();
-    dirs.sort();
-    for d in dirs {
-        let Some(v) = std::fs::read_to_string(d.join("summary.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        else {
-            continue;
-        };
-        let name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    for (name, v) in study_summaries(out) {
+        let name = name.as_str();
         for n in v["nearest_fig3"].as_array().into_iter().flatten().take(3) {
             found = true;
             h += &format!(
@@ -867,25 +857,30 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
     h
 }
 
+/// The studies run into `out/studies/` (`sphx study`) that have a readable `summary.json`:
+/// (folder name, summary), in name order.
+fn study_summaries(out: &Path) -> Vec<(String, serde_json::Value)> {
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(out.join("studies"))
+        .map(|e| e.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+        .unwrap_or_default();
+    dirs.sort();
+    dirs.into_iter()
+        .filter_map(|d| {
+            let v = std::fs::read_to_string(d.join("summary.json"))
+                .ok()
+                .and_then(|t| serde_json::from_str(&t).ok())?;
+            Some((d.file_name()?.to_str()?.to_string(), v))
+        })
+        .collect()
+}
+
 /// The studies run into `out/studies/` (`sphx study`), one row each from its summary.
 fn study_table(out: &Path) -> String {
-    let Ok(entries) = std::fs::read_dir(out.join("studies")) else {
-        return String::new();
-    };
-    let mut dirs: Vec<PathBuf> = entries.filter_map(|e| e.ok()).map(|e| e.path()).collect();
-    dirs.sort();
     let mut rows = String::new();
-    for d in dirs {
-        let Ok(text) = std::fs::read_to_string(d.join("summary.json")) else {
-            continue;
-        };
-        let Ok(v) = serde_json::from_str::<serde_json::Value>(&text) else {
-            continue;
-        };
-        let name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
+    for (name, v) in study_summaries(out) {
         rows += &format!(
             "<tr><td style=\"text-align:left\"><a href=\"studies/{0}/index.html\">{0}</a></td><td>{1} / {2}</td><td>{3}</td><td>{4}</td><td>{5:.0} s</td><td>{6:.0}</td><td>{7:.0} %</td></tr>\n",
-            esc(name),
+            esc(&name),
             v["recorded"].as_u64().unwrap_or(0),
             v["members"].as_u64().unwrap_or(0),
             v["cells"].as_array().map_or(0, |c| c.len()),
