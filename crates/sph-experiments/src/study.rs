@@ -853,6 +853,9 @@ pub struct RunOpts {
 #[derive(Serialize)]
 struct MemberRecord<'a> {
     schema_version: u32,
+    /// The build that ran the member (its report carries the same).
+    #[serde(flatten)]
+    provenance: Provenance,
     study: &'a str,
     definition_hash: &'a str,
     member: &'a Member,
@@ -982,6 +985,7 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
                 };
                 let rec = MemberRecord {
                     schema_version: MEMBER_SCHEMA,
+                    provenance: Provenance::current(),
                     study: &study.name,
                     definition_hash: &study.definition_hash,
                     member: m,
@@ -1013,6 +1017,7 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
     });
     overall.finish();
     let session = Session {
+        git_commit: Provenance::current().git_commit.to_string(),
         shard: opts.shard.map(|(k, n)| format!("{k}/{n}")),
         jobs: opts.jobs.max(1),
         members_run: pending.len(),
@@ -1037,6 +1042,9 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
 /// how much of that its members spent in the solver (their runs' own wall time).
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Session {
+    /// The build that ran the session (empty in directories written before it was recorded).
+    #[serde(default)]
+    pub git_commit: String,
     /// `K/N` for a shard.
     pub shard: Option<String>,
     pub jobs: usize,
@@ -1048,21 +1056,48 @@ pub struct Session {
 }
 
 /// The sessions recorded in `dir` (none if there is no readable `sessions.json`).
+/// Reads both forms: `{..., "sessions": [...]}` and an older bare list.
 pub fn sessions(dir: &Path) -> Vec<Session> {
-    std::fs::read_to_string(dir.join("sessions.json"))
+    let Some(v) = std::fs::read_to_string(dir.join("sessions.json"))
         .ok()
-        .and_then(|t| serde_json::from_str(&t).ok())
-        .unwrap_or_default()
+        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
+    else {
+        return Vec::new();
+    };
+    let list = if v.is_array() {
+        v
+    } else {
+        v["sessions"].clone()
+    };
+    serde_json::from_value(list).unwrap_or_default()
+}
+
+/// `DIR/sessions.json`: the sessions, under the provenance of the build writing the file.
+#[derive(Serialize)]
+struct SessionsFile<'a> {
+    schema_version: u32,
+    #[serde(flatten)]
+    provenance: Provenance,
+    sessions: &'a [Session],
+}
+
+fn write_sessions(dir: &Path, sessions: &[Session]) -> anyhow::Result<()> {
+    let file = SessionsFile {
+        schema_version: MEMBER_SCHEMA,
+        provenance: Provenance::current(),
+        sessions,
+    };
+    write_atomic(
+        &dir.join("sessions.json"),
+        serde_json::to_string_pretty(&file)?.as_bytes(),
+    )?;
+    Ok(())
 }
 
 fn record_session(dir: &Path, s: &Session) -> anyhow::Result<()> {
     let mut all = sessions(dir);
     all.push(s.clone());
-    write_atomic(
-        &dir.join("sessions.json"),
-        serde_json::to_string_pretty(&all)?.as_bytes(),
-    )?;
-    Ok(())
+    write_sessions(dir, &all)
 }
 
 /// A member's report as its record keeps it: every `every`-th sample of the sampling grid (the
@@ -1149,10 +1184,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
     std::fs::create_dir_all(&members).with_context(|| format!("creating {}", members.display()))?;
     write_atomic(&out.join("study.json"), text.as_bytes())?;
     let runs: Vec<Session> = dirs.iter().flat_map(|d| sessions(d)).collect();
-    write_atomic(
-        &out.join("sessions.json"),
-        serde_json::to_string_pretty(&runs)?.as_bytes(),
-    )?;
+    write_sessions(out, &runs)?;
     let mut n = 0;
     for d in dirs {
         for p in member_files(d) {

@@ -72,8 +72,14 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         assert!((t - k as f64).abs() < 0.01, "{ts:?}");
     }
     // Each session is recorded with its wall time and the members' own run time.
+    // Both name the build that wrote them at the top, as every report does.
     let sessions = read_json(&one.join("sessions.json"));
-    let s0 = &sessions[0];
+    let commit = &a[0].1["report"]["git_commit"];
+    assert!(commit.is_string());
+    assert_eq!(&sessions["git_commit"], commit);
+    assert!(a.iter().all(|(_, r)| &r["git_commit"] == commit));
+    let s0 = &sessions["sessions"][0];
+    assert_eq!(&s0["git_commit"], commit);
     assert_eq!(s0["jobs"], 1);
     assert_eq!(s0["members_run"].as_u64().unwrap() as usize, a.len());
     assert!(s0["solver_s"].as_f64().unwrap() <= s0["wall_s"].as_f64().unwrap() * 1.0001);
