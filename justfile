@@ -69,9 +69,10 @@ check:
     cargo clippy --release --workspace --all-targets -- -D warnings
     cargo test --release --workspace
 
-# Every committed reference result in reports/, from one build (about 2.5 hours on 2 cores):
-# the study files, the choices, the search and the variants first, so that reproduce all's
-# index links them; one shard of 120 of the overnight study measures its throughput (not kept)
+# Every committed reference result in reports/, from one build (about 2 hours on 2 cores):
+# the study files, the choices, the search, the variants and the Pareto study first, so that
+# reproduce all's index links them; one shard of 120 of the overnight study measures its
+# throughput (not kept); then every page is loaded in headless Chromium
 regenerate:
     cargo build --release -p sph-experiments
     rm -rf reports/studies
@@ -89,8 +90,23 @@ regenerate:
     cargo run --release -p sph-experiments -- reproduce fig5 --variant morris-offset-summation --slim --quiet
     cargo run --release -p sph-experiments -- reproduce fig7 --density-diffusion 0.1 --out reports/fig7-density-diffusion --slim --quiet
     cargo run --release -p sph-experiments -- reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --slim --quiet
+    cargo run --release -p sph-experiments -- pareto --quiet
     cargo run --release -p sph-experiments -- reproduce all --quiet
+    just check-pages
     just bench
+
+# Speed against error: every scheme at three resolutions from three layouts to 1 s, the
+# convergence with dx (short runs, with 80 x 160) and FPM's error budget, into reports/pareto/
+# (about 15 minutes on 2 cores; `--t-end 30` is the long version)
+pareto *ARGS:
+    cargo run --release -p sph-experiments -- pareto {{ARGS}}
+
+# Load every report page under DIR in headless Chromium (Debian package `chromium`, or
+# SPHX_BROWSER): relative links and images resolve, no external request, images render, no
+# script errors
+check-pages DIR="reports":
+    cargo build --release -p sph-experiments
+    target/release/sphx check-pages {{DIR}}
 
 # A study file from experiments/ (e.g. `just study quick`) into reports/studies/<name>/
 study NAME *ARGS:

@@ -66,6 +66,8 @@ struct KernelFns {
     kind: KernelKind,
     pair_pass: fn(&mut Pairs, &NeighbourList, &Particles, &Domain, bool),
     w: fn(f64, f64) -> f64,
+    /// W and (1/r) dW/dr at (r, h), for diagnostics that need grad W afresh.
+    pair: fn(f64, f64) -> (f64, f64),
 }
 
 struct MakeKernel(KernelKind);
@@ -77,6 +79,7 @@ impl KernelVisitor for MakeKernel {
             kind: self.0,
             pair_pass: |pairs, nl, p, d, par| pairs.update::<K>(nl, p, d, par),
             w: |r, h| K::default().w(r, h),
+            pair: |r, h| K::default().w_and_grad_factor(r, h),
         }
     }
 }
@@ -284,6 +287,12 @@ impl System {
     /// W(r, h) of the run's kernel (for diagnostics off the hot path).
     pub fn kernel_w(&self, r: f64, h: f64) -> f64 {
         (self.kernel.w)(r, h)
+    }
+
+    /// W(r, h) and (1/r) dW/dr of the run's kernel, so that grad_i W_ij = (x_i - x_j) times
+    /// the second (for diagnostics off the hot path; finite at r = 0).
+    pub fn kernel_pair(&self, r: f64, h: f64) -> (f64, f64) {
+        (self.kernel.pair)(r, h)
     }
 
     /// The repulsive wall's cut-off r0 in force (m), for repulsive walls.

@@ -40,6 +40,10 @@ pub enum Command {
         /// End time (s) [default: 30].
         #[arg(long)]
         t_end: Option<f64>,
+        /// Write ParaView particle snapshots (.vtp, with a .pvd time index) every EVERY steps,
+        /// and of the first and last state, into OUT/vtk/<run>/; the results are unchanged.
+        #[arg(long, value_name = "EVERY", value_parser = parse_vtk_every)]
+        vtk: Option<u64>,
         #[command(flatten)]
         opts: CaseOpts,
     },
@@ -110,6 +114,31 @@ pub enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// Speed against error: every scheme at 10 x 20, 20 x 40 and 40 x 80 from the lattice, a
+    /// jittered lattice and the mesh, timed alone; the convergence with dx on the lattice (with
+    /// 80 x 160, short runs); FPM's error budget. Writes pareto.json, pareto.svg,
+    /// convergence.svg and index.html.
+    Pareto {
+        /// Output directory.
+        #[arg(long, default_value = "reports/pareto")]
+        out: PathBuf,
+        /// Horizon of the frontier and budget runs (s).
+        #[arg(long, default_value_t = 1.0)]
+        t_end: f64,
+        /// Horizon of the convergence runs (s).
+        #[arg(long, default_value_t = 0.1)]
+        fine_t_end: f64,
+        /// Leave out FPM's error budget.
+        #[arg(long)]
+        no_budget: bool,
+        /// Runs at once, one thread each (1: every run timed alone) [default: the machine's
+        /// cores].
+        #[arg(long)]
+        jobs: Option<usize>,
+        /// Hide the progress bars.
+        #[arg(long)]
+        quiet: bool,
+    },
     /// Measure solver speed on the fig3 case, one thread, every scheme; with --scale, steps of
     /// the same scene refined up to 819 200 fluid particles.
     Bench {
@@ -139,6 +168,10 @@ pub enum Command {
         #[arg(long, default_value_t = 819_200)]
         scale_max: usize,
     },
+    /// Check the report pages under DIR: every relative link and image resolves, no external
+    /// request, and each page loads in headless Chromium with every image rendered and no
+    /// script error. Exit 1 if a page fails, 3 if no browser is found.
+    CheckPages(crate::pages::CheckPagesArgs),
 }
 
 /// Named setups (`--variant`); the other options apply on top.
@@ -419,11 +452,23 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
             } else if let Some(se) = e.downcast_ref::<crate::study::StudyError>() {
                 eprintln!("sphx: error: {se}");
                 ExitCode::from(2)
+            } else if let Some(f) = e.downcast_ref::<crate::pages::CheckFailed>() {
+                eprintln!("sphx: {f}");
+                ExitCode::from(f.code)
             } else {
                 eprintln!("sphx: error: {e:#}");
                 ExitCode::from(1)
             }
         }
+    }
+}
+
+/// `--vtk EVERY`: a positive whole number of steps (clap names the option in its error, and
+/// exits with code 2 as for any invalid argument).
+fn parse_vtk_every(s: &str) -> Result<u64, String> {
+    match s.parse::<u64>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => Err("allowed: a whole number of steps, 1 or more".to_string()),
     }
 }
 
@@ -516,6 +561,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             );
             Ok(())
         }
+        Command::CheckPages(args) => crate::pages::command(&args),
         Command::Merge { dirs, out } => {
             let n = crate::study::merge(&dirs, &out)?;
             println!("merged {n} member records into {}", out.display());
@@ -525,9 +571,18 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
             which,
             out,
             t_end,
+            vtk,
             opts,
         } => {
             opts.check()?;
+            if let (Some(every), []) = (vtk, which.runs()) {
+                return Err(ConfigError {
+                    field: "vtk",
+                    value: every.to_string(),
+                    allowed: "only with a reproduction that runs a case (not fig2)",
+                }
+                .into());
+            }
             let t_end_given = t_end;
             let t_end = t_end.unwrap_or(which.default_t_end());
             let applied = which
@@ -566,7 +621,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 }
             }
             let start = std::time::Instant::now();
-            let reports = reproduce(which, &adjust, t_end, &out, opts.slim, &progress)?;
+            let reports = reproduce(which, &adjust, t_end, &out, opts.slim, vtk, &progress)?;
             for r in &reports {
                 println!("{}", summary(r));
             }
@@ -656,6 +711,54 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
                 }
             }
             println!("spectrum: {}; wrote {}", r.outcome, out.display());
+            Ok(())
+        }
+        Command::Pareto {
+            out,
+            t_end,
+            fine_t_end,
+            no_budget,
+            jobs,
+            quiet,
+        } => {
+            let opts = crate::pareto::ParetoOptions {
+                out,
+                t_end,
+                fine_t_end,
+                no_budget,
+                jobs: jobs
+                    .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+            };
+            opts.validate()?;
+            let progress = Progress::new(quiet);
+            let r = crate::pareto::pareto(&opts, &progress)?;
+            for x in r.rows.iter().filter(|x| x.non_dominated) {
+                println!(
+                    "front ({}): {} {} x {}: {} s per simulated s, L-inf {:.3} % at {} s",
+                    x.layout.name(),
+                    x.scheme.name(),
+                    x.nx,
+                    x.ny,
+                    crate::plot::fmt_sig(x.wall_s_per_sim_s),
+                    100.0 * x.linf_rel_end.unwrap_or(f64::NAN),
+                    r.t_end
+                );
+            }
+            for f in &r.fits {
+                println!(
+                    "order ({} {}): {:.2} (r2 {:.3})",
+                    f.scheme.name(),
+                    f.measure,
+                    f.order,
+                    f.r2
+                );
+            }
+            println!(
+                "pareto: {} runs in {:.0} s; wrote {}",
+                r.rows.len() + r.convergence.len() + r.budget.len(),
+                r.wall_s,
+                opts.out.display()
+            );
             Ok(())
         }
         Command::Bench {

@@ -6,6 +6,8 @@
 
 pub mod bench;
 pub mod cli;
+pub mod pages;
+pub mod pareto;
 pub mod plot;
 pub mod progress;
 pub mod report;
@@ -16,3 +18,4 @@ pub mod spectrum;
 pub mod stats;
 pub mod study;
 pub mod summary;
+pub mod vtk;

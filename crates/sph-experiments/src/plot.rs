@@ -173,56 +173,155 @@ fn finish(root: Svg<'_>, path: &Path) -> Result<()> {
     drop(root);
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    crate::report::write_atomic(path, group_circles(&text).as_bytes())
+    crate::report::write_atomic(path, group_shapes(&text).as_bytes())
         .with_context(|| format!("writing {}", path.display()))
 }
 
-/// The SVG text with each run of consecutive `<circle>` lines that share their style
-/// (everything but cx, cy and r) written as one `<g>` carrying that style, the circles keeping
-/// only their geometry: a third of the bytes for the particle plots, the same picture.
-pub fn group_circles(svg: &str) -> String {
-    // (cx, cy, r, the other attributes) of a one-line circle element.
-    fn split(line: &str) -> Option<(String, String)> {
-        let body = line.trim().strip_prefix("<circle ")?.strip_suffix("/>")?;
+/// The SVG text with each run of two or more consecutive shape lines (`<circle>`, `<rect>`,
+/// `<polyline>`) of one tag and one style (every attribute but the geometry) written more
+/// briefly, the same picture: filled dots of one radius and unfilled polylines as one `<path>`,
+/// other runs as one `<g>` carrying the style, the shapes keeping only their geometry. A
+/// particle costs about 11 bytes instead of 85.
+pub fn group_shapes(svg: &str) -> String {
+    // The geometry attributes of each tag grouped.
+    fn geometry(tag: &str) -> Option<&'static [&'static str]> {
+        match tag {
+            "circle" => Some(&["cx", "cy", "r"]),
+            "rect" => Some(&["x", "y", "width", "height"]),
+            "polyline" => Some(&["points"]),
+            _ => None,
+        }
+    }
+    // (tag, geometry attributes, style attributes) of a one-line shape element, if every
+    // attribute is a plain name="value" and all of the tag's geometry is there.
+    fn split(line: &str) -> Option<(&str, String, String)> {
+        let body = line.trim().strip_prefix('<')?.strip_suffix("/>")?;
+        let (tag, mut rest) = body.split_once(' ')?;
+        let names = geometry(tag)?;
         let (mut geo, mut style) = (Vec::new(), Vec::new());
-        for attr in body.split_whitespace() {
-            let (name, value) = attr.split_once('=')?;
-            if !(value.starts_with('"') && value.ends_with('"') && value.len() >= 2) {
+        loop {
+            rest = rest.trim_start();
+            if rest.is_empty() {
+                break;
+            }
+            let (name, after) = rest.split_once("=\"")?;
+            if name.contains(|c: char| c.is_whitespace() || c == '"') {
                 return None;
             }
-            match name {
-                "cx" | "cy" | "r" => geo.push(attr),
-                _ => style.push(attr),
+            let (value, tail) = after.split_once('"')?;
+            let attr = &rest[..name.len() + 2 + value.len() + 1];
+            if names.contains(&name) {
+                geo.push(attr);
+            } else {
+                style.push(attr);
             }
+            rest = tail;
         }
-        (geo.len() == 3).then(|| (geo.join(" "), style.join(" ")))
+        (geo.len() == names.len()).then(|| (tag, geo.join(" "), style.join(" ")))
+    }
+    // The value of attribute `name` in `attrs` (name="value" pairs separated by spaces).
+    fn attr<'a>(attrs: &'a str, name: &str) -> Option<&'a str> {
+        let k = attrs
+            .match_indices(&format!("{name}=\""))
+            .find(|(k, _)| *k == 0 || attrs.as_bytes()[k - 1] == b' ')?
+            .0;
+        let v = &attrs[k + name.len() + 2..];
+        v.split_once('"').map(|(v, _)| v)
+    }
+    // A run as one <path>, where it draws the same: filled dots of one radius as zero-length
+    // round-capped strokes of width 2r (SVG 1.1, 11.4: a zero-length subpath with round caps is
+    // a disc); unfilled polylines as the subpaths of one path.
+    fn as_path(tag: &str, style: &str, run: &[(&str, String)]) -> Option<String> {
+        let other = |skip: &[&str]| -> String {
+            style
+                .split(" ")
+                .filter(|a| !skip.iter().any(|k| a.starts_with(&format!("{k}=\""))))
+                .collect::<Vec<_>>()
+                .join(" ")
+        };
+        let mut d = String::new();
+        match tag {
+            "circle" => {
+                let fill = attr(style, "fill")?;
+                if fill == "none" || attr(style, "stroke").is_some_and(|s| s != "none") {
+                    return None;
+                }
+                let r = attr(&run[0].1, "r")?;
+                for (_, geo) in run {
+                    if attr(geo, "r")? != r {
+                        return None;
+                    }
+                    d += &format!("M{} {}h0", attr(geo, "cx")?, attr(geo, "cy")?);
+                }
+                let width = 2.0 * r.parse::<f64>().ok()?;
+                Some(format!(
+                    "<path {} fill=\"none\" stroke=\"{fill}\" stroke-width=\"{width}\" stroke-linecap=\"round\" d=\"{d}\"/>\n",
+                    other(&["fill", "stroke", "stroke-width"])
+                ))
+            }
+            "polyline" => {
+                if attr(style, "fill") != Some("none") {
+                    return None;
+                }
+                for (_, geo) in run {
+                    let pts: Vec<&str> = attr(geo, "points")?.split_whitespace().collect();
+                    for (k, p) in pts.iter().enumerate() {
+                        let (x, y) = p.split_once(',')?;
+                        d += &format!("{}{x} {y}", if k == 0 { 'M' } else { 'L' });
+                    }
+                }
+                Some(format!("<path {style} d=\"{d}\"/>\n"))
+            }
+            _ => None,
+        }
     }
     let mut out = String::with_capacity(svg.len());
-    let mut open: Option<String> = None;
-    for line in svg.lines() {
-        match split(line) {
-            Some((geo, style)) => {
-                if open.as_deref() != Some(style.as_str()) {
-                    if open.is_some() {
+    // The current run: its (tag, style), its original lines and their geometry-only forms.
+    let mut key: Option<(String, String)> = None;
+    let mut run: Vec<(&str, String)> = Vec::new();
+    let flush =
+        |out: &mut String, key: &Option<(String, String)>, run: &mut Vec<(&str, String)>| {
+            match (run.len(), key) {
+                (0, _) => {}
+                (1, _) | (_, None) => {
+                    for (line, _) in run.iter() {
+                        out.push_str(line);
+                        out.push('\n');
+                    }
+                }
+                (_, Some((tag, style))) => {
+                    if let Some(path) = as_path(tag, style, run) {
+                        out.push_str(&path);
+                    } else {
+                        out.push_str(&format!("<g {style}>\n"));
+                        for (_, geo) in run.iter() {
+                            out.push_str(&format!("<{tag} {geo}/>\n"));
+                        }
                         out.push_str("</g>\n");
                     }
-                    out.push_str(&format!("<g {style}>\n"));
-                    open = Some(style);
                 }
-                out.push_str(&format!("<circle {geo}/>\n"));
+            }
+            run.clear();
+        };
+    for line in svg.lines() {
+        match split(line) {
+            Some((tag, geo, style)) => {
+                let k = (tag.to_string(), style);
+                if key.as_ref() != Some(&k) {
+                    flush(&mut out, &key, &mut run);
+                    key = Some(k);
+                }
+                run.push((line, geo));
             }
             None => {
-                if open.take().is_some() {
-                    out.push_str("</g>\n");
-                }
+                flush(&mut out, &key, &mut run);
+                key = None;
                 out.push_str(line);
                 out.push('\n');
             }
         }
     }
-    if open.is_some() {
-        out.push_str("</g>\n");
-    }
+    flush(&mut out, &key, &mut run);
     out
 }
 
@@ -1444,4 +1543,141 @@ mod tests {
         let f = tick_labels(0.0, 10.0);
         assert_eq!(f(&2.5), "2.5");
     }
+}
+
+/// A marker shape of a log-log plot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Marker {
+    Circle,
+    Square,
+    Triangle,
+    Cross,
+}
+
+/// One series of [`loglog_panels_svg`]: its points, a line through them (in the given order)
+/// and/or a marker at each, in the i-th categorical colour (grey for `None`), named in the
+/// legend if it has a name.
+#[derive(Clone, Debug)]
+pub struct LogLogSeries {
+    pub name: Option<String>,
+    pub points: Vec<Pt>,
+    pub colour: Option<usize>,
+    pub marker: Option<Marker>,
+    pub line: bool,
+    pub dashed: bool,
+}
+
+/// One panel of [`loglog_panels_svg`]: a caption, its series, and the points to ring (the
+/// non-dominated ones of a Pareto plot).
+#[derive(Clone, Debug)]
+pub struct LogLogPanel {
+    pub caption: String,
+    pub series: Vec<LogLogSeries>,
+    pub ringed: Vec<Pt>,
+}
+
+/// Panels side by side on log-log axes shared by all of them (a Pareto plot of cost against
+/// error, or a convergence plot of error against dx). Points that are not positive and finite
+/// are left out; a series left without points is named in its panel's caption.
+pub fn loglog_panels_svg(
+    path: &Path,
+    title: &str,
+    (x_desc, y_desc): (&str, &str),
+    panels: &[LogLogPanel],
+) -> Result<()> {
+    let ok = |&(x, y): &Pt| x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0;
+    let (mut xs, mut ys) = (Extent::EMPTY, Extent::EMPTY);
+    for p in panels {
+        for &(x, y) in p.series.iter().flat_map(|s| &s.points).filter(|p| ok(p)) {
+            xs.add(x);
+            ys.add(y);
+        }
+    }
+    let (x0, x1) = log_range(&xs);
+    let (y0, y1) = log_range(&ys);
+    let n = panels.len().max(1) as u32;
+    let root = canvas(path, (n * 560, 600))?;
+    let body = root.titled(title, (FONT, TITLE_SIZE))?;
+    for (panel, area) in panels.iter().zip(body.split_evenly((1, n as usize))) {
+        let missing: Vec<String> = panel
+            .series
+            .iter()
+            .filter(|s| !s.points.is_empty() && !s.points.iter().any(ok))
+            .filter_map(|s| s.name.clone())
+            .collect();
+        let mut chart = ChartBuilder::on(&area)
+            .margin(15)
+            .caption(caption(&panel.caption, &missing), (FONT, CAPTION_SIZE))
+            .x_label_area_size(45)
+            .y_label_area_size(70)
+            .build_cartesian_2d((x0..x1).log_scale(), (y0..y1).log_scale())?;
+        let f = |v: &f64| fmt_sig(*v);
+        chart
+            .configure_mesh()
+            .x_desc(x_desc)
+            .y_desc(y_desc)
+            .x_label_formatter(&f)
+            .y_label_formatter(&f)
+            .label_style((FONT, LABEL_SIZE))
+            .light_line_style(BLACK.mix(0.04))
+            .draw()?;
+        for s in &panel.series {
+            let c = s.colour.map_or(colour(7), colour);
+            let pts: Vec<Pt> = s.points.iter().copied().filter(ok).collect();
+            let style = c.stroke_width(2);
+            let mut named = s.name.is_none();
+            if s.line && pts.len() > 1 {
+                let anno = if s.dashed {
+                    chart.draw_series(std::iter::once(DashedPathElement::new(
+                        pts.clone(),
+                        6,
+                        4,
+                        style,
+                    )))?
+                } else {
+                    chart.draw_series(std::iter::once(PathElement::new(pts.clone(), style)))?
+                };
+                if let (Some(name), None) = (&s.name, s.marker) {
+                    anno.label(name.as_str())
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+                    named = true;
+                }
+            }
+            // One draw per marker shape (each is its own element type), named in the legend
+            // unless the line was.
+            macro_rules! markers {
+                ($make:expr) => {{
+                    let anno = chart.draw_series(pts.iter().map(|&p| $make(p)))?;
+                    if !named {
+                        anno.label(s.name.clone().unwrap_or_default())
+                            .legend(move |(x, y)| $make((x + 10, y)));
+                    }
+                }};
+            }
+            match s.marker {
+                None => {}
+                Some(Marker::Circle) => markers!(|p| Circle::new(p, 4, c.filled())),
+                Some(Marker::Square) => markers!(
+                    |p| EmptyElement::at(p) + Rectangle::new([(-4, -4), (4, 4)], c.filled())
+                ),
+                Some(Marker::Triangle) => markers!(|p| TriangleMarker::new(p, 6, c.filled())),
+                Some(Marker::Cross) => markers!(|p| Cross::new(p, 5, c.stroke_width(2))),
+            }
+        }
+        chart.draw_series(
+            panel
+                .ringed
+                .iter()
+                .filter(|p| ok(p))
+                .map(|&p| Circle::new(p, 9, BLACK.stroke_width(1))),
+        )?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.3))
+            .label_font((FONT, LABEL_SIZE))
+            .draw()?;
+    }
+    finish(root, path)
 }

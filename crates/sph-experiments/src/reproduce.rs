@@ -37,6 +37,8 @@ pub const FIG4_TIMES: [f64; 3] = [1.0, 10.0, 11.5];
 pub const FIG6_TIMES: [f64; 3] = [0.01, 0.1, 1.0];
 /// Fig. 8 snapshot time (s).
 pub const FIG8_TIME: f64 = 15.0;
+/// The interval of the samples a `--slim` report keeps (its figures use them all).
+pub const SLIM_RECORD_INTERVAL_S: f64 = 1.0;
 
 /// The paper's Table 1, regular rows: (t, vmax in m/s, error %).
 pub const TABLE1_REGULAR: [(f64, f64, f64); 3] = [
@@ -182,19 +184,22 @@ impl Which {
 
 /// Run reproduction `which` to `t_end`, each run's configuration passed through `adjust` (the
 /// command line's options), and write its files into `out` (`slim`: the runs' JSON without
-/// per-particle profiles and snapshots). Returns the runs' reports.
+/// per-particle profiles and snapshots; `vtk`: ParaView snapshots every that many steps into
+/// `out/vtk/<run>/`, see [`crate::vtk`]). Returns the runs' reports.
 pub fn reproduce(
     which: Which,
     adjust: &dyn Fn(RunConfig) -> RunConfig,
     t_end: f64,
     out: &Path,
     slim: bool,
+    vtk: Option<u64>,
     progress: &Progress,
 ) -> anyhow::Result<Vec<RunReport>> {
     let runs = which.runs();
     let specs: Vec<CaseSpec> = runs
         .iter()
         .map(|r| r.spec(adjust(r.config()), t_end))
+        .map(|s| crate::vtk::attach(s, out, vtk))
         .collect();
     for s in &specs {
         s.validate()?;
@@ -267,12 +272,24 @@ pub fn reproduce(
         let t = table1(&files);
         write_json(&d.join("table1.json"), &t)?;
         write_atomic(&d.join("table1.md"), table1_markdown(&t).as_bytes())?;
+        write_atomic(
+            &d.join("index.html"),
+            basic_page(
+                "table1",
+                paper_says(Which::Table1),
+                &table1_html(&t),
+                &[],
+                "table1.json",
+            )
+            .as_bytes(),
+        )?;
         table = Some(t);
     }
     if which == Which::All {
         let html = index_html(&reports, fig2.as_ref(), table.as_ref(), out);
         write_atomic(&out.join("index.html"), html.as_bytes())?;
     }
+    crate::vtk::check(&specs)?;
     Ok(reports)
 }
 
@@ -320,22 +337,27 @@ fn setup(c: &RunConfig) -> String {
     s
 }
 
-/// Write one run's JSON and figures as Fig. 3, 5, 6 or 7; `slim` leaves the per-particle
-/// profiles and snapshots out of the JSON.
+/// Write one run's JSON and figures as Fig. 3, 5, 6 or 7. The JSON leaves the particle
+/// snapshots out (the positions figure draws them; `--vtk` writes them for ParaView); `slim`
+/// also leaves out the per-particle profiles, keeps a sample a second and draws only the
+/// profile and error figures: for variants kept beside the literal results.
 pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyhow::Result<()> {
     let scene = r.case.config.scene;
     let exact = move |y: f64, t: f64| scene.vx(y, t);
     let title = label(r);
     let stem = which.name();
     let json = out.join(format!("{stem}.json"));
-    if slim {
-        let mut thin = r.clone();
+    let mut kept = if slim {
+        let interval = r.case.sample_interval;
+        let every = (SLIM_RECORD_INTERVAL_S / interval).round().max(1.0) as u64;
+        let mut thin = crate::study::thin(r, interval, every);
         thin.profiles.clear();
-        thin.snapshots.clear();
-        write_json(&json, &thin)?;
+        thin
     } else {
-        write_json(&json, r)?;
-    }
+        r.clone()
+    };
+    kept.snapshots.clear();
+    write_json(&json, &kept)?;
     plot::profiles_svg(
         &out.join(format!("{stem}.svg")),
         &format!("{title}: v_x across the channel"),
@@ -344,13 +366,35 @@ pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyh
         scene.gap,
         &exact,
     )?;
+    plot::errors_svg(
+        &out.join("error.svg"),
+        &format!("{title}: error against time"),
+        &r.samples,
+        r.drift.onset_s,
+        Some(r.drift.criterion.departure_tol),
+    )?;
     let pos = if which == Which::Fig3 {
         "fig4.svg".to_string()
     } else {
         format!("{stem}-positions.svg")
     };
+    let mut figures: Vec<(String, String)> = vec![
+        (format!("{stem}.svg"), profile_caption(which, r)),
+        ("error.svg".into(), ERROR_CAPTION.into()),
+    ];
+    if !slim {
+        figures.push((pos.clone(), positions_caption(which, r)));
+        figures.push(("consistency.svg".into(), CONSISTENCY_CAPTION.into()));
+    }
+    write_atomic(
+        &out.join("index.html"),
+        run_page(which, r, &figures, &format!("{stem}.json")).as_bytes(),
+    )?;
+    if slim {
+        return Ok(());
+    }
     plot::positions_svg(
-        &out.join(pos),
+        &out.join(&pos),
         // Short: one panel (a short run) is narrow.
         &format!(
             "{} {}: positions",
@@ -368,14 +412,251 @@ pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyh
         &r.samples,
         r.drift.onset_s,
     )?;
-    plot::errors_svg(
-        &out.join("error.svg"),
-        &format!("{title}: error against time"),
-        &r.samples,
-        r.drift.onset_s,
-        Some(r.drift.criterion.departure_tol),
-    )?;
     Ok(())
+}
+
+/// What the paper's figure for `which` shows (Liu & Chang 2010, Sec. 4).
+pub fn paper_says(which: Which) -> &'static str {
+    match which {
+        Which::Fig2 => "Fig. 2: (a) the regular 20 x 40 lattice; (b) 1040 particles at the centroids of a triangle mesh of the channel, the irregular distribution.",
+        Which::Fig3 => "Fig. 3: conventional SPH from the regular lattice follows the analytic profile at 0.01, 0.1 and 1 s, and has clearly left it at 10, 10.5, 11 and 11.5 s.",
+        Which::Fig5 => "Fig. 5: conventional SPH from the irregular distribution is wrong from the start (0.01, 0.1 and 1 s).",
+        Which::Fig6 => "Fig. 6: FPM from the regular lattice agrees with the analytic profile at 0.01, 0.1 and 1 s; Table 1 has its v_max within 0.06 % of v0 to 30 s.",
+        Which::Fig7 => "Fig. 7: FPM from the irregular distribution agrees with the analytic profile at 0.01, 0.1 and 1 s; Table 1 has its v_max within 1 % of v0 to 30 s.",
+        Which::Fig8 => "Fig. 8: FPM from the irregular distribution at 15 s: orderly velocity vectors parallel to the walls.",
+        Which::Table1 => "Table 1: FPM's maximum velocity at 10, 20 and 30 s on both distributions, within 0.06 % (regular) and 1 % (irregular) of v0.",
+        Which::All => "",
+    }
+}
+
+fn profile_caption(which: Which, r: &RunReport) -> String {
+    let times: Vec<String> = r.profiles.iter().map(|p| plot::fmt_sig(p.t)).collect();
+    format!(
+        "v_x of every fluid particle against its height (dots) and the analytic series (open circles) at t = {} s. The paper's {}",
+        times.join(", "),
+        paper_says(which)
+    )
+}
+
+fn positions_caption(which: Which, r: &RunReport) -> String {
+    let times: Vec<String> = r.snapshots.iter().map(|p| plot::fmt_sig(p.t)).collect();
+    let paper = match which {
+        Which::Fig3 => "The paper's Fig. 4: the lattice at 1 s, disordered at 10 and 11.5 s, when the profile leaves the analytic one.",
+        _ => "The paper shows no positions for this run (compare its Fig. 4 for SPH on the lattice).",
+    };
+    format!(
+        "Fluid (dots) and wall (squares) particles at t = {} s. {paper}",
+        times.join(", ")
+    )
+}
+
+const ERROR_CAPTION: &str = "The L-inf and RMS error of v_x over v0 against time, the departure from the run's own developed state (what the drift detector watches), the RMS of v_y and the spread of nearest-neighbour distances; the vertical line is the drift onset, the horizontal one the detector's tolerance. The paper has no such plot: it reads the drift off profiles at chosen times.";
+
+const CONSISTENCY_CAPTION: &str = "Mean zeroth- and first-moment residuals of the plain SPH sums, the disorder of the distribution and, for corrected schemes, the correction's condition number, beside the L-inf error: the distribution goes before the velocity. Not in the paper, whose Sec. 3 argues this link.";
+
+/// The figure page of one run: what the paper shows and what this run gives, the figures with
+/// captions, the case's parameters, the drift criterion, the run's time, the machine and the
+/// commit.
+fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &str) -> String {
+    let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
+    let title = format!("{} ({})", which.name(), r.name);
+    let mut h = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}img{{max-width:100%;border:1px solid #ddd}}figcaption{{color:#333;margin:.3em 0 1.2em}}pre{{background:#f6f6f6;padding:.5em;overflow:auto}}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}: {1}</h1>\n",
+        esc(&title),
+        esc(&setup(&r.case.config))
+    );
+    h += "<h2>The paper and this run</h2>\n<table><tr><th></th><th style=\"text-align:left\">what it shows</th></tr>\n";
+    h += &format!(
+        "<tr><td>Liu &amp; Chang (2010)</td><td style=\"text-align:left\">{}</td></tr>\n",
+        esc(paper_says(which))
+    );
+    let at: Vec<String> = [0.01, 0.1, 1.0, 10.0, 30.0]
+        .iter()
+        .filter(|&&t| t <= r.case.t_end + 1e-9)
+        .map(|&t| format!("{} at {} s", pct(error_at(r, t)), plot::fmt_sig(t)))
+        .collect();
+    h += &format!(
+        "<tr><td>this run</td><td style=\"text-align:left\">L-inf error of v<sub>x</sub> over v0: {}. Drift: {}. Outcome: {}.</td></tr>\n</table>\n",
+        at.join(", "),
+        esc(&r.drift.summary),
+        esc(&r.outcome)
+    );
+    for (f, caption) in figures {
+        h += &format!(
+            "<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{0}\"></a><figcaption>{1}</figcaption></figure>\n",
+            esc(f),
+            esc(caption)
+        );
+    }
+    let c = &r.case;
+    h += &format!(
+        "<h2>The case</h2>\n<p>{} fluid and {} wall particles, dx = {:.4e} m, h = {:.4e} m, c = {:.4e} m/s, dt = {:e} s (limits: acoustic {:.3e}, viscous {:.3e}, body force {:.3e} s{}), Re = {:.3}, v0 = {:.4e} m/s, to t = {} s, sampled every {} s. Rate terms: {}.</p>\n<pre>{}</pre>\n",
+        c.n_fluid,
+        c.n_wall,
+        c.dx,
+        c.h,
+        c.sound_speed,
+        c.config.dt,
+        c.dt_limits.acoustic,
+        c.dt_limits.viscous,
+        c.dt_limits.force,
+        if c.dt_exceeds.is_empty() {
+            String::new()
+        } else {
+            format!("; dt exceeds the {} limit", c.dt_exceeds.join(" and "))
+        },
+        c.reynolds,
+        c.v0,
+        plot::fmt_sig(c.t_end),
+        plot::fmt_sig(c.sample_interval),
+        if c.terms.is_empty() {
+            "none".to_string()
+        } else {
+            c.terms.join(", ")
+        },
+        esc(&serde_json::to_string_pretty(&c.config).unwrap_or_default())
+    );
+    let d = &r.drift.criterion;
+    h += &format!(
+        "<h2>The drift criterion</h2>\n<p>The flow counts as developed from {} s; its reference state is the median profile over {}-{} s, accurate if the median L-inf error there is at most {} % of v0. A drift is a departure from that state above {} % of v0 that holds for {} s and never falls back below {} of it.</p>\n",
+        plot::fmt_sig(d.developed_s),
+        plot::fmt_sig(d.reference_from_s),
+        plot::fmt_sig(d.reference_to_s),
+        plot::fmt_sig(100.0 * d.accuracy_tol),
+        plot::fmt_sig(100.0 * d.departure_tol),
+        plot::fmt_sig(d.persist_s),
+        plot::fmt_sig(d.return_fraction)
+    );
+    let m = crate::bench::Machine::current();
+    h += &format!(
+        "<h2>The run</h2>\n<p>{} steps in {:.1} s of wall time ({:.3e} particle-steps/s, {:.3e} pair evaluations/s, {} thread(s), {} neighbour-list builds) on {} ({} logical CPUs, {}); sphx {} at commit <code>{}</code>. Every number: <a href=\"{}\">{}</a>.</p>\n</body></html>\n",
+        r.perf.steps,
+        r.perf.wall_s,
+        r.perf.particle_steps_per_s,
+        r.perf.pair_evals_per_s,
+        r.perf.threads,
+        r.perf.neighbour_builds,
+        esc(&m.cpu_model),
+        m.cores,
+        m.simd,
+        esc(r.provenance.crate_version),
+        esc(r.provenance.git_commit),
+        esc(json),
+        esc(json)
+    );
+    h
+}
+
+/// A reproduction's page without a run of its own (Fig. 2, Fig. 8, Table 1): what the paper
+/// shows, the body, the figures with captions, the commit and the machine.
+fn basic_page(
+    name: &str,
+    paper: &str,
+    body: &str,
+    figures: &[(String, String)],
+    json: &str,
+) -> String {
+    let p = Provenance::current();
+    let m = crate::bench::Machine::current();
+    let mut h = format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}img{{max-width:100%;border:1px solid #ddd}}figcaption{{color:#333;margin:.3em 0 1.2em}}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}</h1>\n<p>Liu &amp; Chang (2010), {1}</p>\n{2}",
+        esc(name),
+        esc(paper),
+        body
+    );
+    for (f, caption) in figures {
+        h += &format!(
+            "<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{0}\"></a><figcaption>{1}</figcaption></figure>\n",
+            esc(f),
+            esc(caption)
+        );
+    }
+    h += &format!(
+        "<p>sphx {} at commit <code>{}</code>, on {} ({} logical CPUs). Every number: <a href=\"{}\">{}</a>.</p>\n</body></html>\n",
+        esc(p.crate_version),
+        esc(p.git_commit),
+        esc(&m.cpu_model),
+        m.cores,
+        esc(json),
+        esc(json)
+    );
+    h
+}
+
+/// Fig. 2's layout statistics as a table.
+fn layout_table(f: &Fig2) -> String {
+    let mut h = String::from("<table><tr><th>layout</th><th>fluid particles</th><th>min spacing (dx)</th><th>nearest wall (dx)</th><th>volumes (dx²)</th><th>h (dx)</th><th>smallest triangle angle</th></tr>\n");
+    for l in &f.layouts {
+        let s = &l.stats;
+        let dx = l.config.scene.dx();
+        h += &format!(
+            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}-{:.3}</td><td>{:.3}-{:.3}</td><td>{}</td></tr>\n",
+            esc(&l.config.layout.name()),
+            s.n_fluid,
+            s.min_spacing_rel,
+            s.min_wall_distance_rel,
+            s.volume_min / dx.powi(2),
+            s.volume_max / dx.powi(2),
+            s.h_min / dx,
+            s.h_max / dx,
+            s.mesh_min_angle_deg
+                .map_or("—".to_string(), |a| format!("{a:.1}°"))
+        );
+    }
+    h + "</table>\n"
+}
+
+/// Table 1, the paper's values beside this reproduction's.
+fn table1_html(t: &Table1) -> String {
+    let mut h = String::from("<table><tr><th>t (s)</th><th>layout</th><th>v<sub>max</sub> (1e-5 m/s)</th><th>error (%)</th><th>paper v<sub>max</sub> (1e-5 m/s)</th><th>paper error (%)</th></tr>\n");
+    for r in &t.rows {
+        h += &format!(
+            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6}</td><td>{:.4}</td></tr>\n",
+            r.t,
+            r.layout,
+            r.vmax.map_or("n/a".into(), |v| format!("{:.6}", v * 1e5)),
+            r.error_pct.map_or("n/a".into(), |v| format!("{v:.4}")),
+            r.paper_vmax * 1e5,
+            r.paper_error_pct
+        );
+    }
+    h + &format!(
+        "</table>\n<p>v0 = {:.6e} m/s; error = (v<sub>max</sub> - v0) / v0.</p>\n",
+        t.v0
+    )
+}
+
+/// The speed-against-error study (`sphx pareto` into `out/pareto/`), if run: its front rows.
+fn pareto_section(out: &Path) -> String {
+    let Some(v) = std::fs::read_to_string(out.join("pareto").join("pareto.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+    else {
+        return String::new();
+    };
+    let mut h = format!(
+        "<h2>Speed against error</h2>\n<p>Every scheme at 10 x 20, 20 x 40 and 40 x 80 from three layouts, to {} s (<code>sphx pareto</code>): the runs no other run of their layout beats in both cost and error. The <a href=\"pareto/index.html\">page</a> has every run, the convergence orders and FPM's error budget.</p>\n<a href=\"pareto/index.html\"><img src=\"pareto/pareto.svg\" alt=\"Pareto plot\"></a>\n<table><tr><th>layout</th><th>scheme</th><th>nx x ny</th><th>wall s per simulated s</th><th>L-inf at the end</th></tr>\n",
+        v["t_end"].as_f64().map_or("?".into(), plot::fmt_sig)
+    );
+    for r in v["rows"].as_array().into_iter().flatten() {
+        if r["non_dominated"] != true {
+            continue;
+        }
+        h += &format!(
+            "<tr><td>{}</td><td>{}</td><td>{} x {}</td><td>{}</td><td>{}</td></tr>\n",
+            esc(r["layout"].as_str().unwrap_or("")),
+            esc(&r["scheme"].as_str().unwrap_or("").to_uppercase()),
+            r["nx"],
+            r["ny"],
+            r["wall_s_per_sim_s"]
+                .as_f64()
+                .map_or("—".into(), plot::fmt_sig),
+            r["linf_rel_end"]
+                .as_f64()
+                .map_or("—".into(), |e| format!("{:.3} %", 100.0 * e))
+        );
+    }
+    h + "</table>\n"
 }
 
 /// Fig. 8: the snapshot nearest 15 s, with velocity vectors.
@@ -387,6 +668,10 @@ pub struct Fig8 {
     /// The run the snapshot comes from.
     pub run: String,
     pub config: RunConfig,
+    /// The time of the snapshot drawn.
+    pub snapshot_t: Option<f64>,
+    /// Drawn in `fig8.svg`, not written (particle data goes to `--vtk`).
+    #[serde(skip_serializing)]
     pub snapshot: Option<Snapshot>,
 }
 
@@ -405,6 +690,25 @@ fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
         scene.gap,
         true,
     )?;
+    write_atomic(
+        &out.join("index.html"),
+        basic_page(
+            "fig8",
+            paper_says(Which::Fig8),
+            &format!(
+                "<p>{}: {}; the snapshot at t = {} s.</p>\n",
+                esc(&r.name),
+                esc(&setup(&r.case.config)),
+                snap.as_ref().map_or("—".to_string(), |s| plot::fmt_sig(s.t))
+            ),
+            &[(
+                "fig8.svg".into(),
+                "Fluid particles (dots) with their velocity vectors (scaled to 1.5 wall spacings at the largest speed) and the wall particles (squares), at the snapshot nearest 15 s. The paper's Fig. 8 shows the same for its FPM run: orderly vectors parallel to the walls.".into(),
+            )],
+            "fig8.json",
+        )
+        .as_bytes(),
+    )?;
     write_json(
         &out.join("fig8.json"),
         &Fig8 {
@@ -412,6 +716,7 @@ fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
             provenance: Provenance::current(),
             run: r.name.clone(),
             config: r.case.config,
+            snapshot_t: snap.as_ref().map(|s| s.t),
             snapshot: snap,
         },
     )
@@ -431,6 +736,8 @@ pub struct Fig2 {
 pub struct Fig2Layout {
     pub config: RunConfig,
     pub stats: LayoutStats,
+    /// Drawn in `fig2.svg`, not written (particle data goes to `--vtk`).
+    #[serde(skip_serializing)]
     pub snapshot: Snapshot,
 }
 
@@ -474,6 +781,20 @@ fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
         layouts,
     };
     write_json(&out.join("fig2.json"), &fig)?;
+    write_atomic(
+        &out.join("index.html"),
+        basic_page(
+            "fig2",
+            paper_says(Which::Fig2),
+            &layout_table(&fig),
+            &[(
+                "fig2.svg".into(),
+                "The two initial distributions: (a) the lattice, (b) one particle at the centroid of each triangle of a seeded quality mesh (volume = area, h = the diameter of the circle of that area); wall particles as squares. The paper's Fig. 2 shows the same two, its mesh with 1040 triangles.".into(),
+            )],
+            "fig2.json",
+        )
+        .as_bytes(),
+    )?;
     Ok(fig)
 }
 
@@ -624,19 +945,9 @@ fn index_html(
     }
     h += "</table>\n";
     if let Some(t) = table {
-        h += "<h2>Table 1: FPM maximum velocity</h2>\n<table><tr><th>t (s)</th><th>layout</th><th>v<sub>max</sub> (1e-5 m/s)</th><th>error (%)</th><th>paper v<sub>max</sub></th><th>paper error (%)</th></tr>\n";
-        for r in &t.rows {
-            h += &format!(
-                "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6}</td><td>{:.4}</td></tr>\n",
-                r.t,
-                r.layout,
-                r.vmax.map_or("n/a".into(), |v| format!("{:.6}", v * 1e5)),
-                r.error_pct.map_or("n/a".into(), |v| format!("{v:.4}")),
-                r.paper_vmax * 1e5,
-                r.paper_error_pct
-            );
-        }
-        h += "</table>\n<p><a href=\"table1/table1.json\">table1.json</a> · <a href=\"table1/table1.md\">table1.md</a></p>\n";
+        h += "<h2>Table 1: FPM maximum velocity</h2>\n";
+        h += &table1_html(t);
+        h += "<p><a href=\"table1/index.html\">page</a> · <a href=\"table1/table1.json\">table1.json</a> · <a href=\"table1/table1.md\">table1.md</a></p>\n";
         h += &table1_stabilisers(out);
     }
     let figs: [(&str, &str, &[&str]); 7] = [
@@ -688,7 +999,7 @@ fn index_html(
             continue;
         }
         h += &format!(
-            "<h2>{}</h2>\n<p><a href=\"{dir}/{dir}.json\">{dir}.json</a></p>\n",
+            "<h2>{}</h2>\n<p><a href=\"{dir}/index.html\">page, with captions and the case</a> · <a href=\"{dir}/{dir}.json\">{dir}.json</a></p>\n",
             esc(title)
         );
         if dir == "fig2" {
@@ -742,11 +1053,12 @@ fn index_html(
         }
     }
     h += &study_table(out);
+    h += &pareto_section(out);
     h += "</body></html>\n";
     h
 }
 
-/// Table 1's irregular rows with stabilisers, from the members of the study
+/// Table 1's irregular rows with stabilisers, from the member rows of the summary of the study
 /// `out/studies/fpm-mesh-survival/`: per cell, v_max at 10, 20 and 30 s on mesh seed 0, and in
 /// how many of the cell's meshes |v_max - v0| / v0 stays within 1 % at all three times (the
 /// paper's claim for FPM on the irregular layout), with its 95 % Wilson interval.
@@ -763,28 +1075,25 @@ fn table1_stabilisers(out: &Path) -> String {
         let mut held = 0;
         let mut judged = 0;
         let mut seed0 = String::new();
-        for id in c["member_ids"].as_array().into_iter().flatten() {
-            let Some(r) = id
-                .as_str()
-                .and_then(|id| {
-                    std::fs::read_to_string(dir.join("members").join(format!("{id}.json"))).ok()
-                })
-                .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-            else {
-                continue;
-            };
-            let rep = &r["report"];
-            let v0 = rep["case"]["v0"].as_f64().unwrap_or(f64::NAN);
+        for m in c["member_rows"].as_array().into_iter().flatten() {
+            let v0 = m["v0"].as_f64().unwrap_or(f64::NAN);
             let at: Vec<Option<f64>> = [10.0, 20.0, 30.0]
                 .iter()
-                .map(|&t| sample_near(&rep["samples"], "vmax", t, 0.05))
+                .map(|&t| {
+                    m["at"]
+                        .as_array()
+                        .into_iter()
+                        .flatten()
+                        .find(|a| a["t"].as_f64().is_some_and(|u| (u - t).abs() < 1e-9))
+                        .and_then(|a| a["vmax"].as_f64())
+                })
                 .collect();
             judged += 1;
             held += usize::from(
                 at.iter()
                     .all(|v| v.is_some_and(|v| ((v - v0) / v0).abs() <= 0.01)),
             );
-            if r["member"]["seed"] == 0 {
+            if m["seed"] == 0 {
                 seed0 = at
                     .iter()
                     .map(|v| {

@@ -5,6 +5,7 @@
 
 use crate::progress::Progress;
 use crate::report::{Case, Perf, Provenance, RunReport, SCHEMA_VERSION};
+use crate::vtk::{VtkOutput, VtkWriter};
 use rayon::prelude::*;
 use sph_core::diagnostics::{
     self, assess, Divergence, DriftCriterion, DriftStatus, Profile, Sample, Snapshot, Watch,
@@ -29,6 +30,8 @@ pub struct CaseSpec {
     pub drift: DriftCriterion,
     /// End the run once the detector confirms a drift (to save the night in studies).
     pub stop_on_drift: bool,
+    /// ParaView snapshots ([`crate::vtk`]); output only, kept out of the reports.
+    pub vtk: Option<VtkOutput>,
 }
 
 impl CaseSpec {
@@ -42,6 +45,7 @@ impl CaseSpec {
             snapshot_times: Vec::new(),
             drift: DriftCriterion::default(),
             stop_on_drift: false,
+            vtk: None,
         }
     }
 
@@ -49,6 +53,9 @@ impl CaseSpec {
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.config.validate()?;
         self.drift.validate()?;
+        if let Some(v) = &self.vtk {
+            v.validate()?;
+        }
         let bad = |field, value: f64, allowed| ConfigError {
             field,
             value: value.to_string(),
@@ -140,7 +147,10 @@ fn offender(h: Health) -> Option<usize> {
 }
 
 /// Run one case to its end (or its divergence). Panics inside the solver are caught and
-/// reported as a diverged run. The configuration must have been validated.
+/// reported as a diverged run. The configuration must have been validated. With
+/// [`CaseSpec::vtk`], its snapshots are written as the run goes and the index at the end; a
+/// write error does not stop the run but leaves [`VtkOutput::failure`] set, and the time spent
+/// writing is left out of the measured speed.
 pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, ConfigError> {
     spec.validate()?;
     let cfg = spec.config;
@@ -174,7 +184,13 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         .cloned()
         .collect();
     extra.push(spec.t_end);
-    let schedule = Schedule::new(cfg.dt, spec.t_end, spec.sample_interval, &extra);
+    let mut schedule = Schedule::new(cfg.dt, spec.t_end, spec.sample_interval, &extra);
+    // The snapshot steps join the observers' steps only with snapshots: the recorder does
+    // nothing at a step that is none of its own.
+    if let Some(v) = &spec.vtk {
+        let end = schedule.end_step;
+        schedule.steps.extend(v.steps(end));
+    }
     let bar = progress.bar(&spec.name, schedule.end_step);
     let mut rec = Recorder {
         spec,
@@ -186,11 +202,30 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         stopped_on_drift: false,
     };
     let mut tick = bar.observer();
+    let mut vtk = spec
+        .vtk
+        .as_ref()
+        .map(|v| VtkWriter::new(v, &spec.name, schedule.end_step));
     let start = Instant::now();
     let ended = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-        run(&mut sys, &schedule, &mut [&mut rec, &mut tick])
+        let mut observers: Vec<&mut dyn Observer> = vec![&mut rec, &mut tick];
+        if let Some(w) = vtk.as_mut() {
+            observers.push(w);
+        }
+        run(&mut sys, &schedule, &mut observers)
     }));
-    let wall_s = start.elapsed().as_secs_f64();
+    let mut wall_s = start.elapsed().as_secs_f64();
+    if let Some(w) = vtk.as_mut() {
+        let in_loop = w.elapsed.as_secs_f64();
+        // The last state (a run can end between snapshot steps) and the index; a state left
+        // by a panic may itself make the snapshot panic.
+        let finished =
+            std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| w.finish(&sys))).is_ok();
+        if !finished {
+            w.failed("writing the last state panicked");
+        }
+        wall_s = (wall_s - in_loop).max(0.0);
+    }
     bar.finish();
     let diverged = |reason: String, particle| Divergence {
         t: sys.time(),

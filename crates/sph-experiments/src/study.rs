@@ -1103,7 +1103,7 @@ fn record_session(dir: &Path, s: &Session) -> anyhow::Result<()> {
 /// A member's report as its record keeps it: every `every`-th sample of the sampling grid (the
 /// samples fall on the time step nearest each multiple of `interval`) and the last one; the
 /// assessment in `drift` was made on all of them.
-fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
+pub fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
     let n = r.samples.len();
     let mut out = r.clone();
     out.samples = r

@@ -74,7 +74,42 @@ pub struct Cell {
     pub wall_s: f64,
     pub mean_wall_s: f64,
     pub member_ids: Vec<String>,
+    /// Each recorded member at a few times: what the reference results keep of the member
+    /// records (which stay beside the study, not committed).
+    pub member_rows: Vec<MemberRow>,
 }
+
+/// One member of a cell, in brief.
+#[derive(Clone, Debug, Serialize)]
+pub struct MemberRow {
+    pub id: String,
+    /// The seed of its layout, if seeded.
+    pub seed: Option<u64>,
+    /// The drift verdict, or `error` for a run that ended in an error.
+    pub status: String,
+    /// The drift onset, or the divergence's time when no drift came first.
+    pub onset_s: Option<f64>,
+    /// v0 of its scene (m/s), the scale of `vmax`.
+    pub v0: Option<f64>,
+    pub wall_s: Option<f64>,
+    /// L-inf error over v0 and the largest fluid v_x (m/s) at [`CHECKPOINTS_S`] within the
+    /// horizon, and at the horizon.
+    pub at: Vec<Checkpoint>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct Checkpoint {
+    pub t: f64,
+    pub linf_rel: Option<f64>,
+    pub vmax: Option<f64>,
+}
+
+/// The times each member is kept at in the summary (s): the paper's Table 1 times and 1 s.
+pub const CHECKPOINTS_S: [f64; 4] = [1.0, 10.0, 20.0, 30.0];
+
+/// At most this many cells are drawn in the error-band plot (those with the lowest median
+/// L-inf at 1 s); the table lists them all.
+pub const BAND_CELLS: usize = 24;
 
 /// A log-rank comparison of the onset between two selections of members.
 #[derive(Clone, Debug, Serialize)]
@@ -346,8 +381,46 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                 ))
             })
             .collect();
+        let mut times: Vec<f64> = CHECKPOINTS_S
+            .into_iter()
+            .filter(|&t| t < horizon - 1e-9)
+            .collect();
+        times.push(horizon);
+        let member_rows = ms
+            .iter()
+            .filter_map(|m| {
+                let id = m["id"].as_str()?;
+                let r = records.get(id)?;
+                let rep = &r["report"];
+                let d = &rep["drift"];
+                let near = |col: &str, t: f64| {
+                    sample_near(&rep["samples"], col, t, 0.5 * interval + 1e-12)
+                };
+                Some(MemberRow {
+                    id: id.to_string(),
+                    seed: m["seed"].as_u64(),
+                    status: if r["status"] == "finished" {
+                        d["status"].as_str().unwrap_or("undetermined").to_string()
+                    } else {
+                        "error".to_string()
+                    },
+                    onset_s: d["onset_s"].as_f64().or(d["divergence"]["t"].as_f64()),
+                    v0: rep["case"]["v0"].as_f64(),
+                    wall_s: rep["perf"]["wall_s"].as_f64(),
+                    at: times
+                        .iter()
+                        .map(|&t| Checkpoint {
+                            t,
+                            linf_rel: near("linf_rel", t),
+                            vmax: near("vmax", t),
+                        })
+                        .collect(),
+                })
+            })
+            .collect();
         let n_rec = recs.len();
         cells.push(Cell {
+            member_rows,
             cell: c.clone(),
             values: ms[0]["values"].clone(),
             members: ms.len(),
@@ -549,15 +622,26 @@ fn plots(
             vmax,
         )?;
     }
-    let bands: Vec<(String, plot::Band)> = cells
+    let mut shown: Vec<&Cell> = cells.iter().collect();
+    let title = if shown.len() > BAND_CELLS {
+        let at_1s = |c: &Cell| {
+            c.linf
+                .iter()
+                .find(|q| (q.t - 1.0).abs() < 1e-9)
+                .and_then(|q| q.median)
+                .unwrap_or(f64::INFINITY)
+        };
+        shown.sort_by(|a, b| at_1s(a).total_cmp(&at_1s(b)));
+        shown.truncate(BAND_CELLS);
+        format!("{name}: L-inf error, median and 10-90 %, the {BAND_CELLS} cells lowest at 1 s")
+    } else {
+        format!("{name}: L-inf error, median and 10-90 % per cell")
+    };
+    let bands: Vec<(String, plot::Band)> = shown
         .iter()
         .map(|c| (c.cell.clone(), c.band.clone()))
         .collect();
-    plot::bands_svg(
-        &dir.join("bands.svg"),
-        &format!("{name}: L-inf error, median and 10-90 % per cell"),
-        &bands,
-    )?;
+    plot::bands_svg(&dir.join("bands.svg"), &title, &bands)?;
     Ok(())
 }
 
@@ -578,8 +662,8 @@ fn time(t: Option<f64>) -> String {
     t.map_or("—".into(), |t| format!("{t:.1}"))
 }
 
-/// The self-contained page: the definition, the plots (inlined), the comparisons, the table
-/// of cells, links to every record.
+/// The study's page: the definition, the cells, the comparisons, the throughput and the plots
+/// (the SVG files beside it), with nothing fetched from elsewhere.
 fn page(head: &Value, s: &Summary, dir: &Path) -> String {
     let study = &head["study"];
     let mut h = format!(
@@ -621,14 +705,10 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
             s.cells_without_records
         );
     }
-    h += "<h2>Cells</h2>\n<p>Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached).</p>\n<table><tr><th>cell</th><th>members</th><th>stable</th><th>stable, wrong state</th><th>drifting</th><th>diverged</th><th>undetermined / error</th><th>accurate</th><th>median onset (s)</th><th>L-inf median at 1 s</th><th>at the end</th><th>mean wall time</th><th>records</th></tr>\n";
+    h += "<h2>Cells</h2>\n<p>Member records are <code>members/&lt;id&gt;.json</code> beside this page where the study was run (the committed reference results keep this page, <a href=\"summary.json\">summary.json</a> with every member at 1, 10, 20 and 30 s, <a href=\"study.json\">study.json</a> and <a href=\"sessions.json\">sessions.json</a>). Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached).</p>\n<table><tr><th>cell</th><th>members</th><th>stable</th><th>stable, wrong state</th><th>drifting</th><th>diverged</th><th>undetermined / error</th><th>accurate</th><th>median onset (s)</th><th>L-inf median at 1 s</th><th>at the end</th><th>mean wall time</th><th>records</th></tr>\n";
     for c in &s.cells {
         let pct = |v: Option<f64>| v.map_or("—".into(), |v| format!("{:.2} %", 100.0 * v));
-        let links: Vec<String> = c
-            .member_ids
-            .iter()
-            .map(|id| format!("<a href=\"members/{0}.json\">{0}</a>", esc(id)))
-            .collect();
+        let links: Vec<String> = c.member_ids.iter().map(|id| esc(id)).collect();
         h += &format!(
             "<tr><td style=\"text-align:left\">{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{} [{}, {}]</td><td>{}</td><td>{}</td><td>{:.1} s</td><td style=\"text-align:left\">{}</td></tr>\n",
             esc(&c.cell),
@@ -703,12 +783,15 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
         h += "</table>\n";
     }
     h += "<h2>Plots</h2>\n";
-    for f in ["survival.svg", "heatmap.svg", "bands.svg"] {
-        if let Ok(svg) = std::fs::read_to_string(dir.join(f)) {
-            // Inlined, so that the page stands alone; the file is kept beside it.
-            let body = svg.find("<svg").map_or(svg.as_str(), |k| &svg[k..]);
+    for (f, what) in [
+        ("survival.svg", "Kaplan-Meier survival of the onset (the drift's, or the divergence's when no drift came first) per value of one axis, pooled over the others, with 95 % bands: the fraction of members not yet drifting against time. The paper's Fig. 3 corresponds to one member of conventional SPH from the lattice, leaving the analytic profile between 1 and 10 s."),
+        ("heatmap.svg", "The chosen statistic over two axes, pooled over the rest."),
+        ("bands.svg", "Per cell, the L-inf error of v_x over v0 against time: the median (line) and the 10-90 % quantiles (band) of its members."),
+    ] {
+        if dir.join(f).is_file() {
             h += &format!(
-                "<figure>{body}<figcaption><a href=\"{f}\">{f}</a></figcaption></figure>\n"
+                "<figure><a href=\"{f}\"><img src=\"{f}\" alt=\"{f}\" style=\"max-width:100%\"></a><figcaption>{}</figcaption></figure>\n",
+                esc(what)
             );
         }
     }

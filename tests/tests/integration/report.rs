@@ -91,25 +91,42 @@ fn a_run_report_reads_back_within_its_rounding_and_exact_where_it_must() {
 }
 
 #[test]
-fn circles_are_grouped_by_style_and_nothing_else_changes() {
-    use sph_experiments::plot::group_circles;
+fn shapes_are_grouped_by_tag_and_style_and_nothing_else_changes() {
+    use sph_experiments::plot::group_shapes;
     let svg = "<svg>\n<rect x=\"0\" y=\"0\" fill=\"#FFFFFF\"/>\n\
         <circle cx=\"1\" cy=\"2\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n\
         <circle cx=\"3\" cy=\"4\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n\
         <circle cx=\"5\" cy=\"6\" r=\"5\" opacity=\"1\" fill=\"none\" stroke=\"#FF7F0E\"/>\n\
         <text x=\"1\">t = 1 s</text>\n\
+        <polyline fill=\"none\" stroke=\"#000000\" points=\"1,2 3,4 \"/>\n\
+        <polyline fill=\"none\" stroke=\"#000000\" points=\"5,6 7,8 \"/>\n\
+        <rect x=\"1\" y=\"2\" width=\"3\" height=\"4\" fill=\"none\" stroke=\"#000000\"/>\n\
         <circle cx=\"7\" cy=\"8\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n</svg>\n";
-    let out = group_circles(svg);
+    let out = group_shapes(svg);
     assert_eq!(
         out,
         "<svg>\n<rect x=\"0\" y=\"0\" fill=\"#FFFFFF\"/>\n\
-        <g opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\">\n\
-        <circle cx=\"1\" cy=\"2\" r=\"4\"/>\n<circle cx=\"3\" cy=\"4\" r=\"4\"/>\n</g>\n\
-        <g opacity=\"1\" fill=\"none\" stroke=\"#FF7F0E\">\n<circle cx=\"5\" cy=\"6\" r=\"5\"/>\n</g>\n\
+        <path opacity=\"1\" fill=\"none\" stroke=\"#1F77B4\" stroke-width=\"8\" stroke-linecap=\"round\" d=\"M1 2h0M3 4h0\"/>\n\
+        <circle cx=\"5\" cy=\"6\" r=\"5\" opacity=\"1\" fill=\"none\" stroke=\"#FF7F0E\"/>\n\
         <text x=\"1\">t = 1 s</text>\n\
-        <g opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\">\n<circle cx=\"7\" cy=\"8\" r=\"4\"/>\n</g>\n</svg>\n"
+        <path fill=\"none\" stroke=\"#000000\" d=\"M1 2L3 4M5 6L7 8\"/>\n\
+        <rect x=\"1\" y=\"2\" width=\"3\" height=\"4\" fill=\"none\" stroke=\"#000000\"/>\n\
+        <circle cx=\"7\" cy=\"8\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n</svg>\n"
     );
-    // A circle it cannot read whole is left as it was.
-    let odd = "<circle cx=\"1\" cy=\"2\" fill=\"red\"/>\n";
-    assert_eq!(group_circles(odd), odd);
+    // Open circles, or filled ones of different radii, are grouped under their style.
+    let open = "<circle cx=\"1\" cy=\"2\" r=\"4\" fill=\"none\" stroke=\"red\"/>\n\
+        <circle cx=\"3\" cy=\"4\" r=\"4\" fill=\"none\" stroke=\"red\"/>\n";
+    assert_eq!(
+        group_shapes(open),
+        "<g fill=\"none\" stroke=\"red\">\n<circle cx=\"1\" cy=\"2\" r=\"4\"/>\n<circle cx=\"3\" cy=\"4\" r=\"4\"/>\n</g>\n"
+    );
+    let radii = "<circle cx=\"1\" cy=\"2\" r=\"4\" fill=\"red\"/>\n<circle cx=\"3\" cy=\"4\" r=\"5\" fill=\"red\"/>\n";
+    assert_eq!(
+        group_shapes(radii),
+        "<g fill=\"red\">\n<circle cx=\"1\" cy=\"2\" r=\"4\"/>\n<circle cx=\"3\" cy=\"4\" r=\"5\"/>\n</g>\n"
+    );
+    // A shape it cannot read whole is left as it was.
+    let odd =
+        "<circle cx=\"1\" cy=\"2\" fill=\"red\"/>\n<circle cx=\"1\" cy=\"2\" fill=\"red\"/>\n";
+    assert_eq!(group_shapes(odd), odd);
 }

@@ -4,6 +4,7 @@
 
 use crate::cli::{assert_no_output, read_json, s, sphx};
 use serde_json::Value;
+use sph_experiments::report::sample_column;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -128,6 +129,9 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
             let c = c.as_object_mut().unwrap();
             c.remove("wall_s");
             c.remove("mean_wall_s");
+            for m in c["member_rows"].as_array_mut().unwrap() {
+                m.as_object_mut().unwrap().remove("wall_s");
+            }
         }
         v
     };
@@ -138,6 +142,38 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     assert_eq!(cells.len(), 4);
     let total: u64 = cells.iter().map(|c| c["recorded"].as_u64().unwrap()).sum();
     assert_eq!(total as usize, a.len());
+    // ...and keeps each member in brief: its row's last checkpoint is its record's last sample.
+    let by_id: std::collections::BTreeMap<String, &Value> = a
+        .iter()
+        .map(|(_, r)| (r["member"]["id"].as_str().unwrap().to_string(), r))
+        .collect();
+    for c in cells {
+        let rows = c["member_rows"].as_array().unwrap();
+        assert_eq!(rows.len() as u64, c["recorded"].as_u64().unwrap());
+        for m in rows {
+            let rec = by_id[m["id"].as_str().unwrap()];
+            let samples = &rec["report"]["samples"];
+            let t = sample_column(samples, "t");
+            let vmax = sample_column(samples, "vmax");
+            let at = m["at"].as_array().unwrap();
+            assert_eq!(at.len(), 2, "1 s and the 5 s horizon: {m}");
+            for cp in at {
+                let want = t
+                    .iter()
+                    .zip(&vmax)
+                    .find(|(u, _)| u.is_some_and(|u| (u - cp["t"].as_f64().unwrap()).abs() < 0.051))
+                    .and_then(|(_, v)| *v);
+                assert_eq!(cp["vmax"].as_f64(), want, "{m}");
+            }
+            if m["status"] != "diverged" {
+                assert!(
+                    at[0]["vmax"].as_f64().is_some(),
+                    "a healthy member reaches 1 s: {m}"
+                );
+            }
+            assert_eq!(m["status"], rec["report"]["drift"]["status"]);
+        }
+    }
     for f in ["index.html", "survival.svg", "heatmap.svg", "bands.svg"] {
         assert!(one.join(f).exists(), "{f}");
     }

@@ -1,0 +1,249 @@
+//! `sphx check-pages`: a small report tree whose good page passes and whose broken pages each
+//! fail naming the element (a missing image, a missing link target, a missing fragment, an
+//! external resource; in the browser, an image that does not render and a script that throws),
+//! the exit codes, and a page a quick study writes. The browser parts need a headless Chromium
+//! (Debian package `chromium`, or `SPHX_BROWSER`); without one they say so and return.
+
+use crate::cli::{s, sphx};
+use sph_experiments::pages::{check_pages, check_pages_static, find_browser, PageReport};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// A 10 x 10 red square: an image with an intrinsic size.
+const SVG: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rect width="10" height="10" fill="red"/></svg>"#;
+
+/// A page with `body` in a standard head.
+fn page(body: &str) -> String {
+    format!(
+        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>t</title></head><body>\n{body}\n</body></html>\n"
+    )
+}
+
+fn write(path: &Path, text: &str) {
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(path, text).unwrap();
+}
+
+/// A report tree: `good.html` (an image, links to a JSON file, to an id, to a page's id, to a
+/// paper), and one page per fault, each fault on its own page. Members and snapshot folders
+/// hold a broken page that must not be checked.
+fn tree(root: &Path) {
+    write(&root.join("fig/plot.svg"), SVG);
+    write(&root.join("fig/data.json"), "{\"x\": 1}");
+    write(
+        &root.join("sub/other.html"),
+        &page(r#"<h2 id="there">there</h2><a href="../good.html#top">back</a>"#),
+    );
+    write(
+        &root.join("good.html"),
+        &page(concat!(
+            r#"<style>body{background:url("fig/plot.svg")}</style>"#,
+            r#"<h1 id="here">ok</h1><img src="fig/plot.svg" alt="plot">"#,
+            r#"<p><a href="fig/data.json">data</a> <a href="fig/plot.svg?v=1">svg</a> "#,
+            r##"<a href="#here">here</a> <a href="sub/other.html#there">there</a> "##,
+            r#"<a href="https://doi.org/10.1007/s00466-010-0527-8">the paper</a></p>"#,
+            r#"<script>document.title = "still ok";</script>"#,
+        )),
+    );
+    write(
+        &root.join("broken-image.html"),
+        &page(r#"<img src="fig/missing.svg" alt="missing">"#),
+    );
+    write(
+        &root.join("missing-link.html"),
+        &page(r#"<a href="fig/missing.json">gone</a>"#),
+    );
+    write(
+        &root.join("missing-fragment.html"),
+        &page(r##"<a href="#nowhere">nowhere</a>"##),
+    );
+    write(
+        &root.join("external.html"),
+        &page(
+            r#"<link rel="stylesheet" href="https://example.com/a.css"><p style="background:url(//example.com/b.png)">x</p>"#,
+        ),
+    );
+    // Only the browser sees these two: the files they name exist.
+    write(&root.join("fig/not-an-image.svg"), "this is not SVG");
+    write(
+        &root.join("unrendered.html"),
+        &page(r#"<img src="fig/not-an-image.svg" alt="junk">"#),
+    );
+    write(
+        &root.join("throws.html"),
+        &page(r#"<p>x</p><script>throw new Error("boom from the page");</script>"#),
+    );
+    for skipped in ["members", "vtk"] {
+        write(
+            &root.join(skipped).join("bad.html"),
+            &page(r#"<img src="nothing.svg">"#),
+        );
+    }
+}
+
+/// The failures of one page, all of them in one string (for the assertion messages too).
+fn failures(r: &PageReport, page: &str) -> String {
+    let p = r
+        .page(page)
+        .unwrap_or_else(|| panic!("{page} not checked:\n{r}"));
+    p.failures.join("\n")
+}
+
+/// The pages of the tree the static checks must pass (the browser-only faults among them).
+fn statically_good(r: &PageReport) {
+    for ok in [
+        "good.html",
+        "sub/other.html",
+        "unrendered.html",
+        "throws.html",
+    ] {
+        assert_eq!(failures(r, ok), "", "{ok} should pass:\n{r}");
+    }
+}
+
+/// Every fault the static checks find, each named with its element.
+fn static_faults(r: &PageReport) {
+    let f = failures(r, "broken-image.html");
+    assert!(
+        f.contains(r#"<img src="fig/missing.svg">"#) && f.contains("no such file"),
+        "{f}"
+    );
+    let f = failures(r, "missing-link.html");
+    assert!(
+        f.contains(r#"<a href="fig/missing.json">"#) && f.contains("no such file"),
+        "{f}"
+    );
+    let f = failures(r, "missing-fragment.html");
+    assert!(
+        f.contains(r##"<a href="#nowhere">"##) && f.contains("no element with id"),
+        "{f}"
+    );
+    let f = failures(r, "external.html");
+    assert!(
+        f.contains(r#"<link href="https://example.com/a.css">"#) && f.contains("external resource"),
+        "{f}"
+    );
+    assert!(
+        f.contains("//example.com/b.png") && f.contains("protocol-relative"),
+        "{f}"
+    );
+}
+
+#[test]
+fn static_checks_pass_the_good_page_and_name_each_broken_reference() {
+    let tmp = tempfile::tempdir().unwrap();
+    tree(tmp.path());
+    let r = check_pages_static(tmp.path()).unwrap();
+    assert!(r.browser.is_none());
+    let checked: Vec<PathBuf> = r.pages.iter().map(|p| p.path.clone()).collect();
+    assert_eq!(checked.len(), 8, "{checked:?}");
+    assert!(
+        !checked
+            .iter()
+            .any(|p| p.starts_with("members") || p.starts_with("vtk")),
+        "{checked:?}"
+    );
+    statically_good(&r);
+    static_faults(&r);
+    let good = r.page("good.html").unwrap();
+    assert_eq!(good.images, 1);
+    // Five links and the CSS url().
+    assert_eq!(good.links, 6, "{r}");
+    assert!(!r.passed());
+    assert!(r.to_string().contains("8 pages under"), "{r}");
+}
+
+#[test]
+fn headless_chromium_renders_the_good_page_and_catches_an_unrendered_image_and_a_script_error() {
+    let Some(browser) = find_browser() else {
+        println!("skipped: no headless Chromium (set SPHX_BROWSER)");
+        return;
+    };
+    let tmp = tempfile::tempdir().unwrap();
+    tree(tmp.path());
+    let start = std::time::Instant::now();
+    let r = check_pages(tmp.path(), &browser).unwrap();
+    println!("{r}\n({:.1} s)", start.elapsed().as_secs_f64());
+    assert_eq!(r.browser.as_deref(), Some(browser.as_path()));
+    assert_eq!(failures(&r, "good.html"), "", "{r}");
+    assert_eq!(failures(&r, "sub/other.html"), "", "{r}");
+    static_faults(&r);
+    // The missing image fails in the browser too.
+    assert!(
+        failures(&r, "broken-image.html").contains("naturalWidth 0"),
+        "{r}"
+    );
+    let f = failures(&r, "unrendered.html");
+    assert!(
+        f.contains(r#"<img src="fig/not-an-image.svg">"#) && f.contains("naturalWidth 0"),
+        "{f}"
+    );
+    let f = failures(&r, "throws.html");
+    assert!(
+        // The page's own line: the probe is inserted on the line of <head>.
+        f.contains("boom from the page") && f.contains("throws.html:3)"),
+        "{f}"
+    );
+    // The instrumented copies are gone.
+    let left: Vec<_> = std::fs::read_dir(tmp.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with(".check-"))
+        .collect();
+    assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn check_pages_exit_codes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let missing = tmp.path().join("missing");
+    assert_eq!(sphx(&["check-pages", s(&missing)]), ExitCode::from(2));
+    // A directory without pages is bad input as well.
+    let empty = tmp.path().join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    assert_eq!(sphx(&["check-pages", s(&empty)]), ExitCode::from(2));
+    // A broken page fails with or without a browser.
+    let bad = tmp.path().join("bad");
+    write(
+        &bad.join("index.html"),
+        &page(r#"<a href="nothing.json">x</a>"#),
+    );
+    assert_eq!(
+        sphx(&["check-pages", s(&bad), "--allow-no-browser"]),
+        ExitCode::from(1)
+    );
+    // A good page passes: in the browser if there is one, statically if allowed.
+    let good = tmp.path().join("good");
+    write(&good.join("plot.svg"), SVG);
+    write(&good.join("index.html"), &page(r#"<img src="plot.svg">"#));
+    assert_eq!(
+        sphx(&["check-pages", s(&good), "--allow-no-browser"]),
+        ExitCode::SUCCESS
+    );
+    let strict = if find_browser().is_some() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(3)
+    };
+    assert_eq!(sphx(&["check-pages", s(&good)]), strict);
+}
+
+#[test]
+fn a_quick_study_page_passes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("quick");
+    let quick = Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/quick.toml");
+    assert_eq!(
+        sphx(&["study", s(&quick), "--out", s(&out), "--quiet"]),
+        ExitCode::SUCCESS
+    );
+    let r = check_pages_static(&out).unwrap();
+    assert!(r.passed(), "{r}");
+    assert!(r.page("index.html").is_some(), "{r}");
+    let Some(browser) = find_browser() else {
+        println!("skipped: no headless Chromium (set SPHX_BROWSER)");
+        return;
+    };
+    let r = check_pages(&out, &browser).unwrap();
+    assert!(r.passed(), "{r}");
+}

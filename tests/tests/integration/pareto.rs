@@ -1,0 +1,122 @@
+//! Speed against error: the least-squares order fit, the non-dominated front, and FPM's
+//! convergence order on the lattice from short runs.
+
+use sph_core::Scheme;
+use sph_experiments::pareto::{
+    case_config, fit_order, mark_front, row, ParetoLayout, ParetoOptions, RESOLUTIONS,
+};
+use sph_experiments::progress::Progress;
+use sph_experiments::runner::{run_case, CaseSpec};
+
+#[test]
+fn the_order_fit_recovers_a_power_law_and_its_scatter() {
+    // e = 3 dx^2 exactly: order 2, r^2 = 1.
+    let pts: Vec<(f64, f64)> = [1e-5, 2e-5, 4e-5, 8e-5]
+        .iter()
+        .map(|&x| (x, 3.0 * x * x))
+        .collect();
+    let (p, b, r2) = fit_order(&pts).unwrap();
+    assert!((p - 2.0).abs() < 1e-12, "order {p}");
+    assert!((b - 3f64.ln()).abs() < 1e-9, "intercept {b}");
+    assert!((r2 - 1.0).abs() < 1e-12);
+    // Scatter of a factor 1.5 either way about slope 1: the order stays near 1, r^2 drops.
+    let noisy: Vec<(f64, f64)> = [(1.0, 1.5), (2.0, 2.0 / 1.5), (4.0, 6.0), (8.0, 8.0 / 1.5)]
+        .into_iter()
+        .collect();
+    let (p, _, r2) = fit_order(&noisy).unwrap();
+    assert!((p - 1.0).abs() < 0.3 && r2 < 0.99, "order {p}, r2 {r2}");
+    // Non-positive or non-finite points are left out; one point is not a fit.
+    assert!(fit_order(&[(1.0, 1.0), (2.0, 0.0), (f64::NAN, 3.0)]).is_none());
+}
+
+#[test]
+fn the_front_keeps_the_runs_nothing_beats_in_both_cost_and_error() {
+    let base = {
+        let cfg = case_config(Scheme::Sph, ParetoLayout::Lattice, (10, 20));
+        let mut spec = CaseSpec::new("tiny", cfg, 5.0 * cfg.dt);
+        spec.sample_interval = cfg.dt;
+        run_case(&spec, &Progress::new(true)).unwrap()
+    };
+    let template = row(ParetoLayout::Lattice, &base, 0.0);
+    let mk = |layout, cost: f64, err: Option<f64>| {
+        let mut r = template.clone();
+        r.layout = layout;
+        r.wall_s_per_sim_s = cost;
+        r.linf_rel_end = err;
+        r
+    };
+    let mut rows = vec![
+        mk(ParetoLayout::Lattice, 1.0, Some(0.10)), // front: cheapest
+        mk(ParetoLayout::Lattice, 2.0, Some(0.01)), // front: more accurate
+        mk(ParetoLayout::Lattice, 3.0, Some(0.05)), // dominated by the second
+        mk(ParetoLayout::Lattice, 2.0, Some(0.01)), // a tie is not dominated
+        mk(ParetoLayout::Lattice, 0.5, None),       // no error: never on the front
+        mk(ParetoLayout::Mesh, 3.0, Some(0.05)),    // another layout: judged alone
+    ];
+    mark_front(&mut rows);
+    let front: Vec<bool> = rows.iter().map(|r| r.non_dominated).collect();
+    assert_eq!(front, [true, true, false, true, false, true]);
+}
+
+#[test]
+fn bad_pareto_options_name_the_field() {
+    let ok = ParetoOptions {
+        out: "unused".into(),
+        t_end: 1.0,
+        fine_t_end: 0.1,
+        no_budget: true,
+        jobs: 2,
+    };
+    assert!(ok.validate().is_ok());
+    for (opts, field) in [
+        (
+            ParetoOptions {
+                t_end: f64::NAN,
+                ..ok.clone()
+            },
+            "t-end",
+        ),
+        (
+            ParetoOptions {
+                fine_t_end: 2.0,
+                ..ok.clone()
+            },
+            "fine-t-end",
+        ),
+        (
+            ParetoOptions {
+                jobs: 0,
+                ..ok.clone()
+            },
+            "jobs",
+        ),
+    ] {
+        assert_eq!(opts.validate().unwrap_err().field, field);
+    }
+}
+
+/// FPM on the lattice converges at second order in dx with dt / dx^2 fixed: the RMS error of
+/// v_x at 0.01 s (the start of the transient, against the analytic series) at 10 x 20, 20 x 40
+/// and 40 x 80 fits an order in [1.8, 2.8] (2.3 measured). A first-order scheme (order near 1,
+/// as conventional SPH shows here) or an error floor (order near 0) falls outside.
+#[test]
+fn fpm_converges_at_second_order_on_the_lattice() {
+    let t_end = 0.01;
+    let pts: Vec<(f64, f64)> = RESOLUTIONS
+        .iter()
+        .map(|&res| {
+            let cfg = case_config(Scheme::Fpm, ParetoLayout::Lattice, res);
+            let mut spec = CaseSpec::new("fpm-convergence", cfg, t_end);
+            spec.sample_interval = t_end;
+            let r = run_case(&spec, &Progress::new(true)).unwrap();
+            let last = r.samples.last().unwrap();
+            assert!((last.t - t_end).abs() <= cfg.dt, "ended at {}", last.t);
+            (cfg.scene.dx(), last.rms_rel)
+        })
+        .collect();
+    let (order, _, r2) = fit_order(&pts).unwrap();
+    assert!(
+        (1.8..=2.8).contains(&order) && r2 > 0.98,
+        "FPM order {order:.3} (r2 {r2:.4}) from {pts:?}"
+    );
+}
