@@ -182,6 +182,10 @@ pub enum VariantArg {
     /// The search's closest to the paper's Fig. 3 within its open choices: Morris walls,
     /// p = c^2 (rho - rho0), density summation (reports/search/search.md).
     MorrisOffsetSummation,
+    /// The most accurate setup of FPM's error budget on the lattice that costs no more: the
+    /// Wendland C2 kernel at h = 1.0 dx (fewer neighbours than the cubic spline at 1.1 dx).
+    #[value(name = "wendland-c2-h1")]
+    WendlandC2H1,
 }
 
 impl VariantArg {
@@ -197,6 +201,11 @@ impl VariantArg {
                 viscosity: c.viscosity,
             }
             .apply(c),
+            VariantArg::WendlandC2H1 => RunConfig {
+                kernel: KernelKind::WendlandC2,
+                h_ratio: 1.0,
+                ..c
+            },
         }
     }
 

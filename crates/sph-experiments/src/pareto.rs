@@ -20,6 +20,7 @@ use anyhow::Context;
 use faer::linalg::solvers::SolveLstsq;
 use faer::Mat;
 use serde::Serialize;
+use sph_core::kernel::KernelKind;
 use sph_core::scene::{Layout, Poiseuille};
 use sph_core::wall::{WallKind, WallTreatment};
 use sph_core::{ConfigError, RunConfig, Scheme};
@@ -197,7 +198,7 @@ pub struct Fit {
 pub struct BudgetRow {
     /// What is changed against the paper's setup ("paper setup" for none).
     pub change: String,
-    /// The group it belongs to: wall, compressibility, dt, h/dx, resolution.
+    /// The group it belongs to: wall, compressibility, dt, h/dx, kernel, resolution.
     pub group: &'static str,
     pub config: RunConfig,
     pub vmax_rel_end: Option<f64>,
@@ -444,7 +445,8 @@ pub fn fits(rows: &[ConvergenceRow]) -> Vec<Fit> {
 }
 
 /// The budget's setups: the paper's FPM on the lattice at 20 x 40 (dt 1e-4 s), then one change
-/// per row.
+/// per row (the last kernel row, two: the named variant that the budget finds most accurate at
+/// no more cost).
 pub fn budget_configs() -> Vec<(String, &'static str, RunConfig)> {
     let base = crate::reproduce::Run::FpmLattice.config();
     let mut v = vec![("paper setup".to_string(), "reference", base)];
@@ -492,13 +494,26 @@ pub fn budget_configs() -> Vec<(String, &'static str, RunConfig)> {
     for dt in [5e-5, 2.5e-5] {
         v.push((format!("dt = {dt:e} s"), "dt", RunConfig { dt, ..base }));
     }
-    for h in [1.2, 1.3, 1.5] {
+    for h in [0.9, 1.0, 1.2, 1.3, 1.5] {
         v.push((
             format!("h = {h} dx"),
             "h/dx",
             RunConfig { h_ratio: h, ..base },
         ));
     }
+    v.push((
+        "Wendland C2 kernel".into(),
+        "kernel",
+        RunConfig {
+            kernel: KernelKind::WendlandC2,
+            ..base
+        },
+    ));
+    v.push((
+        "Wendland C2 kernel, h = 1.0 dx (--variant wendland-c2-h1)".into(),
+        "kernel",
+        crate::cli::VariantArg::WendlandC2H1.apply(base),
+    ));
     for res in [(10, 20), (40, 80)] {
         let mut c = RunConfig {
             scene: Poiseuille {
