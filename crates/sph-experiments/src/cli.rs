@@ -183,9 +183,10 @@ pub enum VariantArg {
     /// p = c^2 (rho - rho0), density summation (reports/search/search.md).
     MorrisOffsetSummation,
     /// The most accurate setup of FPM's error budget on the lattice that costs no more: the
-    /// Wendland C2 kernel at h = 1.0 dx (fewer neighbours than the cubic spline at 1.1 dx).
-    #[value(name = "wendland-c2-h1")]
-    WendlandC2H1,
+    /// Wendland C4 kernel at h = 1.0 dx (support 2h as the cubic spline's, fewer neighbours than
+    /// at the paper's 1.1 dx).
+    #[value(name = "wendland-c4-h1")]
+    WendlandC4H1,
 }
 
 impl VariantArg {
@@ -201,8 +202,8 @@ impl VariantArg {
                 viscosity: c.viscosity,
             }
             .apply(c),
-            VariantArg::WendlandC2H1 => RunConfig {
-                kernel: KernelKind::WendlandC2,
+            VariantArg::WendlandC4H1 => RunConfig {
+                kernel: KernelKind::WendlandC4,
                 h_ratio: 1.0,
                 ..c
             },

@@ -510,9 +510,17 @@ pub fn budget_configs() -> Vec<(String, &'static str, RunConfig)> {
         },
     ));
     v.push((
-        "Wendland C2 kernel, h = 1.0 dx (--variant wendland-c2-h1)".into(),
+        "Wendland C4 kernel".into(),
         "kernel",
-        crate::cli::VariantArg::WendlandC2H1.apply(base),
+        RunConfig {
+            kernel: KernelKind::WendlandC4,
+            ..base
+        },
+    ));
+    v.push((
+        "Wendland C4 kernel, h = 1.0 dx (--variant wendland-c4-h1)".into(),
+        "kernel",
+        crate::cli::VariantArg::WendlandC4H1.apply(base),
     ));
     for res in [(10, 20), (40, 80)] {
         let mut c = RunConfig {

@@ -121,9 +121,9 @@ fn fpm_converges_at_second_order_on_the_lattice() {
     );
 }
 
-/// The error budget's named setup: FPM on the lattice with the Wendland C2 kernel at h = 1.0 dx
-/// keeps v_max within 0.03 % of v0 at 1 s and its L-inf error below 0.2 %, where the paper's
-/// setup (cubic spline, 1.1 dx) has +0.078 % and 0.28 %.
+/// The error budget's named setup: FPM on the lattice with the Wendland C4 kernel at h = 1.0 dx
+/// keeps v_max within 0.02 % of v0 at 1 s and its L-inf error below 0.1 %, where the paper's
+/// setup (cubic spline, 1.1 dx) has +0.073 % and 0.28 %.
 #[test]
 fn the_budget_variant_beats_the_paper_setup_of_fpm_on_the_lattice() {
     use sph_experiments::cli::VariantArg;
@@ -136,10 +136,10 @@ fn the_budget_variant_beats_the_paper_setup_of_fpm_on_the_lattice() {
         ((s.vmax - r.case.v0) / r.case.v0, s.linf_rel)
     };
     let paper = run(Run::FpmLattice.config());
-    let variant = run(VariantArg::WendlandC2H1.apply(Run::FpmLattice.config()));
+    let variant = run(VariantArg::WendlandC4H1.apply(Run::FpmLattice.config()));
     assert!(paper.0 > 5e-4 && paper.1 > 2.5e-3, "paper setup {paper:?}");
     assert!(
-        variant.0.abs() < 3e-4 && variant.1 < 2e-3,
+        variant.0.abs() < 2e-4 && variant.1 < 1e-3,
         "variant {variant:?} against {paper:?}"
     );
 }
