@@ -168,7 +168,7 @@ pub fn bench(
 }
 
 /// Resident memory of this process (bytes): the current value and the peak since the last reset.
-pub(crate) fn rss() -> (f64, f64) {
+fn rss() -> (f64, f64) {
     let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     let field = |name: &str| {
         s.lines()
@@ -181,7 +181,7 @@ pub(crate) fn rss() -> (f64, f64) {
 }
 
 /// Reset the peak resident set to the current one (Linux: clear_refs 5).
-pub(crate) fn reset_peak() {
+fn reset_peak() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 

@@ -5,13 +5,13 @@
 //! and the mesh-centroid layout, with h/dx and the physics unchanged and dt at 0.9 of the
 //! explicit limits (Morris et al. 1997, eq. 16-18; at Re = 0.025 the viscous one, 0.125 h^2 / nu,
 //! so dt / dx^2 is the same at every resolution). The runs go `jobs` at a time, one thread each,
-//! the longest first; the peak memory of each case comes from a probe of a few steps run alone.
+//! the longest first; each case's memory is the heap its system holds.
 //!
 //! Beside the frontier: the convergence of the error with dx on the lattice from short runs
 //! (adding 80 x 160), fitted by least squares (faer), and an error budget of FPM on the lattice,
 //! one setting changed per row (wall treatment and its strength D, c, dt, h/dx, resolution).
 
-use crate::bench::{reset_peak, rss, Machine};
+use crate::bench::Machine;
 use crate::plot::{self, LogLogPanel, LogLogSeries, Marker};
 use crate::progress::Progress;
 use crate::report::{esc, write_atomic, write_json, Provenance, RunReport, SCHEMA_VERSION};
@@ -23,7 +23,7 @@ use serde::Serialize;
 use sph_core::kernel::KernelKind;
 use sph_core::scene::{Layout, Poiseuille};
 use sph_core::wall::{WallKind, WallTreatment};
-use sph_core::{ConfigError, RunConfig, Scheme};
+use sph_core::{ConfigError, RunConfig, Scheme, System};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -159,9 +159,8 @@ pub struct Row {
     pub drift: String,
     pub drift_summary: String,
     pub outcome: String,
-    /// Peak resident memory of a few steps of the case run alone, above what the process held
-    /// before (bytes).
-    pub peak_memory_bytes: f64,
+    /// The heap the run holds: particles, neighbour list, pair data, per-step buffers (bytes).
+    pub heap_bytes: f64,
     /// No other row of the same layout is both cheaper and more accurate (L-inf at the horizon).
     pub non_dominated: bool,
 }
@@ -228,17 +227,16 @@ pub struct ParetoReport {
     pub wall_s: f64,
 }
 
-/// The peak resident memory of a few steps of `config` run alone, above what the process held
-/// before (bytes): what a run of it holds, whatever its horizon.
-fn memory_probe(config: RunConfig, progress: &Progress) -> anyhow::Result<f64> {
-    let (before, _) = rss();
-    reset_peak();
-    run_case(
-        &spec("memory-probe".into(), config, 20.0 * config.dt),
-        progress,
-    )?;
-    let (_, peak) = rss();
-    Ok((peak - before).max(0.0))
+/// The heap a run of `config` holds (bytes), whatever its horizon: particles, neighbour list,
+/// pair data and per-step buffers by their capacities, after a few steps. Counted by the system
+/// itself, so it does not depend on what the process ran before (a resident-set probe inside one
+/// process reads the allocator's reuse of earlier runs' memory instead).
+fn memory_of(config: RunConfig) -> anyhow::Result<f64> {
+    let mut sys = System::new(config)?;
+    for _ in 0..20 {
+        sys.advance();
+    }
+    Ok(sys.heap_bytes() as f64)
 }
 
 fn spec(name: String, config: RunConfig, t_end: f64) -> CaseSpec {
@@ -298,8 +296,8 @@ pub fn frontier_specs(t_end: f64) -> Vec<CaseSpec> {
     v
 }
 
-/// A frontier row from its run and its memory probe.
-pub fn row(layout: ParetoLayout, r: &RunReport, peak: f64) -> Row {
+/// A frontier row from its run and the heap its case holds.
+pub fn row(layout: ParetoLayout, r: &RunReport, heap: f64) -> Row {
     let cfg = r.case.config;
     let t_end = r.case.t_end;
     let last = r.samples.last();
@@ -330,7 +328,7 @@ pub fn row(layout: ParetoLayout, r: &RunReport, peak: f64) -> Row {
         drift: format!("{:?}", r.drift.status).to_lowercase(),
         drift_summary: r.drift.summary.clone(),
         outcome: r.outcome.clone(),
-        peak_memory_bytes: peak,
+        heap_bytes: heap,
         non_dominated: false,
     }
 }
@@ -586,7 +584,7 @@ pub fn pareto(opts: &ParetoOptions, progress: &Progress) -> anyhow::Result<Paret
     let mut rows = Vec::new();
     for (k, r) in fr.iter().enumerate() {
         let layout = ParetoLayout::ALL[k / (RESOLUTIONS.len() * SCHEMES.len())];
-        rows.push(row(layout, r, memory_probe(r.case.config, progress)?));
+        rows.push(row(layout, r, memory_of(r.case.config)?));
     }
     mark_front(&mut rows);
     let convergence: Vec<ConvergenceRow> = cr.iter().map(convergence_row).collect();
@@ -802,7 +800,7 @@ fn page(r: &ParetoReport) -> String {
         plot::fmt_sig(r.fine_t_end)
     );
     h += "<figure><a href=\"pareto.svg\"><img src=\"pareto.svg\" alt=\"Pareto plot\"></a><figcaption>Wall time per simulated second against the L-inf error of v<sub>x</sub> over v0 at the horizon, one panel per layout; colour = resolution, shape = scheme (circle SPH, square CSPM, triangle KGC, cross FPM); ringed: no other run of the layout is both cheaper and more accurate. The paper has no such figure: it compares SPH and FPM at one resolution (Figs. 3-7).</figcaption></figure>\n";
-    h += "<h2>The runs</h2>\n<table><tr><th>layout</th><th>scheme</th><th>nx x ny</th><th>dt (s)</th><th>threads</th><th>wall s per sim. s</th><th>particle-steps/s</th><th>L-inf at 1 s</th><th>RMS at 1 s</th><th>L-inf at end</th><th>RMS at end</th><th>(v<sub>max</sub> - v0) / v0</th><th>drift</th><th>peak memory</th><th>front</th></tr>\n";
+    h += "<h2>The runs</h2>\n<table><tr><th>layout</th><th>scheme</th><th>nx x ny</th><th>dt (s)</th><th>threads</th><th>wall s per sim. s</th><th>particle-steps/s</th><th>L-inf at 1 s</th><th>RMS at 1 s</th><th>L-inf at end</th><th>RMS at end</th><th>(v<sub>max</sub> - v0) / v0</th><th>drift</th><th>heap</th><th>front</th></tr>\n";
     for x in &r.rows {
         h += &format!(
             "<tr><td>{}</td><td>{}</td><td>{} x {}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td title=\"{}\">{}</td><td>{:.1} MB</td><td>{}</td></tr>\n",
@@ -821,7 +819,7 @@ fn page(r: &ParetoReport) -> String {
             pct(x.vmax_rel_end),
             esc(&x.drift_summary),
             esc(&x.drift),
-            x.peak_memory_bytes / 1e6,
+            x.heap_bytes / 1e6,
             if x.non_dominated { "yes" } else { "" }
         );
     }
