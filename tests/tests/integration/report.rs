@@ -130,3 +130,30 @@ fn shapes_are_grouped_by_tag_and_style_and_nothing_else_changes() {
         "<circle cx=\"1\" cy=\"2\" fill=\"red\"/>\n<circle cx=\"1\" cy=\"2\" fill=\"red\"/>\n";
     assert_eq!(group_shapes(odd), odd);
 }
+
+/// The committed reference results stay small enough to live in git: everything under
+/// `reports/` but what is never committed (study member records, VTK snapshots, scratch runs)
+/// is under 5 MB.
+#[test]
+fn committed_reports_fit_in_five_megabytes() {
+    fn size(dir: &std::path::Path) -> u64 {
+        let mut total = 0;
+        for e in std::fs::read_dir(dir).unwrap() {
+            let e = e.unwrap();
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            let meta = e.metadata().unwrap();
+            if meta.is_dir() {
+                if !["members", "vtk", "scratch"].contains(&name.as_ref()) {
+                    total += size(&e.path());
+                }
+            } else {
+                total += meta.len();
+            }
+        }
+        total
+    }
+    let reports = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports");
+    let bytes = size(&reports);
+    assert!(bytes < 5_000_000, "reports/ holds {bytes} bytes");
+}
