@@ -5,7 +5,7 @@
 //! at chosen times. Written to `DIR/summary.json` and `DIR/index.html`.
 
 use crate::plot;
-use crate::report::{esc, sample_column, sample_near, write_atomic, write_json};
+use crate::report::{esc, sample_column, sample_near, write_atomic, write_json, Provenance};
 use crate::stats::{
     kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
     Observation,
@@ -124,6 +124,9 @@ pub struct Comparison {
 
 #[derive(Clone, Debug, Serialize)]
 pub struct Summary {
+    /// The build that wrote the summary, as every report names it.
+    #[serde(flatten)]
+    pub provenance: Provenance,
     pub study: String,
     pub definition_hash: String,
     pub horizon_s: f64,
@@ -513,6 +516,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     });
     nearest_fig3.truncate(8);
     let summary = Summary {
+        provenance: Provenance::current(),
         study: study["name"].as_str().unwrap_or("").to_string(),
         definition_hash: hash,
         horizon_s: horizon,
