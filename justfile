@@ -90,14 +90,15 @@ regenerate:
     cargo run --release -p sph-experiments -- reproduce fig5 --variant morris-offset-summation --slim --quiet
     cargo run --release -p sph-experiments -- reproduce fig7 --density-diffusion 0.1 --out reports/fig7-density-diffusion --slim --quiet
     cargo run --release -p sph-experiments -- reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --slim --quiet
-    cargo run --release -p sph-experiments -- pareto --quiet
+    cargo run --release -p sph-experiments -- pareto --t-end 30 --quiet
     cargo run --release -p sph-experiments -- reproduce all --quiet
     just check-pages
     just bench
 
 # Speed against error: every scheme at three resolutions from three layouts to 1 s, the
 # convergence with dx (short runs, with 80 x 160) and FPM's error budget, into reports/pareto/
-# (about 15 minutes on 2 cores; `--t-end 30` is the long version)
+# (about 15 minutes on 2 cores; `--t-end 30`, the long version committed in reports/pareto/,
+# about an hour)
 pareto *ARGS:
     cargo run --release -p sph-experiments -- pareto {{ARGS}}
 

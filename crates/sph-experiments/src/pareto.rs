@@ -151,10 +151,13 @@ pub struct Row {
     /// L-inf and RMS error of v_x over v0 at 1 s (if the horizon reaches it) and at the horizon.
     pub linf_rel_1s: Option<f64>,
     pub rms_rel_1s: Option<f64>,
+    /// `None` when the run ended before the horizon: a run that blew up is never on the front.
     pub linf_rel_end: Option<f64>,
     pub rms_rel_end: Option<f64>,
     /// (v_max - v0) / v0 at the horizon.
     pub vmax_rel_end: Option<f64>,
+    /// The last time sampled: the horizon, or the last sample before the run ended early (s).
+    pub t_reached: f64,
     /// The drift detector's verdict and its summary.
     pub drift: String,
     pub drift_summary: String,
@@ -303,6 +306,7 @@ pub fn row(layout: ParetoLayout, r: &RunReport, heap: f64) -> Row {
     let last = r.samples.last();
     let wall = r.perf.wall_s;
     let sim = last.map_or(0.0, |s| s.t);
+    let end = r.sample_at(t_end);
     Row {
         scheme: cfg.scheme,
         nx: cfg.scene.nx,
@@ -322,9 +326,10 @@ pub fn row(layout: ParetoLayout, r: &RunReport, heap: f64) -> Row {
         rms_rel_1s: (t_end >= 1.0)
             .then(|| r.sample_at(1.0).map(|s| s.rms_rel))
             .flatten(),
-        linf_rel_end: last.map(|s| s.linf_rel).filter(|v| v.is_finite()),
-        rms_rel_end: last.map(|s| s.rms_rel).filter(|v| v.is_finite()),
-        vmax_rel_end: last.map(|s| rel(r, s.vmax)).filter(|v| v.is_finite()),
+        linf_rel_end: end.map(|s| s.linf_rel).filter(|v| v.is_finite()),
+        rms_rel_end: end.map(|s| s.rms_rel).filter(|v| v.is_finite()),
+        vmax_rel_end: end.map(|s| rel(r, s.vmax)).filter(|v| v.is_finite()),
+        t_reached: sim,
         drift: format!("{:?}", r.drift.status).to_lowercase(),
         drift_summary: r.drift.summary.clone(),
         outcome: r.outcome.clone(),
@@ -541,7 +546,8 @@ pub fn budget_configs() -> Vec<(String, &'static str, RunConfig)> {
 
 /// A budget row from its run.
 pub fn budget_row(change: String, group: &'static str, r: &RunReport) -> BudgetRow {
-    let last = r.samples.last();
+    // The horizon's sample: a run that ended early has no error at the horizon.
+    let last = r.sample_at(r.case.t_end);
     BudgetRow {
         change,
         group,
@@ -814,7 +820,14 @@ fn page(r: &ParetoReport) -> String {
             x.particle_steps_per_s,
             pct(x.linf_rel_1s),
             pct(x.rms_rel_1s),
-            pct(x.linf_rel_end),
+            match x.linf_rel_end {
+                None if x.t_reached < r.t_end => format!(
+                    "<span title=\"{}\">lost at {} s</span>",
+                    esc(&x.outcome),
+                    plot::fmt_sig(x.t_reached)
+                ),
+                v => pct(v),
+            },
             pct(x.rms_rel_end),
             pct(x.vmax_rel_end),
             esc(&x.drift_summary),

@@ -56,6 +56,21 @@ fn the_front_keeps_the_runs_nothing_beats_in_both_cost_and_error() {
     mark_front(&mut rows);
     let front: Vec<bool> = rows.iter().map(|r| r.non_dominated).collect();
     assert_eq!(front, [true, true, false, true, false, true]);
+
+    // A run that ended before its horizon (here: the same samples, a horizon twice as far) has
+    // no error at the horizon, so it can neither be on the front nor look cheap and accurate.
+    assert!(template.linf_rel_end.is_some() && template.vmax_rel_end.is_some());
+    let mut short = base.clone();
+    short.case.t_end *= 2.0;
+    let lost = row(ParetoLayout::Lattice, &short, 0.0);
+    assert_eq!(lost.linf_rel_end, None);
+    assert_eq!(lost.rms_rel_end, None);
+    assert_eq!(lost.vmax_rel_end, None);
+    assert_eq!(lost.t_reached, base.samples.last().unwrap().t);
+    let mut rows = vec![lost, mk(ParetoLayout::Lattice, 1e9, Some(1e9))];
+    rows[0].wall_s_per_sim_s = 1e-9;
+    mark_front(&mut rows);
+    assert!(!rows[0].non_dominated && rows[1].non_dominated);
 }
 
 #[test]
