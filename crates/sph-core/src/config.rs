@@ -2,6 +2,7 @@
 //! (sound speed, time-step limits) a report states.
 
 use crate::correction::Scheme;
+use crate::health::Limits;
 use crate::integrate::StepLimits;
 use crate::kernel::KernelKind;
 use crate::physics::eos::{morris_sound_speed, Eos};
@@ -76,6 +77,9 @@ pub struct RunConfig {
     /// diagonal moments A_xx, A_yy; KGC the 1-norm condition number of A; FPM that of eq. 22's
     /// matrix in scaled form.
     pub cond_limit: f64,
+    /// The bounds of a sane state the step checks (density band, fallback rate, the state's
+    /// stable step against dt); a run that leaves them ends as diverged.
+    pub limits: Limits,
 }
 
 impl Default for RunConfig {
@@ -98,6 +102,7 @@ impl Default for RunConfig {
             dt: 1e-4,
             skin_ratio: 0.02,
             cond_limit: 1e8,
+            limits: Limits::default(),
         }
     }
 }
@@ -306,6 +311,7 @@ impl RunConfig {
             "0.1..=4 (in units of dx)",
         )?;
         w.treatment.validate()?;
+        self.limits.validate()?;
         Ok(())
     }
 

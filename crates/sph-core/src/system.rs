@@ -17,7 +17,7 @@ use crate::config::{ConfigError, DensityModel, RunConfig, Viscosity};
 use crate::correction::{Correction, CorrectionVisitor, Scheme};
 use crate::domain::Domain;
 use crate::health::check;
-pub use crate::health::Health;
+pub use crate::health::{Health, Limits};
 use crate::integrate::leapfrog::{self, HalfStep, StepRates};
 use crate::kernel::{Kernel, KernelKind, KernelVisitor};
 use crate::neighbours::{build_cell_list, NeighbourList};
@@ -127,7 +127,11 @@ pub struct System {
     pub pairs: Pairs,
     pub step: u64,
     pub health: Health,
+    /// The bounds of a sane state the step checks beside finiteness and the walls.
+    pub limits: Limits,
     pub counters: Counters,
+    /// Fluid particles whose correction fell back to SPH in the last evaluation, and the first.
+    last_fallbacks: (usize, usize),
     kernel: KernelFns,
     rates: Box<dyn Rates>,
     terms: Vec<Box<dyn RateTerm>>,
@@ -245,6 +249,8 @@ impl System {
             pairs: Pairs::default(),
             step: 0,
             health: Health::Ok,
+            limits: cfg.limits,
+            last_fallbacks: (0, 0),
             counters: Counters::default(),
             kernel,
             rates,
@@ -382,6 +388,9 @@ impl System {
             &self.domain,
         );
         self.health = check(&self.p, self.domain.gap);
+        if self.health == Health::Ok {
+            self.health = self.sanity();
+        }
         if self.shifting > 0.0 && self.health == Health::Ok {
             let kappa = self.kappa();
             shifting::shift(
@@ -439,8 +448,41 @@ impl System {
         }
         if self.rates.scheme().corrects() {
             let fb = &self.bufs.fell_back[..nf];
-            self.counters.fallbacks += fb.iter().map(|&b| b as u64).sum::<u64>();
+            let count = fb.iter().map(|&b| b as usize).sum::<usize>();
+            self.counters.fallbacks += count as u64;
+            let first = if count > 0 {
+                fb.iter().position(|&b| b).unwrap_or(0)
+            } else {
+                0
+            };
+            self.last_fallbacks = (count, first);
         }
+    }
+
+    /// The state's sanity beyond finiteness and the walls (after a step's update, before any
+    /// post-step): the density band, the fallback rate of the step's evaluation, and the
+    /// state's stable step against dt.
+    fn sanity(&self) -> Health {
+        let l = self.limits;
+        let h = crate::health::density(&self.p, self.cfg.scene.rho0, l.density_band);
+        if h != Health::Ok {
+            return h;
+        }
+        let (count, first) = self.last_fallbacks;
+        if count as f64 > l.max_fallback_fraction * self.p.n_fluid as f64 {
+            return Health::Fallbacks {
+                particle: first,
+                count,
+            };
+        }
+        crate::health::step(
+            &self.p,
+            &self.ax,
+            &self.ay,
+            self.params.c2.sqrt(),
+            self.dt,
+            l.step_floor,
+        )
     }
 
     /// Evaluate the rates of the current state as a step would (pair data refreshed first),

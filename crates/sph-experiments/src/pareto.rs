@@ -14,7 +14,9 @@
 use crate::bench::Machine;
 use crate::plot::{self, LogLogPanel, LogLogSeries, Marker};
 use crate::progress::Progress;
-use crate::report::{esc, write_atomic, write_json, Provenance, RunReport, SCHEMA_VERSION};
+use crate::report::{
+    esc, write_atomic, write_json, Outcome, Provenance, RunReport, SCHEMA_VERSION,
+};
 use crate::runner::{run_case, CaseSpec};
 use anyhow::Context;
 use faer::linalg::solvers::SolveLstsq;
@@ -161,7 +163,7 @@ pub struct Row {
     /// The drift detector's verdict and its summary.
     pub drift: String,
     pub drift_summary: String,
-    pub outcome: String,
+    pub outcome: Outcome,
     /// The heap the run holds: particles, neighbour list, pair data, per-step buffers (bytes).
     pub heap_bytes: f64,
     /// No other row of the same layout is both cheaper and more accurate (L-inf at the horizon).
@@ -207,7 +209,7 @@ pub struct BudgetRow {
     pub linf_rel_end: Option<f64>,
     pub rms_rel_end: Option<f64>,
     pub wall_s: f64,
-    pub outcome: String,
+    pub outcome: Outcome,
 }
 
 /// `pareto.json`.
@@ -823,7 +825,7 @@ fn page(r: &ParetoReport) -> String {
             match x.linf_rel_end {
                 None if x.t_reached < r.t_end => format!(
                     "<span title=\"{}\">lost at {} s</span>",
-                    esc(&x.outcome),
+                    esc(&x.outcome.to_string()),
                     plot::fmt_sig(x.t_reached)
                 ),
                 v => pct(v),
@@ -874,7 +876,7 @@ fn page(r: &ParetoReport) -> String {
                 pct(b.linf_rel_end),
                 pct(b.rms_rel_end),
                 b.wall_s,
-                esc(&b.outcome)
+                esc(&b.outcome.to_string())
             );
         }
         h += "</table>\n";

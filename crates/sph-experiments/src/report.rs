@@ -1,9 +1,10 @@
 //! Report types: what a reproduction writes as JSON. Serialize-only, with a schema version.
 
 use serde::Serialize;
-use sph_core::diagnostics::{DriftVerdict, Profile, Sample, Snapshot};
+use sph_core::diagnostics::{DriftStatus, DriftVerdict, Profile, Sample, Snapshot};
 use sph_core::integrate::StepLimits;
 use sph_core::scene::LayoutStats;
+use sph_core::system::Health;
 use sph_core::RunConfig;
 use std::path::Path;
 
@@ -74,13 +75,56 @@ pub struct RunReport {
     #[serde(flatten)]
     pub provenance: Provenance,
     pub case: Case,
-    /// "ok", or how the run ended early.
-    pub outcome: String,
+    /// How the run ended (written as a sentence: "ok", or what ended it early).
+    pub outcome: Outcome,
     pub samples: Vec<Sample>,
     pub profiles: Vec<Profile>,
     pub snapshots: Vec<Snapshot>,
     pub drift: DriftVerdict,
     pub perf: Perf,
+}
+
+/// How a run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// It reached its horizon.
+    Completed,
+    /// It was ended once its drift was confirmed (a screening stage).
+    StoppedOnDrift,
+    /// The step's check found the state unphysical; the drift verdict's divergence has the
+    /// time and the step.
+    Diverged(Health),
+    /// The solver panicked (a defect; caught so that the rest of a study goes on).
+    Panicked(String),
+}
+
+impl Outcome {
+    /// It ran to its horizon.
+    pub fn completed(&self) -> bool {
+        *self == Outcome::Completed
+    }
+    /// It ended because the run went wrong (diverged or panicked).
+    pub fn failed(&self) -> bool {
+        matches!(self, Outcome::Diverged(_) | Outcome::Panicked(_))
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Outcome::Completed => write!(f, "ok"),
+            Outcome::StoppedOnDrift => write!(f, "stopped on a confirmed drift"),
+            Outcome::Diverged(h) => write!(f, "{h}"),
+            Outcome::Panicked(m) => write!(f, "solver panicked: {m}"),
+        }
+    }
+}
+
+/// Written as its sentence, so that records stay readable and comparable across versions.
+impl Serialize for Outcome {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
 }
 
 impl RunReport {
@@ -93,11 +137,48 @@ impl RunReport {
     }
 }
 
+/// The paper's two particle distributions (Table 1's column), in the paper's order: regular
+/// before irregular.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Distribution {
+    /// The lattice (Fig. 2a).
+    Regular,
+    /// The mesh centroids (Fig. 2b).
+    Irregular,
+}
+
+impl Distribution {
+    pub fn name(self) -> &'static str {
+        match self {
+            Distribution::Regular => "regular",
+            Distribution::Irregular => "irregular",
+        }
+    }
+}
+
+impl std::fmt::Display for Distribution {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// One run behind Table 1.
+#[derive(Clone, Debug, Serialize)]
+pub struct Table1Run {
+    pub name: String,
+    /// Its report, beside the table's.
+    pub file: String,
+    pub drift: DriftStatus,
+    pub outcome: Outcome,
+    pub wall_s: f64,
+}
+
 /// One row of Table 1.
 #[derive(Clone, Debug, Serialize)]
 pub struct Table1Row {
     pub t: f64,
-    pub layout: &'static str,
+    pub layout: Distribution,
     /// Our maximum velocity (m/s), or null if the run did not reach t.
     pub vmax: Option<f64>,
     /// (vmax - v0) / v0 in percent.
@@ -113,8 +194,8 @@ pub struct Table1 {
     pub provenance: Provenance,
     pub v0: f64,
     pub rows: Vec<Table1Row>,
-    /// The runs behind the rows: name, drift status, wall time.
-    pub runs: Vec<serde_json::Value>,
+    /// The runs behind the rows.
+    pub runs: Vec<Table1Run>,
 }
 
 /// Write `contents` to `path` through a temporary file and a rename, so that an interrupted
@@ -124,8 +205,19 @@ pub fn write_atomic(path: &Path, contents: &[u8]) -> std::io::Result<()> {
         "{}.tmp",
         path.extension().and_then(|e| e.to_str()).unwrap_or("")
     ));
-    std::fs::write(&tmp, contents)?;
-    std::fs::rename(&tmp, path)
+    let written = (|| {
+        use std::io::Write;
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(contents)?;
+        // On disk before the rename, so that a crash leaves the old file or the new one.
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if written.is_err() {
+        // A full disk or a path that cannot be replaced leaves nothing half-written behind.
+        let _ = std::fs::remove_file(&tmp);
+    }
+    written
 }
 
 /// Text escaped for HTML.

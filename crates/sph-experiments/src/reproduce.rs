@@ -17,8 +17,8 @@
 use crate::plot;
 use crate::progress::Progress;
 use crate::report::{
-    esc, sample_near, write_atomic, write_json, Provenance, RunReport, Table1, Table1Row,
-    SCHEMA_VERSION,
+    esc, sample_near, write_atomic, write_json, Distribution, Provenance, RunReport, Table1,
+    Table1Row, Table1Run, SCHEMA_VERSION,
 };
 use crate::runner::{run_ensemble, CaseSpec};
 use crate::search::error_at;
@@ -217,6 +217,14 @@ pub fn reproduce(
         .with_context(|| format!("creating output directory {}", out.display()))?;
     let reports = run_ensemble(&specs, progress)?;
     let get = |run: Run| runs.iter().position(|&r| r == run).map(|i| &reports[i]);
+    // Each output is written on its own: one that fails (a full disk, a path that is not a
+    // directory) is reported at the end, after every other has been written.
+    let mut failures: Vec<String> = Vec::new();
+    let mut attempt = |what: &str, r: anyhow::Result<()>| {
+        if let Err(e) = r {
+            failures.push(format!("{what}: {e:#}"));
+        }
+    };
     let dir = |w: Which| -> anyhow::Result<PathBuf> {
         let d = if which == Which::All {
             out.join(w.name())
@@ -229,7 +237,12 @@ pub fn reproduce(
     };
     let mut fig2 = None;
     if matches!(which, Which::Fig2 | Which::All) {
-        fig2 = Some(write_fig2(&fig2_configs, &dir(Which::Fig2)?)?);
+        attempt(
+            "fig2",
+            dir(Which::Fig2)
+                .and_then(|d| write_fig2(&fig2_configs, &d))
+                .map(|f| fig2 = Some(f)),
+        );
     }
     for (w, run) in [
         (Which::Fig3, Run::SphLattice),
@@ -239,55 +252,68 @@ pub fn reproduce(
     ] {
         if which == w || which == Which::All {
             if let Some(r) = get(run) {
-                write_figure(w, r, &dir(w)?, slim)?;
+                attempt(w.name(), dir(w).and_then(|d| write_figure(w, r, &d, slim)));
             }
         }
     }
     if matches!(which, Which::Fig8 | Which::All) {
         if let Some(r) = get(Run::FpmMesh) {
-            write_fig8(r, &dir(Which::Fig8)?)?;
+            attempt("fig8", dir(Which::Fig8).and_then(|d| write_fig8(r, &d)));
         }
     }
     let mut table = None;
     if matches!(which, Which::Table1 | Which::All) {
-        let d = dir(Which::Table1)?;
-        let mut files = Vec::new();
-        for run in [Run::FpmLattice, Run::FpmMesh] {
-            if let Some(r) = get(run) {
-                let file = if which == Which::All {
-                    let fig = if run == Run::FpmLattice {
-                        "fig6"
+        let written = (|| -> anyhow::Result<Table1> {
+            let d = dir(Which::Table1)?;
+            let mut files = Vec::new();
+            for run in [Run::FpmLattice, Run::FpmMesh] {
+                if let Some(r) = get(run) {
+                    let file = if which == Which::All {
+                        let fig = if run == Run::FpmLattice {
+                            "fig6"
+                        } else {
+                            "fig7"
+                        };
+                        format!("../{fig}/{fig}.json")
                     } else {
-                        "fig7"
+                        let f = format!("table1-{}.json", run.name());
+                        write_json(&d.join(&f), r)?;
+                        f
                     };
-                    format!("../{fig}/{fig}.json")
-                } else {
-                    let f = format!("table1-{}.json", run.name());
-                    write_json(&d.join(&f), r)?;
-                    f
-                };
-                files.push((r, file));
+                    files.push((r, file));
+                }
             }
-        }
-        let t = table1(&files);
-        write_json(&d.join("table1.json"), &t)?;
-        write_atomic(&d.join("table1.md"), table1_markdown(&t).as_bytes())?;
-        write_atomic(
-            &d.join("index.html"),
-            basic_page(
-                "table1",
-                paper_says(Which::Table1),
-                &table1_html(&t),
-                &[],
-                "table1.json",
-            )
-            .as_bytes(),
-        )?;
-        table = Some(t);
+            let t = table1(&files);
+            write_json(&d.join("table1.json"), &t)?;
+            write_atomic(&d.join("table1.md"), table1_markdown(&t).as_bytes())?;
+            write_atomic(
+                &d.join("index.html"),
+                basic_page(
+                    "table1",
+                    paper_says(Which::Table1),
+                    &table1_html(&t),
+                    &[],
+                    "table1.json",
+                )
+                .as_bytes(),
+            )?;
+            Ok(t)
+        })();
+        attempt("table1", written.map(|t| table = Some(t)));
     }
     if which == Which::All {
         let html = index_html(&reports, fig2.as_ref(), table.as_ref(), out);
-        write_atomic(&out.join("index.html"), html.as_bytes())?;
+        attempt(
+            "index.html",
+            write_atomic(&out.join("index.html"), html.as_bytes()).map_err(Into::into),
+        );
+    }
+    if !failures.is_empty() {
+        anyhow::bail!(
+            "{} of the outputs could not be written (the others were): {}",
+            failures.len(),
+            failures.join("; ")
+        );
     }
     crate::vtk::check(&specs)?;
     Ok(reports)
@@ -479,7 +505,7 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
         "<tr><td>this run</td><td style=\"text-align:left\">L-inf error of v<sub>x</sub> over v0: {}. Drift: {}. Outcome: {}.</td></tr>\n</table>\n",
         at.join(", "),
         esc(&r.drift.summary),
-        esc(&r.outcome)
+        esc(&r.outcome.to_string())
     );
     for (f, caption) in figures {
         h += &format!(
@@ -806,8 +832,8 @@ pub fn table1(runs: &[(&RunReport, String)]) -> Table1 {
     for (r, _) in runs {
         v0 = r.case.v0;
         let (layout, paper) = match r.case.config.layout {
-            Layout::Mesh(_) => ("irregular", &TABLE1_IRREGULAR),
-            _ => ("regular", &TABLE1_REGULAR),
+            Layout::Mesh(_) => (Distribution::Irregular, &TABLE1_IRREGULAR),
+            _ => (Distribution::Regular, &TABLE1_REGULAR),
         };
         for &(t, paper_vmax, paper_error_pct) in paper {
             let vmax = r.sample_at(t).map(|s| s.vmax).filter(|v| v.is_finite());
@@ -822,7 +848,7 @@ pub fn table1(runs: &[(&RunReport, String)]) -> Table1 {
         }
     }
     // The paper's order: by time, regular before irregular.
-    rows.sort_by(|a, b| a.t.total_cmp(&b.t).then(b.layout.cmp(a.layout)));
+    rows.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.layout.cmp(&b.layout)));
     Table1 {
         schema_version: SCHEMA_VERSION,
         provenance: Provenance::current(),
@@ -830,10 +856,12 @@ pub fn table1(runs: &[(&RunReport, String)]) -> Table1 {
         rows,
         runs: runs
             .iter()
-            .map(|(r, file)| {
-                serde_json::json!({
-                    "name": r.name, "file": file, "drift": r.drift.status, "outcome": r.outcome, "wall_s": r.perf.wall_s
-                })
+            .map(|(r, file)| Table1Run {
+                name: r.name.clone(),
+                file: file.clone(),
+                drift: r.drift.status,
+                outcome: r.outcome.clone(),
+                wall_s: r.perf.wall_s,
             })
             .collect(),
     }
@@ -935,7 +963,7 @@ fn index_html(
             "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0} s</td></tr>\n",
             esc(&r.name),
             esc(&setup(&r.case.config)),
-            esc(&r.outcome),
+            esc(&r.outcome.to_string()),
             esc(drift),
             pct(error_at(r, 0.1)),
             pct(error_at(r, 1.0)),

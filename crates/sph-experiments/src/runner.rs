@@ -4,7 +4,7 @@
 //! ensemble keeps its finished work.
 
 use crate::progress::Progress;
-use crate::report::{Case, Perf, Provenance, RunReport, SCHEMA_VERSION};
+use crate::report::{Case, Outcome, Perf, Provenance, RunReport, SCHEMA_VERSION};
 use crate::vtk::{VtkOutput, VtkWriter};
 use rayon::prelude::*;
 use sph_core::diagnostics::{
@@ -64,6 +64,14 @@ impl CaseSpec {
         if !(self.t_end.is_finite() && self.t_end > 0.0 && self.t_end <= 1e4) {
             return Err(bad("t_end", self.t_end, "0 < t_end <= 10000 s"));
         }
+        // A step count no machine finishes is refused, not started.
+        if self.t_end / self.config.dt > MAX_STEPS {
+            return Err(bad(
+                "dt",
+                self.config.dt,
+                "t_end / dt <= 1e9 steps (30 s at the paper's 1e-4 s is 3e5)",
+            ));
+        }
         if !(self.sample_interval.is_finite()
             && self.sample_interval >= self.config.dt
             && self.sample_interval <= self.t_end.max(self.config.dt))
@@ -77,6 +85,9 @@ impl CaseSpec {
         Ok(())
     }
 }
+
+/// The most steps one run may take.
+pub const MAX_STEPS: f64 = 1e9;
 
 /// Collects samples, profiles and snapshots at their times.
 struct Recorder<'a> {
@@ -125,24 +136,6 @@ impl Observer for Recorder<'_> {
             self.snapshots.push(diagnostics::snapshot(sys));
         }
         Control::Continue
-    }
-}
-
-fn describe(h: Health) -> String {
-    match h {
-        Health::Ok => "ok".into(),
-        Health::NonFinite { particle } => format!("non-finite state at fluid particle {particle}"),
-        Health::Escaped { particle, y } => {
-            format!("fluid particle {particle} crossed a wall (y = {y:.6e} m)")
-        }
-    }
-}
-
-/// The first offending fluid particle of an unhealthy state.
-fn offender(h: Health) -> Option<usize> {
-    match h {
-        Health::Ok => None,
-        Health::NonFinite { particle } | Health::Escaped { particle, .. } => Some(particle),
     }
 }
 
@@ -227,28 +220,35 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         wall_s = (wall_s - in_loop).max(0.0);
     }
     bar.finish();
-    let diverged = |reason: String, particle| Divergence {
+    let diverged = |kind, reason: String, particle| Divergence {
         t: sys.time(),
         step: Some(sys.step),
+        kind,
         reason,
         particle,
     };
     let (outcome, divergence) = match &ended {
         Ok(end) if end.health == Health::Ok && rec.stopped_on_drift => {
-            ("stopped on a confirmed drift".to_string(), None)
+            (Outcome::StoppedOnDrift, None)
         }
-        Ok(end) if end.health == Health::Ok => ("ok".to_string(), None),
+        Ok(end) if end.health == Health::Ok => (Outcome::Completed, None),
         Ok(end) => (
-            describe(end.health),
-            Some(diverged(describe(end.health), offender(end.health))),
+            Outcome::Diverged(end.health),
+            Some(diverged(
+                end.health.kind(),
+                end.health.to_string(),
+                end.health.particle(),
+            )),
         ),
         Err(panic) => {
             let msg = panic
                 .downcast_ref::<String>()
                 .cloned()
-                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()));
-            let reason = format!("solver panicked: {}", msg.unwrap_or_default());
-            (reason.clone(), Some(diverged(reason, None)))
+                .or_else(|| panic.downcast_ref::<&str>().map(|s| s.to_string()))
+                .unwrap_or_default();
+            let outcome = Outcome::Panicked(msg);
+            let reason = outcome.to_string();
+            (outcome, Some(diverged("panicked", reason, None)))
         }
     };
     let judged = assess(&rec.watch, &spec.drift, divergence);

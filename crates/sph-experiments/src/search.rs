@@ -8,7 +8,7 @@
 
 use crate::plot;
 use crate::progress::Progress;
-use crate::report::{write_atomic, write_json, Provenance, RunReport, SCHEMA_VERSION};
+use crate::report::{write_atomic, write_json, Outcome, Provenance, RunReport, SCHEMA_VERSION};
 use crate::runner::{run_ensemble, CaseSpec};
 use anyhow::Context;
 use serde::Serialize;
@@ -169,7 +169,7 @@ pub struct SearchRow {
     pub name: String,
     pub choice: Choice,
     pub verdict: Verdict,
-    pub outcome: String,
+    pub outcome: Outcome,
     /// L-inf error over v0 at 0.1, 1, 10 s and at the end (null: not reached).
     pub error_0_1: Option<f64>,
     pub error_1: Option<f64>,

@@ -4,7 +4,7 @@
 use sph_core::run::{run, Control, Observer, Schedule};
 use sph_core::{RunConfig, Scheme, System};
 use sph_experiments::progress::Progress;
-use sph_experiments::report::RunReport;
+use sph_experiments::report::{Outcome, RunReport};
 use sph_experiments::runner::{run_case, run_ensemble, CaseSpec};
 use sph_tests::{bits, jittered, sample_bits};
 
@@ -59,7 +59,7 @@ fn fingerprint(r: &RunReport) -> Vec<u64> {
 }
 
 fn check_report(r: &RunReport) {
-    assert_eq!(r.outcome, "ok", "{}", r.name);
+    assert_eq!(r.outcome, Outcome::Completed, "{}", r.name);
     assert_eq!(
         r.samples.len(),
         6,
@@ -259,6 +259,26 @@ fn print_state_hashes() {
     for (name, h) in state_hashes() {
         println!("state {name}: {h:016x}");
     }
+}
+
+/// This build's state hashes against those in `tests/golden/state-hashes.txt`, written by an
+/// earlier build: a change of any bit of any scheme's trajectory (a compiler, a dependency, a
+/// refactoring that reorders a sum) fails here until the file is written again on purpose
+/// (`just golden`), so two consecutive builds give the same records or say why not.
+#[test]
+fn the_state_hashes_are_those_of_the_committed_build() {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden/state-hashes.txt");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let want: Vec<&str> = text.lines().filter(|l| l.starts_with("state ")).collect();
+    let got: Vec<String> = state_hashes()
+        .into_iter()
+        .map(|(name, h)| format!("state {name}: {h:016x}"))
+        .collect();
+    assert_eq!(want.len(), 24, "{}", file.display());
+    assert_eq!(
+        got, want,
+        "the trajectories changed since the committed hashes"
+    );
 }
 
 #[test]

@@ -7,11 +7,16 @@
 //! dt = 1e-3 s (10x the viscous limit) takes a few tens of steps, which gives a longer series.
 
 use sph_core::diagnostics::DriftStatus;
+use sph_core::system::Health;
 use sph_core::{RunConfig, Scheme};
 use sph_experiments::progress::Progress;
+use sph_experiments::report::Outcome;
 use sph_experiments::runner::{run_case, CaseSpec};
 
-fn check_diverged(name: &str, cfg: RunConfig, t_end: f64, sample_interval: f64) {
+fn check_diverged(name: &str, mut cfg: RunConfig, t_end: f64, sample_interval: f64) {
+    // The state's stable step is not checked here, so that the blow-up reaches the checks of
+    // finiteness and of the walls (with it, it ends sooner: see the forced cases below).
+    cfg.limits.step_floor = 0.0;
     let limits = cfg.step_limits();
     assert!(
         cfg.dt > 5.0 * limits.viscous,
@@ -28,16 +33,13 @@ fn check_diverged(name: &str, cfg: RunConfig, t_end: f64, sample_interval: f64) 
         r.outcome,
         r.drift
     );
-    assert_ne!(r.outcome, "ok", "{name}");
+    // The step's check caught it: not a panic, and a kind that a blow-up can take.
+    let Outcome::Diverged(health) = r.outcome else {
+        panic!("{name}: outcome {}", r.outcome)
+    };
     assert!(
-        !r.outcome.contains("panicked"),
-        "{name}: the solver must detect the blow-up, not panic: {}",
-        r.outcome
-    );
-    assert!(
-        r.outcome.contains("non-finite") || r.outcome.contains("crossed a wall"),
-        "{name}: outcome {}",
-        r.outcome
+        matches!(health, Health::NonFinite { .. } | Health::Escaped { .. }),
+        "{name}: {health:?}"
     );
     let div = r
         .drift
@@ -51,7 +53,10 @@ fn check_diverged(name: &str, cfg: RunConfig, t_end: f64, sample_interval: f64) 
     );
     assert_eq!(div.step, Some(r.perf.steps), "{name}: divergence step");
     assert!(
-        div.particle.is_some_and(|p| p < r.case.n_fluid) && r.outcome == div.reason,
+        div.particle.is_some_and(|p| p < r.case.n_fluid)
+            && div.particle == health.particle()
+            && div.kind == health.kind()
+            && r.outcome.to_string() == div.reason,
         "{name}: {div:?}"
     );
     assert_eq!(

@@ -8,7 +8,7 @@ use clap::Parser;
 use sph_core::{RunConfig, Scheme, System};
 use sph_experiments::cli::Cli;
 use sph_experiments::progress::Progress;
-use sph_experiments::report::RunReport;
+use sph_experiments::report::{Outcome, RunReport};
 use sph_experiments::runner::{run_case, CaseSpec};
 use sph_experiments::vtk::VtkOutput;
 use sph_tests::{bits, jittered, sample_bits};
@@ -144,7 +144,7 @@ fn check_run(name: &str, cfg: RunConfig) -> String {
     let r = run_case(&with, &progress).unwrap();
     let v = with.vtk.as_ref().unwrap();
     assert_eq!(v.failure(), None);
-    assert_eq!(r.outcome, "ok", "{name}");
+    assert_eq!(r.outcome, Outcome::Completed, "{name}");
 
     // The results are those of the same run without snapshots.
     let without = run_case(&spec(name, cfg), &progress).unwrap();
@@ -387,7 +387,7 @@ fn a_run_that_blows_up_ends_its_snapshots_with_the_unhealthy_state() {
     spec.sample_interval = cfg.dt;
     spec.vtk = Some(VtkOutput::new(tmp.path(), 100));
     let r = run_case(&spec, &Progress::hidden()).unwrap();
-    assert_ne!(r.outcome, "ok");
+    assert!(r.outcome.failed(), "{}", r.outcome);
     let v = spec.vtk.as_ref().unwrap();
     assert_eq!(v.failure(), None);
     let entries = pvd_entries(&std::fs::read_to_string(v.pvd_path("blow-up")).unwrap());

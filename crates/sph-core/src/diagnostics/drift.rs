@@ -163,6 +163,9 @@ pub struct Divergence {
     /// Time (s) and step of the unhealthy state.
     pub t: f64,
     pub step: Option<u64>,
+    /// What went wrong, as a stable name: a [`crate::health::Health::kind`], "panicked", or
+    /// "non-finite-record" (a non-finite value in the samples).
+    pub kind: &'static str,
     pub reason: String,
     /// The first offending fluid particle, if known.
     pub particle: Option<usize>,
@@ -350,6 +353,7 @@ pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence
         bad.map(|k| Divergence {
             t: track[k].t,
             step: None,
+            kind: "non-finite-record",
             reason: "non-finite value in the record".into(),
             particle: None,
         })
