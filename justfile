@@ -123,3 +123,18 @@ study-shards NAME N:
     cargo build --release -p sph-experiments
     seq 1 {{N}} | parallel -j {{N}} --line-buffer target/release/sphx study experiments/{{NAME}}.toml --shard {}/{{N}} --jobs 1 --quiet --out reports/studies/{{NAME}}-shard-{}-of-{{N}}
     target/release/sphx merge reports/studies/{{NAME}}-shard-*-of-{{N}} --out reports/studies/{{NAME}}
+
+# FPM on the lattice to t = 300 s (3 million steps): stable, and memory that does not grow per
+# step (an ignored test; about 5 minutes)
+long-horizon:
+    cargo test --release -p sph-tests --test integration long::fpm_runs_300_s -- --ignored --nocapture
+
+# One run of 10^6 fluid particles takes three steps and reports its memory per particle (an
+# ignored test; about a minute and 2-3 GB)
+million:
+    cargo test --release -p sph-tests --test integration long::a_million -- --ignored --nocapture
+
+# Write the state hashes of this build into tests/golden/ (after a change that is meant to
+# change the trajectories; the determinism test compares every later build with them)
+golden:
+    cargo test --release -p sph-tests --test integration determinism::print_state_hashes -- --ignored --nocapture --test-threads=1 | sed -n 's/.*\(state .*\)/\1/p' > tests/golden/state-hashes.txt

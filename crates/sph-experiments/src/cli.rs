@@ -307,6 +307,14 @@ impl CaseOpts {
                     allowed: "only with --layout jittered",
                 });
             }
+            // The configuration's own range (layout.amplitude), under the option's name.
+            if !(a.is_finite() && (0.0..=0.5).contains(&a)) {
+                return Err(ConfigError {
+                    field: "jitter",
+                    value: a.to_string(),
+                    allowed: "0..=0.5 (in units of dx)",
+                });
+            }
         }
         Ok(())
     }
@@ -440,35 +448,63 @@ impl CaseOpts {
     }
 }
 
-/// Parse `args` and run; returns the process exit code.
-pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode {
+/// Why `sphx` stopped: the exit code and the message it prints on standard error.
+#[derive(Debug)]
+pub struct Failure {
+    /// 2: the input was refused (nothing ran, nothing was written); 1: a run or a write failed;
+    /// the page check's own codes (1, 3) for `check-pages`.
+    pub code: u8,
+    pub message: String,
+}
+
+/// Parse `args` and run. Help and version are printed here; a refusal or a failure is returned
+/// with its exit code and its message.
+pub fn try_main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> Result<(), Failure> {
     let cli = match Cli::try_parse_from(args) {
         Ok(c) => c,
+        Err(e) if e.use_stderr() => {
+            return Err(Failure {
+                code: 2,
+                message: e.render().to_string().trim_end().to_string(),
+            })
+        }
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() {
-                ExitCode::from(2)
-            } else {
-                ExitCode::SUCCESS
-            };
+            return Ok(());
         }
     };
-    match execute(cli) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
-            if let Some(ce) = e.downcast_ref::<ConfigError>() {
-                eprintln!("sphx: error: {ce}");
-                ExitCode::from(2)
-            } else if let Some(se) = e.downcast_ref::<crate::study::StudyError>() {
-                eprintln!("sphx: error: {se}");
-                ExitCode::from(2)
-            } else if let Some(f) = e.downcast_ref::<crate::pages::CheckFailed>() {
-                eprintln!("sphx: {f}");
-                ExitCode::from(f.code)
-            } else {
-                eprintln!("sphx: error: {e:#}");
-                ExitCode::from(1)
+    execute(cli).map_err(|e| {
+        if let Some(ce) = e.downcast_ref::<ConfigError>() {
+            Failure {
+                code: 2,
+                message: format!("sphx: error: {ce}"),
             }
+        } else if let Some(se) = e.downcast_ref::<crate::study::StudyError>() {
+            Failure {
+                code: 2,
+                message: format!("sphx: error: {se}"),
+            }
+        } else if let Some(f) = e.downcast_ref::<crate::pages::CheckFailed>() {
+            Failure {
+                code: f.code,
+                message: format!("sphx: {f}"),
+            }
+        } else {
+            Failure {
+                code: 1,
+                message: format!("sphx: error: {e:#}"),
+            }
+        }
+    })
+}
+
+/// Parse `args` and run; returns the process exit code.
+pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode {
+    match try_main_with(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("{}", f.message);
+            ExitCode::from(f.code)
         }
     }
 }

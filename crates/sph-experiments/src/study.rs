@@ -73,6 +73,10 @@ use std::path::{Path, PathBuf};
 use std::str::FromStr;
 use std::time::Instant;
 
+/// The most members one study may expand to (a million runs is years of one machine; shard a
+/// larger design into several files).
+pub const MAX_MEMBERS: usize = 1_000_000;
+
 /// The record format of a member.
 pub const MEMBER_SCHEMA: u32 = 1;
 
@@ -328,10 +332,17 @@ impl Study {
             allowed: allowed.to_string(),
         };
         let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            // Where the parser stopped: line and column (1-based), and the line as written.
+            let at = e.span().map_or(0, |r| r.start).min(text.len());
+            let before = text.get(..at).unwrap_or("");
+            let line = before.matches('\n').count() + 1;
+            let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+            let written = text.lines().nth(line - 1).unwrap_or("").trim();
+            let written: String = written.chars().take(80).collect();
             err(
-                "(the file)",
-                "(as written)".into(),
-                &format!("valid TOML: {e}"),
+                &format!("(the file, line {line}, column {column})"),
+                format!("{written:?}"),
+                &format!("valid TOML: {}", e.message()),
             )
         })?;
         for k in doc.keys() {
@@ -551,6 +562,9 @@ impl Study {
             if !obj.contains_key(k) {
                 return Err(err(&format!("drift.{k}"), v.to_string(), "a field of the drift criterion (developed_s, reference_from_s, reference_to_s, accuracy_tol, departure_tol, persist_s, trend_confidence)").into());
             }
+            if matches!(v, toml::Value::Float(f) if !f.is_finite()) {
+                return Err(err(&format!("drift.{k}"), v.to_string(), "a finite number").into());
+            }
             obj.insert(k.clone(), to_json(v));
         }
         let axes_names: Vec<String> = all_axes.iter().map(|(k, _)| k.clone()).collect();
@@ -579,6 +593,34 @@ impl Study {
             definition_hash: String::new(),
             members: Vec::new(),
         };
+        // The members a study expands to, bounded before any is built: a product of axes
+        // that no machine could run is refused, not allocated.
+        let cells = study
+            .axes
+            .iter()
+            .fold(1usize, |n, (_, v)| n.saturating_mul(v.len()));
+        // One at a time: the base of those axes, then each value alone.
+        let variants = match study.one_at_a_time.len() {
+            0 => 1,
+            _ => {
+                1 + study
+                    .one_at_a_time
+                    .iter()
+                    .map(|(_, v)| v.len())
+                    .sum::<usize>()
+            }
+        };
+        let count = cells
+            .saturating_mul(variants)
+            .saturating_mul(seeds as usize);
+        if count > MAX_MEMBERS {
+            return Err(err(
+                "axes",
+                format!("{count} members (the product of the axes, times the seeds)"),
+                &format!("at most {MAX_MEMBERS} members"),
+            )
+            .into());
+        }
         study.definition_hash = fnv1a(&serde_json::to_string(&study)?);
         study.members = study.expand(base_cfg, file)?;
         Ok(study)
@@ -669,6 +711,16 @@ impl Study {
                     "sample_interval_s": self.sample_interval_s,
                     "drift": self.drift,
                 }))?);
+                // The member's run as it will be started: horizon, sampling and dt together.
+                let mut spec = CaseSpec::new(String::new(), config, self.horizon_s);
+                spec.sample_interval = self.sample_interval_s;
+                spec.drift = self.drift;
+                spec.validate().map_err(|e| StudyError {
+                    file: file.to_string(),
+                    field: format!("{} (member {cell}, seed {seed})", e.field),
+                    value: e.value.clone(),
+                    allowed: e.allowed.to_string(),
+                })?;
                 members.push(Member {
                     id,
                     index: members.len(),
@@ -679,6 +731,15 @@ impl Study {
                     config,
                 });
             }
+        }
+        if members.is_empty() {
+            return Err(StudyError {
+                file: file.to_string(),
+                field: "exclude".into(),
+                value: "(every member excluded)".into(),
+                allowed: "exclusions that leave at least one member".into(),
+            }
+            .into());
         }
         let mut ids: Vec<&str> = members.iter().map(|m| m.id.as_str()).collect();
         ids.sort_unstable();
@@ -830,7 +891,11 @@ pub fn resolve(
     }
     cfg.validate().map_err(|e| StudyError {
         file: String::new(),
-        field: e.field.to_string(),
+        // The name the file used, where a shorthand set the field.
+        field: match e.field {
+            "layout.amplitude" if get("jitter").is_some() => "jitter (layout.amplitude)".into(),
+            f => f.to_string(),
+        },
         value: e.value,
         allowed: e.allowed.to_string(),
     })?;
@@ -968,10 +1033,16 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
         .build()?;
-    let outcomes: Vec<(f64, Option<String>)> = pool.install(|| {
+    // A record that cannot be written (a full disk, a path that is not writable) stops the
+    // study: the members not started are left for `--resume`, the records written are kept.
+    let write_failed = std::sync::atomic::AtomicBool::new(false);
+    let outcomes: Vec<(f64, Option<String>, bool)> = pool.install(|| {
         pending
             .par_iter()
             .map(|m| {
+                if write_failed.load(std::sync::atomic::Ordering::SeqCst) {
+                    return (0.0, None, false);
+                }
                 let spec = study.spec(m, opts.stop_on_drift || study.stop_on_drift);
                 let result = run_case(&spec, &progress);
                 let every = (study.record_interval_s / study.sample_interval_s).round() as u64;
@@ -1007,11 +1078,14 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
                 };
                 progress.println(&line);
                 let solver_s = result.as_ref().map_or(0.0, |r| r.perf.wall_s);
-                let failure = match written {
-                    Err(e) => Some(format!("{}: writing {}: {e}", m.id, path.display())),
-                    Ok(()) => error.map(|e| format!("{}: {e}", m.id)),
-                };
-                (solver_s, failure)
+                match written {
+                    Err(e) => {
+                        write_failed.store(true, std::sync::atomic::Ordering::SeqCst);
+                        let msg = format!("writing {}: {e:#}", path.display());
+                        (solver_s, Some(msg), true)
+                    }
+                    Ok(()) => (solver_s, error.map(|e| format!("{}: {e}", m.id)), false),
+                }
             })
             .collect()
     });
@@ -1024,6 +1098,32 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
         wall_s: started.elapsed().as_secs_f64(),
         solver_s: outcomes.iter().map(|o| o.0).sum(),
     };
+    let write_errors: Vec<&String> = outcomes
+        .iter()
+        .filter(|o| o.2)
+        .filter_map(|o| o.1.as_ref())
+        .collect();
+    if !write_errors.is_empty() {
+        let kept = std::fs::read_dir(&dir).map_or(0, |d| {
+            d.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "json"))
+            })
+            .count()
+        });
+        let _ = record_session(&opts.out, &session);
+        anyhow::bail!(
+            "study {} stopped: {} ({} member records in {} are kept; `--resume` runs the rest once the output can be written)",
+            study.name,
+            write_errors
+                .iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join("; "),
+            kept,
+            dir.display()
+        );
+    }
     record_session(&opts.out, &session)?;
     let failures: Vec<String> = outcomes.into_iter().filter_map(|o| o.1).collect();
     crate::summary::summarize(&opts.out).context("summarizing the study")?;

@@ -1,5 +1,6 @@
 //! The analytic transient of Morris et al. (1997), eq. 21, as implemented by
-//! `scene::analytic_vx` and `Poiseuille::vx`.
+//! `scene::analytic_vx` and `Poiseuille::vx`: its limits, its symmetry, and the momentum
+//! equation it solves.
 
 use sph_core::scene::{analytic_vx, Poiseuille};
 use std::f64::consts::PI;
@@ -72,15 +73,41 @@ fn scene_defaults_and_wrapper() {
         s.reynolds()
     );
     assert!((s.dx() - 2.5e-5).abs() <= 1e-18, "dx = {}", s.dx());
-    for t in [0.0, 0.013, 0.1, 1.0] {
-        for y in heights(10) {
-            assert_eq!(
-                s.vx(y, t).to_bits(),
-                analytic_vx(y, t, L, NU, F).to_bits(),
-                "Poiseuille::vx wraps analytic_vx"
-            );
+    // The scene's solution solves the scene's problem: the momentum equation of the flow,
+    // dv/dt = nu d2v/dy2 + F, no slip at both plates, rest at t = 0 and v0 on the centreline
+    // once steady. Checked on its own terms, not against the series it is built from, so a
+    // parameter passed in the wrong place (nu for F, l for dx) fails here.
+    pde_residual_is_small(|y, t| s.vx(y, t), s.gap, s.nu, s.body_force);
+    for t in [0.0, 0.01, 0.5] {
+        assert!(s.vx(0.0, t).abs() < 1e-12 * V0 && s.vx(s.gap, t).abs() < 1e-12 * V0);
+    }
+    assert!(s.vx(0.3 * L, 0.0).abs() < 1e-9 * V0);
+    assert!((s.vx(0.5 * L, 20.0) - s.v0()).abs() < 1e-12 * V0);
+}
+
+/// max |dv/dt - nu d2v/dy2 - F| / F over interior heights and times from 0.005 to 1 s,
+/// by central differences (steps 1e-3 l and 1e-4 t: truncation and rounding near 1e-6 F).
+/// A wrong decay rate, amplitude or sign in the series leaves a residual of order F.
+fn pde_residual_is_small(v: impl Fn(f64, f64) -> f64, l: f64, nu: f64, f: f64) {
+    let mut worst: f64 = 0.0;
+    for t in [0.005, 0.02, 0.1, 0.3, 1.0] {
+        let (dy, dt) = (1e-3 * l, 1e-4 * t);
+        for k in 1..20 {
+            let y = l * k as f64 / 20.0;
+            let d2 = (v(y + dy, t) - 2.0 * v(y, t) + v(y - dy, t)) / (dy * dy);
+            let dvdt = (v(y, t + dt) - v(y, t - dt)) / (2.0 * dt);
+            worst = worst.max((dvdt - nu * d2 - f).abs() / f);
         }
     }
+    assert!(worst < 1e-4, "momentum residual {worst:e} F");
+}
+
+#[test]
+fn the_series_solves_the_momentum_equation() {
+    pde_residual_is_small(|y, t| analytic_vx(y, t, L, NU, F), L, NU, F);
+    // Other parameters, so none is fixed inside the series.
+    let (l, nu, f) = (2.0, 0.5, 3.0);
+    pde_residual_is_small(|y, t| analytic_vx(y, t, l, nu, f), l, nu, f);
 }
 
 #[test]

@@ -595,3 +595,46 @@ fn fig6_records_the_chosen_wall_scheme_and_kernel() {
         assert_eq!(c["layout"]["kind"], "lattice", "{flag} {value}");
     }
 }
+
+/// `reproduce all` writes every output it can: one that fails (here fig3's directory is a file)
+/// is named at the end, with exit code 1, and the others are all written.
+#[test]
+fn reproduce_all_writes_the_rest_when_one_output_fails() {
+    use sph_experiments::cli::try_main_with;
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("all");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("fig3"), "not a directory").unwrap();
+    let args = [
+        "sphx",
+        "reproduce",
+        "all",
+        "--t-end",
+        "0.002",
+        "--out",
+        s(&out),
+        "--quiet",
+    ];
+    let f = try_main_with(args.iter().map(OsString::from)).expect_err("fig3 cannot be written");
+    assert_eq!(f.code, 1, "{}", f.message);
+    assert!(
+        f.message.contains("fig3") && f.message.contains("1 of the outputs"),
+        "{}",
+        f.message
+    );
+    for f in [
+        "fig2/fig2.json",
+        "fig5/fig5.json",
+        "fig6/fig6.json",
+        "fig7/fig7.json",
+        "fig8/fig8.json",
+        "table1/table1.json",
+        "index.html",
+    ] {
+        assert!(out.join(f).is_file(), "{f} was not written");
+    }
+    assert_eq!(
+        std::fs::read_to_string(out.join("fig3")).unwrap(),
+        "not a directory"
+    );
+}

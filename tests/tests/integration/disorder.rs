@@ -58,6 +58,11 @@ fn sliding_rows_are_not_disorder() {
         sys.p.x[i] = sys.domain.wrap_x(sys.p.x[i] + 0.37 * row * dx % w);
     }
     assert!(consistency::row_deviation(&sys) < 1e-12);
+    // It still sees a particle leave its row: one particle 0.2 dx up gives 0.2 / sqrt(n).
+    let n = sys.p.n_fluid as f64;
+    sys.p.y[7] += 0.2 * dx;
+    let d = consistency::row_deviation(&sys);
+    assert!((d - 0.2 / n.sqrt()).abs() < 1e-9, "row deviation {d}");
 }
 
 #[test]

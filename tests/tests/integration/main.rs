@@ -1,6 +1,7 @@
 //! Integration tests of the workspace, one module per area.
 
 mod analytic;
+mod bad_input;
 mod choices;
 mod classify;
 mod cli;
@@ -15,9 +16,11 @@ mod fpm_matrix;
 mod health;
 mod kernel;
 mod layout;
+mod long;
 mod neighbours;
 mod pages;
 mod pareto;
+mod readme;
 mod report;
 mod spectrum;
 mod stats;

@@ -31,7 +31,10 @@ fn records(dir: &Path) -> Vec<(String, Value)> {
 }
 
 fn run(args: &[&str]) {
-    assert_eq!(sphx(args), ExitCode::SUCCESS, "sphx {args:?}");
+    let all = std::iter::once("sphx").chain(args.iter().copied());
+    if let Err(f) = sph_experiments::cli::try_main_with(all.map(std::ffi::OsString::from)) {
+        panic!("sphx {args:?}: exit {}: {}", f.code, f.message);
+    }
 }
 
 #[test]
@@ -240,21 +243,6 @@ fn a_killed_study_resumes_to_the_same_records() {
         "--quiet",
     ]);
     let expect = records(&whole);
-    let mut child = std::process::Command::new(std::env::current_exe().unwrap())
-        .args([
-            "--ignored",
-            "--exact",
-            "study::child_runs_a_study",
-            "--nocapture",
-        ])
-        .env(
-            "SPHX_STUDY_ARGS",
-            format!("study {} --out {} --jobs 1 --quiet", s(&file), s(&killed)),
-        )
-        .stdout(std::process::Stdio::null())
-        .stderr(std::process::Stdio::null())
-        .spawn()
-        .unwrap();
     let members = killed.join("members");
     let done = |d: &Path| {
         std::fs::read_dir(d).map_or(0, |e| {
@@ -265,18 +253,46 @@ fn a_killed_study_resumes_to_the_same_records() {
             .count()
         })
     };
-    let t0 = std::time::Instant::now();
-    while done(&members) < 2 && t0.elapsed().as_secs() < 120 {
-        std::thread::sleep(std::time::Duration::from_millis(5));
+    // Three kills, each at a seeded random moment: after one or two more records, then up to
+    // 300 ms into the next member's run (so in the middle of a run or of a write).
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(9);
+    for round in 0..3 {
+        let mut args = format!("study {} --out {} --jobs 1 --quiet", s(&file), s(&killed));
+        if round > 0 {
+            args += " --resume";
+        }
+        let before = done(&members);
+        let target = before + rand::Rng::random_range(&mut rng, 1..=2);
+        let delay = rand::Rng::random_range(&mut rng, 0..300u64);
+        let mut child = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([
+                "--ignored",
+                "--exact",
+                "study::child_runs_a_study",
+                "--nocapture",
+            ])
+            .env("SPHX_STUDY_ARGS", args)
+            .stdout(std::process::Stdio::null())
+            .stderr(std::process::Stdio::null())
+            .spawn()
+            .unwrap();
+        let t0 = std::time::Instant::now();
+        while done(&members) < target && t0.elapsed().as_secs() < 120 {
+            std::thread::sleep(std::time::Duration::from_millis(5));
+        }
+        std::thread::sleep(std::time::Duration::from_millis(delay));
+        child.kill().unwrap();
+        child.wait().unwrap();
+        let at_kill = done(&members);
+        assert!(
+            at_kill >= target && (round > 0 || at_kill < expect.len()),
+            "round {round}: killed with {at_kill} of {} records",
+            expect.len()
+        );
+        if at_kill == expect.len() {
+            break;
+        }
     }
-    child.kill().unwrap();
-    child.wait().unwrap();
-    let at_kill = done(&members);
-    assert!(
-        at_kill >= 2 && at_kill < expect.len(),
-        "killed with {at_kill} of {} records",
-        expect.len()
-    );
     // A record broken in the meantime is run again, not trusted.
     let first = std::fs::read_dir(&members)
         .unwrap()
@@ -458,4 +474,158 @@ fn the_shipped_studies_parse_to_the_designs_they_state() {
         );
         assert_eq!(a.definition_hash, b.definition_hash);
     }
+}
+
+/// Every way a member can go wrong, forced one at a time in one study: a blow-up (dt 20 times
+/// its limit, caught as a non-finite state or a particle through a wall), a correction that
+/// falls back everywhere (a condition limit of 1), a state whose stable step is below the
+/// floor (50 dt), and a density out of a band of 1e-6. Each ends its member as diverged with
+/// the kind, the time, the step, the reason and the first particle; the base member runs on to
+/// its horizon, and the summary counts four diverged members.
+#[test]
+fn every_kind_of_divergence_ends_its_member_and_the_study_goes_on() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("forced.toml");
+    std::fs::write(
+        &file,
+        r#"
+[study]
+name = "forced"
+horizon_s = 0.5
+sample_interval_s = 0.01
+seeds = 1
+[base]
+"scene.nx" = 10
+"scene.ny" = 20
+scheme = "fpm"
+layout = "jittered"
+jitter = 0.1
+"limits.step_floor" = 0.0
+[one_at_a_time]
+dt_factor = [20.0]
+cond_limit = [1.0]
+"limits.step_floor" = [50.0]
+"limits.density_band" = [[0.999999, 1.000001]]
+"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    run(&["study", s(&file), "--out", s(&out), "--quiet"]);
+    let recs = records(&out);
+    assert_eq!(recs.len(), 5);
+    let mut kinds = std::collections::BTreeMap::new();
+    for (name, r) in &recs {
+        let rep = &r["report"];
+        let variant = r["member"]["variant"].as_str().unwrap().to_string();
+        if variant == "base" {
+            assert_eq!(rep["outcome"], "ok", "{name}");
+            assert!(rep["drift"]["divergence"].is_null(), "{name}");
+            continue;
+        }
+        assert_eq!(rep["drift"]["status"], "diverged", "{variant}");
+        let d = &rep["drift"]["divergence"];
+        let (t, step) = (d["t"].as_f64().unwrap(), d["step"].as_u64().unwrap());
+        assert!(t > 0.0 && t < 0.5 && step >= 1, "{variant}: {d}");
+        assert!((t - step as f64 * rep["case"]["config"]["dt"].as_f64().unwrap()).abs() < 1e-12);
+        assert!(d["particle"].as_u64().unwrap() < 200, "{variant}: {d}");
+        assert_eq!(d["reason"], rep["outcome"], "{variant}");
+        kinds.insert(variant, d["kind"].as_str().unwrap().to_string());
+    }
+    let blow_up = kinds
+        .remove("dt_factor=20.0")
+        .unwrap_or_else(|| panic!("{kinds:?}"));
+    assert!(
+        blow_up == "non-finite" || blow_up == "escaped",
+        "dt 40 times the limit: {blow_up}"
+    );
+    assert_eq!(
+        kinds,
+        [
+            ("cond_limit=1.0".to_string(), "fallbacks".to_string()),
+            (
+                "limits.density_band=[0.999999,1.000001]".to_string(),
+                "density".to_string()
+            ),
+            (
+                "limits.step_floor=50.0".to_string(),
+                "step-collapse".to_string()
+            ),
+        ]
+        .into_iter()
+        .collect()
+    );
+    // The summary counts them.
+    let sum = read_json(&out.join("summary.json"));
+    assert_eq!(
+        (sum["members"].as_u64(), sum["recorded"].as_u64()),
+        (Some(5), Some(5))
+    );
+    let diverged: u64 = sum["cells"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["counts"]["diverged"].as_u64().unwrap())
+        .sum();
+    assert_eq!(diverged, 4);
+}
+
+/// A record that cannot be written stops the study with a message naming it, keeps the records
+/// already written, and leaves the rest to `--resume`. (The tests may run as root, which writes
+/// into read-only directories; a directory standing where the record goes fails for anyone.)
+#[test]
+fn a_write_error_stops_the_study_and_keeps_what_was_written() {
+    use sph_experiments::cli::try_main_with;
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let study = sph_experiments::study::Study::load(&quick()).unwrap();
+    let blocked = &study.members[2].id;
+    let members = out.join("members");
+    std::fs::create_dir_all(members.join(format!("{blocked}.json"))).unwrap();
+    let file = quick();
+    let args = [
+        "sphx",
+        "study",
+        s(&file),
+        "--out",
+        s(&out),
+        "--jobs",
+        "1",
+        "--quiet",
+    ];
+    let f = try_main_with(args.iter().map(std::ffi::OsString::from))
+        .expect_err("a record that cannot be written stops the study");
+    assert_eq!(f.code, 1, "{}", f.message);
+    assert!(
+        f.message.contains(&format!("{blocked}.json")) && f.message.contains("--resume"),
+        "{}",
+        f.message
+    );
+    // The members before it are kept, complete; it and the ones after it were not written.
+    let written: Vec<String> = std::fs::read_dir(&members)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.is_file())
+        .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
+        .collect();
+    assert!(
+        !written.is_empty() && written.len() < study.members.len() - 1,
+        "{written:?}"
+    );
+    for name in &written {
+        assert!(name.ends_with(".json"), "a temporary file is left: {name}");
+        let r = read_json(&members.join(name));
+        assert_eq!(r["status"], "finished", "{name}");
+    }
+    assert!(!out.join("summary.json").exists());
+    // Once the path is free, --resume runs the rest to the full set.
+    std::fs::remove_dir(members.join(format!("{blocked}.json"))).unwrap();
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&out),
+        "--resume",
+        "--quiet",
+    ]);
+    assert_eq!(records(&out).len(), study.members.len());
 }

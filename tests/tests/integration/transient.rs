@@ -59,22 +59,38 @@ fn fpm_tracks_the_analytic_transient_to_one_percent_at_0_1_s() {
         s.rho_max
     );
 
-    // Cross-check the sample against the particles: recompute the error directly.
-    let prof = profile(&sys);
-    let linf = prof
-        .vx
-        .iter()
-        .zip(&prof.vx_exact)
-        .map(|(a, b)| (a - b).abs())
+    // Cross-check the sample against the particles, with the analytic transient written out
+    // here from Morris et al. (1997) eq. 21: at 0.1 s the modes k = 1, 3, 5 leave a remainder
+    // below 1e-13 v0 (k = 7 decays by exp(-49 pi^2 nu t / l^2) ~ 1e-21).
+    let (l, nu, f) = (scene.gap, scene.nu, scene.body_force);
+    let exact = |y: f64| {
+        let modes: f64 = [1.0f64, 3.0, 5.0]
+            .iter()
+            .map(|&k| {
+                4.0 * f * l * l / (nu * std::f64::consts::PI.powi(3) * k.powi(3))
+                    * (k * std::f64::consts::PI * y / l).sin()
+                    * (-k * k * std::f64::consts::PI.powi(2) * nu * t / (l * l)).exp()
+            })
+            .sum();
+        f / (2.0 * nu) * y * (l - y) - modes
+    };
+    let nf = sys.p.n_fluid;
+    let linf = (0..nf)
+        .map(|i| (sys.p.vx[i] - exact(sys.p.y[i])).abs())
         .fold(0.0, f64::max)
         / v0;
-    assert_eq!(
-        linf.to_bits(),
-        s.linf_rel.to_bits(),
-        "sample().linf_rel against the profile"
+    assert!(
+        (linf - s.linf_rel).abs() <= 1e-9 * s.linf_rel,
+        "sample().linf_rel {} against {linf} from the particles",
+        s.linf_rel
     );
+    let prof = profile(&sys);
+    assert_eq!(prof.y.len(), nf);
     for (i, &y) in prof.y.iter().enumerate() {
-        assert_eq!(prof.vx_exact[i], scene.vx(y, t));
+        assert!(
+            (prof.vx_exact[i] - exact(y)).abs() < 1e-12 * v0,
+            "profile's exact v_x at y = {y}"
+        );
     }
 }
 

@@ -1,0 +1,195 @@
+//! The README's result tables against the committed reports: every number it prints for the
+//! four runs, Table 1 and Fig. 6's choices is read from `reports/` and agrees to the digits
+//! shown, so that the two cannot drift apart.
+
+use crate::cli::read_json;
+use serde_json::Value;
+use sph_experiments::report::sample_near;
+use std::path::{Path, PathBuf};
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+/// The body rows of the README table whose header starts with `header`, as trimmed cells.
+fn table(readme: &str, header: &str) -> Vec<Vec<String>> {
+    let mut lines = readme.lines().skip_while(|l| !l.starts_with(header));
+    assert!(
+        lines.next().is_some(),
+        "no table headed {header:?} in the README"
+    );
+    lines
+        .skip(1) // the |---| line
+        .take_while(|l| l.starts_with('|'))
+        .map(|l| {
+            l.trim()
+                .trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+/// The first number in `cell` and half a unit of its last printed digit: "0.29 %" gives
+/// (0.29, 0.005), "7.8e6" (7.8e6, 5e4), "1053 %" (1053, 0.5). None for a dash or "n/a".
+fn number(cell: &str) -> Option<(f64, f64)> {
+    let cell = cell.replace("**", "");
+    if cell.starts_with("n/a") {
+        return None;
+    }
+    let start = cell.find(|c: char| c.is_ascii_digit() || c == '-')?;
+    let rest = &cell[start..];
+    let end = rest
+        .char_indices()
+        .find(|&(i, c)| {
+            !(c.is_ascii_digit() || c == '.' || (i == 0 && c == '-') || c == 'e' || {
+                // a sign right after an exponent
+                c == '-' && rest[..i].ends_with('e')
+            })
+        })
+        .map_or(rest.len(), |(i, _)| i);
+    let text = rest[..end].trim_end_matches(['.', 'e']);
+    let v: f64 = text.parse().ok()?;
+    let (mantissa, exp) = match text.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i32>().ok()?),
+        None => (text, 0),
+    };
+    let decimals = mantissa.split_once('.').map_or(0, |(_, d)| d.len()) as i32;
+    Some((v, 0.5 * 10f64.powi(exp - decimals) * (1.0 + 1e-9)))
+}
+
+/// The cell agrees with `value` (times `scale`) to its printed digits; a dash means no value.
+fn agrees(cell: &str, value: Option<f64>, scale: f64, what: &str) {
+    match (number(cell), value.filter(|v| v.is_finite())) {
+        (Some((shown, half)), Some(v)) => assert!(
+            (shown - v * scale).abs() <= half,
+            "{what}: README {cell:?}, report {}",
+            v * scale
+        ),
+        (None, None) => {}
+        (shown, v) => panic!("{what}: README {cell:?} ({shown:?}), report {v:?}"),
+    }
+}
+
+fn linf_at(report: &Value, t: f64) -> Option<f64> {
+    sample_near(&report["samples"], "linf_rel", t, 1e-6)
+}
+
+#[test]
+fn the_four_runs_table_is_read_from_the_reports() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let rows = table(&readme, "| run | figure | t = 0.1 s | t = 1 s | t = 10 s |");
+    let files = [
+        ("SPH, lattice", "fig3"),
+        ("SPH, mesh", "fig5"),
+        ("FPM, lattice", "fig6"),
+        ("FPM, mesh", "fig7"),
+    ];
+    assert_eq!(rows.len(), files.len());
+    for (row, (label, fig)) in rows.iter().zip(files) {
+        assert!(row[0].starts_with(label), "{row:?}");
+        let r = read_json(&root().join(format!("reports/{fig}/{fig}.json")));
+        for (k, t) in [0.1, 1.0, 10.0].into_iter().enumerate() {
+            agrees(
+                &row[2 + k],
+                linf_at(&r, t),
+                100.0,
+                &format!("{label} at {t} s"),
+            );
+        }
+        // A divergence the verdict names is the report's.
+        if let Some(d) = r["drift"]["divergence"]["t"].as_f64() {
+            let shown = number(
+                row[5]
+                    .split("diverged at")
+                    .nth(1)
+                    .expect("the verdict says diverged"),
+            );
+            agrees(&format!("{}", shown.unwrap().0), Some(d), 1.0, label);
+        }
+    }
+}
+
+#[test]
+fn table_1_is_read_from_the_reports() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let rows = table(&readme, "| t (s) | layout | v_max, this harness");
+    let t1 = read_json(&root().join("reports/table1/table1.json"));
+    let json_rows = t1["rows"].as_array().unwrap();
+    assert_eq!(rows.len(), json_rows.len());
+    for (row, j) in rows.iter().zip(json_rows) {
+        let what = format!("Table 1, {} s, {}", row[0], row[1]);
+        assert_eq!(
+            number(&row[0]).unwrap().0,
+            j["t"].as_f64().unwrap(),
+            "{what}"
+        );
+        assert_eq!(row[1], j["layout"].as_str().unwrap(), "{what}");
+        agrees(&row[2], j["vmax"].as_f64(), 1e5, &what);
+        if j["vmax"].is_null() {
+            assert!(row[3].is_empty(), "{what}: an error without a v_max");
+        } else {
+            agrees(&row[3], j["error_pct"].as_f64(), 1.0, &what);
+        }
+        agrees(&row[4], j["paper_vmax"].as_f64(), 1e5, &what);
+        agrees(&row[5], j["paper_error_pct"].as_f64(), 1.0, &what);
+    }
+}
+
+#[test]
+fn the_fig6_choices_table_is_read_from_the_reports() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let rows = table(&readme, "| run | t = 1 s | t = 10 s | t = 30 s | verdict |");
+    let dirs = [
+        ("FPM, cubic spline (Fig. 6)", "fig6"),
+        ("SPH", "fig6-scheme-sph"),
+        ("CSPM", "fig6-scheme-cspm"),
+        ("KGC", "fig6-scheme-kgc"),
+        ("FPM, quintic spline", "fig6-kernel-quintic-spline"),
+        ("FPM, Wendland C2", "fig6-kernel-wendland-c2"),
+        ("FPM, Wendland C4 ", "fig6-kernel-wendland-c4"),
+        ("FPM, Gaussian", "fig6-kernel-gaussian"),
+        ("FPM, Morris walls", "fig6-wall-morris"),
+        ("FPM, Adami walls (3 rows)", "fig6-wall-adami"),
+        (
+            "FPM, Adami walls, Morris",
+            "fig6-wall-adami-viscosity-morris",
+        ),
+        ("FPM, Wendland C4 at h = 1.0 dx", "fig6-wendland-c4-h1"),
+    ];
+    assert_eq!(rows.len(), dirs.len(), "{rows:?}");
+    for (row, (label, dir)) in rows.iter().zip(dirs) {
+        assert!(
+            format!("{} ", row[0]).starts_with(label),
+            "{row:?} is not {label}"
+        );
+        let r = read_json(&root().join(format!("reports/{dir}/fig6.json")));
+        for (k, t) in [1.0, 10.0, 30.0].into_iter().enumerate() {
+            agrees(
+                &row[1 + k],
+                linf_at(&r, t),
+                100.0,
+                &format!("{label} at {t} s"),
+            );
+        }
+        agrees(
+            &row[5],
+            r["perf"]["particle_steps_per_s"].as_f64(),
+            1.0,
+            label,
+        );
+        agrees(&row[6], r["perf"]["wall_s"].as_f64(), 1.0, label);
+    }
+}
+
+#[test]
+fn the_number_reader_keeps_the_printed_precision() {
+    assert_eq!(number("0.29 %"), Some((0.29, 0.005 * (1.0 + 1e-9))));
+    assert_eq!(number("**diverged at 17.94 s**").map(|x| x.0), Some(17.94));
+    let (v, half) = number("7.8e6").unwrap();
+    assert!((v - 7.8e6).abs() < 1e-6 && (half - 5e4).abs() < 1e-3);
+    assert_eq!(number("—"), None);
+    assert_eq!(number("n/a (diverged at 17.94 s)"), None);
+    assert_eq!(number("-0.264 %").map(|x| x.0), Some(-0.264));
+}
