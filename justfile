@@ -125,12 +125,12 @@ study-shards NAME N:
     target/release/sphx merge reports/studies/{{NAME}}-shard-*-of-{{N}} --out reports/studies/{{NAME}}
 
 # FPM on the lattice to t = 300 s (3 million steps): stable, and memory that does not grow per
-# step (an ignored test; about 5 minutes)
+# step (an ignored test; 5-8 minutes)
 long-horizon:
     cargo test --release -p sph-tests --test integration long::fpm_runs_300_s -- --ignored --nocapture
 
 # One run of 10^6 fluid particles takes three steps and reports its memory per particle (an
-# ignored test; about a minute and 2-3 GB)
+# ignored test; seconds, and about 1 GB)
 million:
     cargo test --release -p sph-tests --test integration long::a_million -- --ignored --nocapture
 
