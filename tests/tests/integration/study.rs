@@ -262,7 +262,7 @@ fn a_killed_study_resumes_to_the_same_records() {
             args += " --resume";
         }
         let before = done(&members);
-        let target = before + rand::Rng::random_range(&mut rng, 1..=2);
+        let target = (before + rand::Rng::random_range(&mut rng, 1..=2)).min(expect.len());
         let delay = rand::Rng::random_range(&mut rng, 0..300u64);
         let mut child = std::process::Command::new(std::env::current_exe().unwrap())
             .args([
