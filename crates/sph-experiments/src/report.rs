@@ -128,12 +128,19 @@ impl Serialize for Outcome {
 }
 
 impl RunReport {
-    /// The sample taken at time t (the same time step), if the run got there.
+    /// The sample taken for time t, if the run got there: samples fall every
+    /// round(sample_interval / dt) steps, so the one for t is at the multiple of that spacing
+    /// nearest t (which is not t's own step when dt does not divide the interval), and the
+    /// horizon's is the last step.
     pub fn sample_at(&self, t: f64) -> Option<&Sample> {
         let dt = self.case.config.dt;
-        self.samples
-            .iter()
-            .find(|s| (s.t / dt).round() == (t / dt).round())
+        let every = (self.case.sample_interval / dt).round().max(1.0);
+        let step = if (t - self.case.t_end).abs() <= 0.5 * dt {
+            (t / dt).round()
+        } else {
+            (t / (every * dt)).round() * every
+        };
+        self.samples.iter().find(|s| (s.t / dt).round() == step)
     }
 }
 

@@ -73,6 +73,24 @@ fn the_front_keeps_the_runs_nothing_beats_in_both_cost_and_error() {
     assert!(!rows[0].non_dominated && rows[1].non_dominated);
 }
 
+/// At 10 x 20 dt (3.4e-4 s) does not divide the 0.1 s sampling: the samples fall every 294
+/// steps, so the one for 1 s is at step 2940 (1.0005 s), not at 1 s's own step 2938. The row
+/// finds it, and the horizon's sample.
+#[test]
+fn a_row_has_its_error_at_1_s_when_dt_does_not_divide_it() {
+    let cfg = case_config(Scheme::Fpm, ParetoLayout::Lattice, (10, 20));
+    let mut spec = CaseSpec::new("fpm-10x20", cfg, 1.2);
+    spec.sample_interval = 0.1;
+    let r = run_case(&spec, &Progress::new(true)).unwrap();
+    assert!((1.0 / cfg.dt).fract() > 1e-3, "dt {} divides 1 s", cfg.dt);
+    let at = r.sample_at(1.0).expect("a sample for 1 s");
+    assert!((at.t - 1.0).abs() < 0.5 * 0.1, "sample at {}", at.t);
+    let x = row(ParetoLayout::Lattice, &r, 0.0);
+    assert_eq!(x.linf_rel_1s, Some(at.linf_rel));
+    assert_eq!(x.linf_rel_end, Some(r.samples.last().unwrap().linf_rel));
+    assert!(x.linf_rel_1s.unwrap() < 0.02, "{x:?}");
+}
+
 #[test]
 fn bad_pareto_options_name_the_field() {
     let ok = ParetoOptions {
