@@ -168,7 +168,7 @@ pub fn bench(
 }
 
 /// Resident memory of this process (bytes): the current value and the peak since the last reset.
-fn rss() -> (f64, f64) {
+pub fn rss() -> (f64, f64) {
     let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
     let field = |name: &str| {
         s.lines()

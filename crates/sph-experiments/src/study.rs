@@ -711,17 +711,7 @@ impl Study {
                     "sample_interval_s": self.sample_interval_s,
                     "drift": self.drift,
                 }))?);
-                // The member's run as it will be started: horizon, sampling and dt together.
-                let mut spec = CaseSpec::new(String::new(), config, self.horizon_s);
-                spec.sample_interval = self.sample_interval_s;
-                spec.drift = self.drift;
-                spec.validate().map_err(|e| StudyError {
-                    file: file.to_string(),
-                    field: format!("{} (member {cell}, seed {seed})", e.field),
-                    value: e.value.clone(),
-                    allowed: e.allowed.to_string(),
-                })?;
-                members.push(Member {
+                let member = Member {
                     id,
                     index: members.len(),
                     values: values.clone(),
@@ -729,7 +719,17 @@ impl Study {
                     variant: variant.clone(),
                     seed,
                     config,
-                });
+                };
+                // The member's run as it will be started: horizon, sampling and dt together.
+                self.spec(&member, false)
+                    .validate()
+                    .map_err(|e| StudyError {
+                        file: file.to_string(),
+                        field: format!("{} (member {cell}, seed {seed})", e.field),
+                        value: e.value.clone(),
+                        allowed: e.allowed.to_string(),
+                    })?;
+                members.push(member);
             }
         }
         if members.is_empty() {

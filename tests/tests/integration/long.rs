@@ -6,20 +6,8 @@ use sph_core::diagnostics::sample;
 use sph_core::scene::Poiseuille;
 use sph_core::system::Health;
 use sph_core::{RunConfig, Scheme, System};
+use sph_experiments::bench::rss;
 use std::time::Instant;
-
-/// Resident memory of this process now and at its peak (bytes; Linux).
-fn rss() -> (f64, f64) {
-    let s = std::fs::read_to_string("/proc/self/status").unwrap_or_default();
-    let field = |name: &str| {
-        s.lines()
-            .find(|l| l.starts_with(name))
-            .and_then(|l| l.split_whitespace().nth(1))
-            .and_then(|v| v.parse::<f64>().ok())
-            .map_or(f64::NAN, |kb| kb * 1024.0)
-    };
-    (field("VmRSS:"), field("VmHWM:"))
-}
 
 /// FPM with the paper's setup on the 20 x 40 lattice, dt = 1e-4 s, to 300 s: v_max stays within
 /// 1 % of v0 at every 10 s, the solver's heap at 300 s is within 10 % of its size at 10 s (the
