@@ -1,4 +1,10 @@
-//! Records the git commit the binary was built from, for the reports.
+//! Records the git commit the binary was built from, and the physics fingerprint of the build,
+//! for the reports.
+//!
+//! The fingerprint is FNV-1a (64 bits) of `tests/golden/state-hashes.txt`: the hashes of the
+//! state after a fixed number of steps of every scheme, layout and wall. The determinism test
+//! holds every build to that file, and a change meant to move the physics rewrites it (`just
+//! golden`), so two builds with the same fingerprint run the same trajectories bit for bit.
 use std::process::Command;
 
 fn main() {
@@ -20,7 +26,20 @@ fn main() {
         commit,
         if dirty { "-dirty" } else { "" }
     );
-    for p in ["../../.git/HEAD", "../../.git/index"] {
+    let golden = "../../tests/golden/state-hashes.txt";
+    let physics = std::fs::read(golden).map_or_else(
+        |_| "unknown".to_string(),
+        |bytes| {
+            let mut h: u64 = 0xcbf29ce484222325;
+            for b in bytes {
+                h ^= b as u64;
+                h = h.wrapping_mul(0x100000001b3);
+            }
+            format!("{h:016x}")
+        },
+    );
+    println!("cargo:rustc-env=SPHX_PHYSICS={physics}");
+    for p in ["../../.git/HEAD", "../../.git/index", golden] {
         println!("cargo:rerun-if-changed={p}");
     }
 }

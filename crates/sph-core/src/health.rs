@@ -227,21 +227,21 @@ pub fn step(p: &Particles, ax: &[f64], ay: &[f64], c: f64, dt: f64, floor: f64) 
 
 impl Limits {
     /// Check every field against its allowed range.
-    pub fn validate(&self) -> Result<(), crate::config::ConfigError> {
+    pub fn validate(&self) -> Result<(), crate::error::ConfigError> {
         let (lo, hi) = self.density_band;
-        crate::config::ConfigError::check(
+        crate::error::ConfigError::check(
             lo.is_finite() && hi.is_finite() && lo > 0.0 && lo < 1.0 && hi > 1.0 && hi <= 100.0,
             "limits.density_band",
             format!("[{lo}, {hi}]"),
             "[lo, hi] with 0 < lo < 1 < hi <= 100 (rho / rho0)",
         )?;
-        crate::config::ConfigError::check(
+        crate::error::ConfigError::check(
             (0.0..=1.0).contains(&self.max_fallback_fraction),
             "limits.max_fallback_fraction",
             self.max_fallback_fraction,
             "0..=1 (of the fluid, in one step)",
         )?;
-        crate::config::ConfigError::check(
+        crate::error::ConfigError::check(
             (0.0..=100.0).contains(&self.step_floor),
             "limits.step_floor",
             self.step_floor,

@@ -16,6 +16,7 @@ pub mod config;
 pub mod correction;
 pub mod diagnostics;
 pub mod domain;
+pub mod error;
 pub mod health;
 pub mod integrate;
 pub mod kernel;

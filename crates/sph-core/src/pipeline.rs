@@ -130,7 +130,7 @@ pub struct Ctx<'a> {
     pub bufs: &'a mut Buffers,
 }
 
-/// The rates of a step, behind one object so that [`crate::System`] holds no type parameter.
+/// The rates of a step, behind one object so that the system holds no type parameter.
 pub trait Rates: Send {
     fn scheme(&self) -> Scheme;
     /// Stages 1-6 for the current positions and pair data.

@@ -2,7 +2,7 @@
 //! a drift onset between 5 and 20 s.
 
 use sph_core::diagnostics::DriftStatus::{self, *};
-use sph_experiments::search::{classify_parts, Verdict};
+use sph_experiments::analysis::classify::{classify_parts, Verdict};
 
 fn v(e1: Option<f64>, status: DriftStatus, onset: Option<f64>, div: Option<f64>) -> Verdict {
     classify_parts(e1, status, onset, div)

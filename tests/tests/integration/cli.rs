@@ -3,7 +3,7 @@
 
 use serde_json::Value;
 use sph_experiments::cli::main_with;
-use sph_experiments::reproduce::FIG6_TIMES;
+use sph_experiments::setup::paper::FIG6_TIMES;
 use std::ffi::OsString;
 use std::path::Path;
 use std::process::ExitCode;
@@ -637,4 +637,82 @@ fn reproduce_all_writes_the_rest_when_one_output_fails() {
         std::fs::read_to_string(out.join("fig3")).unwrap(),
         "not a directory"
     );
+}
+
+/// The run of `reproduce fig6 <args> --t-end 0.01` as its JSON (config and samples).
+fn fig6_record(args: &[&str]) -> Value {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let mut all = vec!["reproduce", "fig6", "--t-end", "0.01"];
+    all.extend(args);
+    all.extend(["--out", s(&out), "--quiet", "--slim"]);
+    assert_eq!(sphx(&all), ExitCode::SUCCESS, "sphx {}", all.join(" "));
+    read_json(&out.join("fig6.json"))
+}
+
+#[test]
+fn set_reaches_a_field_by_its_path_as_the_named_option_does() {
+    let by_set = fig6_record(&["--set", "kernel=wendland-c4", "--set", "h_ratio=1.0"]);
+    let by_option = fig6_record(&["--kernel", "wendland-c4", "--h-ratio", "1.0"]);
+    assert_eq!(by_set["case"]["config"]["kernel"], "wendland-c4");
+    assert_eq!(by_set["case"]["config"]["h_ratio"], 1.0);
+    assert_eq!(by_set["case"], by_option["case"]);
+    assert_eq!(by_set["samples"], by_option["samples"]);
+    assert_eq!(by_set["drift"], by_option["drift"]);
+    // A field no option names: the wall particles' offset, and a nested limit.
+    let c = reproduce_config(
+        &[
+            "fig3",
+            "--t-end",
+            "0.001",
+            "--set",
+            "wall.x_offset=0.5",
+            "--set",
+            "limits.max_fallback_fraction=0.2",
+        ],
+        "fig3.json",
+    );
+    assert_eq!(c["wall"]["x_offset"], 0.5);
+    assert_eq!(c["limits"]["max_fallback_fraction"], 0.2);
+}
+
+/// `sphx <args> --out <tmp>` exits 2, writes nothing and names `field` in its message.
+fn assert_refused_naming(args: &[&str], field: &str) {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("out");
+    let mut all = args.to_vec();
+    all.extend(["--out", s(&out), "--quiet"]);
+    let f = sph_experiments::cli::try_main_with(
+        std::iter::once("sphx")
+            .chain(all.iter().copied())
+            .map(OsString::from),
+    )
+    .expect_err("refused");
+    assert_eq!(f.code, 2, "{}: {}", all.join(" "), f.message);
+    assert!(
+        f.message.contains(field),
+        "{}: the message names {field}: {}",
+        all.join(" "),
+        f.message
+    );
+    assert_no_output(&out, &all.join(" "));
+}
+
+#[test]
+fn a_bad_set_is_refused_naming_the_field() {
+    let run = ["reproduce", "fig3", "--t-end", "0.001"];
+    let with = |set: &'static str| {
+        let mut v = run.to_vec();
+        v.extend(["--set", set]);
+        v
+    };
+    // An unknown field, a value of the wrong type, a value out of range, no `=` at all.
+    assert_refused_naming(&with("no_such_field=1"), "no_such_field");
+    assert_refused_naming(&with("wall.no_such=1"), "wall.no_such");
+    assert_refused_naming(&with("h_ratio=abc"), "h_ratio");
+    assert_refused_naming(&with("kernel=no-such-kernel"), "kernel");
+    assert_refused_naming(&with("scene.nx=2.5"), "scene.nx");
+    assert_refused_naming(&with("h_ratio=-1"), "h_ratio");
+    assert_refused_naming(&with("dt_factor=0"), "dt_factor");
+    assert_refused_naming(&with("kernel"), "set");
 }

@@ -3,7 +3,7 @@
 
 use sph_core::scene::Layout;
 use sph_core::{ConfigError, RunConfig, System};
-use sph_experiments::runner::CaseSpec;
+use sph_experiments::run::CaseSpec;
 
 fn refused(cfg: RunConfig, field: &str, allowed_contains: &str) -> ConfigError {
     let e = cfg.validate().expect_err(field);

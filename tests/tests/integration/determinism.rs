@@ -3,9 +3,9 @@
 
 use sph_core::run::{run, Control, Observer, Schedule};
 use sph_core::{RunConfig, Scheme, System};
-use sph_experiments::progress::Progress;
-use sph_experiments::report::{Outcome, RunReport};
-use sph_experiments::runner::{run_case, run_ensemble, CaseSpec};
+use sph_experiments::records::{Outcome, RunReport};
+use sph_experiments::run::Progress;
+use sph_experiments::run::{run_case, run_ensemble, CaseSpec};
 use sph_tests::{bits, jittered, sample_bits};
 
 const T_END: f64 = 0.05;

@@ -9,9 +9,9 @@
 use sph_core::diagnostics::DriftStatus;
 use sph_core::system::Health;
 use sph_core::{RunConfig, Scheme};
-use sph_experiments::progress::Progress;
-use sph_experiments::report::Outcome;
-use sph_experiments::runner::{run_case, CaseSpec};
+use sph_experiments::records::Outcome;
+use sph_experiments::run::Progress;
+use sph_experiments::run::{run_case, CaseSpec};
 
 fn check_diverged(name: &str, mut cfg: RunConfig, t_end: f64, sample_interval: f64) {
     // The state's stable step is not checked here, so that the blow-up reaches the checks of

@@ -6,7 +6,7 @@ use sph_core::diagnostics::sample;
 use sph_core::scene::Poiseuille;
 use sph_core::system::Health;
 use sph_core::{RunConfig, Scheme, System};
-use sph_experiments::bench::rss;
+use sph_experiments::analysis::bench::rss;
 use std::time::Instant;
 
 /// FPM with the paper's setup on the 20 x 40 lattice, dt = 1e-4 s, to 300 s: v_max stays within

@@ -5,7 +5,9 @@
 //! (Debian package `chromium`, or `SPHX_BROWSER`); without one they say so and return.
 
 use crate::cli::{s, sphx};
-use sph_experiments::pages::{check_pages, check_pages_static, find_browser, PageReport};
+use sph_experiments::devtools::check_pages::{
+    check_pages, check_pages_static, find_browser, PageReport,
+};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -230,20 +232,14 @@ fn check_pages_exit_codes() {
 
 #[test]
 fn a_quick_study_page_passes() {
-    let tmp = tempfile::tempdir().unwrap();
-    let out = tmp.path().join("quick");
-    let quick = Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/quick.toml");
-    assert_eq!(
-        sphx(&["study", s(&quick), "--out", s(&out), "--quiet"]),
-        ExitCode::SUCCESS
-    );
-    let r = check_pages_static(&out).unwrap();
+    let out = crate::study::quick_study();
+    let r = check_pages_static(out).unwrap();
     assert!(r.passed(), "{r}");
     assert!(r.page("index.html").is_some(), "{r}");
     let Some(browser) = find_browser() else {
         println!("skipped: no headless Chromium (set SPHX_BROWSER)");
         return;
     };
-    let r = check_pages(&out, &browser).unwrap();
+    let r = check_pages(out, &browser).unwrap();
     assert!(r.passed(), "{r}");
 }

@@ -1,12 +1,13 @@
 //! Speed against error: the least-squares order fit, the non-dominated front, and FPM's
 //! convergence order on the lattice from short runs.
 
+use sph_core::scene::LayoutKind;
 use sph_core::Scheme;
-use sph_experiments::pareto::{
-    case_config, fit_order, mark_front, row, ParetoLayout, ParetoOptions, RESOLUTIONS,
+use sph_experiments::analysis::pareto::{
+    case_config, fit_order, mark_front, row, ParetoOptions, RESOLUTIONS,
 };
-use sph_experiments::progress::Progress;
-use sph_experiments::runner::{run_case, CaseSpec};
+use sph_experiments::run::Progress;
+use sph_experiments::run::{run_case, CaseSpec};
 
 #[test]
 fn the_order_fit_recovers_a_power_law_and_its_scatter() {
@@ -32,12 +33,12 @@ fn the_order_fit_recovers_a_power_law_and_its_scatter() {
 #[test]
 fn the_front_keeps_the_runs_nothing_beats_in_both_cost_and_error() {
     let base = {
-        let cfg = case_config(Scheme::Sph, ParetoLayout::Lattice, (10, 20));
+        let cfg = case_config(Scheme::Sph, LayoutKind::Lattice, (10, 20));
         let mut spec = CaseSpec::new("tiny", cfg, 5.0 * cfg.dt);
         spec.sample_interval = cfg.dt;
         run_case(&spec, &Progress::new(true)).unwrap()
     };
-    let template = row(ParetoLayout::Lattice, &base, 0.0);
+    let template = row(LayoutKind::Lattice, &base, 0.0);
     let mk = |layout, cost: f64, err: Option<f64>| {
         let mut r = template.clone();
         r.layout = layout;
@@ -46,12 +47,12 @@ fn the_front_keeps_the_runs_nothing_beats_in_both_cost_and_error() {
         r
     };
     let mut rows = vec![
-        mk(ParetoLayout::Lattice, 1.0, Some(0.10)), // front: cheapest
-        mk(ParetoLayout::Lattice, 2.0, Some(0.01)), // front: more accurate
-        mk(ParetoLayout::Lattice, 3.0, Some(0.05)), // dominated by the second
-        mk(ParetoLayout::Lattice, 2.0, Some(0.01)), // a tie is not dominated
-        mk(ParetoLayout::Lattice, 0.5, None),       // no error: never on the front
-        mk(ParetoLayout::Mesh, 3.0, Some(0.05)),    // another layout: judged alone
+        mk(LayoutKind::Lattice, 1.0, Some(0.10)), // front: cheapest
+        mk(LayoutKind::Lattice, 2.0, Some(0.01)), // front: more accurate
+        mk(LayoutKind::Lattice, 3.0, Some(0.05)), // dominated by the second
+        mk(LayoutKind::Lattice, 2.0, Some(0.01)), // a tie is not dominated
+        mk(LayoutKind::Lattice, 0.5, None),       // no error: never on the front
+        mk(LayoutKind::Mesh, 3.0, Some(0.05)),    // another layout: judged alone
     ];
     mark_front(&mut rows);
     let front: Vec<bool> = rows.iter().map(|r| r.non_dominated).collect();
@@ -62,12 +63,12 @@ fn the_front_keeps_the_runs_nothing_beats_in_both_cost_and_error() {
     assert!(template.linf_rel_end.is_some() && template.vmax_rel_end.is_some());
     let mut short = base.clone();
     short.case.t_end *= 2.0;
-    let lost = row(ParetoLayout::Lattice, &short, 0.0);
+    let lost = row(LayoutKind::Lattice, &short, 0.0);
     assert_eq!(lost.linf_rel_end, None);
     assert_eq!(lost.rms_rel_end, None);
     assert_eq!(lost.vmax_rel_end, None);
     assert_eq!(lost.t_reached, base.samples.last().unwrap().t);
-    let mut rows = vec![lost, mk(ParetoLayout::Lattice, 1e9, Some(1e9))];
+    let mut rows = vec![lost, mk(LayoutKind::Lattice, 1e9, Some(1e9))];
     rows[0].wall_s_per_sim_s = 1e-9;
     mark_front(&mut rows);
     assert!(!rows[0].non_dominated && rows[1].non_dominated);
@@ -78,14 +79,14 @@ fn the_front_keeps_the_runs_nothing_beats_in_both_cost_and_error() {
 /// finds it, and the horizon's sample.
 #[test]
 fn a_row_has_its_error_at_1_s_when_dt_does_not_divide_it() {
-    let cfg = case_config(Scheme::Fpm, ParetoLayout::Lattice, (10, 20));
+    let cfg = case_config(Scheme::Fpm, LayoutKind::Lattice, (10, 20));
     let mut spec = CaseSpec::new("fpm-10x20", cfg, 1.2);
     spec.sample_interval = 0.1;
     let r = run_case(&spec, &Progress::new(true)).unwrap();
     assert!((1.0 / cfg.dt).fract() > 1e-3, "dt {} divides 1 s", cfg.dt);
     let at = r.sample_at(1.0).expect("a sample for 1 s");
     assert!((at.t - 1.0).abs() < 0.5 * 0.1, "sample at {}", at.t);
-    let x = row(ParetoLayout::Lattice, &r, 0.0);
+    let x = row(LayoutKind::Lattice, &r, 0.0);
     assert_eq!(x.linf_rel_1s, Some(at.linf_rel));
     assert_eq!(x.linf_rel_end, Some(r.samples.last().unwrap().linf_rel));
     assert!(x.linf_rel_1s.unwrap() < 0.02, "{x:?}");
@@ -138,7 +139,7 @@ fn fpm_converges_at_second_order_on_the_lattice() {
     let pts: Vec<(f64, f64)> = RESOLUTIONS
         .iter()
         .map(|&res| {
-            let cfg = case_config(Scheme::Fpm, ParetoLayout::Lattice, res);
+            let cfg = case_config(Scheme::Fpm, LayoutKind::Lattice, res);
             let mut spec = CaseSpec::new("fpm-convergence", cfg, t_end);
             spec.sample_interval = t_end;
             let r = run_case(&spec, &Progress::new(true)).unwrap();
@@ -159,8 +160,8 @@ fn fpm_converges_at_second_order_on_the_lattice() {
 /// setup (cubic spline, 1.1 dx) has +0.073 % and 0.28 %.
 #[test]
 fn the_budget_variant_beats_the_paper_setup_of_fpm_on_the_lattice() {
-    use sph_experiments::cli::VariantArg;
-    use sph_experiments::reproduce::Run;
+    use sph_experiments::setup::Run;
+    use sph_experiments::setup::Variant;
     let run = |cfg| {
         let mut spec = CaseSpec::new("fpm-budget", cfg, 1.0);
         spec.sample_interval = 0.5;
@@ -169,7 +170,9 @@ fn the_budget_variant_beats_the_paper_setup_of_fpm_on_the_lattice() {
         ((s.vmax - r.case.v0) / r.case.v0, s.linf_rel)
     };
     let paper = run(Run::FpmLattice.config());
-    let variant = run(VariantArg::WendlandC4H1.apply(Run::FpmLattice.config()));
+    let variant = run(Variant::WendlandC4H1
+        .config(Run::FpmLattice.config())
+        .unwrap());
     assert!(paper.0 > 5e-4 && paper.1 > 2.5e-3, "paper setup {paper:?}");
     assert!(
         variant.0.abs() < 2e-4 && variant.1 < 1e-3,

@@ -1,22 +1,30 @@
-//! The README's result tables against the committed reports: every number it prints for the
-//! four runs, Table 1 and Fig. 6's choices is read from `reports/` and agrees to the digits
-//! shown, so that the two cannot drift apart.
+//! The result tables of `docs/results.md` against the committed reports: every number it prints
+//! for the four runs, Table 1 and Fig. 6's choices is read from `reports/` and agrees to the
+//! digits shown, so that the two cannot drift apart. (The README gives only a summary of the
+//! findings and points to `docs/results.md` for the tables.)
 
 use crate::cli::read_json;
 use serde_json::Value;
-use sph_experiments::report::sample_near;
+use sph_experiments::records::sample_near;
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-/// The body rows of the README table whose header starts with `header`, as trimmed cells.
-fn table(readme: &str, header: &str) -> Vec<Vec<String>> {
-    let mut lines = readme.lines().skip_while(|l| !l.starts_with(header));
+/// The page that holds the result tables.
+const RESULTS: &str = "docs/results.md";
+
+fn results() -> String {
+    std::fs::read_to_string(root().join(RESULTS)).unwrap_or_else(|e| panic!("{RESULTS}: {e}"))
+}
+
+/// The body rows of the table in `doc` whose header starts with `header`, as trimmed cells.
+fn table(doc: &str, header: &str) -> Vec<Vec<String>> {
+    let mut lines = doc.lines().skip_while(|l| !l.starts_with(header));
     assert!(
         lines.next().is_some(),
-        "no table headed {header:?} in the README"
+        "no table headed {header:?} in {RESULTS}"
     );
     lines
         .skip(1) // the |---| line
@@ -64,11 +72,11 @@ fn agrees(cell: &str, value: Option<f64>, scale: f64, what: &str) {
     match (number(cell), value.filter(|v| v.is_finite())) {
         (Some((shown, half)), Some(v)) => assert!(
             (shown - v * scale).abs() <= half,
-            "{what}: README {cell:?}, report {}",
+            "{what}: {RESULTS} {cell:?}, report {}",
             v * scale
         ),
         (None, None) => {}
-        (shown, v) => panic!("{what}: README {cell:?} ({shown:?}), report {v:?}"),
+        (shown, v) => panic!("{what}: {RESULTS} {cell:?} ({shown:?}), report {v:?}"),
     }
 }
 
@@ -78,8 +86,8 @@ fn linf_at(report: &Value, t: f64) -> Option<f64> {
 
 #[test]
 fn the_four_runs_table_is_read_from_the_reports() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let rows = table(&readme, "| run | figure | t = 0.1 s | t = 1 s | t = 10 s |");
+    let doc = results();
+    let rows = table(&doc, "| run | figure | t = 0.1 s | t = 1 s | t = 10 s |");
     let files = [
         ("SPH, lattice", "fig3"),
         ("SPH, mesh", "fig5"),
@@ -113,8 +121,8 @@ fn the_four_runs_table_is_read_from_the_reports() {
 
 #[test]
 fn table_1_is_read_from_the_reports() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let rows = table(&readme, "| t (s) | layout | v_max, this harness");
+    let doc = results();
+    let rows = table(&doc, "| t (s) | layout | v_max, this harness");
     let t1 = read_json(&root().join("reports/table1/table1.json"));
     let json_rows = t1["rows"].as_array().unwrap();
     assert_eq!(rows.len(), json_rows.len());
@@ -139,8 +147,8 @@ fn table_1_is_read_from_the_reports() {
 
 #[test]
 fn the_fig6_choices_table_is_read_from_the_reports() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
-    let rows = table(&readme, "| run | t = 1 s | t = 10 s | t = 30 s | verdict |");
+    let doc = results();
+    let rows = table(&doc, "| run | t = 1 s | t = 10 s | t = 30 s | verdict |");
     let dirs = [
         ("FPM, cubic spline (Fig. 6)", "fig6"),
         ("SPH", "fig6-scheme-sph"),
@@ -181,15 +189,4 @@ fn the_fig6_choices_table_is_read_from_the_reports() {
         );
         agrees(&row[6], r["perf"]["wall_s"].as_f64(), 1.0, label);
     }
-}
-
-#[test]
-fn the_number_reader_keeps_the_printed_precision() {
-    assert_eq!(number("0.29 %"), Some((0.29, 0.005 * (1.0 + 1e-9))));
-    assert_eq!(number("**diverged at 17.94 s**").map(|x| x.0), Some(17.94));
-    let (v, half) = number("7.8e6").unwrap();
-    assert!((v - 7.8e6).abs() < 1e-6 && (half - 5e4).abs() < 1e-3);
-    assert_eq!(number("—"), None);
-    assert_eq!(number("n/a (diverged at 17.94 s)"), None);
-    assert_eq!(number("-0.264 %").map(|x| x.0), Some(-0.264));
 }

@@ -3,9 +3,9 @@
 
 use serde_json::{json, Value};
 use sph_core::{RunConfig, Scheme};
-use sph_experiments::progress::Progress;
-use sph_experiments::report::{json_text, round_sig, sample_column, sample_near, SERIES_DIGITS};
-use sph_experiments::runner::{run_case, CaseSpec};
+use sph_experiments::records::{json_text, round_sig, sample_column, sample_near, SERIES_DIGITS};
+use sph_experiments::run::Progress;
+use sph_experiments::run::{run_case, CaseSpec};
 use sph_tests::jittered;
 
 #[test]
@@ -92,7 +92,7 @@ fn a_run_report_reads_back_within_its_rounding_and_exact_where_it_must() {
 
 #[test]
 fn shapes_are_grouped_by_tag_and_style_and_nothing_else_changes() {
-    use sph_experiments::plot::group_shapes;
+    use sph_experiments::output::plot::group_shapes;
     let svg = "<svg>\n<rect x=\"0\" y=\"0\" fill=\"#FFFFFF\"/>\n\
         <circle cx=\"1\" cy=\"2\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n\
         <circle cx=\"3\" cy=\"4\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n\
@@ -136,24 +136,28 @@ fn shapes_are_grouped_by_tag_and_style_and_nothing_else_changes() {
 /// is under 5 MB.
 #[test]
 fn committed_reports_fit_in_five_megabytes() {
-    fn size(dir: &std::path::Path) -> u64 {
-        let mut total = 0;
-        for e in std::fs::read_dir(dir).unwrap() {
-            let e = e.unwrap();
-            let name = e.file_name();
-            let name = name.to_string_lossy();
-            let meta = e.metadata().unwrap();
-            if meta.is_dir() {
-                if !["members", "vtk", "scratch"].contains(&name.as_ref()) {
-                    total += size(&e.path());
-                }
-            } else {
-                total += meta.len();
-            }
-        }
-        total
-    }
-    let reports = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports");
-    let bytes = size(&reports);
-    assert!(bytes < 5_000_000, "reports/ holds {bytes} bytes");
+    // The files git tracks under reports/ (a local reproduction into reports/ is not
+    // committed until it is added), at their size in the working tree.
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let listed = std::process::Command::new("git")
+        .args(["ls-files", "-z", "--", "reports"])
+        .current_dir(&root)
+        .output();
+    let Ok(out) = listed.map(|o| o.stdout) else {
+        panic!("git ls-files: git is needed to list the committed reports");
+    };
+    let files: Vec<&[u8]> = out.split(|&b| b == 0).filter(|f| !f.is_empty()).collect();
+    assert!(
+        files.len() > 50,
+        "{} tracked files under reports/",
+        files.len()
+    );
+    let bytes: u64 = files
+        .iter()
+        .map(|f| {
+            let path = root.join(String::from_utf8_lossy(f).as_ref());
+            std::fs::metadata(&path).map_or(0, |m| m.len())
+        })
+        .sum();
+    assert!(bytes < 5_000_000, "reports/ holds {bytes} committed bytes");
 }

@@ -1,7 +1,7 @@
-//! `sph_experiments::stats` against published numbers: Wilson intervals, Kaplan-Meier and the
+//! `sph_experiments::analysis::stats` against published numbers: Wilson intervals, Kaplan-Meier and the
 //! log-rank test on the Freireich et al. (1963) 6-MP leukaemia trial, R's type-7 quantiles.
 
-use sph_experiments::stats::*;
+use sph_experiments::analysis::stats::*;
 
 fn close(got: f64, want: f64, tol: f64, what: &str) {
     assert!(

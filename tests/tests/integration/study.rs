@@ -1,15 +1,47 @@
 //! Studies: the shipped quick study gives the same member records on one thread and on two,
-//! sharded and merged, and after a kill and `--resume`; bad study files are refused before
-//! anything runs, naming the file, the field, the value and the allowed range.
+//! sharded and merged, and after a kill and `--resume`; records carry the physics of their
+//! build, which `--resume` and `merge` hold them to. (Bad study files: `bad_input.rs`.)
 
 use crate::cli::{assert_no_output, read_json, s, sphx};
 use serde_json::Value;
-use sph_experiments::report::sample_column;
+use sph_experiments::records::sample_column;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 fn quick() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../experiments/quick.toml")
+}
+
+/// The quick study run once for the whole test binary, on one thread: a shared fixture that
+/// tests read and never change (a test that edits a record copies the directory first).
+pub(crate) fn quick_study() -> &'static Path {
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    DIR.get_or_init(|| {
+        let tmp = tempfile::tempdir().unwrap();
+        run(&[
+            "study",
+            s(&quick()),
+            "--out",
+            s(tmp.path()),
+            "--jobs",
+            "1",
+            "--quiet",
+        ]);
+        tmp
+    })
+    .path()
+}
+
+/// A copy of a study directory's definition, sessions and member records (not its pages).
+fn copy_study(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to.join("members")).unwrap();
+    for f in ["study.json", "sessions.json"] {
+        std::fs::copy(from.join(f), to.join(f)).unwrap();
+    }
+    for e in std::fs::read_dir(from.join("members")).unwrap() {
+        let p = e.unwrap().path();
+        std::fs::copy(&p, to.join("members").join(p.file_name().unwrap())).unwrap();
+    }
 }
 
 /// Every member record of a study directory, by file name, with the timing (`perf`) and the
@@ -40,16 +72,7 @@ fn run(args: &[&str]) {
 #[test]
 fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shards() {
     let tmp = tempfile::tempdir().unwrap();
-    let (one, two) = (tmp.path().join("one"), tmp.path().join("two"));
-    run(&[
-        "study",
-        s(&quick()),
-        "--out",
-        s(&one),
-        "--jobs",
-        "1",
-        "--quiet",
-    ]);
+    let (one, two) = (quick_study().to_path_buf(), tmp.path().join("two"));
     run(&[
         "study",
         s(&quick()),
@@ -139,6 +162,71 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         v
     };
     assert_eq!(strip(&merged), strip(&one), "summaries");
+    // Every record names the physics of its build, and the summary lists the builds.
+    let physics = sph_experiments::records::Provenance::current().physics;
+    assert_eq!(physics.len(), 16, "a fingerprint: {physics}");
+    assert!(a.iter().all(|(_, r)| r["physics"] == physics));
+    let sum1 = read_json(&one.join("summary.json"));
+    assert_eq!(sum1["record_builds"].as_array().unwrap().len(), 1);
+    assert_eq!(sum1["record_builds"][0]["physics"], physics);
+    assert_eq!(
+        sum1["record_builds"][0]["members"].as_u64().unwrap() as usize,
+        a.len()
+    );
+    // A shard whose records come from a build of other physics is refused by merge, before
+    // anything is written.
+    let other_physics = |dir: &Path| {
+        let p = std::fs::read_dir(dir.join("members"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.extension().is_some_and(|e| e == "json"))
+            .unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        std::fs::write(&p, text.replace(physics, "0123456789abcdef")).unwrap();
+        p
+    };
+    let edited = other_physics(&s2);
+    let refused = tmp.path().join("refused");
+    let f = sph_experiments::cli::try_main_with(
+        ["sphx", "merge", s(&s1), s(&s2), "--out", s(&refused)].map(std::ffi::OsString::from),
+    )
+    .expect_err("shards of two physics");
+    assert!(f.message.contains("0123456789abcdef"), "{}", f.message);
+    assert_no_output(&refused, "merge of two physics");
+    // --resume reruns the record of the other physics, and only it.
+    let name = edited.file_name().unwrap();
+    let resumed = tmp.path().join("resumed");
+    copy_study(&one, &resumed);
+    let in_one = resumed.join("members").join(name);
+    std::fs::write(
+        &in_one,
+        std::fs::read_to_string(&in_one)
+            .unwrap()
+            .replace(physics, "0123456789abcdef"),
+    )
+    .unwrap();
+    let before: Vec<_> = records(&resumed);
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&resumed),
+        "--resume",
+        "--quiet",
+    ]);
+    assert_eq!(
+        records(&resumed),
+        a,
+        "the rerun member is the same run again"
+    );
+    assert_ne!(before, a);
+    let sessions = read_json(&resumed.join("sessions.json"));
+    let last = sessions["sessions"].as_array().unwrap().last().unwrap();
+    assert_eq!(
+        last["members_run"], 1,
+        "only the record of the other physics"
+    );
+    assert_eq!(last["physics"], physics);
     // The summary counts every member once, in its cell.
     let sum = read_json(&one.join("summary.json"));
     let cells = sum["cells"].as_array().unwrap();
@@ -311,55 +399,6 @@ fn a_killed_study_resumes_to_the_same_records() {
         "--quiet",
     ]);
     assert_eq!(records(&killed), expect, "resumed after a kill");
-}
-
-#[test]
-fn bad_study_files_are_refused_before_anything_runs() {
-    let tmp = tempfile::tempdir().unwrap();
-    let text = std::fs::read_to_string(quick()).unwrap();
-    let cases = [
-        ("horizon_s = 5.0", "horizon_s = -3.0"),
-        ("horizon_s = 5.0", "horizon_s = nan"),
-        ("seeds = 2", "seeds = 2.5"),
-        ("[axes]", "[axes]\nkernel = [\"cubic-spline\", \"octic\"]"),
-        ("[axes]", "[axes]\nh_ratio = [1.2, -1.0]"),
-        ("[axes]", "[axes]\nno_such_field = [1, 2]"),
-        (
-            "[axes]",
-            "[axes]\nwall_d = [0.01, 0.02]\nwall = [\"morris\"]",
-        ),
-        ("[study]", "[study]\ncolour = \"red\""),
-        ("[drift]", "[drift]\npersist_seconds = 1.0"),
-        ("layout = \"jittered\"", "layout = \"lattice\""),
-        ("survival_by = \"scheme\"", "survival_by = \"kernel\""),
-        (
-            "heatmap_value = \"stable_fraction\"",
-            "heatmap_value = \"colour\"",
-        ),
-        (
-            "a = { scheme = \"sph\", dt_factor = 0.9 }",
-            "a = { kernel = \"gaussian\" }",
-        ),
-    ];
-    for (from, to) in cases {
-        assert!(text.contains(from), "{from}");
-        let file = tmp.path().join("bad.toml");
-        std::fs::write(&file, text.replacen(from, to, 1)).unwrap();
-        let out = tmp.path().join("out");
-        assert_eq!(
-            sphx(&["study", s(&file), "--out", s(&out), "--quiet"]),
-            ExitCode::from(2),
-            "{to}"
-        );
-        assert_no_output(&out, to);
-        // The message names the file and the field.
-        let e = sph_experiments::study::Study::load(&file).unwrap_err();
-        let e = e
-            .downcast_ref::<sph_experiments::study::StudyError>()
-            .unwrap_or_else(|| panic!("{to}: {e}"));
-        assert!(e.file.ends_with("bad.toml"), "{to}: {e}");
-        assert!(!e.field.is_empty() && !e.allowed.is_empty(), "{to}: {e}");
-    }
 }
 
 #[test]

@@ -7,10 +7,10 @@ use super::cli::{assert_no_output, read_json, s, sphx};
 use clap::Parser;
 use sph_core::{RunConfig, Scheme, System};
 use sph_experiments::cli::Cli;
-use sph_experiments::progress::Progress;
-use sph_experiments::report::{Outcome, RunReport};
-use sph_experiments::runner::{run_case, CaseSpec};
-use sph_experiments::vtk::VtkOutput;
+use sph_experiments::output::vtk::VtkOutput;
+use sph_experiments::records::{Outcome, RunReport};
+use sph_experiments::run::Progress;
+use sph_experiments::run::{run_case, run_case_with, CaseSpec};
 use sph_tests::{bits, jittered, sample_bits};
 use std::process::ExitCode;
 
@@ -138,11 +138,10 @@ fn state_after(cfg: RunConfig, steps: u64) -> System {
 fn check_run(name: &str, cfg: RunConfig) -> String {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("vtk");
-    let mut with = spec(name, cfg);
-    with.vtk = Some(VtkOutput::new(&dir, EVERY));
+    let with = spec(name, cfg);
+    let v = VtkOutput::new(&dir, EVERY);
     let progress = Progress::hidden();
-    let r = run_case(&with, &progress).unwrap();
-    let v = with.vtk.as_ref().unwrap();
+    let r = run_case_with(&with, &progress, Some(&v)).unwrap();
     assert_eq!(v.failure(), None);
     assert_eq!(r.outcome, Outcome::Completed, "{name}");
 
@@ -258,9 +257,8 @@ fn check_run(name: &str, cfg: RunConfig) -> String {
     );
 
     // Again into the same folder, every 20 steps: the old snapshots are gone.
-    let mut again = spec(name, cfg);
-    again.vtk = Some(VtkOutput::new(&dir, 20));
-    run_case(&again, &progress).unwrap();
+    let again = spec(name, cfg);
+    run_case_with(&again, &progress, Some(&VtkOutput::new(&dir, 20))).unwrap();
     let entries = pvd_entries(&std::fs::read_to_string(v.pvd_path(name)).unwrap());
     assert_eq!(entries.len(), 4, "{name}: steps 0, 20, 40, 45");
     assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 5);
@@ -268,16 +266,25 @@ fn check_run(name: &str, cfg: RunConfig) -> String {
 }
 
 #[test]
-fn base64_decoder_reads_the_rfc_4648_vectors() {
+fn base64_encoder_writes_the_rfc_4648_vectors() {
     for (raw, enc) in [
         ("", ""),
         ("f", "Zg=="),
         ("fo", "Zm8="),
         ("foo", "Zm9v"),
+        ("foob", "Zm9vYg=="),
+        ("fooba", "Zm9vYmE="),
         ("foobar", "Zm9vYmFy"),
     ] {
-        assert_eq!(base64_decode(enc), raw.as_bytes(), "{enc}");
+        let mut out = String::new();
+        sph_experiments::output::vtk::base64_encode(raw.as_bytes(), &mut out);
+        assert_eq!(out, enc, "{raw}");
     }
+    // Every byte value, through the test's own reader of the snapshots.
+    let all: Vec<u8> = (0..=255).collect();
+    let mut out = String::new();
+    sph_experiments::output::vtk::base64_encode(&all, &mut out);
+    assert_eq!(base64_decode(&out), all);
 }
 
 #[test]
@@ -385,10 +392,9 @@ fn a_run_that_blows_up_ends_its_snapshots_with_the_unhealthy_state() {
     let tmp = tempfile::tempdir().unwrap();
     let mut spec = CaseSpec::new("blow-up", cfg, 1.0);
     spec.sample_interval = cfg.dt;
-    spec.vtk = Some(VtkOutput::new(tmp.path(), 100));
-    let r = run_case(&spec, &Progress::hidden()).unwrap();
+    let v = VtkOutput::new(tmp.path(), 100);
+    let r = run_case_with(&spec, &Progress::hidden(), Some(&v)).unwrap();
     assert!(r.outcome.failed(), "{}", r.outcome);
-    let v = spec.vtk.as_ref().unwrap();
     assert_eq!(v.failure(), None);
     let entries = pvd_entries(&std::fs::read_to_string(v.pvd_path("blow-up")).unwrap());
     let times: Vec<f64> = entries.iter().map(|e| e.0).collect();

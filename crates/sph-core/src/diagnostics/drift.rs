@@ -68,9 +68,9 @@ impl Default for DriftCriterion {
 
 impl DriftCriterion {
     /// Check the parameters; the error names the field and its allowed range.
-    pub fn validate(&self) -> Result<(), crate::ConfigError> {
+    pub fn validate(&self) -> Result<(), crate::error::ConfigError> {
         let bad = |field, value: f64, allowed| {
-            Err(crate::ConfigError {
+            Err(crate::error::ConfigError {
                 field,
                 value: value.to_string(),
                 allowed,

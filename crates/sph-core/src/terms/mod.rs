@@ -14,7 +14,6 @@ pub mod morris_viscosity;
 use crate::neighbours::NeighbourList;
 use crate::pairs::Pairs;
 use crate::particles::Particles;
-use crate::wall::WallModel;
 
 pub use density_diffusion::DensityDiffusion;
 pub use morris_viscosity::MorrisViscosity;
@@ -27,7 +26,13 @@ pub struct TermCtx<'a> {
     /// V = m / rho of every particle.
     pub vol: &'a [f64],
     /// What the walls show (velocities), for terms that sum over wall neighbours.
-    pub wall: &'a dyn WallModel,
+    pub wall: &'a dyn WallVelocity,
+}
+
+/// What a term sees of the walls: the velocity of wall particle j as row i, moving with `vi`,
+/// sees it (each wall treatment's own, [`crate::wall`]).
+pub trait WallVelocity: Send + Sync {
+    fn velocity(&self, p: &Particles, i: usize, j: usize, vi: (f64, f64)) -> (f64, f64);
 }
 
 /// The fluid's rates a term adds to.

@@ -20,10 +20,11 @@
 //! A wall particle with no fluid neighbour keeps rho0 and the rest pressure and is at rest.
 
 use super::{StressFields, WallModel, WallPrep, WallSetup};
+use crate::error::ConfigError;
 use crate::particles::Particles;
 use crate::physics::eos::Eos;
 use crate::physics::stress::Stress;
-use crate::ConfigError;
+use crate::terms::WallVelocity;
 use serde::{Deserialize, Serialize};
 
 /// Adami et al.'s generalised wall.
@@ -102,11 +103,6 @@ impl WallModel for AdamiModel {
     }
 
     #[inline(always)]
-    fn velocity(&self, _: &Particles, _: usize, j: usize, _: (f64, f64)) -> (f64, f64) {
-        self.ghost[j - self.n_fluid]
-    }
-
-    #[inline(always)]
     fn own_velocity(&self, i: usize) -> (f64, f64) {
         self.ghost[i - self.n_fluid]
     }
@@ -119,5 +115,12 @@ impl WallModel for AdamiModel {
     #[inline(always)]
     fn s_rho2(&self, _: &Particles, _: usize, j: usize, f: &StressFields) -> Stress {
         f.s_rho2[j]
+    }
+}
+
+impl WallVelocity for AdamiModel {
+    #[inline(always)]
+    fn velocity(&self, _: &Particles, _: usize, j: usize, _: (f64, f64)) -> (f64, f64) {
+        self.ghost[j - self.n_fluid]
     }
 }

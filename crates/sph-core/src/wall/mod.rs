@@ -22,7 +22,7 @@ use crate::particles::{Particles, Side};
 use crate::physics::eos::Eos;
 use crate::physics::stress::Stress;
 use crate::scene::Poiseuille;
-use crate::terms::RateTerm;
+use crate::terms::{RateTerm, WallVelocity};
 use serde::{Deserialize, Serialize};
 
 pub use adami::Adami;
@@ -100,7 +100,7 @@ impl WallTreatment {
     }
 
     /// Check the treatment's own parameters.
-    pub fn validate(&self) -> Result<(), crate::ConfigError> {
+    pub fn validate(&self) -> Result<(), crate::error::ConfigError> {
         match self {
             WallTreatment::Repulsive(r) => r.validate(),
             WallTreatment::Morris(m) => m.validate(),
@@ -225,12 +225,12 @@ pub struct WallPrep<'a> {
 
 /// A wall treatment as the solver sees it. Monomorphised in the pass loops; the optional rate
 /// terms see it as `dyn WallModel`.
-pub trait WallModel: Send + Sync + 'static {
+pub trait WallModel: WallVelocity + Send + Sync + 'static {
     /// Before pass 1: set the wall particles' density and pressure (and any state of the
     /// model's own) from the fluid.
     fn prepare(&mut self, prep: &mut WallPrep);
-    /// Velocity of wall particle j as row i, moving with `vi`, sees it.
-    fn velocity(&self, p: &Particles, i: usize, j: usize, vi: (f64, f64)) -> (f64, f64);
+    // The velocity of wall particle j as row i sees it: the supertrait [`WallVelocity`], which
+    // the rate terms read.
     /// Velocity of wall particle i when it is a row itself.
     fn own_velocity(&self, i: usize) -> (f64, f64);
     /// sigma_j of wall particle j as fluid row i sees it.

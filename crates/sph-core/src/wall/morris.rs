@@ -12,9 +12,10 @@
 //! first rows see. The boundary particles are not rows: what they show depends on who looks.
 
 use super::{StressFields, WallModel, WallPrep, WallSetup};
+use crate::error::ConfigError;
 use crate::particles::{Particles, Side};
 use crate::physics::stress::{newtonian, Stress, VelocityGradient};
-use crate::ConfigError;
+use crate::terms::WallVelocity;
 use serde::{Deserialize, Serialize};
 
 crate::choice! {
@@ -136,15 +137,6 @@ impl WallModel for MorrisModel {
     }
 
     #[inline(always)]
-    fn velocity(&self, p: &Particles, i: usize, j: usize, vi: (f64, f64)) -> (f64, f64) {
-        if i >= p.n_fluid {
-            return (0.0, 0.0);
-        }
-        let (beta, _, _) = self.beta(p, i, j);
-        ((1.0 - beta) * vi.0, (1.0 - beta) * vi.1)
-    }
-
-    #[inline(always)]
     fn own_velocity(&self, _: usize) -> (f64, f64) {
         (0.0, 0.0)
     }
@@ -162,5 +154,16 @@ impl WallModel for MorrisModel {
         }
         let r = p.rho[i];
         self.ghost(p, i, j, f).scaled(1.0 / (r * r))
+    }
+}
+
+impl WallVelocity for MorrisModel {
+    #[inline(always)]
+    fn velocity(&self, p: &Particles, i: usize, j: usize, vi: (f64, f64)) -> (f64, f64) {
+        if i >= p.n_fluid {
+            return (0.0, 0.0);
+        }
+        let (beta, _, _) = self.beta(p, i, j);
+        ((1.0 - beta) * vi.0, (1.0 - beta) * vi.1)
     }
 }

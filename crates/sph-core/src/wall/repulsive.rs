@@ -7,9 +7,10 @@
 //! (Liu & Liu 2003, eq. 4.93; n1 = 12, n2 = 4, and the book's code uses D = 1e-2).
 
 use super::{StressFields, WallModel, WallPrep, WallSetup};
+use crate::error::ConfigError;
+use crate::particles::Particles;
 use crate::physics::stress::Stress;
-use crate::terms::{RateTerm, TermCtx, TermRates};
-use crate::{particles::Particles, ConfigError};
+use crate::terms::{RateTerm, TermCtx, TermRates, WallVelocity};
 use serde::{Deserialize, Serialize};
 
 crate::choice! {
@@ -134,11 +135,6 @@ impl WallModel for RepulsiveModel {
     }
 
     #[inline(always)]
-    fn velocity(&self, _: &Particles, _: usize, _: usize, _: (f64, f64)) -> (f64, f64) {
-        (0.0, 0.0)
-    }
-
-    #[inline(always)]
     fn own_velocity(&self, _: usize) -> (f64, f64) {
         (0.0, 0.0)
     }
@@ -166,6 +162,13 @@ impl WallModel for RepulsiveModel {
             repulsion: self.repulsion,
             r0: self.r0,
         })]
+    }
+}
+
+impl WallVelocity for RepulsiveModel {
+    #[inline(always)]
+    fn velocity(&self, _: &Particles, _: usize, _: usize, _: (f64, f64)) -> (f64, f64) {
+        (0.0, 0.0)
     }
 }
 

@@ -1,4 +1,5 @@
-//! Report types: what a reproduction writes as JSON. Serialize-only, with a schema version.
+//! Report types: what a reproduction writes as JSON, with a schema version and the build that
+//! wrote it.
 
 use serde::Serialize;
 use sph_core::diagnostics::{DriftStatus, DriftVerdict, Profile, Sample, Snapshot};
@@ -11,11 +12,15 @@ use std::path::Path;
 /// Bumped whenever a field changes meaning or disappears.
 pub const SCHEMA_VERSION: u32 = 3;
 
-/// Crate version and git commit of the code that produced a report.
+/// The build that produced a report: crate version, git commit, and the physics fingerprint
+/// (FNV-1a of the golden state hashes `tests/golden/state-hashes.txt`, which the determinism
+/// test holds every build to): two builds with the same fingerprint run the same trajectories
+/// bit for bit, so a record is rerun only when the fingerprint changes, not for every commit.
 #[derive(Clone, Debug, Serialize)]
 pub struct Provenance {
     pub crate_version: &'static str,
     pub git_commit: &'static str,
+    pub physics: &'static str,
 }
 
 impl Provenance {
@@ -23,6 +28,7 @@ impl Provenance {
         Provenance {
             crate_version: env!("CARGO_PKG_VERSION"),
             git_commit: env!("SPHX_GIT_COMMIT"),
+            physics: env!("SPHX_PHYSICS"),
         }
     }
 }

@@ -173,7 +173,7 @@ fn finish(root: Svg<'_>, path: &Path) -> Result<()> {
     drop(root);
     let text =
         std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
-    crate::report::write_atomic(path, group_shapes(&text).as_bytes())
+    crate::records::write_atomic(path, group_shapes(&text).as_bytes())
         .with_context(|| format!("writing {}", path.display()))
 }
 
@@ -1064,7 +1064,7 @@ pub fn runs_svg(
 pub fn survival_svg(
     path: &Path,
     title: &str,
-    curves: &[(String, &crate::stats::KaplanMeier)],
+    curves: &[(String, &crate::analysis::stats::KaplanMeier)],
     horizon: f64,
 ) -> Result<()> {
     let t1 = if horizon.is_finite() && horizon > 0.0 {
@@ -1131,8 +1131,7 @@ pub fn survival_svg(
     finish(root, path)
 }
 
-/// One group's error band: (t, q10, median, q90) on the sampling grid.
-pub type Band = Vec<(f64, f64, f64, f64)>;
+pub use crate::analysis::summary::Band;
 
 /// Error against time per group: the median (solid) and the 10-90 % range (thin, same colour)
 /// of the members' L-infinity error, on a log axis. `bands` is (label, Vec<(t, q10, median,

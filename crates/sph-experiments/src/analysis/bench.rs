@@ -8,7 +8,7 @@
 //! all threads over one, and the memory per particle: the run's own arrays counted exactly,
 //! and the process's peak resident set (reset before each case) less what it held before.
 
-use crate::report::Provenance;
+use crate::records::Provenance;
 use serde::Serialize;
 use sph_core::scene::Poiseuille;
 use sph_core::{RunConfig, Scheme, System};

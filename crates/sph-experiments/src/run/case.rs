@@ -3,9 +3,8 @@
 //! record is bit-identical whatever the thread count). A run that panics or blows up is recorded as diverged; the rest of the
 //! ensemble keeps its finished work.
 
-use crate::progress::Progress;
-use crate::report::{Case, Outcome, Perf, Provenance, RunReport, SCHEMA_VERSION};
-use crate::vtk::{VtkOutput, VtkWriter};
+use super::progress::Progress;
+use crate::records::{Case, Outcome, Perf, Provenance, RunReport, SCHEMA_VERSION};
 use rayon::prelude::*;
 use sph_core::diagnostics::{
     self, assess, Divergence, DriftCriterion, DriftStatus, Profile, Sample, Snapshot, Watch,
@@ -14,7 +13,7 @@ use sph_core::run::{run, Control, Observer, Schedule};
 use sph_core::scene::{fluid_layout, layout_stats};
 use sph_core::system::Health;
 use sph_core::{ConfigError, RunConfig, System};
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// What to run and what to record.
 #[derive(Clone, Debug)]
@@ -30,8 +29,28 @@ pub struct CaseSpec {
     pub drift: DriftCriterion,
     /// End the run once the detector confirms a drift (to save the night in studies).
     pub stop_on_drift: bool,
-    /// ParaView snapshots ([`crate::vtk`]); output only, kept out of the reports.
-    pub vtk: Option<VtkOutput>,
+}
+
+/// Output that watches runs besides their records (ParaView snapshots, for one): asked for
+/// an observer per run, its time left out of the run's
+/// measured speed. A write error does not stop the run; the sink reports it afterwards.
+pub trait Sink: Sync {
+    /// Check its own parameters before anything runs.
+    fn validate(&self) -> Result<(), ConfigError>;
+    /// The steps, besides the recorder's, at which it observes a run ending at `end_step`.
+    fn steps(&self, end_step: u64) -> Vec<u64>;
+    /// Its observer of the run `name`.
+    fn start<'a>(&'a self, name: &str, end_step: u64) -> Box<dyn SinkRun + 'a>;
+}
+
+/// A sink's observer of one run.
+pub trait SinkRun: Observer {
+    /// After the run (also one that diverged): the last state and whatever closes the output.
+    fn finish(&mut self, sys: &System);
+    /// Record that finishing failed in a way `finish` could not report (a panic).
+    fn failed(&mut self, msg: &str);
+    /// Time spent writing.
+    fn elapsed(&self) -> Duration;
 }
 
 impl CaseSpec {
@@ -45,7 +64,6 @@ impl CaseSpec {
             snapshot_times: Vec::new(),
             drift: DriftCriterion::default(),
             stop_on_drift: false,
-            vtk: None,
         }
     }
 
@@ -53,9 +71,6 @@ impl CaseSpec {
     pub fn validate(&self) -> Result<(), ConfigError> {
         self.config.validate()?;
         self.drift.validate()?;
-        if let Some(v) = &self.vtk {
-            v.validate()?;
-        }
         let bad = |field, value: f64, allowed| ConfigError {
             field,
             value: value.to_string(),
@@ -140,12 +155,22 @@ impl Observer for Recorder<'_> {
 }
 
 /// Run one case to its end (or its divergence). Panics inside the solver are caught and
-/// reported as a diverged run. The configuration must have been validated. With
-/// [`CaseSpec::vtk`], its snapshots are written as the run goes and the index at the end; a
-/// write error does not stop the run but leaves [`VtkOutput::failure`] set, and the time spent
-/// writing is left out of the measured speed.
+/// reported as a diverged run.
 pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, ConfigError> {
+    run_case_with(spec, progress, None)
+}
+
+/// [`run_case`] with a sink watching the run: its observer sees the run at its own steps too,
+/// finishes after the run, and its time is left out of the measured speed.
+pub fn run_case_with(
+    spec: &CaseSpec,
+    progress: &Progress,
+    sink: Option<&dyn Sink>,
+) -> Result<RunReport, ConfigError> {
     spec.validate()?;
+    if let Some(s) = sink {
+        s.validate()?;
+    }
     let cfg = spec.config;
     let mut sys = System::new(cfg)?;
     let limits = cfg.step_limits();
@@ -180,7 +205,7 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
     let mut schedule = Schedule::new(cfg.dt, spec.t_end, spec.sample_interval, &extra);
     // The snapshot steps join the observers' steps only with snapshots: the recorder does
     // nothing at a step that is none of its own.
-    if let Some(v) = &spec.vtk {
+    if let Some(v) = sink {
         let end = schedule.end_step;
         schedule.steps.extend(v.steps(end));
     }
@@ -195,21 +220,18 @@ pub fn run_case(spec: &CaseSpec, progress: &Progress) -> Result<RunReport, Confi
         stopped_on_drift: false,
     };
     let mut tick = bar.observer();
-    let mut vtk = spec
-        .vtk
-        .as_ref()
-        .map(|v| VtkWriter::new(v, &spec.name, schedule.end_step));
+    let mut watcher = sink.map(|v| v.start(&spec.name, schedule.end_step));
     let start = Instant::now();
     let ended = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         let mut observers: Vec<&mut dyn Observer> = vec![&mut rec, &mut tick];
-        if let Some(w) = vtk.as_mut() {
-            observers.push(w);
+        if let Some(w) = watcher.as_mut() {
+            observers.push(&mut **w);
         }
         run(&mut sys, &schedule, &mut observers)
     }));
     let mut wall_s = start.elapsed().as_secs_f64();
-    if let Some(w) = vtk.as_mut() {
-        let in_loop = w.elapsed.as_secs_f64();
+    if let Some(w) = watcher.as_mut() {
+        let in_loop = w.elapsed().as_secs_f64();
         // The last state (a run can end between snapshot steps) and the index; a state left
         // by a panic may itself make the snapshot panic.
         let finished =
@@ -285,8 +307,23 @@ pub fn run_ensemble(
     specs: &[CaseSpec],
     progress: &Progress,
 ) -> Result<Vec<RunReport>, ConfigError> {
+    run_ensemble_with(specs, progress, None)
+}
+
+/// [`run_ensemble`] with a sink watching every run.
+pub fn run_ensemble_with(
+    specs: &[CaseSpec],
+    progress: &Progress,
+    sink: Option<&dyn Sink>,
+) -> Result<Vec<RunReport>, ConfigError> {
     for s in specs {
         s.validate()?;
     }
-    specs.par_iter().map(|s| run_case(s, progress)).collect()
+    if let Some(s) = sink {
+        s.validate()?;
+    }
+    specs
+        .par_iter()
+        .map(|s| run_case_with(s, progress, sink))
+        .collect()
 }

@@ -1,367 +1,27 @@
-//! The paper's reproductions: which runs each needs and what it writes.
-//!
-//! Four runs serve every figure and the table; `all` runs each once (in parallel) and writes
-//! every figure from them.
-//!
-//! | name   | run          | writes (into `reports/<name>/`)                                  |
-//! |--------|--------------|------------------------------------------------------------------|
-//! | fig2   | none (t = 0) | fig2.svg (both layouts), fig2.json (layout statistics)           |
-//! | fig3   | sph-lattice  | fig3.json, fig3.svg, fig4.svg, error.svg, consistency.svg        |
-//! | fig5   | sph-mesh     | fig5.json, fig5.svg, fig5-positions.svg, error.svg, consistency.svg |
-//! | fig6   | fpm-lattice  | fig6.json, fig6.svg, fig6-positions.svg, error.svg, consistency.svg |
-//! | fig7   | fpm-mesh     | fig7.json, fig7.svg, fig7-positions.svg, error.svg, consistency.svg |
-//! | fig8   | fpm-mesh     | fig8.svg (positions and velocity vectors at 15 s), fig8.json     |
-//! | table1 | fpm-lattice, fpm-mesh | table1.json, table1.md (+ the runs' JSON unless `all` wrote them) |
-//! | all    | all four     | every directory above, and `index.html` beside them              |
+//! The reproductions' files: each run's JSON and figures (Fig. 2-8), Table 1, each
+//! reproduction folder's `index.html` (figures with captions against the paper's, the case,
+//! the drift criterion, the run, the machine, the commit), and `reports/index.html` over all
+//! of them (with Fig. 3 beside the calibration study's nearest cells and Table 1's irregular
+//! rows with stabilisers from `reports/studies/`).
 
-use crate::plot;
-use crate::progress::Progress;
-use crate::report::{
-    esc, sample_near, write_atomic, write_json, Distribution, Provenance, RunReport, Table1,
-    Table1Row, Table1Run, SCHEMA_VERSION,
+use super::plot;
+use crate::analysis::classify::error_at;
+use crate::records::{
+    esc, sample_near, write_atomic, write_json, Provenance, RunReport, Table1, SCHEMA_VERSION,
 };
-use crate::runner::{run_ensemble, CaseSpec};
-use crate::search::error_at;
-use anyhow::Context;
+use crate::setup::paper::{Run, Which, FIG8_TIME};
 use serde::Serialize;
 use sph_core::diagnostics::{snapshot, Snapshot};
-use sph_core::scene::{fluid_layout, layout_stats, Layout, LayoutStats};
-use sph_core::{DensityModel, RunConfig, Scheme, System, Viscosity};
+use sph_core::scene::{fluid_layout, layout_stats, LayoutStats};
+use sph_core::{RunConfig, System};
 use std::path::{Path, PathBuf};
 
-/// Figure times of the paper's Fig. 3 (s).
-pub const FIG3_TIMES: [f64; 7] = [0.01, 0.1, 1.0, 10.0, 10.5, 11.0, 11.5];
-/// Fig. 4 snapshot times (s).
-pub const FIG4_TIMES: [f64; 3] = [1.0, 10.0, 11.5];
-/// Fig. 5, 6 and 7 times (s).
-pub const FIG6_TIMES: [f64; 3] = [0.01, 0.1, 1.0];
-/// Fig. 8 snapshot time (s).
-pub const FIG8_TIME: f64 = 15.0;
+fn label(r: &RunReport) -> String {
+    format!("{} {}", r.name, crate::setup::describe(&r.case.config))
+}
+
 /// The interval of the samples a `--slim` report keeps (its figures use them all).
 pub const SLIM_RECORD_INTERVAL_S: f64 = 1.0;
-
-/// The paper's Table 1, regular rows: (t, vmax in m/s, error %).
-pub const TABLE1_REGULAR: [(f64, f64, f64); 3] = [
-    (10.0, 2.501360e-5, 0.0544),
-    (20.0, 2.501400e-5, 0.0560),
-    (30.0, 2.501320e-5, 0.0528),
-];
-/// The paper's Table 1, irregular rows.
-pub const TABLE1_IRREGULAR: [(f64, f64, f64); 3] = [
-    (10.0, 2.515600e-5, 0.6240),
-    (20.0, 2.520722e-5, 0.8289),
-    (30.0, 2.515600e-5, 0.6240),
-];
-
-/// A reproduction's name.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
-pub enum Which {
-    Fig2,
-    Fig3,
-    Fig5,
-    Fig6,
-    Fig7,
-    Fig8,
-    Table1,
-    All,
-}
-
-/// The four runs behind the figures.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Run {
-    SphLattice,
-    SphMesh,
-    FpmLattice,
-    FpmMesh,
-}
-
-impl Run {
-    pub const ALL: [Run; 4] = [Run::SphLattice, Run::SphMesh, Run::FpmLattice, Run::FpmMesh];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            Run::SphLattice => "sph-lattice",
-            Run::SphMesh => "sph-mesh",
-            Run::FpmLattice => "fpm-lattice",
-            Run::FpmMesh => "fpm-mesh",
-        }
-    }
-
-    /// The paper's setup for this run (mesh seed 0).
-    pub fn config(self) -> RunConfig {
-        let (scheme, layout) = match self {
-            Run::SphLattice => (Scheme::Sph, Layout::Lattice),
-            Run::SphMesh => (Scheme::Sph, Layout::mesh(0)),
-            Run::FpmLattice => (Scheme::Fpm, Layout::Lattice),
-            Run::FpmMesh => (Scheme::Fpm, Layout::mesh(0)),
-        };
-        RunConfig {
-            scheme,
-            layout,
-            ..RunConfig::default()
-        }
-    }
-
-    /// What to run and record: the times of every figure this run serves.
-    pub fn spec(self, config: RunConfig, t_end: f64) -> CaseSpec {
-        let mut spec = CaseSpec::new(self.name(), config, t_end);
-        // Sample every 0.1 s, or at the end of a shorter run.
-        spec.sample_interval = spec.sample_interval.min(t_end);
-        let (profiles, snapshots): (&[f64], Vec<f64>) = match self {
-            Run::SphLattice => (&FIG3_TIMES, FIG4_TIMES.to_vec()),
-            Run::SphMesh => (&FIG6_TIMES, vec![0.1, 1.0, 10.0]),
-            Run::FpmLattice => (&FIG6_TIMES, FIG4_TIMES.to_vec()),
-            Run::FpmMesh => (&FIG6_TIMES, vec![1.0, FIG8_TIME.min(t_end), 30.0]),
-        };
-        spec.profile_times = profiles.to_vec();
-        spec.snapshot_times = snapshots;
-        spec
-    }
-}
-
-/// The case a study starts from, by reproduction name: fig3 (SPH, lattice), fig5 (SPH, mesh),
-/// fig6 (FPM, lattice) or fig7 (FPM, mesh).
-pub fn base_config(name: &str) -> Option<RunConfig> {
-    let run = match name {
-        "fig3" => Run::SphLattice,
-        "fig5" => Run::SphMesh,
-        "fig6" => Run::FpmLattice,
-        "fig7" => Run::FpmMesh,
-        _ => return None,
-    };
-    Some(run.config())
-}
-
-impl Which {
-    pub fn name(self) -> &'static str {
-        match self {
-            Which::Fig2 => "fig2",
-            Which::Fig3 => "fig3",
-            Which::Fig5 => "fig5",
-            Which::Fig6 => "fig6",
-            Which::Fig7 => "fig7",
-            Which::Fig8 => "fig8",
-            Which::Table1 => "table1",
-            Which::All => "all",
-        }
-    }
-
-    /// The runs this reproduction needs.
-    pub fn runs(self) -> &'static [Run] {
-        match self {
-            Which::Fig2 => &[],
-            Which::Fig3 => &[Run::SphLattice],
-            Which::Fig5 => &[Run::SphMesh],
-            Which::Fig6 => &[Run::FpmLattice],
-            Which::Fig7 | Which::Fig8 => &[Run::FpmMesh],
-            Which::Table1 => &[Run::FpmLattice, Run::FpmMesh],
-            Which::All => &Run::ALL,
-        }
-    }
-
-    /// The configurations the reproduction starts from: its runs', and Fig. 2's layouts.
-    pub fn base_configs(self) -> Vec<RunConfig> {
-        let mut v: Vec<RunConfig> = self.runs().iter().map(|r| r.config()).collect();
-        if matches!(self, Which::Fig2 | Which::All) {
-            v.extend([Run::SphLattice.config(), Run::SphMesh.config()]);
-        }
-        v
-    }
-
-    /// Where it writes unless told: `reports/<name>`, or `reports` for `all`.
-    pub fn default_out(self) -> PathBuf {
-        match self {
-            Which::All => PathBuf::from("reports"),
-            w => PathBuf::from("reports").join(w.name()),
-        }
-    }
-
-    /// Default end time (s).
-    pub fn default_t_end(self) -> f64 {
-        30.0
-    }
-}
-
-/// Run reproduction `which` to `t_end`, each run's configuration passed through `adjust` (the
-/// command line's options), and write its files into `out` (`slim`: the runs' JSON without
-/// per-particle profiles and snapshots; `vtk`: ParaView snapshots every that many steps into
-/// `out/vtk/<run>/`, see [`crate::vtk`]). Returns the runs' reports.
-pub fn reproduce(
-    which: Which,
-    adjust: &dyn Fn(RunConfig) -> RunConfig,
-    t_end: f64,
-    out: &Path,
-    slim: bool,
-    vtk: Option<u64>,
-    progress: &Progress,
-) -> anyhow::Result<Vec<RunReport>> {
-    let runs = which.runs();
-    let specs: Vec<CaseSpec> = runs
-        .iter()
-        .map(|r| r.spec(adjust(r.config()), t_end))
-        .map(|s| crate::vtk::attach(s, out, vtk))
-        .collect();
-    for s in &specs {
-        s.validate()?;
-    }
-    let fig2_configs = [
-        adjust(Run::SphLattice.config()),
-        adjust(Run::SphMesh.config()),
-    ];
-    if matches!(which, Which::Fig2 | Which::All) {
-        for c in &fig2_configs {
-            c.validate()?;
-        }
-    }
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("creating output directory {}", out.display()))?;
-    let reports = run_ensemble(&specs, progress)?;
-    let get = |run: Run| runs.iter().position(|&r| r == run).map(|i| &reports[i]);
-    // Each output is written on its own: one that fails (a full disk, a path that is not a
-    // directory) is reported at the end, after every other has been written.
-    let mut failures: Vec<String> = Vec::new();
-    let mut attempt = |what: &str, r: anyhow::Result<()>| {
-        if let Err(e) = r {
-            failures.push(format!("{what}: {e:#}"));
-        }
-    };
-    let dir = |w: Which| -> anyhow::Result<PathBuf> {
-        let d = if which == Which::All {
-            out.join(w.name())
-        } else {
-            out.to_path_buf()
-        };
-        std::fs::create_dir_all(&d)
-            .with_context(|| format!("creating output directory {}", d.display()))?;
-        Ok(d)
-    };
-    let mut fig2 = None;
-    if matches!(which, Which::Fig2 | Which::All) {
-        attempt(
-            "fig2",
-            dir(Which::Fig2)
-                .and_then(|d| write_fig2(&fig2_configs, &d))
-                .map(|f| fig2 = Some(f)),
-        );
-    }
-    for (w, run) in [
-        (Which::Fig3, Run::SphLattice),
-        (Which::Fig5, Run::SphMesh),
-        (Which::Fig6, Run::FpmLattice),
-        (Which::Fig7, Run::FpmMesh),
-    ] {
-        if which == w || which == Which::All {
-            if let Some(r) = get(run) {
-                attempt(w.name(), dir(w).and_then(|d| write_figure(w, r, &d, slim)));
-            }
-        }
-    }
-    if matches!(which, Which::Fig8 | Which::All) {
-        if let Some(r) = get(Run::FpmMesh) {
-            attempt("fig8", dir(Which::Fig8).and_then(|d| write_fig8(r, &d)));
-        }
-    }
-    let mut table = None;
-    if matches!(which, Which::Table1 | Which::All) {
-        let written = (|| -> anyhow::Result<Table1> {
-            let d = dir(Which::Table1)?;
-            let mut files = Vec::new();
-            for run in [Run::FpmLattice, Run::FpmMesh] {
-                if let Some(r) = get(run) {
-                    let file = if which == Which::All {
-                        let fig = if run == Run::FpmLattice {
-                            "fig6"
-                        } else {
-                            "fig7"
-                        };
-                        format!("../{fig}/{fig}.json")
-                    } else {
-                        let f = format!("table1-{}.json", run.name());
-                        write_json(&d.join(&f), r)?;
-                        f
-                    };
-                    files.push((r, file));
-                }
-            }
-            let t = table1(&files);
-            write_json(&d.join("table1.json"), &t)?;
-            write_atomic(&d.join("table1.md"), table1_markdown(&t).as_bytes())?;
-            write_atomic(
-                &d.join("index.html"),
-                basic_page(
-                    "table1",
-                    paper_says(Which::Table1),
-                    &table1_html(&t),
-                    &[],
-                    "table1.json",
-                )
-                .as_bytes(),
-            )?;
-            Ok(t)
-        })();
-        attempt("table1", written.map(|t| table = Some(t)));
-    }
-    if which == Which::All {
-        let html = index_html(&reports, fig2.as_ref(), table.as_ref(), out);
-        attempt(
-            "index.html",
-            write_atomic(&out.join("index.html"), html.as_bytes()).map_err(Into::into),
-        );
-    }
-    if !failures.is_empty() {
-        anyhow::bail!(
-            "{} of the outputs could not be written (the others were): {}",
-            failures.len(),
-            failures.join("; ")
-        );
-    }
-    crate::vtk::check(&specs)?;
-    Ok(reports)
-}
-
-fn label(r: &RunReport) -> String {
-    format!("{} {}", r.name, setup(&r.case.config))
-}
-
-/// The choices that set a run apart, in words; the paper's defaults are left unsaid.
-fn setup(c: &RunConfig) -> String {
-    let mut s = format!(
-        "{} from the {}, {} wall, {} EOS",
-        c.scheme.name().to_uppercase(),
-        c.layout.name(),
-        c.wall.treatment.name(),
-        c.eos.name()
-    );
-    if let Layout::Mesh(m) = c.layout {
-        s += &format!(" (seed {})", m.seed);
-    }
-    if c.density != DensityModel::Continuity {
-        s += &format!(", density {}", c.density.name());
-    }
-    if c.viscosity != Viscosity::Stress {
-        s += &format!(", {} viscosity", c.viscosity.name());
-    }
-    if c.density_diffusion > 0.0 {
-        s += &format!(", delta-SPH {}", c.density_diffusion);
-    }
-    if c.shifting > 0.0 {
-        s += &format!(", shifting {}", c.shifting);
-    }
-    let d = RunConfig::default();
-    if c.kernel != d.kernel {
-        s += &format!(", {} kernel", c.kernel.name());
-    }
-    if c.h_ratio != d.h_ratio {
-        s += &format!(", h = {} dx", c.h_ratio);
-    }
-    if c.sound_speed != d.sound_speed {
-        s += &format!(", c = {:.3e} m/s", c.sound_speed());
-    }
-    if c.dt != d.dt {
-        s += &format!(", dt = {:e} s", c.dt);
-    }
-    s
-}
 
 /// Write one run's JSON and figures as Fig. 3, 5, 6 or 7. The JSON leaves the particle
 /// snapshots out (the positions figure draws them; `--vtk` writes them for ParaView); `slim`
@@ -442,6 +102,24 @@ pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyh
 }
 
 /// What the paper's figure for `which` shows (Liu & Chang 2010, Sec. 4).
+/// Table 1's files in `d`: `table1.json`, `table1.md` and its page.
+pub fn write_table1(t: &Table1, d: &Path) -> anyhow::Result<()> {
+    write_json(&d.join("table1.json"), t)?;
+    write_atomic(&d.join("table1.md"), table1_markdown(t).as_bytes())?;
+    write_atomic(
+        &d.join("index.html"),
+        basic_page(
+            "table1",
+            paper_says(Which::Table1),
+            &table1_html(t),
+            &[],
+            "table1.json",
+        )
+        .as_bytes(),
+    )?;
+    Ok(())
+}
+
 pub fn paper_says(which: Which) -> &'static str {
     match which {
         Which::Fig2 => "Fig. 2: (a) the regular 20 x 40 lattice; (b) 1040 particles at the centroids of a triangle mesh of the channel, the irregular distribution.",
@@ -489,7 +167,7 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
     let mut h = format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}img{{max-width:100%;border:1px solid #ddd}}figcaption{{color:#333;margin:.3em 0 1.2em}}pre{{background:#f6f6f6;padding:.5em;overflow:auto}}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}: {1}</h1>\n",
         esc(&title),
-        esc(&setup(&r.case.config))
+        esc(&crate::setup::describe(&r.case.config))
     );
     h += "<h2>The paper and this run</h2>\n<table><tr><th></th><th style=\"text-align:left\">what it shows</th></tr>\n";
     h += &format!(
@@ -553,7 +231,7 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
         plot::fmt_sig(d.persist_s),
         plot::fmt_sig(d.return_fraction)
     );
-    let m = crate::bench::Machine::current();
+    let m = crate::analysis::bench::Machine::current();
     h += &format!(
         "<h2>The run</h2>\n<p>{} steps in {:.1} s of wall time ({:.3e} particle-steps/s, {:.3e} pair evaluations/s, {} thread(s), {} neighbour-list builds) on {} ({} logical CPUs, {}); sphx {} at commit <code>{}</code>. Every number: <a href=\"{}\">{}</a>.</p>\n</body></html>\n",
         r.perf.steps,
@@ -583,7 +261,7 @@ fn basic_page(
     json: &str,
 ) -> String {
     let p = Provenance::current();
-    let m = crate::bench::Machine::current();
+    let m = crate::analysis::bench::Machine::current();
     let mut h = format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}img{{max-width:100%;border:1px solid #ddd}}figcaption{{color:#333;margin:.3em 0 1.2em}}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}</h1>\n<p>Liu &amp; Chang (2010), {1}</p>\n{2}",
         esc(name),
@@ -701,7 +379,7 @@ pub struct Fig8 {
     pub snapshot: Option<Snapshot>,
 }
 
-fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
+pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
     let snap = r
         .snapshots
         .iter()
@@ -724,7 +402,7 @@ fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
             &format!(
                 "<p>{}: {}; the snapshot at t = {} s.</p>\n",
                 esc(&r.name),
-                esc(&setup(&r.case.config)),
+                esc(&crate::setup::describe(&r.case.config)),
                 snap.as_ref().map_or("—".to_string(), |s| plot::fmt_sig(s.t))
             ),
             &[(
@@ -767,7 +445,7 @@ pub struct Fig2Layout {
     pub snapshot: Snapshot,
 }
 
-fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
+pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
     let mut layouts = Vec::new();
     for c in configs {
         let sys = System::new(*c)?;
@@ -822,49 +500,6 @@ fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
         .as_bytes(),
     )?;
     Ok(fig)
-}
-
-/// Table 1 from the FPM runs given (lattice: the regular rows, mesh: the irregular ones), each
-/// with the file that holds it.
-pub fn table1(runs: &[(&RunReport, String)]) -> Table1 {
-    let mut rows = Vec::new();
-    let mut v0 = f64::NAN;
-    for (r, _) in runs {
-        v0 = r.case.v0;
-        let (layout, paper) = match r.case.config.layout {
-            Layout::Mesh(_) => (Distribution::Irregular, &TABLE1_IRREGULAR),
-            _ => (Distribution::Regular, &TABLE1_REGULAR),
-        };
-        for &(t, paper_vmax, paper_error_pct) in paper {
-            let vmax = r.sample_at(t).map(|s| s.vmax).filter(|v| v.is_finite());
-            rows.push(Table1Row {
-                t,
-                layout,
-                vmax,
-                error_pct: vmax.map(|v| 100.0 * (v - r.case.v0) / r.case.v0),
-                paper_vmax,
-                paper_error_pct,
-            });
-        }
-    }
-    // The paper's order: by time, regular before irregular.
-    rows.sort_by(|a, b| a.t.total_cmp(&b.t).then(a.layout.cmp(&b.layout)));
-    Table1 {
-        schema_version: SCHEMA_VERSION,
-        provenance: Provenance::current(),
-        v0,
-        rows,
-        runs: runs
-            .iter()
-            .map(|(r, file)| Table1Run {
-                name: r.name.clone(),
-                file: file.clone(),
-                drift: r.drift.status,
-                outcome: r.outcome.clone(),
-                wall_s: r.perf.wall_s,
-            })
-            .collect(),
-    }
 }
 
 fn table1_markdown(t: &Table1) -> String {
@@ -939,7 +574,7 @@ fn choices_table(out: &Path) -> String {
 }
 
 /// A plain page linking every figure, with the runs' verdicts and Table 1.
-fn index_html(
+pub fn index_html(
     reports: &[RunReport],
     fig2: Option<&Fig2>,
     table: Option<&Table1>,
@@ -962,7 +597,7 @@ fn index_html(
         h += &format!(
             "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0} s</td></tr>\n",
             esc(&r.name),
-            esc(&setup(&r.case.config)),
+            esc(&crate::setup::describe(&r.case.config)),
             esc(&r.outcome.to_string()),
             esc(drift),
             pct(error_at(r, 0.1)),
@@ -1137,7 +772,7 @@ fn table1_stabilisers(out: &Path) -> String {
                     .collect();
             }
         }
-        let w = crate::stats::wilson(held, judged, 0.95);
+        let w = crate::analysis::stats::wilson(held, judged, 0.95);
         h += &format!(
             "<tr><td style=\"text-align:left\">{}</td>{}<td>{held} / {judged} [{:.0}, {:.0} %]</td><td>{:.0} s</td></tr>\n",
             esc(c["cell"].as_str().unwrap_or("")),
@@ -1159,7 +794,7 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
     if let Some(r) = reports.iter().find(|r| r.name == Run::SphLattice.name()) {
         h += &format!(
             "<tr><td style=\"text-align:left\">literal (this page's Fig. 3)</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            esc(&setup(&r.case.config)),
+            esc(&crate::setup::describe(&r.case.config)),
             pct(error_at(r, 1.0)),
             r.drift
                 .onset_s
@@ -1179,7 +814,7 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
                 pct(n["linf_1s"].as_f64()),
                 n["median_onset"]
                     .as_f64()
-                    .map_or("not reached".to_string(), |t| format!("{} s", crate::plot::fmt_sig(t))),
+                    .map_or("not reached".to_string(), |t| format!("{} s", super::plot::fmt_sig(t))),
                 100.0 * n["paper_like"].as_f64().unwrap_or(0.0),
                 n["distance"]
                     .as_f64()

@@ -4,8 +4,8 @@
 //! eigenvalues found with faer. A positive real part is a mode that grows in physical time
 //! (independent of dt); its growth rate can be set against the error history of the run.
 
-use crate::progress::Progress;
-use crate::report::{write_json, Provenance, SCHEMA_VERSION};
+use crate::records::{write_json, Provenance, SCHEMA_VERSION};
+use crate::run::Progress;
 use anyhow::Context;
 use faer::linalg::solvers::Eigen;
 use faer::Mat;

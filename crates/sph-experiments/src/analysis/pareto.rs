@@ -11,22 +11,20 @@
 //! (adding 80 x 160), fitted by least squares (faer), and an error budget of FPM on the lattice,
 //! one setting changed per row (wall treatment and its strength D, c, dt, h/dx, resolution).
 
-use crate::bench::Machine;
-use crate::plot::{self, LogLogPanel, LogLogSeries, Marker};
-use crate::progress::Progress;
-use crate::report::{
-    esc, write_atomic, write_json, Outcome, Provenance, RunReport, SCHEMA_VERSION,
-};
-use crate::runner::{run_case, CaseSpec};
+use super::bench::Machine;
+use crate::records::{Outcome, Provenance, RunReport, SCHEMA_VERSION};
+use crate::run::{run_case, CaseSpec, Progress};
+use crate::setup::resolve::{resolve_strict, Override};
+use crate::setup::{Run, Variant};
 use anyhow::Context;
 use faer::linalg::solvers::SolveLstsq;
 use faer::Mat;
 use serde::Serialize;
 use sph_core::kernel::KernelKind;
-use sph_core::scene::{Layout, Poiseuille};
+use sph_core::scene::LayoutKind;
 use sph_core::wall::{WallKind, WallTreatment};
 use sph_core::{ConfigError, RunConfig, Scheme, System};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 /// The resolutions of the frontier (fluid particles across x and y).
@@ -81,57 +79,23 @@ impl ParetoOptions {
     }
 }
 
-/// The layouts of the frontier.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ParetoLayout {
-    Lattice,
-    Jittered,
-    Mesh,
-}
-
-impl ParetoLayout {
-    pub const ALL: [ParetoLayout; 3] = [
-        ParetoLayout::Lattice,
-        ParetoLayout::Jittered,
-        ParetoLayout::Mesh,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            ParetoLayout::Lattice => "lattice",
-            ParetoLayout::Jittered => "jittered",
-            ParetoLayout::Mesh => "mesh",
-        }
-    }
-
-    fn layout(self) -> Layout {
-        match self {
-            ParetoLayout::Lattice => Layout::Lattice,
-            ParetoLayout::Jittered => Layout::Jittered {
-                amplitude: JITTER.0,
-                seed: JITTER.1,
-            },
-            ParetoLayout::Mesh => Layout::mesh(0),
-        }
-    }
-}
+/// The layouts of the frontier, in the order drawn.
+pub const LAYOUTS: [LayoutKind; 3] = [LayoutKind::Lattice, LayoutKind::Jittered, LayoutKind::Mesh];
 
 /// The paper's setup of `scheme` on `layout` at nx x ny, dt at [`DT_FRACTION`] of its limits.
-pub fn case_config(scheme: Scheme, layout: ParetoLayout, (nx, ny): (usize, usize)) -> RunConfig {
-    let base = RunConfig::default();
-    let mut c = RunConfig {
-        scheme,
-        layout: layout.layout(),
-        scene: Poiseuille {
-            nx,
-            ny,
-            ..base.scene
-        },
-        ..base
-    };
-    c.dt = DT_FRACTION * c.step_limits().min();
-    c
+pub fn case_config(scheme: Scheme, layout: LayoutKind, (nx, ny): (usize, usize)) -> RunConfig {
+    let mut o = vec![
+        Override::new("scheme", scheme.name()),
+        Override::new("scene.nx", nx),
+        Override::new("scene.ny", ny),
+        Override::new("layout", layout.name()),
+    ];
+    if layout == LayoutKind::Jittered {
+        o.push(Override::new("jitter", JITTER.0));
+        o.push(Override::new("seed", JITTER.1));
+    }
+    o.push(Override::new("dt_factor", DT_FRACTION));
+    resolve_strict(RunConfig::default(), &o).expect("the frontier's cases are valid")
 }
 
 /// One run of the frontier.
@@ -140,7 +104,7 @@ pub struct Row {
     pub scheme: Scheme,
     pub nx: usize,
     pub ny: usize,
-    pub layout: ParetoLayout,
+    pub layout: LayoutKind,
     pub kernel: String,
     pub h_ratio: f64,
     pub dt: f64,
@@ -289,7 +253,7 @@ pub fn run_all(
 /// The frontier's cases, in layout, resolution, scheme order.
 pub fn frontier_specs(t_end: f64) -> Vec<CaseSpec> {
     let mut v = Vec::new();
-    for layout in ParetoLayout::ALL {
+    for layout in LAYOUTS {
         for res in RESOLUTIONS {
             for scheme in SCHEMES {
                 let cfg = case_config(scheme, layout, res);
@@ -302,7 +266,7 @@ pub fn frontier_specs(t_end: f64) -> Vec<CaseSpec> {
 }
 
 /// A frontier row from its run and the heap its case holds.
-pub fn row(layout: ParetoLayout, r: &RunReport, heap: f64) -> Row {
+pub fn row(layout: LayoutKind, r: &RunReport, heap: f64) -> Row {
     let cfg = r.case.config;
     let t_end = r.case.t_end;
     let last = r.samples.last();
@@ -344,7 +308,7 @@ pub fn row(layout: ParetoLayout, r: &RunReport, heap: f64) -> Row {
 /// most as wrong, and better in one of the two. A row without an error is never on the front.
 pub fn mark_front(rows: &mut [Row]) {
     let key = |r: &Row| (r.wall_s_per_sim_s, r.linf_rel_end.unwrap_or(f64::NAN));
-    let keys: Vec<(ParetoLayout, f64, f64)> = rows
+    let keys: Vec<(LayoutKind, f64, f64)> = rows
         .iter()
         .map(|r| {
             let (c, e) = key(r);
@@ -367,7 +331,7 @@ pub fn convergence_specs(t_end: f64) -> Vec<CaseSpec> {
     let mut v = Vec::new();
     for scheme in SCHEMES {
         for res in RESOLUTIONS.into_iter().chain([FINE]) {
-            let cfg = case_config(scheme, ParetoLayout::Lattice, res);
+            let cfg = case_config(scheme, LayoutKind::Lattice, res);
             let name = format!("{}-lattice-{}x{}-convergence", scheme.name(), res.0, res.1);
             v.push(spec(name, cfg, t_end));
         }
@@ -451,17 +415,11 @@ pub fn fits(rows: &[ConvergenceRow]) -> Vec<Fit> {
 
 /// The budget's setups: the paper's FPM on the lattice at 20 x 40 (dt 1e-4 s), then one change
 /// per row (the last kernel row, two: the named variant that the budget finds most accurate at
-/// no more cost).
+/// no more cost), each through the one resolver.
 pub fn budget_configs() -> Vec<(String, &'static str, RunConfig)> {
-    let base = crate::reproduce::Run::FpmLattice.config();
+    let base = Run::FpmLattice.config();
+    let with = |o: Vec<Override>| resolve_strict(base, &o).expect("the budget's cases are valid");
     let mut v = vec![("paper setup".to_string(), "reference", base)];
-    let with_d = |d: f64| {
-        let mut c = base;
-        if let WallTreatment::Repulsive(ref mut r) = c.wall.treatment {
-            r.repulsion.d = d;
-        }
-        c
-    };
     let d0 = match base.wall.treatment {
         WallTreatment::Repulsive(r) => r.repulsion.d,
         _ => f64::NAN,
@@ -469,73 +427,64 @@ pub fn budget_configs() -> Vec<(String, &'static str, RunConfig)> {
     v.push((
         format!("repulsive D x 0.1 ({:e})", 0.1 * d0),
         "wall",
-        with_d(0.1 * d0),
+        with(vec![Override::new("wall_d", 0.1 * d0)]),
     ));
     v.push((
         "repulsive D = 0 (no wall force)".into(),
         "wall",
-        with_d(0.0),
+        with(vec![Override::new("wall_d", 0.0)]),
     ));
     for kind in [WallKind::Morris, WallKind::Adami] {
         v.push((
             format!("{} walls", kind.name()),
             "wall",
-            RunConfig {
-                wall: base.wall.with_kind(kind),
-                ..base
-            },
+            with(vec![Override::new("wall", kind.name())]),
         ));
     }
     for k in [2.0, 4.0] {
         v.push((
             format!("c x {k}"),
             "compressibility",
-            RunConfig {
-                sound_speed: Some(k * base.sound_speed()),
-                ..base
-            },
+            with(vec![Override::new("sound_speed_factor", k)]),
         ));
     }
     for dt in [5e-5, 2.5e-5] {
-        v.push((format!("dt = {dt:e} s"), "dt", RunConfig { dt, ..base }));
+        v.push((
+            format!("dt = {dt:e} s"),
+            "dt",
+            with(vec![Override::new("dt", dt)]),
+        ));
     }
     for h in [0.9, 1.0, 1.2, 1.3, 1.5] {
         v.push((
             format!("h = {h} dx"),
             "h/dx",
-            RunConfig { h_ratio: h, ..base },
+            with(vec![Override::new("h_ratio", h)]),
+        ));
+    }
+    for (name, kernel) in [
+        ("Wendland C2 kernel", KernelKind::WendlandC2),
+        ("Wendland C4 kernel", KernelKind::WendlandC4),
+    ] {
+        v.push((
+            name.into(),
+            "kernel",
+            with(vec![Override::new("kernel", kernel.name())]),
         ));
     }
     v.push((
-        "Wendland C2 kernel".into(),
-        "kernel",
-        RunConfig {
-            kernel: KernelKind::WendlandC2,
-            ..base
-        },
-    ));
-    v.push((
-        "Wendland C4 kernel".into(),
-        "kernel",
-        RunConfig {
-            kernel: KernelKind::WendlandC4,
-            ..base
-        },
-    ));
-    v.push((
         "Wendland C4 kernel, h = 1.0 dx (--variant wendland-c4-h1)".into(),
         "kernel",
-        crate::cli::VariantArg::WendlandC4H1.apply(base),
+        Variant::WendlandC4H1
+            .config(base)
+            .expect("the named setup is valid"),
     ));
     for res in [(10, 20), (40, 80)] {
-        let mut c = RunConfig {
-            scene: Poiseuille {
-                nx: res.0,
-                ny: res.1,
-                ..base.scene
-            },
-            ..base
-        };
+        let mut c = with(vec![
+            Override::new("scene.nx", res.0),
+            Override::new("scene.ny", res.1),
+        ]);
+        // The paper's dt, or less where the finer scene's limits ask for it.
         c.dt = base.dt.min(DT_FRACTION * c.step_limits().min());
         v.push((
             format!("{} x {} (dt {:.2e} s)", res.0, res.1, c.dt),
@@ -562,12 +511,10 @@ pub fn budget_row(change: String, group: &'static str, r: &RunReport) -> BudgetR
     }
 }
 
-/// Run everything and write `pareto.json`, `pareto.svg`, `convergence.svg` and `index.html`
-/// into `opts.out`.
+/// Run everything; [`crate::output::pareto_page`] writes `pareto.json`, `pareto.svg`,
+/// `convergence.svg` and `index.html`.
 pub fn pareto(opts: &ParetoOptions, progress: &Progress) -> anyhow::Result<ParetoReport> {
     opts.validate()?;
-    std::fs::create_dir_all(&opts.out)
-        .with_context(|| format!("creating output directory {}", opts.out.display()))?;
     let start = Instant::now();
     let front = frontier_specs(opts.t_end);
     let conv = convergence_specs(opts.fine_t_end);
@@ -591,7 +538,7 @@ pub fn pareto(opts: &ParetoOptions, progress: &Progress) -> anyhow::Result<Paret
     let (cr, br) = rest.split_at(conv.len());
     let mut rows = Vec::new();
     for (k, r) in fr.iter().enumerate() {
-        let layout = ParetoLayout::ALL[k / (RESOLUTIONS.len() * SCHEMES.len())];
+        let layout = LAYOUTS[k / (RESOLUTIONS.len() * SCHEMES.len())];
         rows.push(row(layout, r, memory_of(r.case.config)?));
     }
     mark_front(&mut rows);
@@ -616,271 +563,5 @@ pub fn pareto(opts: &ParetoOptions, progress: &Progress) -> anyhow::Result<Paret
         budget,
         wall_s: start.elapsed().as_secs_f64(),
     };
-    write_outputs(&report, &opts.out)?;
     Ok(report)
-}
-
-fn marker(s: Scheme) -> Marker {
-    match s {
-        Scheme::Sph => Marker::Circle,
-        Scheme::Cspm => Marker::Square,
-        Scheme::Kgc => Marker::Triangle,
-        Scheme::Fpm => Marker::Cross,
-    }
-}
-
-fn scheme_index(s: Scheme) -> usize {
-    SCHEMES.iter().position(|&x| x == s).unwrap_or(0)
-}
-
-/// The figures, the JSON and the page.
-pub fn write_outputs(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
-    write_json(&out.join("pareto.json"), r)?;
-    let panels: Vec<LogLogPanel> = ParetoLayout::ALL
-        .iter()
-        .map(|&layout| {
-            let rows: Vec<&Row> = r.rows.iter().filter(|x| x.layout == layout).collect();
-            let pt = |x: &Row| (x.wall_s_per_sim_s, x.linf_rel_end.unwrap_or(f64::NAN));
-            let mut series = Vec::new();
-            for (k, res) in RESOLUTIONS.iter().enumerate() {
-                let mut pts: Vec<&Row> = rows
-                    .iter()
-                    .copied()
-                    .filter(|x| (x.nx, x.ny) == *res)
-                    .collect();
-                pts.sort_by(|a, b| a.wall_s_per_sim_s.total_cmp(&b.wall_s_per_sim_s));
-                series.push(LogLogSeries {
-                    name: Some(format!("{} x {}", res.0, res.1)),
-                    points: pts.iter().map(|x| pt(x)).collect(),
-                    colour: Some(k),
-                    marker: None,
-                    line: true,
-                    dashed: false,
-                });
-                for x in pts {
-                    series.push(LogLogSeries {
-                        name: None,
-                        points: vec![pt(x)],
-                        colour: Some(k),
-                        marker: Some(marker(x.scheme)),
-                        line: false,
-                        dashed: false,
-                    });
-                }
-            }
-            for s in SCHEMES {
-                // Legend entries for the shapes (no points of their own).
-                series.push(LogLogSeries {
-                    name: Some(s.name().to_uppercase()),
-                    points: Vec::new(),
-                    colour: None,
-                    marker: Some(marker(s)),
-                    line: false,
-                    dashed: false,
-                });
-            }
-            LogLogPanel {
-                caption: match layout {
-                    ParetoLayout::Jittered => {
-                        format!("from the lattice jittered by up to {} dx", JITTER.0)
-                    }
-                    _ => format!("from the {}", layout.name()),
-                },
-                series,
-                ringed: rows
-                    .iter()
-                    .filter(|x| x.non_dominated)
-                    .map(|x| pt(x))
-                    .collect(),
-            }
-        })
-        .collect();
-    plot::loglog_panels_svg(
-        &out.join("pareto.svg"),
-        &format!(
-            "Cost against error at t = {} s (ringed: not dominated)",
-            plot::fmt_sig(r.t_end)
-        ),
-        (
-            "wall time per simulated second (s)",
-            "L-inf error of v_x / v0",
-        ),
-        &panels,
-    )?;
-    let mut series = Vec::new();
-    // Every (dx, error) drawn, for the guides.
-    let mut drawn: Vec<(f64, f64)> = Vec::new();
-    for s in SCHEMES {
-        let pts: Vec<(f64, f64)> = r
-            .convergence
-            .iter()
-            .filter(|c| c.scheme == s)
-            .filter_map(|c| Some((c.dx, c.rms_rel?)))
-            .collect();
-        drawn.extend(pts.iter().filter(|p| p.0 > 0.0 && p.1 > 0.0));
-        let fit = r
-            .fits
-            .iter()
-            .find(|f| f.scheme == s && f.measure == "rms_rel");
-        series.push(LogLogSeries {
-            name: Some(match fit {
-                Some(f) => format!("{}: order {:.2}", s.name().to_uppercase(), f.order),
-                None => s.name().to_uppercase(),
-            }),
-            points: pts.clone(),
-            colour: Some(scheme_index(s)),
-            marker: Some(marker(s)),
-            line: true,
-            dashed: false,
-        });
-        if let Some(f) = fit {
-            series.push(LogLogSeries {
-                name: None,
-                points: pts
-                    .iter()
-                    .map(|&(x, _)| (x, (f.intercept + f.order * x.ln()).exp()))
-                    .collect(),
-                colour: Some(scheme_index(s)),
-                marker: None,
-                line: true,
-                dashed: true,
-            });
-        }
-    }
-    // Guides: slopes 1 and 2 through the middle of the data.
-    if !drawn.is_empty() {
-        let x0 = drawn.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
-        let x1 = drawn.iter().map(|p| p.0).fold(0.0, f64::max);
-        // Through the geometric mean of the errors at the middle dx.
-        let ymid = (drawn.iter().map(|p| p.1.ln()).sum::<f64>() / drawn.len() as f64).exp();
-        let xm = (x0 * x1).sqrt();
-        for (p, name) in [(1.0, "slope 1"), (2.0, "slope 2")] {
-            series.push(LogLogSeries {
-                name: Some(name.into()),
-                points: [x0, x1]
-                    .iter()
-                    .map(|&x| (x, ymid * (x / xm).powf(p)))
-                    .collect(),
-                colour: None,
-                marker: None,
-                line: true,
-                dashed: p == 2.0,
-            });
-        }
-    }
-    plot::loglog_panels_svg(
-        &out.join("convergence.svg"),
-        &format!(
-            "RMS error at t = {} s against dx, lattice, dt / dx^2 fixed",
-            plot::fmt_sig(r.fine_t_end)
-        ),
-        ("dx (m)", "RMS error of v_x / v0"),
-        &[LogLogPanel {
-            caption: "dashed: least-squares fit; grey: guides".into(),
-            series,
-            ringed: Vec::new(),
-        }],
-    )?;
-    write_atomic(&out.join("index.html"), page(r).as_bytes())?;
-    Ok(())
-}
-
-fn pct(v: Option<f64>) -> String {
-    v.map_or("—".into(), |v| format!("{:.3} %", 100.0 * v))
-}
-
-/// The page: the frontier with its table, the convergence with its fits, the budget.
-fn page(r: &ParetoReport) -> String {
-    let mut h = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Speed against error</title>\n<style>body{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd}figcaption{color:#333;margin:.3em 0 1em}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>Speed against error: SPH, CSPM, KGC and FPM on the paper's Poiseuille flow</h1>\n",
-    );
-    h += &format!(
-        "<p>sphx {} at commit <code>{}</code>, on {} ({} threads, {}); {} runs in {:.0} s. The scene of Liu &amp; Chang (2010), Sec. 4 (l = 1 mm, nu = 1e-6 m<sup>2</sup>/s, F = 2e-4 m/s<sup>2</sup>, Re = 0.025), h = 1.1 dx, the cubic spline, repulsive wall rows; dt = {} of the explicit limits (viscous at every resolution, so dt / dx<sup>2</sup> is fixed). Horizon {} s (the flow is steady to 5e-5 by 1 s); convergence runs to {} s.</p>\n",
-        esc(r.provenance.crate_version),
-        esc(r.provenance.git_commit),
-        esc(&r.machine.cpu_model),
-        r.machine.cores,
-        r.machine.simd,
-        r.rows.len() + r.convergence.len() + r.budget.len(),
-        r.wall_s,
-        r.dt_fraction,
-        plot::fmt_sig(r.t_end),
-        plot::fmt_sig(r.fine_t_end)
-    );
-    h += "<figure><a href=\"pareto.svg\"><img src=\"pareto.svg\" alt=\"Pareto plot\"></a><figcaption>Wall time per simulated second against the L-inf error of v<sub>x</sub> over v0 at the horizon, one panel per layout; colour = resolution, shape = scheme (circle SPH, square CSPM, triangle KGC, cross FPM); ringed: no other run of the layout is both cheaper and more accurate. The paper has no such figure: it compares SPH and FPM at one resolution (Figs. 3-7).</figcaption></figure>\n";
-    h += "<h2>The runs</h2>\n<table><tr><th>layout</th><th>scheme</th><th>nx x ny</th><th>dt (s)</th><th>threads</th><th>wall s per sim. s</th><th>particle-steps/s</th><th>L-inf at 1 s</th><th>RMS at 1 s</th><th>L-inf at end</th><th>RMS at end</th><th>(v<sub>max</sub> - v0) / v0</th><th>drift</th><th>heap</th><th>front</th></tr>\n";
-    for x in &r.rows {
-        h += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{} x {}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td title=\"{}\">{}</td><td>{:.1} MB</td><td>{}</td></tr>\n",
-            x.layout.name(),
-            x.scheme.name().to_uppercase(),
-            x.nx,
-            x.ny,
-            x.dt,
-            x.threads,
-            plot::fmt_sig(x.wall_s_per_sim_s),
-            x.particle_steps_per_s,
-            pct(x.linf_rel_1s),
-            pct(x.rms_rel_1s),
-            match x.linf_rel_end {
-                None if x.t_reached < r.t_end => format!(
-                    "<span title=\"{}\">lost at {} s</span>",
-                    esc(&x.outcome.to_string()),
-                    plot::fmt_sig(x.t_reached)
-                ),
-                v => pct(v),
-            },
-            pct(x.rms_rel_end),
-            pct(x.vmax_rel_end),
-            esc(&x.drift_summary),
-            esc(&x.drift),
-            x.heap_bytes / 1e6,
-            if x.non_dominated { "yes" } else { "" }
-        );
-    }
-    h += "</table>\n";
-    h += &format!("<h2>Convergence on the lattice</h2>\n<figure><a href=\"convergence.svg\"><img src=\"convergence.svg\" alt=\"convergence plot\"></a><figcaption>RMS error of v<sub>x</sub> over v0 at t = {} s (the transient, against the analytic series) against dx, with the least-squares fit of ln e on ln dx per scheme (faer) and guides of slope 1 and 2. dt is 0.9 of the viscous limit at every dx, so dt / dx<sup>2</sup> is fixed and the time-step error falls with the spatial one; the budget below shows dt's own share. The paper gives no convergence study.</figcaption></figure>\n<table><tr><th>scheme</th><th>measure</th><th>fitted order</th><th>r<sup>2</sup></th><th>points</th></tr>\n", plot::fmt_sig(r.fine_t_end));
-    for f in &r.fits {
-        h += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{}</td></tr>\n",
-            f.scheme.name().to_uppercase(),
-            f.measure,
-            f.order,
-            f.r2,
-            f.points
-        );
-    }
-    h += "</table>\n<table><tr><th>scheme</th><th>nx x ny</th><th>dx (m)</th><th>dt (s)</th><th>L-inf</th><th>RMS</th><th>wall time</th></tr>\n";
-    for c in &r.convergence {
-        h += &format!(
-            "<tr><td>{}</td><td>{} x {}</td><td>{:.3e}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{:.1} s</td></tr>\n",
-            c.scheme.name().to_uppercase(),
-            c.nx,
-            c.ny,
-            c.dx,
-            c.dt,
-            pct(c.linf_rel),
-            pct(c.rms_rel),
-            c.wall_s
-        );
-    }
-    h += "</table>\n";
-    if !r.budget.is_empty() {
-        h += &format!("<h2>FPM on the lattice: what its error is made of</h2>\n<p>The paper's FPM setup at 20 x 40 (Table 1, regular rows: v<sub>max</sub> 0.053-0.056 % above v0), one setting changed per row, each run to {} s.</p>\n<table><tr><th>group</th><th>change</th><th>(v<sub>max</sub> - v0) / v0</th><th>L-inf</th><th>RMS</th><th>wall time</th><th>outcome</th></tr>\n", plot::fmt_sig(r.t_end));
-        for b in &r.budget {
-            h += &format!(
-                "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1} s</td><td style=\"text-align:left\">{}</td></tr>\n",
-                b.group,
-                esc(&b.change),
-                pct(b.vmax_rel_end),
-                pct(b.linf_rel_end),
-                pct(b.rms_rel_end),
-                b.wall_s,
-                esc(&b.outcome.to_string())
-            );
-        }
-        h += "</table>\n";
-    }
-    h += "<p><a href=\"pareto.json\">pareto.json</a> holds every number on this page.</p>\n</body></html>\n";
-    h
 }

@@ -42,23 +42,26 @@
 //! their ASCII spelling), in 4 characters per 3 bytes against ~24 per number in ASCII. Every
 //! file is written through [`write_atomic`], so a reader never sees a half-written one.
 
-use crate::report::write_atomic;
-use crate::runner::CaseSpec;
+use crate::records::write_atomic;
+use crate::run::{Sink, SinkRun};
 use sph_core::diagnostics::consistency;
 use sph_core::run::{Control, Observer};
 use sph_core::system::Health;
 use sph_core::{ConfigError, System};
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{Arc, OnceLock};
 use std::time::{Duration, Instant};
 
-/// Where and how often a run writes its ParaView snapshots. Not part of any report: it says
-/// where output goes, not what is run.
+/// Where and how often runs write their ParaView snapshots: a [`Sink`] for the runner. Not
+/// part of any report: it says where output goes, not what is run.
 #[derive(Clone, Debug)]
 pub struct VtkOutput {
-    /// The folder of the `.vtp` files and the `.pvd` index (created if missing).
+    /// The folder of the `.vtp` files and the `.pvd` indexes (created if missing); with
+    /// `per_run`, the folder of one subfolder per run.
     pub dir: PathBuf,
+    /// Each run in its own subfolder `dir/<run name>/` (a reproduction's layout).
+    pub per_run: bool,
     /// A snapshot every `every` steps (>= 1), besides the first and the last state.
     pub every: u64,
     /// The first write error of the run, if any. The run itself goes on (its reports do not
@@ -68,11 +71,30 @@ pub struct VtkOutput {
 }
 
 impl VtkOutput {
+    /// Every run's files in `dir`.
     pub fn new(dir: impl Into<PathBuf>, every: u64) -> Self {
         VtkOutput {
             dir: dir.into(),
+            per_run: false,
             every,
             failure: Arc::default(),
+        }
+    }
+
+    /// Each run's files in `dir/<run name>/`.
+    pub fn per_run(dir: impl Into<PathBuf>, every: u64) -> Self {
+        VtkOutput {
+            per_run: true,
+            ..VtkOutput::new(dir, every)
+        }
+    }
+
+    /// The folder of the run named `name`.
+    pub fn run_dir(&self, name: &str) -> PathBuf {
+        if self.per_run {
+            self.dir.join(file_stem(name))
+        } else {
+            self.dir.clone()
         }
     }
 
@@ -101,34 +123,34 @@ impl VtkOutput {
 
     /// The `.pvd` index of the run named `name`.
     pub fn pvd_path(&self, name: &str) -> PathBuf {
-        self.dir.join(format!("{}.pvd", file_stem(name)))
+        self.run_dir(name).join(format!("{}.pvd", file_stem(name)))
     }
-}
 
-/// `spec` with snapshots every `every` steps into `out/vtk/<run name>/` (a reproduction's
-/// layout), or unchanged for `None`.
-pub fn attach(mut spec: CaseSpec, out: &Path, every: Option<u64>) -> CaseSpec {
-    if let Some(every) = every {
-        spec.vtk = Some(VtkOutput::new(
-            out.join("vtk").join(file_stem(&spec.name)),
-            every,
-        ));
-    }
-    spec
-}
-
-/// An error naming the first run of `specs` whose snapshots failed to write.
-pub fn check(specs: &[CaseSpec]) -> anyhow::Result<()> {
-    for s in specs {
-        if let Some((v, e)) = s.vtk.as_ref().and_then(|v| Some((v, v.failure()?))) {
-            anyhow::bail!("VTK output of {} into {}: {e}", s.name, v.dir.display());
+    /// An error naming the folder, if a run's snapshots failed to write.
+    pub fn check(&self) -> anyhow::Result<()> {
+        match self.failure() {
+            Some(e) => anyhow::bail!("VTK output into {}: {e}", self.dir.display()),
+            None => Ok(()),
         }
     }
-    Ok(())
+}
+
+impl Sink for VtkOutput {
+    fn validate(&self) -> Result<(), ConfigError> {
+        VtkOutput::validate(self)
+    }
+
+    fn steps(&self, end_step: u64) -> Vec<u64> {
+        VtkOutput::steps(self, end_step).collect()
+    }
+
+    fn start<'a>(&'a self, name: &str, end_step: u64) -> Box<dyn SinkRun + 'a> {
+        Box::new(VtkWriter::new(self, name, end_step))
+    }
 }
 
 /// A run's name as a file-name stem: letters, digits, `-`, `_` and `.`; `_` for the rest.
-fn file_stem(name: &str) -> String {
+pub fn file_stem(name: &str) -> String {
     let s: String = name
         .chars()
         .map(|c| {
@@ -150,6 +172,7 @@ fn file_stem(name: &str) -> String {
 /// last state (if the run stopped between snapshot steps) and the index.
 pub struct VtkWriter<'a> {
     out: &'a VtkOutput,
+    dir: PathBuf,
     stem: String,
     end_step: u64,
     /// Digits of the step in the file names (those of the last step), so that they sort.
@@ -167,6 +190,7 @@ impl<'a> VtkWriter<'a> {
     pub fn new(out: &'a VtkOutput, name: &str, end_step: u64) -> Self {
         let mut w = VtkWriter {
             out,
+            dir: out.run_dir(name),
             stem: file_stem(name),
             end_step,
             width: end_step.max(1).to_string().len(),
@@ -175,15 +199,16 @@ impl<'a> VtkWriter<'a> {
             broken: false,
         };
         if let Err(e) = w.clear() {
-            w.fail(format!("preparing {}: {e}", out.dir.display()));
+            let dir = w.dir.display().to_string();
+            w.fail(format!("preparing {dir}: {e}"));
         }
         w
     }
 
     fn clear(&self) -> std::io::Result<()> {
-        std::fs::create_dir_all(&self.out.dir)?;
+        std::fs::create_dir_all(&self.dir)?;
         let prefix = format!("{}_", self.stem);
-        for e in std::fs::read_dir(&self.out.dir)? {
+        for e in std::fs::read_dir(&self.dir)? {
             let path = e?.path();
             let ours = path.file_name().and_then(|n| n.to_str()).is_some_and(|n| {
                 n.strip_prefix(&prefix)
@@ -209,7 +234,7 @@ impl<'a> VtkWriter<'a> {
         }
         let start = Instant::now();
         let file = format!("{}_{:0w$}.vtp", self.stem, sys.step, w = self.width);
-        let path = self.out.dir.join(&file);
+        let path = self.dir.join(&file);
         match write_atomic(&path, vtp(sys).as_bytes()) {
             Ok(()) => self.written.push((sys.step, sys.time(), file)),
             Err(e) => self.fail(format!("writing {}: {e}", path.display())),
@@ -224,7 +249,7 @@ impl<'a> VtkWriter<'a> {
             return;
         }
         let start = Instant::now();
-        let path = self.out.dir.join(format!("{}.pvd", self.stem));
+        let path = self.dir.join(format!("{}.pvd", self.stem));
         let entries: Vec<(f64, &str)> = self
             .written
             .iter()
@@ -239,6 +264,20 @@ impl<'a> VtkWriter<'a> {
     /// Record that finishing failed in a way [`VtkWriter::finish`] could not report (a panic).
     pub fn failed(&mut self, msg: &str) {
         self.fail(msg.to_string());
+    }
+}
+
+impl SinkRun for VtkWriter<'_> {
+    fn finish(&mut self, sys: &System) {
+        VtkWriter::finish(self, sys)
+    }
+
+    fn failed(&mut self, msg: &str) {
+        VtkWriter::failed(self, msg)
+    }
+
+    fn elapsed(&self) -> Duration {
+        self.elapsed
     }
 }
 
@@ -264,7 +303,7 @@ pub fn pvd(entries: &[(f64, &str)]) -> String {
         let _ = writeln!(
             s,
             "    <DataSet timestep=\"{t}\" group=\"\" part=\"0\" file=\"{}\"/>",
-            crate::report::esc(f)
+            crate::records::esc(f)
         );
     }
     s + "  </Collection>\n</VTKFile>\n"
@@ -380,12 +419,12 @@ fn array(
     let mut data = Vec::with_capacity(8 + bytes.len());
     data.extend((bytes.len() as u64).to_le_bytes());
     data.extend_from_slice(bytes);
-    base64(&data, s);
+    base64_encode(&data, s);
     s.push_str("</DataArray>\n");
 }
 
 /// RFC 4648 base64 (standard alphabet, `=` padding) of `data`, appended to `out`.
-fn base64(data: &[u8], out: &mut String) {
+pub fn base64_encode(data: &[u8], out: &mut String) {
     const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     out.reserve(data.len().div_ceil(3) * 4);
     for chunk in data.chunks(3) {

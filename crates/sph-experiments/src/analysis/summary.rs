@@ -4,18 +4,21 @@
 //! still stable at the end of their record right-censored) with its median, and error quantiles
 //! at chosen times. Written to `DIR/summary.json` and `DIR/index.html`.
 
-use crate::plot;
-use crate::report::{esc, sample_column, sample_near, write_atomic, write_json, Provenance};
-use crate::stats::{
+use super::stats::{
     kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
     Observation,
 };
-use crate::study::{label, member_files};
+use crate::records::{sample_column, sample_near, write_json, Provenance};
+use crate::setup::resolve::label;
+use crate::study::member_files;
 use anyhow::Context;
 use serde::Serialize;
 use serde_json::Value;
 use std::collections::BTreeMap;
 use std::path::Path;
+
+/// One group's error band: (t, q10, median, q90) on the sampling grid.
+pub type Band = Vec<(f64, f64, f64, f64)>;
 
 /// Confidence level of every interval.
 pub const CONFIDENCE: f64 = 0.95;
@@ -69,7 +72,7 @@ pub struct Cell {
     pub linf: Vec<ErrorQuantiles>,
     /// The L-inf error's 10 %, 50 % and 90 % quantiles on the sampling grid: (t, q10, median,
     /// q90).
-    pub band: plot::Band,
+    pub band: Band,
     /// Members' wall time: total and mean (s).
     pub wall_s: f64,
     pub mean_wall_s: f64,
@@ -144,6 +147,45 @@ pub struct Summary {
     /// Cells of conventional SPH with eq. 14 nearest the paper's Fig. 3 behaviour, nearest
     /// first (at most 8; studies of the fig3 reproduction only): see [`fig3_distance`].
     pub nearest_fig3: Vec<Nearest>,
+    /// The builds the member records come from (a resumed or merged study may hold several
+    /// commits; one physics fingerprint means one set of trajectories).
+    pub record_builds: Vec<RecordBuild>,
+    /// What the page draws and shows, computed here; not part of `summary.json`.
+    #[serde(skip)]
+    pub page: PageData,
+}
+
+/// The page's data besides the cells: the study file as `study.json` holds it, the survival
+/// curves per value of the `survival_by` axis, and the heat map over two axes.
+#[derive(Clone, Debug, Default)]
+pub struct PageData {
+    /// `study.json` whole (the definition and the build that wrote it).
+    pub head: Value,
+    /// (`axis = value`, its curve) per value of the axis, pooled over the others.
+    pub survival: Option<(String, Vec<(String, KaplanMeier)>)>,
+    pub heatmap: Option<Heatmap>,
+}
+
+/// A heat map over two axes of the stable fraction or of the median drift onset.
+#[derive(Clone, Debug)]
+pub struct Heatmap {
+    pub x_axis: String,
+    pub x_labels: Vec<String>,
+    pub y_axis: String,
+    pub y_labels: Vec<String>,
+    /// Rows by y, columns by x; `None` where no member has a record.
+    pub values: Vec<Vec<Option<f64>>>,
+    /// The median onset (s) if true, else the fraction without drift or divergence.
+    pub onset: bool,
+}
+
+/// A build that wrote some of a study's member records.
+#[derive(Clone, Debug, Serialize)]
+pub struct RecordBuild {
+    pub git_commit: String,
+    /// Its physics fingerprint ("none" for records written before it was recorded).
+    pub physics: String,
+    pub members: usize,
 }
 
 /// Wall time of the study's sessions against the members they ran.
@@ -250,6 +292,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         .or(study["sample_interval_s"].as_f64())
         .unwrap_or(0.1);
     let mut records: BTreeMap<String, Value> = BTreeMap::new();
+    let mut builds: BTreeMap<(String, String), usize> = BTreeMap::new();
     for p in member_files(dir) {
         let Ok(text) = std::fs::read_to_string(&p) else {
             continue;
@@ -259,6 +302,11 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         };
         if v["definition_hash"] == hash.as_str() {
             if let Some(id) = v["member"]["id"].as_str() {
+                let build = (
+                    v["git_commit"].as_str().unwrap_or("unknown").to_string(),
+                    v["physics"].as_str().unwrap_or("none").to_string(),
+                );
+                *builds.entry(build).or_insert(0) += 1;
                 records.insert(id.to_string(), v);
             }
         }
@@ -478,7 +526,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                 .collect()
         })
         .unwrap_or_default();
-    plots(dir, study, &cells, &pick, horizon)?;
+    let page = page_data(&head, &pick);
     let mut nearest_fig3: Vec<Nearest> = if study["reproduction"] == "fig3" {
         cells
             .iter()
@@ -532,12 +580,17 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         },
         throughput: Throughput::of(crate::study::sessions(dir)),
         nearest_fig3,
+        record_builds: builds
+            .into_iter()
+            .map(|((git_commit, physics), members)| RecordBuild {
+                git_commit,
+                physics,
+                members,
+            })
+            .collect(),
+        page,
     };
     write_json(&dir.join("summary.json"), &summary)?;
-    write_atomic(
-        &dir.join("index.html"),
-        page(&head, &summary, dir).as_bytes(),
-    )?;
     Ok(summary)
 }
 
@@ -550,19 +603,12 @@ fn axis_values(study: &Value, axis: &str) -> Vec<Value> {
         .unwrap_or_default()
 }
 
-/// The page's plots: survival curves per value of one axis (pooled over the others), a heat
-/// map over two axes, and each cell's error band.
-fn plots(
-    dir: &Path,
-    study: &Value,
-    cells: &[Cell],
-    pick: &dyn Fn(&Value) -> Vec<Observation>,
-    horizon: f64,
-) -> anyhow::Result<()> {
-    let name = study["name"].as_str().unwrap_or("");
+/// The survival curves and the heat map the study file asks for.
+fn page_data(head: &Value, pick: &dyn Fn(&Value) -> Vec<Observation>) -> PageData {
+    let study = &head["study"];
     let p = &study["plots"];
-    if let Some(axis) = p["survival_by"].as_str() {
-        let kms: Vec<(String, KaplanMeier)> = axis_values(study, axis)
+    let survival = p["survival_by"].as_str().map(|axis| {
+        let kms = axis_values(study, axis)
             .iter()
             .map(|v| {
                 let sel = serde_json::json!({ axis: v });
@@ -572,233 +618,44 @@ fn plots(
                 )
             })
             .collect();
-        let curves: Vec<(String, &KaplanMeier)> = kms.iter().map(|(n, k)| (n.clone(), k)).collect();
-        plot::survival_svg(
-            &dir.join("survival.svg"),
-            &format!("{name}: drift onset by {axis} (Kaplan-Meier, 95 % band)"),
-            &curves,
-            horizon,
-        )?;
-    }
-    if let (Some(xa), Some(ya)) = (p["heatmap"][0].as_str(), p["heatmap"][1].as_str()) {
-        let (xs, ys) = (axis_values(study, xa), axis_values(study, ya));
-        let onset = p["heatmap_value"] == "median_onset";
-        let values: Vec<Vec<Option<f64>>> = ys
-            .iter()
-            .map(|y| {
-                xs.iter()
-                    .map(|x| {
-                        let obs = pick(&serde_json::json!({ xa: x, ya: y }));
-                        if obs.is_empty() {
-                            None
-                        } else if onset {
-                            kaplan_meier(&obs, CONFIDENCE).median().estimate
-                        } else {
-                            let stable = obs.iter().filter(|o| !o.event).count();
-                            Some(stable as f64 / obs.len() as f64)
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
-        let xl: Vec<String> = xs.iter().map(label).collect();
-        let yl: Vec<String> = ys.iter().map(label).collect();
-        let (what, fmt, vmax): (&str, Box<dyn Fn(f64) -> String>, f64) = if onset {
-            (
-                "median drift onset (s)",
-                Box::new(|v| format!("{v:.1} s")),
-                horizon,
-            )
-        } else {
-            (
-                "fraction without drift or divergence",
-                Box::new(|v| format!("{:.0} %", 100.0 * v)),
-                1.0,
-            )
-        };
-        plot::heatmap_svg(
-            &dir.join("heatmap.svg"),
-            &format!("{name}: {what}"),
-            (xa, &xl),
-            (ya, &yl),
-            &values,
-            &*fmt,
-            vmax,
-        )?;
-    }
-    let mut shown: Vec<&Cell> = cells.iter().collect();
-    let title = if shown.len() > BAND_CELLS {
-        let at_1s = |c: &Cell| {
-            c.linf
-                .iter()
-                .find(|q| (q.t - 1.0).abs() < 1e-9)
-                .and_then(|q| q.median)
-                .unwrap_or(f64::INFINITY)
-        };
-        shown.sort_by(|a, b| at_1s(a).total_cmp(&at_1s(b)));
-        shown.truncate(BAND_CELLS);
-        format!("{name}: L-inf error, median and 10-90 %, the {BAND_CELLS} cells lowest at 1 s")
-    } else {
-        format!("{name}: L-inf error, median and 10-90 % per cell")
-    };
-    let bands: Vec<(String, plot::Band)> = shown
-        .iter()
-        .map(|c| (c.cell.clone(), c.band.clone()))
-        .collect();
-    plot::bands_svg(&dir.join("bands.svg"), &title, &bands)?;
-    Ok(())
-}
-
-fn interval(i: &Interval) -> String {
-    if i.estimate.is_nan() {
-        "—".into()
-    } else {
-        format!(
-            "{:.0} % [{:.0}, {:.0}]",
-            100.0 * i.estimate,
-            100.0 * i.low,
-            100.0 * i.high
-        )
-    }
-}
-
-fn time(t: Option<f64>) -> String {
-    t.map_or("—".into(), |t| format!("{t:.1}"))
-}
-
-/// The study's page: the definition, the cells, the comparisons, the throughput and the plots
-/// (the SVG files beside it), with nothing fetched from elsewhere.
-fn page(head: &Value, s: &Summary, dir: &Path) -> String {
-    let study = &head["study"];
-    let mut h = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>study {0}</title>\n<style>body{{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}pre{{background:#f6f6f6;padding:.5em}}</style></head><body>\n<h1>Study {0}</h1>\n<p>{1}</p>\n",
-        esc(&s.study),
-        esc(study["description"].as_str().unwrap_or(""))
-    );
-    h += &format!(
-        "<p>Stage: {}. {} of {} members recorded; horizon {} s; sphx {} at commit <code>{}</code>; definition hash <code>{}</code>. {:.0} members per thread-hour of their own run time.</p>\n",
-        esc(study["stage"].as_str().unwrap_or("—")),
-        s.recorded,
-        s.members,
-        s.horizon_s,
-        esc(head["crate_version"].as_str().unwrap_or("")),
-        esc(head["git_commit"].as_str().unwrap_or("")),
-        esc(&s.definition_hash),
-        s.members_per_thread_hour
-    );
-    let def = serde_json::json!({
-        "reproduction": study["reproduction"],
-        "base": study["base"],
-        "axes": study["axes"],
-        "exclude": study["exclude"],
-        "seeds": study["seeds"],
-        "sample_interval_s": study["sample_interval_s"],
-        "record_interval_s": study["record_interval_s"],
-        "stop_on_drift": study["stop_on_drift"],
-        "drift": study["drift"],
-        "compare": study["compare"],
-        "plots": study["plots"],
+        (axis.to_string(), kms)
     });
-    h += &format!(
-        "<h2>Definition</h2>\n<pre>{}</pre>\n",
-        esc(&serde_json::to_string_pretty(&def).unwrap_or_default())
-    );
-    if s.cells_without_records > 0 {
-        h += &format!(
-            "<p>{} cells have no record yet (a shard, or an interrupted study: <code>--resume</code> completes it) and are left out below.</p>\n",
-            s.cells_without_records
-        );
-    }
-    h += "<h2>Cells</h2>\n<p>Member records are <code>members/&lt;id&gt;.json</code> beside this page where the study was run (the committed reference results keep this page, <a href=\"summary.json\">summary.json</a> with every member at 1, 10, 20 and 30 s, <a href=\"study.json\">study.json</a> and <a href=\"sessions.json\">sessions.json</a>). Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached).</p>\n<table><tr><th>cell</th><th>members</th><th>stable</th><th>stable, wrong state</th><th>drifting</th><th>diverged</th><th>undetermined / error</th><th>accurate</th><th>median onset (s)</th><th>L-inf median at 1 s</th><th>at the end</th><th>mean wall time</th><th>records</th></tr>\n";
-    for c in &s.cells {
-        let pct = |v: Option<f64>| v.map_or("—".into(), |v| format!("{:.2} %", 100.0 * v));
-        let links: Vec<String> = c.member_ids.iter().map(|id| esc(id)).collect();
-        h += &format!(
-            "<tr><td style=\"text-align:left\">{}</td><td>{} / {}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{}</td><td>{} [{}, {}]</td><td>{}</td><td>{}</td><td>{:.1} s</td><td style=\"text-align:left\">{}</td></tr>\n",
-            esc(&c.cell),
-            c.recorded,
-            c.members,
-            interval(&c.fractions["stable"]),
-            interval(&c.fractions["stable-wrong-state"]),
-            interval(&c.fractions["drifting"]),
-            interval(&c.fractions["diverged"]),
-            c.counts["undetermined"],
-            c.errors,
-            interval(&c.accurate),
-            time(c.median_onset.estimate),
-            time(c.median_onset.low),
-            time(c.median_onset.high),
-            pct(c.linf.first().and_then(|q| q.median)),
-            pct(c.linf.last().and_then(|q| q.median)),
-            c.mean_wall_s,
-            links.join(" ")
-        );
-    }
-    h += "</table>\n";
-    if !s.nearest_fig3.is_empty() {
-        h += &format!("<h2>Nearest the paper's Fig. 3</h2>\n<p>The cells of conventional SPH with eq. 14 (the method of the paper's Fig. 3), nearest first. The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = accurate once developed (median L-inf over the reference window at most 5 % of v0) and a drift onset in {}-{} s; distance = ln(L-inf median at 1 s / 5 %) where above 5 %, plus the log distance of the median onset from that window (0 inside).</p>\n<table><tr><th>cell</th><th>paper-like</th><th>L-inf median at 1 s</th><th>median onset (s)</th><th>distance</th></tr>\n", PAPER_ONSET_S.0, PAPER_ONSET_S.1);
-        for n in &s.nearest_fig3 {
-            h += &format!(
-                "<tr><td style=\"text-align:left\">{}</td><td>{:.0} %</td><td>{}</td><td>{}</td><td>{:.2}</td></tr>\n",
-                esc(&n.cell),
-                100.0 * n.paper_like,
-                n.linf_1s.map_or("—".into(), |v| format!("{:.2} %", 100.0 * v)),
-                time(n.median_onset),
-                n.distance
-            );
+    let heatmap = match (p["heatmap"][0].as_str(), p["heatmap"][1].as_str()) {
+        (Some(xa), Some(ya)) => {
+            let (xs, ys) = (axis_values(study, xa), axis_values(study, ya));
+            let onset = p["heatmap_value"] == "median_onset";
+            let values = ys
+                .iter()
+                .map(|y| {
+                    xs.iter()
+                        .map(|x| {
+                            let obs = pick(&serde_json::json!({ xa: x, ya: y }));
+                            if obs.is_empty() {
+                                None
+                            } else if onset {
+                                kaplan_meier(&obs, CONFIDENCE).median().estimate
+                            } else {
+                                let stable = obs.iter().filter(|o| !o.event).count();
+                                Some(stable as f64 / obs.len() as f64)
+                            }
+                        })
+                        .collect()
+                })
+                .collect();
+            Some(Heatmap {
+                x_axis: xa.to_string(),
+                x_labels: xs.iter().map(label).collect(),
+                y_axis: ya.to_string(),
+                y_labels: ys.iter().map(label).collect(),
+                values,
+                onset,
+            })
         }
-        h += "</table>\n";
+        _ => None,
+    };
+    PageData {
+        head: head.clone(),
+        survival,
+        heatmap,
     }
-    let tp = &s.throughput;
-    if !tp.sessions.is_empty() {
-        h += &format!(
-            "<h2>Throughput</h2>\n<p>{} session(s), {} members run in {:.0} s of wall time: {:.0} members per hour on {} thread(s); the members' runs took {:.1} % of the thread time (the rest: the estimate before the start, record writing, threads idle at the end).</p>\n",
-            tp.sessions.len(),
-            tp.members_run,
-            tp.wall_s,
-            tp.members_per_hour,
-            tp.sessions.iter().map(|x| x.jobs).max().unwrap_or(1),
-            100.0 * tp.solver_share
-        );
-    }
-    if !s.comparisons.is_empty() {
-        h += "<h2>Comparisons</h2>\n<p>Log-rank test of the onset (drift, or divergence when no drift came first; stable members right-censored) between two selections of members.</p>\n<table><tr><th>comparison</th><th>a</th><th>b</th><th>members</th><th>drifted: observed / expected</th><th>median onset a (s)</th><th>median onset b (s)</th><th>chi-square</th><th>p</th></tr>\n";
-        for c in &s.comparisons {
-            let m = |x: &MedianTime| {
-                format!("{} [{}, {}]", time(x.estimate), time(x.low), time(x.high))
-            };
-            h += &format!(
-                "<tr><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{} / {}</td><td>{} / {:.1}, {} / {:.1}</td><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.2e}</td></tr>\n",
-                esc(&c.name),
-                esc(&c.a.to_string()),
-                esc(&c.b.to_string()),
-                c.n[0],
-                c.n[1],
-                c.test.observed[0],
-                c.test.expected[0],
-                c.test.observed[1],
-                c.test.expected[1],
-                m(&c.median_onset[0]),
-                m(&c.median_onset[1]),
-                c.test.chi2,
-                c.test.p_value
-            );
-        }
-        h += "</table>\n";
-    }
-    h += "<h2>Plots</h2>\n";
-    for (f, what) in [
-        ("survival.svg", "Kaplan-Meier survival of the onset (the drift's, or the divergence's when no drift came first) per value of one axis, pooled over the others, with 95 % bands: the fraction of members not yet drifting against time. The paper's Fig. 3 corresponds to one member of conventional SPH from the lattice, leaving the analytic profile between 1 and 10 s."),
-        ("heatmap.svg", "The chosen statistic over two axes, pooled over the rest."),
-        ("bands.svg", "Per cell, the L-inf error of v_x over v0 against time: the median (line) and the 10-90 % quantiles (band) of its members."),
-    ] {
-        if dir.join(f).is_file() {
-            h += &format!(
-                "<figure><a href=\"{f}\"><img src=\"{f}\" alt=\"{f}\" style=\"max-width:100%\"></a><figcaption>{}</figcaption></figure>\n",
-                esc(what)
-            );
-        }
-    }
-    h += "</body></html>\n";
-    h
 }

@@ -1,0 +1,10 @@
+//! Analyses of runs and studies: computed from records, written by [`crate::output`].
+
+pub mod bench;
+pub mod classify;
+pub mod pareto;
+pub mod search;
+pub mod spectrum;
+pub mod stats;
+pub mod summary;
+pub mod table1;

@@ -1,0 +1,86 @@
+//! `sphx bench`: solver speed on the fig3 case, one thread, every scheme; with `--scale`, the
+//! same scene refined up to 819 200 fluid particles on one thread and on all.
+
+use crate::analysis::bench::{bench, scale, BenchReport};
+use crate::records::write_json;
+use clap::Args;
+use sph_core::{ConfigError, RunConfig, Scheme};
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Also write the figures as JSON to this file.
+    #[arg(long)]
+    pub json: Option<PathBuf>,
+    /// Time steps per timed run.
+    #[arg(long, default_value_t = 20_000)]
+    pub steps: u64,
+    /// Timed runs per scheme (the best is reported).
+    #[arg(long, default_value_t = 3)]
+    pub repeats: usize,
+    /// Schemes to time.
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "sph,cspm,kgc,fpm"
+    )]
+    pub schemes: Vec<Scheme>,
+    /// Also time the refined scenes (N = 800 to 819 200 fluid particles, h/dx fixed):
+    /// seconds per step, particle-steps/s and peak memory per particle, with one thread and
+    /// with all, for SPH and FPM.
+    #[arg(long)]
+    pub scale: bool,
+    /// The largest refinement of --scale, as fluid particles.
+    #[arg(long, default_value_t = 819_200)]
+    pub scale_max: usize,
+}
+
+pub fn run(a: BenchArgs) -> anyhow::Result<()> {
+    let BenchArgs {
+        json,
+        steps,
+        repeats,
+        schemes,
+        scale: with_scale,
+        scale_max,
+    } = a;
+    if steps == 0 || steps > 10_000_000 {
+        return Err(ConfigError {
+            field: "steps",
+            value: steps.to_string(),
+            allowed: "1..=10000000",
+        }
+        .into());
+    }
+    if !(1..=100).contains(&repeats) {
+        return Err(ConfigError {
+            field: "repeats",
+            value: repeats.to_string(),
+            allowed: "1..=100",
+        }
+        .into());
+    }
+    if !(800..=3_276_800).contains(&scale_max) {
+        return Err(ConfigError {
+            field: "scale-max",
+            value: scale_max.to_string(),
+            allowed: "800..=3276800 fluid particles",
+        }
+        .into());
+    }
+    let mut r: BenchReport = bench(RunConfig::default(), &schemes, steps, repeats)?;
+    for s in &r.schemes {
+        println!(
+            "{}: {:.3e} particle-steps/s, {:.3e} pair evaluations/s ({} fluid particles, {:.0} pairs/step, {} steps in {:.2} s, 1 thread; {:.2} x SPH's time per step)",
+            s.scheme, s.particle_steps_per_s, s.pair_evals_per_s, s.n_fluid, s.pairs_per_step, s.steps, s.wall_s, s.cost_vs_sph
+        );
+    }
+    if with_scale {
+        r.scale = scale(RunConfig::default(), scale_max, &|line| println!("{line}"))?;
+    }
+    if let Some(path) = json {
+        write_json(&path, &r)?;
+    }
+    Ok(())
+}

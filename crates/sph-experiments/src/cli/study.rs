@@ -1,0 +1,137 @@
+//! `sphx study`, `sphx summarize` and `sphx merge`: run a study file, summarize a study
+//! directory, merge shard directories.
+
+use crate::analysis::summary::Summary;
+use crate::study::{estimate, Study};
+use clap::Args;
+use sph_core::ConfigError;
+use std::path::PathBuf;
+
+#[derive(Args, Debug)]
+pub struct StudyArgs {
+    /// The study file.
+    pub file: PathBuf,
+    /// Output directory [default: out/studies/<name>].
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Members run at once, one per thread [default: the machine's cores].
+    #[arg(long)]
+    pub jobs: Option<usize>,
+    /// Skip the members whose records are complete (verified) and from this build's physics;
+    /// rerun the others.
+    #[arg(long)]
+    pub resume: bool,
+    /// Run shard K of N (K/N, 1-based): every N-th member from the K-th.
+    #[arg(long)]
+    pub shard: Option<String>,
+    /// End a member once its drift is confirmed.
+    #[arg(long)]
+    pub stop_on_drift: bool,
+    /// List the members and the estimated wall time, and run nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Hide the progress bars.
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct SummarizeArgs {
+    pub dir: PathBuf,
+}
+
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    pub dirs: Vec<PathBuf>,
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `DIR/summary.json` (the analysis) and `DIR/index.html` with its plots (the page).
+pub fn summarize_dir(dir: &std::path::Path) -> anyhow::Result<Summary> {
+    let s = crate::analysis::summary::summarize(dir)?;
+    crate::output::summary_page::write(dir, &s)?;
+    Ok(s)
+}
+
+/// Parse `K/N` with 1 <= K <= N.
+fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
+    let bad = || ConfigError {
+        field: "shard",
+        value: s.to_string(),
+        allowed: "K/N with 1 <= K <= N, e.g. 2/4",
+    };
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if k >= 1 && k <= n {
+        Ok((k, n))
+    } else {
+        Err(bad())
+    }
+}
+
+pub fn run(a: StudyArgs) -> anyhow::Result<()> {
+    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let jobs = super::jobs(a.jobs)?;
+    let study = Study::load(&a.file)?;
+    let out = a
+        .out
+        .unwrap_or_else(|| super::default_out("studies").join(&study.name));
+    if a.dry_run {
+        let members: Vec<_> = match shard {
+            Some((k, n)) => study.shard(k, n),
+            None => study.members.iter().collect(),
+        };
+        for m in &members {
+            println!("{} {:>5} {} seed {}", m.id, m.index, m.cell, m.seed);
+        }
+        println!(
+            "{}: {} members, estimated {:.0} s on {jobs} jobs (measured throughput; an upper bound with --stop-on-drift)",
+            study.name,
+            members.len(),
+            estimate(&study, &members, jobs)
+        );
+        return Ok(());
+    }
+    let start = std::time::Instant::now();
+    let ran = crate::study::run(
+        &study,
+        &crate::study::RunOpts {
+            out: out.clone(),
+            jobs,
+            resume: a.resume,
+            shard,
+            stop_on_drift: a.stop_on_drift,
+            quiet: a.quiet,
+        },
+    );
+    ran?;
+    summarize_dir(&out).map_err(|e| e.context("summarizing the study"))?;
+    println!(
+        "{}: wrote {} in {:.1} s",
+        study.name,
+        out.display(),
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
+    let s = summarize_dir(&a.dir)?;
+    println!(
+        "{}: {} of {} members recorded, {} cells; wrote {}",
+        s.study,
+        s.recorded,
+        s.members,
+        s.cells.len(),
+        a.dir.join("summary.json").display()
+    );
+    Ok(())
+}
+
+pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
+    let n = crate::study::merge(&a.dirs, &a.out)?;
+    summarize_dir(&a.out)?;
+    println!("merged {n} member records into {}", a.out.display());
+    Ok(())
+}

@@ -1,0 +1,9 @@
+//! What readers see: HTML pages, SVG plots and ParaView files, from records and analyses. No
+//! function here runs a case.
+
+pub mod pareto_page;
+pub mod plot;
+pub mod reproduce;
+pub mod search;
+pub mod summary_page;
+pub mod vtk;

@@ -1,0 +1,10 @@
+//! Running cases: one case with its recorder and progress bar, ensembles in parallel, and the
+//! sinks (output that watches a run besides its record, such as ParaView snapshots).
+
+pub mod case;
+pub mod progress;
+
+pub use case::{
+    run_case, run_case_with, run_ensemble, run_ensemble_with, CaseSpec, Sink, SinkRun, MAX_STEPS,
+};
+pub use progress::Progress;

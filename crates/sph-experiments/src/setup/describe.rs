@@ -1,0 +1,48 @@
+//! A configuration in words, the one place it is written: the scheme, the layout, the walls
+//! and the equation of state always, then every choice that differs from the paper's.
+
+use sph_core::scene::Layout;
+use sph_core::{DensityModel, RunConfig, Viscosity};
+
+/// The choices that set a run apart, in words; the paper's defaults are left unsaid.
+pub fn describe(c: &RunConfig) -> String {
+    let mut s = format!(
+        "{} from the {}, {} wall, {} EOS",
+        c.scheme.name().to_uppercase(),
+        c.layout.name(),
+        c.wall.treatment.name(),
+        c.eos.name()
+    );
+    if let Layout::Mesh(m) = c.layout {
+        s += &format!(" (seed {})", m.seed);
+    }
+    if c.density != DensityModel::Continuity {
+        s += &format!(", density {}", c.density.name());
+    }
+    if c.viscosity != Viscosity::Stress {
+        s += &format!(", {} viscosity", c.viscosity.name());
+    }
+    if c.density_diffusion > 0.0 {
+        s += &format!(", delta-SPH {}", c.density_diffusion);
+    }
+    if c.xsph > 0.0 {
+        s += &format!(", XSPH {}", c.xsph);
+    }
+    if c.shifting > 0.0 {
+        s += &format!(", shifting {}", c.shifting);
+    }
+    let d = RunConfig::default();
+    if c.kernel != d.kernel {
+        s += &format!(", {} kernel", c.kernel.name());
+    }
+    if c.h_ratio != d.h_ratio {
+        s += &format!(", h = {} dx", c.h_ratio);
+    }
+    if c.sound_speed != d.sound_speed {
+        s += &format!(", c = {:.3e} m/s", c.sound_speed());
+    }
+    if c.dt != d.dt {
+        s += &format!(", dt = {:e} s", c.dt);
+    }
+    s
+}

@@ -1,0 +1,13 @@
+//! What to run: the paper's runs and figure times ([`paper`]), the named setups ([`variant`]),
+//! and the one resolver from overrides to a validated configuration ([`resolve`]), with the one
+//! description of a configuration in words ([`describe`]).
+
+pub mod describe;
+pub mod paper;
+pub mod resolve;
+pub mod variant;
+
+pub use describe::describe;
+pub use paper::{Run, Which};
+pub use resolve::{resolve, resolve_strict, Override, Resolved, SetupError};
+pub use variant::Variant;

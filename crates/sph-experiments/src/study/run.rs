@@ -1,0 +1,240 @@
+//! Running a study's members: in parallel, one per thread, each finished member's record
+//! written atomically, `--resume` taking the verified records and rerunning the rest.
+
+use super::dir::{record_session, thin, MemberRecord, Session, StudyHeader, MEMBER_SCHEMA};
+use super::file::{Member, Study};
+use crate::records::{json_text, write_atomic, write_json, Provenance};
+use crate::run::{run_case, Progress};
+use anyhow::Context;
+use rayon::prelude::*;
+use serde_json::Value;
+use sph_core::{RunConfig, System};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// How to run a study.
+#[derive(Clone, Debug)]
+pub struct RunOpts {
+    pub out: PathBuf,
+    pub jobs: usize,
+    pub resume: bool,
+    /// (k, n): run shard k of n.
+    pub shard: Option<(usize, usize)>,
+    pub stop_on_drift: bool,
+    pub quiet: bool,
+}
+
+/// Is the record at `path` a complete one of this member, written by a build of this build's
+/// physics (the same fingerprint)? Reads it back whole; the error says why not.
+/// `stop_on_drift` must be the run's setting: a member ended early is not a finished one of a
+/// study that runs to the horizon.
+pub fn verify_record(
+    path: &Path,
+    study: &Study,
+    m: &Member,
+    stop_on_drift: bool,
+) -> Result<(), String> {
+    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
+    let v: Value = serde_json::from_str(&text).map_err(|e| format!("not JSON ({e})"))?;
+    let ok = v["schema_version"] == MEMBER_SCHEMA
+        && v["definition_hash"] == study.definition_hash.as_str()
+        && v["member"]["id"] == m.id.as_str()
+        && v["stop_on_drift"] == stop_on_drift
+        && (v["status"] == "finished" && v["report"]["drift"]["status"].is_string()
+            || v["status"] == "error");
+    if !ok {
+        return Err("is incomplete or from another study".into());
+    }
+    let physics = Provenance::current().physics;
+    if v["physics"] != physics {
+        return Err(format!(
+            "was written by a build of other physics (fingerprint {}, this build's {physics})",
+            v["physics"].as_str().unwrap_or("none")
+        ));
+    }
+    Ok(())
+}
+
+/// Throughput of one member's case (fluid particle-steps per second), from a few hundred steps.
+fn throughput(cfg: RunConfig) -> f64 {
+    let Ok(mut sys) = System::new(cfg) else {
+        return f64::NAN;
+    };
+    sys.advance();
+    let t0 = Instant::now();
+    let mut steps = 0u64;
+    while steps < 2000 && (steps < 20 || t0.elapsed().as_secs_f64() < 0.15) {
+        sys.advance();
+        steps += 1;
+    }
+    steps as f64 * sys.p.n_fluid as f64 / t0.elapsed().as_secs_f64().max(1e-9)
+}
+
+/// Estimated wall time (s) of the members on `jobs` threads, from a throughput measured once
+/// per distinct (scheme, kernel, layout, walls, h/dx); an upper bound with --stop-on-drift.
+pub fn estimate(study: &Study, members: &[&Member], jobs: usize) -> f64 {
+    let mut measured: BTreeMap<String, f64> = BTreeMap::new();
+    let mut total = 0.0;
+    for m in members {
+        let c = &m.config;
+        let key = format!(
+            "{}/{}/{}/{}/{}/{}",
+            c.scheme,
+            c.kernel,
+            c.layout.name(),
+            c.wall.treatment.kind(),
+            c.h_ratio,
+            c.shifting
+        );
+        let rate = *measured.entry(key).or_insert_with(|| throughput(*c));
+        let n = System::new(*c).map_or(0.0, |s| s.p.n_fluid as f64);
+        total += (study.horizon_s / c.dt).round() * n / rate;
+    }
+    total / jobs.max(1) as f64
+}
+
+/// Run the study's members (or those of a shard) into `opts.out`.
+pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
+    let members: Vec<&Member> = match opts.shard {
+        Some((k, n)) => study.shard(k, n),
+        None => study.members.iter().collect(),
+    };
+    let dir = opts.out.join("members");
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    write_json(&opts.out.join("study.json"), &StudyHeader::of(study))?;
+    let progress = Progress::new(opts.quiet);
+    let mut pending = Vec::new();
+    for m in &members {
+        let path = dir.join(format!("{}.json", m.id));
+        if opts.resume && path.exists() {
+            match verify_record(&path, study, m, opts.stop_on_drift || study.stop_on_drift) {
+                Ok(()) => continue,
+                Err(why) => progress.println(&format!(
+                    "{}: record {} {why}; running it again",
+                    study.name,
+                    path.display()
+                )),
+            }
+        }
+        pending.push(*m);
+    }
+    let est = estimate(study, &pending, opts.jobs);
+    progress.println(&format!(
+        "{}: {} members ({} to run, {} done), {} jobs, estimated {:.0} s",
+        study.name,
+        members.len(),
+        pending.len(),
+        members.len() - pending.len(),
+        opts.jobs,
+        est
+    ));
+    let overall = progress.overall(&study.name, pending.len() as u64);
+    let started = Instant::now();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.jobs.max(1))
+        .build()?;
+    // A record that cannot be written (a full disk, a path that is not writable) stops the
+    // study: the members not started are left for `--resume`, the records written are kept.
+    let write_failed = std::sync::atomic::AtomicBool::new(false);
+    let outcomes: Vec<(f64, Option<String>, bool)> = pool.install(|| {
+        pending
+            .par_iter()
+            .map(|m| {
+                if write_failed.load(std::sync::atomic::Ordering::SeqCst) {
+                    return (0.0, None, false);
+                }
+                let spec = study.spec(m, opts.stop_on_drift || study.stop_on_drift);
+                let result = run_case(&spec, &progress);
+                let every = (study.record_interval_s / study.sample_interval_s).round() as u64;
+                let thinned = result
+                    .as_ref()
+                    .ok()
+                    .map(|r| thin(r, study.sample_interval_s, every));
+                let (status, error) = match &result {
+                    Ok(_) => ("finished", None),
+                    Err(e) => ("error", Some(e.to_string())),
+                };
+                let rec = MemberRecord {
+                    schema_version: MEMBER_SCHEMA,
+                    provenance: Provenance::current(),
+                    study: &study.name,
+                    definition_hash: &study.definition_hash,
+                    member: m,
+                    stop_on_drift: opts.stop_on_drift || study.stop_on_drift,
+                    status,
+                    error: error.clone(),
+                    report: thinned.as_ref(),
+                };
+                let path = dir.join(format!("{}.json", m.id));
+                let written = json_text(&rec)
+                    .and_then(|t| write_atomic(&path, t.as_bytes()).map_err(Into::into));
+                overall.inc();
+                let line = match &result {
+                    Ok(r) => format!(
+                        "{} [{}]: {}; {:.0} s",
+                        spec.name, m.id, r.drift.summary, r.perf.wall_s
+                    ),
+                    Err(e) => format!("{} [{}]: error: {e}", spec.name, m.id),
+                };
+                progress.println(&line);
+                let solver_s = result.as_ref().map_or(0.0, |r| r.perf.wall_s);
+                match written {
+                    Err(e) => {
+                        write_failed.store(true, std::sync::atomic::Ordering::SeqCst);
+                        let msg = format!("writing {}: {e:#}", path.display());
+                        (solver_s, Some(msg), true)
+                    }
+                    Ok(()) => (solver_s, error.map(|e| format!("{}: {e}", m.id)), false),
+                }
+            })
+            .collect()
+    });
+    overall.finish();
+    let session = Session {
+        git_commit: Provenance::current().git_commit.to_string(),
+        physics: Provenance::current().physics.to_string(),
+        shard: opts.shard.map(|(k, n)| format!("{k}/{n}")),
+        jobs: opts.jobs.max(1),
+        members_run: pending.len(),
+        wall_s: started.elapsed().as_secs_f64(),
+        solver_s: outcomes.iter().map(|o| o.0).sum(),
+    };
+    let write_errors: Vec<&String> = outcomes
+        .iter()
+        .filter(|o| o.2)
+        .filter_map(|o| o.1.as_ref())
+        .collect();
+    if !write_errors.is_empty() {
+        let kept = std::fs::read_dir(&dir).map_or(0, |d| {
+            d.filter(|e| {
+                e.as_ref()
+                    .is_ok_and(|e| e.path().extension().is_some_and(|x| x == "json"))
+            })
+            .count()
+        });
+        let _ = record_session(&opts.out, &session);
+        anyhow::bail!(
+            "study {} stopped: {} ({} member records in {} are kept; `--resume` runs the rest once the output can be written)",
+            study.name,
+            write_errors
+                .iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join("; "),
+            kept,
+            dir.display()
+        );
+    }
+    record_session(&opts.out, &session)?;
+    let failures: Vec<String> = outcomes.into_iter().filter_map(|o| o.1).collect();
+    if !failures.is_empty() {
+        progress.println(&format!(
+            "{}: {} members ended in an error (recorded): {}",
+            study.name,
+            failures.len(),
+            failures.join("; ")
+        ));
+    }
+    Ok(())
+}
