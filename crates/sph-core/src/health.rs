@@ -97,6 +97,72 @@ impl std::fmt::Display for Health {
     }
 }
 
+/// A health read back from its sentence (as [`std::fmt::Display`] writes it, in the records'
+/// `outcome`), with its numbers at the printed precision.
+impl std::str::FromStr for Health {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        fn num<T: std::str::FromStr>(t: &str, s: &str) -> Result<T, String> {
+            t.trim()
+                .parse()
+                .map_err(|_| format!("not a health sentence: {s:?}"))
+        }
+        let bad = || format!("not a health sentence: {s:?}");
+        if s == "ok" {
+            return Ok(Health::Ok);
+        }
+        if let Some(p) = s.strip_prefix("non-finite state at fluid particle ") {
+            return Ok(Health::NonFinite {
+                particle: num(p, s)?,
+            });
+        }
+        if let Some(rest) = s.strip_prefix("fluid particle ") {
+            let (p, y) = rest
+                .strip_suffix(" m)")
+                .and_then(|r| r.split_once(" crossed a wall (y = "))
+                .ok_or_else(bad)?;
+            return Ok(Health::Escaped {
+                particle: num(p, s)?,
+                y: num(y, s)?,
+            });
+        }
+        if let Some(rest) = s.strip_prefix("density out of band at fluid particle ") {
+            let (p, r) = rest
+                .strip_suffix(')')
+                .and_then(|r| r.split_once(" (rho / rho0 = "))
+                .ok_or_else(bad)?;
+            return Ok(Health::Density {
+                particle: num(p, s)?,
+                rho_rel: num(r, s)?,
+            });
+        }
+        if let Some(rest) = s.strip_prefix("the correction fell back to SPH at ") {
+            let (count, p) = rest
+                .strip_suffix(')')
+                .and_then(|r| r.split_once(" fluid particles in one step (first: "))
+                .ok_or_else(bad)?;
+            return Ok(Health::Fallbacks {
+                particle: num(p, s)?,
+                count: num(count, s)?,
+            });
+        }
+        if let Some(rest) = s.strip_prefix("the stable step fell to ") {
+            let (limit, rest) = rest.split_once(" s at fluid particle ").ok_or_else(bad)?;
+            let (p, dt) = rest
+                .strip_suffix(" s")
+                .and_then(|r| r.split_once(", below the floor for dt = "))
+                .ok_or_else(bad)?;
+            return Ok(Health::StepCollapse {
+                particle: num(p, s)?,
+                limit: num(limit, s)?,
+                dt: num(dt, s)?,
+            });
+        }
+        Err(bad())
+    }
+}
+
 /// The bounds of a sane state beyond finiteness and the walls. The defaults end only runs that
 /// are already failing: no run of this harness's studies that did not blow up left 0.2-5 rho0
 /// (the lowest, SPH with the Wendland C2 kernel, reaches 0.43 rho0: a wrong state that the

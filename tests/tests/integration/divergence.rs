@@ -116,7 +116,7 @@ fn check_diverged(name: &str, mut cfg: RunConfig, t_end: f64, sample_interval: f
         last.linf_rel < 0.05 && last.vy_rms_rel < 0.05 && last.rho_max - last.rho_min < 1.0;
     assert!(!healthy, "{name}: last sample looks healthy: {last:?}");
     assert!(
-        r.case.dt_exceeds.contains(&"viscous"),
+        r.case.dt_exceeds.iter().any(|n| n == "viscous"),
         "{name}: the report must say which limits dt exceeds: {:?}",
         r.case.dt_exceeds
     );

@@ -286,7 +286,7 @@ fn divergence_keeps_an_earlier_drift_onset() {
     let div = |t: f64| Divergence {
         t,
         step: Some((t * 1e4).round() as u64),
-        kind: "escaped",
+        kind: "escaped".into(),
         reason: "fluid particle 7 crossed a wall".into(),
         particle: Some(7),
     };

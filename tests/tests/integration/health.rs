@@ -225,3 +225,35 @@ fn a_particle_thrown_out_of_the_periodic_cell_is_caught() {
         x / width
     );
 }
+
+#[test]
+fn a_health_reads_back_from_its_sentence() {
+    // Numbers exact at the printed precision read back to the same health.
+    for h in [
+        Health::Ok,
+        Health::NonFinite { particle: 17 },
+        Health::Escaped {
+            particle: 3,
+            y: 1.25e-3,
+        },
+        Health::Density {
+            particle: 40,
+            rho_rel: 0.125,
+        },
+        Health::Fallbacks {
+            particle: 2,
+            count: 96,
+        },
+        Health::StepCollapse {
+            particle: 5,
+            limit: 2.5e-6,
+            dt: 1e-4,
+        },
+    ] {
+        let back: Health = h.to_string().parse().unwrap();
+        assert_eq!(back, h, "{h}");
+    }
+    // Anything else is refused, naming the sentence.
+    let e = "a particle went to the moon".parse::<Health>().unwrap_err();
+    assert!(e.contains("went to the moon"), "{e}");
+}

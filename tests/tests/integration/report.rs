@@ -161,3 +161,102 @@ fn committed_reports_fit_in_five_megabytes() {
         .sum();
     assert!(bytes < 5_000_000, "reports/ holds {bytes} committed bytes");
 }
+
+/// The type each committed JSON file under `reports/` is read into.
+fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
+    use sph_experiments::analysis::{
+        bench::BenchReport, pareto::ParetoReport, search::SearchReport, spectrum::SpectrumReport,
+        summary::Summary,
+    };
+    use sph_experiments::output::reproduce::{Fig2, Fig8};
+    use sph_experiments::records::{read_json, RunReport, Table1};
+    use sph_experiments::study::{SessionsFile, StudyHeader};
+    let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    match name.as_str() {
+        "bench.json" => read_json::<BenchReport>(path).map(drop),
+        "fig2.json" => read_json::<Fig2>(path).map(drop),
+        "fig8.json" => read_json::<Fig8>(path).map(drop),
+        "table1.json" => read_json::<Table1>(path).map(drop),
+        "pareto.json" => read_json::<ParetoReport>(path).map(drop),
+        "search.json" => read_json::<SearchReport>(path).map(drop),
+        "spectrum.json" => read_json::<SpectrumReport>(path).map(drop),
+        "summary.json" => read_json::<Summary>(path).map(drop),
+        "study.json" => read_json::<StudyHeader>(path).map(drop),
+        "sessions.json" => read_json::<SessionsFile>(path).map(drop),
+        n if n.starts_with("fig") || n.starts_with("table1-") => {
+            read_json::<RunReport>(path).map(drop)
+        }
+        n => anyhow::bail!("{n}: no type is known for this committed file"),
+    }
+}
+
+#[test]
+fn every_committed_json_loads_into_its_type() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let out = std::process::Command::new("git")
+        .args(["ls-files", "-z", "--", "reports/*.json"])
+        .current_dir(&root)
+        .output()
+        .expect("git ls-files");
+    let files: Vec<String> = out
+        .stdout
+        .split(|&b| b == 0)
+        .filter(|f| !f.is_empty())
+        .map(|f| String::from_utf8_lossy(f).into_owned())
+        .collect();
+    assert!(files.len() > 30, "{} committed JSON files", files.len());
+    let failed: Vec<String> = files
+        .iter()
+        .filter_map(|f| {
+            load_committed(&root.join(f))
+                .err()
+                .map(|e| format!("{e:#}"))
+        })
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "{} of {}:\n{}",
+        failed.len(),
+        files.len(),
+        failed.join("\n")
+    );
+}
+
+#[test]
+fn a_report_reads_back_as_it_was_written() {
+    use sph_experiments::records::{from_json_text, Outcome, RunReport};
+    // A run that diverges (dt far above its limits) and one that completes.
+    for (dt, t_end) in [(5e-3, 1.0), (1e-4, 0.02)] {
+        let cfg = RunConfig {
+            dt,
+            ..RunConfig::default()
+        };
+        let mut spec = CaseSpec::new("back", cfg, t_end);
+        spec.sample_interval = cfg.dt.max(0.01);
+        spec.profile_times = vec![0.01];
+        let r = run_case(&spec, &Progress::hidden()).unwrap();
+        let back: RunReport = from_json_text(&json_text(&r).unwrap()).unwrap();
+        // The definition and the verdict exactly; the series to the digits kept.
+        assert_eq!(back.case.config, r.case.config);
+        assert_eq!(back.drift, r.drift);
+        assert_eq!(back.provenance, r.provenance);
+        assert_eq!(back.samples.len(), r.samples.len());
+        for (a, b) in back.samples.iter().zip(&r.samples) {
+            for (x, y) in [(a.t, b.t), (a.linf_rel, b.linf_rel), (a.vmax, b.vmax)] {
+                assert!(
+                    x == y || (x.is_nan() && y.is_nan()) || ((x - y) / y).abs() < 1e-6,
+                    "{x} against {y}"
+                );
+            }
+        }
+        assert_eq!(back.profiles.len(), r.profiles.len());
+        match (&back.outcome, &r.outcome) {
+            (Outcome::Diverged(a), Outcome::Diverged(b)) => {
+                assert_eq!(a.kind(), b.kind());
+                assert_eq!(a.particle(), b.particle());
+                assert_eq!(a.to_string(), b.to_string());
+            }
+            (a, b) => assert_eq!(a, b),
+        }
+    }
+}

@@ -163,7 +163,8 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     };
     assert_eq!(strip(&merged), strip(&one), "summaries");
     // Every record names the physics of its build, and the summary lists the builds.
-    let physics = sph_experiments::records::Provenance::current().physics;
+    let provenance = sph_experiments::records::Provenance::current();
+    let physics: &str = &provenance.physics;
     assert_eq!(physics.len(), 16, "a fingerprint: {physics}");
     assert!(a.iter().all(|(_, r)| r["physics"] == physics));
     let sum1 = read_json(&one.join("summary.json"));

@@ -145,7 +145,7 @@ pub struct Watch {
     pub profile: Vec<f64>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DriftStatus {
     Stable,
@@ -158,21 +158,23 @@ pub enum DriftStatus {
 }
 
 /// How and when a run stopped unhealthy.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Divergence {
     /// Time (s) and step of the unhealthy state.
     pub t: f64,
     pub step: Option<u64>,
     /// What went wrong, as a stable name: a [`crate::health::Health::kind`], "panicked", or
-    /// "non-finite-record" (a non-finite value in the samples).
-    pub kind: &'static str,
+    /// "non-finite-record" (a non-finite value in the samples); empty in records written
+    /// before it was recorded.
+    #[serde(default)]
+    pub kind: std::borrow::Cow<'static, str>,
     pub reason: String,
     /// The first offending fluid particle, if known.
     pub particle: Option<usize>,
 }
 
 /// The accuracy of the developed flow.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Accuracy {
     /// Median L-inf error over the reference window.
     pub reference_median: f64,
@@ -183,7 +185,7 @@ pub struct Accuracy {
 }
 
 /// The least-squares trend of the departure after the reference window.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Trend {
     /// Slope (v0 per second) and its confidence interval.
     pub slope_per_s: f64,
@@ -200,7 +202,7 @@ pub struct Trend {
 }
 
 /// The detector's verdict on a run.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DriftVerdict {
     pub status: DriftStatus,
     /// Drift onset (s), also kept when the run diverged later.
@@ -353,7 +355,7 @@ pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence
         bad.map(|k| Divergence {
             t: track[k].t,
             step: None,
-            kind: "non-finite-record",
+            kind: "non-finite-record".into(),
             reason: "non-finite value in the record".into(),
             particle: None,
         })

@@ -6,7 +6,7 @@ pub mod drift;
 pub mod spectrum;
 
 use crate::system::System;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 pub use drift::{
     assess, Accuracy, Assessment, Divergence, DriftCriterion, DriftStatus, DriftVerdict, Trend,
@@ -14,7 +14,7 @@ pub use drift::{
 };
 
 /// One diagnostic sample at time t.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Sample {
     /// Time (s).
     pub t: f64,
@@ -163,14 +163,14 @@ pub fn nearest_neighbour_distances(sys: &System) -> Vec<f64> {
 }
 
 /// A velocity profile at one time: every fluid particle's height, v_x and the analytic v_x.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Profile {
     pub t: f64,
     pub y: Vec<f64>,
     pub vx: Vec<f64>,
     /// The analytic solution at each y (Morris et al. 1997, eq. 21), for the plots; not written to reports, where
     /// it is a function of `y` and `t`.
-    #[serde(skip_serializing)]
+    #[serde(skip)]
     pub vx_exact: Vec<f64>,
 }
 
@@ -188,7 +188,7 @@ pub fn profile(sys: &System) -> Profile {
 }
 
 /// Particle positions at one time, fluid and wall apart.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Snapshot {
     pub t: f64,
     pub x: Vec<f64>,

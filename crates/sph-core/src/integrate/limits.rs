@@ -1,10 +1,10 @@
 //! Explicit stability limits on dt for weakly compressible SPH (Morris et al. 1997, eq. 16-18;
 //! Monaghan 1992): acoustic 0.25 h / c, viscous 0.125 h^2 / nu, body force 0.25 sqrt(h / |F|).
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The three limits (s) and the smallest of them.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct StepLimits {
     pub acoustic: f64,
     pub viscous: f64,

@@ -237,7 +237,7 @@ pub fn min_spacing(scene: &Poiseuille, sites: &[Site]) -> f64 {
 }
 
 /// What a layout looks like before the run: the figures a reader checks first.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct LayoutStats {
     pub n_fluid: usize,
     /// Smallest periodic particle spacing (m) and over dx.

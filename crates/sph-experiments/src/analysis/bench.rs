@@ -15,7 +15,7 @@ use sph_core::{RunConfig, Scheme, System};
 use std::time::Instant;
 
 /// The speed of one scheme on one case.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Speed {
     pub scheme: Scheme,
     pub particle_steps_per_s: f64,
@@ -29,13 +29,13 @@ pub struct Speed {
 }
 
 /// The machine a bench ran on.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Machine {
     pub cpu_model: String,
     /// Logical CPUs the process may use.
     pub cores: usize,
     /// The widest vector instruction set the pair pass found.
-    pub simd: &'static str,
+    pub simd: crate::records::Text,
 }
 
 impl Machine {
@@ -52,7 +52,7 @@ impl Machine {
         Machine {
             cpu_model,
             cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
-            simd: simd_level(),
+            simd: simd_level().into(),
         }
     }
 }
@@ -71,7 +71,7 @@ fn simd_level() -> &'static str {
 }
 
 /// One refinement of the scene, timed.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct ScaleRow {
     pub scheme: Scheme,
     pub nx: usize,
@@ -94,7 +94,7 @@ pub struct ScaleRow {
     pub peak_rss_bytes_per_particle: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct BenchReport {
     #[serde(flatten)]
     pub provenance: Provenance,

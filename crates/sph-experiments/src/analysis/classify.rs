@@ -6,7 +6,7 @@ use serde::Serialize;
 use sph_core::diagnostics::DriftStatus;
 
 /// How a run compares with the paper's Fig. 3.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Verdict {
     /// Blew up (NaN or a particle through a wall) before the flow developed (1 s).

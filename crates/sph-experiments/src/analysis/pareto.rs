@@ -99,7 +99,7 @@ pub fn case_config(scheme: Scheme, layout: LayoutKind, (nx, ny): (usize, usize))
 }
 
 /// One run of the frontier.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Row {
     pub scheme: Scheme,
     pub nx: usize,
@@ -135,7 +135,7 @@ pub struct Row {
 }
 
 /// One run of the convergence study.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct ConvergenceRow {
     pub scheme: Scheme,
     pub nx: usize,
@@ -149,11 +149,11 @@ pub struct ConvergenceRow {
 }
 
 /// The least-squares fit ln e = p ln dx + b of one scheme's errors.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Fit {
     pub scheme: Scheme,
     /// The error measure fitted: `rms_rel` or `linf_rel`.
-    pub measure: &'static str,
+    pub measure: crate::records::Text,
     pub order: f64,
     pub intercept: f64,
     /// Coefficient of determination of the fit in log-log.
@@ -162,12 +162,12 @@ pub struct Fit {
 }
 
 /// One row of FPM's error budget on the lattice.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct BudgetRow {
     /// What is changed against the paper's setup ("paper setup" for none).
     pub change: String,
     /// The group it belongs to: wall, compressibility, dt, h/dx, kernel, resolution.
-    pub group: &'static str,
+    pub group: crate::records::Text,
     pub config: RunConfig,
     pub vmax_rel_end: Option<f64>,
     pub linf_rel_end: Option<f64>,
@@ -177,7 +177,7 @@ pub struct BudgetRow {
 }
 
 /// `pareto.json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct ParetoReport {
     pub schema_version: u32,
     #[serde(flatten)]
@@ -401,7 +401,7 @@ pub fn fits(rows: &[ConvergenceRow]) -> Vec<Fit> {
             if let Some((order, intercept, r2)) = fit_order(&pts) {
                 out.push(Fit {
                     scheme,
-                    measure,
+                    measure: measure.into(),
                     order,
                     intercept,
                     r2,
@@ -501,7 +501,7 @@ pub fn budget_row(change: String, group: &'static str, r: &RunReport) -> BudgetR
     let last = r.sample_at(r.case.t_end);
     BudgetRow {
         change,
-        group,
+        group: group.into(),
         config: r.case.config,
         vmax_rel_end: last.map(|s| rel(r, s.vmax)).filter(|v| v.is_finite()),
         linf_rel_end: last.map(|s| s.linf_rel).filter(|v| v.is_finite()),

@@ -16,7 +16,7 @@ use sph_core::wall::WallKind;
 use sph_core::{DensityModel, RunConfig, Viscosity};
 
 /// One point of the search grid.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Choice {
     pub wall: WallKind,
     /// Wall-particle x offset against the fluid columns (dx).
@@ -109,7 +109,7 @@ fn grid_at(viscosity: Viscosity, dts: &[f64]) -> Vec<Choice> {
 }
 
 /// One run of the search, summarised.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct SearchRow {
     pub name: String,
     pub choice: Choice,
@@ -129,7 +129,7 @@ pub struct SearchRow {
     pub series: Vec<(f64, f64)>,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct SearchReport {
     pub schema_version: u32,
     #[serde(flatten)]

@@ -16,7 +16,7 @@ use sph_core::{ConfigError, RunConfig, System};
 use std::path::Path;
 
 /// The spectrum at one time.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct SpectrumAt {
     pub t: f64,
     /// L-inf error of v_x over v0 at t.
@@ -37,7 +37,7 @@ pub struct SpectrumAt {
 
 /// Where the fastest-growing eigenvector lives. Amplitudes are energy-like per particle:
 /// |dv_x|^2 + |dv_y|^2 + (c / rho0)^2 |drho|^2.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Mode {
     pub growth_rate: f64,
     pub frequency: f64,
@@ -52,7 +52,7 @@ pub struct Mode {
     pub h_rel: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct SpectrumReport {
     pub schema_version: u32,
     #[serde(flatten)]

@@ -18,7 +18,7 @@ fn z_two_sided(confidence: f64) -> f64 {
 }
 
 /// An estimate with a two-sided confidence interval.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Interval {
     pub estimate: f64,
     pub low: f64,
@@ -63,7 +63,7 @@ pub fn wilson(successes: usize, n: usize, confidence: f64) -> Interval {
 
 /// One observation: the time of the event (drift onset, s) or of censoring (the member was still
 /// stable at the horizon, or ended without an event), and whether the event happened.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Observation {
     pub t: f64,
     pub event: bool,
@@ -71,7 +71,7 @@ pub struct Observation {
 
 /// One distinct time of a Kaplan-Meier curve: the risk set just before `t`, the events and
 /// censorings at `t`, S(t) and its pointwise confidence band.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct KmStep {
     pub t: f64,
     pub at_risk: usize,
@@ -83,7 +83,7 @@ pub struct KmStep {
 }
 
 /// A Kaplan-Meier survival curve; `n` counts the observations used (NaN times are dropped).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct KaplanMeier {
     pub n: usize,
     pub events: usize,
@@ -93,7 +93,7 @@ pub struct KaplanMeier {
 }
 
 /// Median survival time and its confidence interval; `None` where not reached.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct MedianTime {
     pub estimate: Option<f64>,
     pub low: Option<f64>,
@@ -206,7 +206,7 @@ impl KaplanMeier {
 }
 
 /// Two-sample log-rank test (Mantel 1966; Peto & Peto 1972): chi-square with one degree of freedom.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct LogRank {
     pub chi2: f64,
     pub p_value: f64,

@@ -8,12 +8,13 @@ use super::stats::{
     kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
     Observation,
 };
-use crate::records::{sample_column, sample_near, write_json, Provenance};
+use crate::records::{read_json, write_json, Provenance, RunReport};
 use crate::setup::resolve::label;
-use crate::study::member_files;
-use anyhow::Context;
+use crate::study::{member_files, Member, MemberRecord, Study, StudyHeader};
 use serde::Serialize;
 use serde_json::Value;
+use sph_core::diagnostics::{DriftStatus, Sample};
+use sph_core::{Scheme, Viscosity};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -36,7 +37,7 @@ pub const CLASSES: [&str; 5] = [
     "undetermined",
 ];
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct ErrorQuantiles {
     pub t: f64,
     /// Members whose record reaches t.
@@ -46,7 +47,7 @@ pub struct ErrorQuantiles {
     pub q90: Option<f64>,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Cell {
     pub cell: String,
     pub values: Value,
@@ -83,7 +84,7 @@ pub struct Cell {
 }
 
 /// One member of a cell, in brief.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct MemberRow {
     pub id: String,
     /// The seed of its layout, if seeded.
@@ -100,7 +101,7 @@ pub struct MemberRow {
     pub at: Vec<Checkpoint>,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Checkpoint {
     pub t: f64,
     pub linf_rel: Option<f64>,
@@ -115,7 +116,7 @@ pub const CHECKPOINTS_S: [f64; 4] = [1.0, 10.0, 20.0, 30.0];
 pub const BAND_CELLS: usize = 24;
 
 /// A log-rank comparison of the onset between two selections of members.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Comparison {
     pub name: String,
     pub a: Value,
@@ -125,7 +126,7 @@ pub struct Comparison {
     pub test: LogRank,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Summary {
     /// The build that wrote the summary, as every report names it.
     #[serde(flatten)]
@@ -148,7 +149,9 @@ pub struct Summary {
     /// first (at most 8; studies of the fig3 reproduction only): see [`fig3_distance`].
     pub nearest_fig3: Vec<Nearest>,
     /// The builds the member records come from (a resumed or merged study may hold several
-    /// commits; one physics fingerprint means one set of trajectories).
+    /// commits; one physics fingerprint means one set of trajectories). Empty in summaries
+    /// written before it was recorded.
+    #[serde(default)]
     pub record_builds: Vec<RecordBuild>,
     /// What the page draws and shows, computed here; not part of `summary.json`.
     #[serde(skip)]
@@ -160,7 +163,7 @@ pub struct Summary {
 #[derive(Clone, Debug, Default)]
 pub struct PageData {
     /// `study.json` whole (the definition and the build that wrote it).
-    pub head: Value,
+    pub head: Option<StudyHeader>,
     /// (`axis = value`, its curve) per value of the axis, pooled over the others.
     pub survival: Option<(String, Vec<(String, KaplanMeier)>)>,
     pub heatmap: Option<Heatmap>,
@@ -180,7 +183,7 @@ pub struct Heatmap {
 }
 
 /// A build that wrote some of a study's member records.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct RecordBuild {
     pub git_commit: String,
     /// Its physics fingerprint ("none" for records written before it was recorded).
@@ -189,7 +192,7 @@ pub struct RecordBuild {
 }
 
 /// Wall time of the study's sessions against the members they ran.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Throughput {
     pub sessions: Vec<crate::study::Session>,
     pub wall_s: f64,
@@ -218,7 +221,7 @@ impl Throughput {
 }
 
 /// A cell and its distance from the paper's Fig. 3 behaviour.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Nearest {
     pub cell: String,
     pub paper_like: f64,
@@ -246,93 +249,95 @@ pub fn fig3_distance(linf_1s: Option<f64>, median_onset: Option<f64>, horizon: f
 
 /// The onset observation of a finished, judged record: the drift onset, else the divergence,
 /// as an event; otherwise censored at the end of its record.
-fn observation(r: &Value, horizon: f64) -> Option<Observation> {
-    if r["status"] != "finished" {
-        return None;
-    }
-    let d = &r["report"]["drift"];
-    match (
-        d["status"].as_str(),
-        d["onset_s"].as_f64().or(d["divergence"]["t"].as_f64()),
-    ) {
-        (Some("undetermined") | None, _) => None,
+fn observation(r: &MemberRecord) -> Option<Observation> {
+    let d = &finished(r)?.drift;
+    match (d.status, d.onset_s.or(d.divergence.as_ref().map(|x| x.t))) {
+        (DriftStatus::Undetermined, _) => None,
         (_, Some(t)) => Some(Observation { t, event: true }),
         (_, None) => Some(Observation {
-            t: d["assessed_until_s"].as_f64().unwrap_or(horizon),
+            t: d.assessed_until_s,
             event: false,
         }),
     }
 }
 
+/// The report of a record whose member finished.
+fn finished(r: &MemberRecord) -> Option<&RunReport> {
+    (r.status == "finished")
+        .then_some(r.report.as_ref())
+        .flatten()
+}
+
+/// A verdict's name, as the records write it (`stable`, `stable-wrong-state`, ...).
+pub fn status_name(s: DriftStatus) -> &'static str {
+    match s {
+        DriftStatus::Stable => "stable",
+        DriftStatus::StableWrongState => "stable-wrong-state",
+        DriftStatus::Drifting => "drifting",
+        DriftStatus::Diverged => "diverged",
+        DriftStatus::Undetermined => "undetermined",
+    }
+}
+
 /// Does a member's cell match every (axis, value) of `sel`? The key `variant` matches the
 /// member's one-at-a-time change ("base" for none).
-fn selects(member: &Value, sel: &Value) -> bool {
-    sel.as_object().is_some_and(|o| {
-        o.iter().all(|(k, v)| match k.as_str() {
-            "variant" => member["variant"] == *v,
-            _ => member["values"][k] == *v,
-        })
+fn selects(member: &Member, sel: &BTreeMap<String, Value>) -> bool {
+    sel.iter().all(|(k, v)| match k.as_str() {
+        "variant" => v.as_str() == Some(member.variant.as_str()),
+        _ => member.values.get(k) == Some(v),
     })
 }
 
-/// Read `dir/study.json` and the member records; write `summary.json`, `index.html` and the
-/// plots (`survival.svg`, `heatmap.svg`, `bands.svg`).
+/// Read `dir/study.json` and the member records of its definition; write `summary.json`. The
+/// page and its plots are [`crate::output::summary_page`]'s.
 pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
-    let head: Value = serde_json::from_str(
-        &std::fs::read_to_string(dir.join("study.json"))
-            .with_context(|| format!("reading {}", dir.join("study.json").display()))?,
-    )
-    .context("study.json is not JSON")?;
-    let study = &head["study"];
-    let hash = study["definition_hash"].as_str().unwrap_or("").to_string();
-    let horizon = study["horizon_s"].as_f64().unwrap_or(f64::NAN);
-    // The records keep a sample every record_interval_s (every sample_interval_s in older ones).
-    let interval = study["record_interval_s"]
-        .as_f64()
-        .or(study["sample_interval_s"].as_f64())
-        .unwrap_or(0.1);
-    let mut records: BTreeMap<String, Value> = BTreeMap::new();
+    let head: StudyHeader = read_json(&dir.join("study.json"))?;
+    let study = &head.study;
+    let hash = study.definition_hash.clone();
+    let horizon = study.horizon_s;
+    // The records keep a sample every record_interval_s.
+    let interval = study.record_interval_s;
+    let mut records: BTreeMap<String, MemberRecord> = BTreeMap::new();
     let mut builds: BTreeMap<(String, String), usize> = BTreeMap::new();
     for p in member_files(dir) {
-        let Ok(text) = std::fs::read_to_string(&p) else {
+        // A record that does not read (cut short by a kill) is not the member's: it is left
+        // for `--resume`.
+        let Ok(r) = read_json::<MemberRecord>(&p) else {
             continue;
         };
-        let Ok(v) = serde_json::from_str::<Value>(&text) else {
-            continue;
-        };
-        if v["definition_hash"] == hash.as_str() {
-            if let Some(id) = v["member"]["id"].as_str() {
-                let build = (
-                    v["git_commit"].as_str().unwrap_or("unknown").to_string(),
-                    v["physics"].as_str().unwrap_or("none").to_string(),
-                );
-                *builds.entry(build).or_insert(0) += 1;
-                records.insert(id.to_string(), v);
-            }
+        if r.definition_hash == hash {
+            let physics = if r.provenance.physics.is_empty() {
+                "none".to_string()
+            } else {
+                r.provenance.physics.to_string()
+            };
+            *builds
+                .entry((r.provenance.git_commit.to_string(), physics))
+                .or_insert(0) += 1;
+            records.insert(r.member.id.clone(), r);
         }
     }
-    let members = study["members"].as_array().cloned().unwrap_or_default();
-    let mut order: Vec<String> = Vec::new();
-    let mut by_cell: BTreeMap<String, Vec<&Value>> = BTreeMap::new();
-    for m in &members {
-        let c = m["cell"].as_str().unwrap_or("").to_string();
-        if !by_cell.contains_key(&c) {
-            order.push(c.clone());
+    let members = &study.members;
+    let mut order: Vec<&str> = Vec::new();
+    let mut by_cell: BTreeMap<&str, Vec<&Member>> = BTreeMap::new();
+    for m in members {
+        if !by_cell.contains_key(m.cell.as_str()) {
+            order.push(&m.cell);
         }
-        by_cell.entry(c).or_default().push(m);
+        by_cell.entry(&m.cell).or_default().push(m);
     }
     let mut quantile_times = vec![1.0, 10.0, 30.0];
     quantile_times.retain(|&t| t < horizon - 1e-9);
     quantile_times.push(horizon);
-    let (mut total_wall, mut finished) = (0.0, 0usize);
+    // The sample nearest t, within half a sample interval (a member's samples fall on its own
+    // step grid).
+    let tol = 0.5 * interval + 1e-12;
+    let (mut total_wall, mut finished_n) = (0.0, 0usize);
     let mut cells_without_records = 0;
     let mut cells = Vec::new();
     for c in &order {
         let ms = &by_cell[c];
-        let recs: Vec<&Value> = ms
-            .iter()
-            .filter_map(|m| m["id"].as_str().and_then(|id| records.get(id)))
-            .collect();
+        let recs: Vec<&MemberRecord> = ms.iter().filter_map(|m| records.get(&m.id)).collect();
         if recs.is_empty() {
             // A shard's or an interrupted study's: counted, not tabulated.
             cells_without_records += 1;
@@ -345,24 +350,23 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         let mut obs = Vec::new();
         let mut wall = 0.0;
         for r in &recs {
-            if r["status"] != "finished" {
+            let Some(rep) = finished(r) else {
                 errors += 1;
                 continue;
-            }
-            let d = &r["report"]["drift"];
-            let status = d["status"].as_str().unwrap_or("undetermined");
-            *counts.entry(status.to_string()).or_insert(0) += 1;
-            if let Some(a) = d["accuracy"]["accurate"].as_bool() {
+            };
+            let d = &rep.drift;
+            *counts.entry(status_name(d.status).to_string()).or_insert(0) += 1;
+            if let Some(a) = &d.accuracy {
                 acc_n += 1;
-                acc_yes += usize::from(a);
-                let onset = d["onset_s"].as_f64().unwrap_or(f64::NAN);
-                paper += usize::from(a && (PAPER_ONSET_S.0..=PAPER_ONSET_S.1).contains(&onset));
+                acc_yes += usize::from(a.accurate);
+                let onset = d.onset_s.unwrap_or(f64::NAN);
+                paper +=
+                    usize::from(a.accurate && (PAPER_ONSET_S.0..=PAPER_ONSET_S.1).contains(&onset));
             }
-            let w = r["report"]["perf"]["wall_s"].as_f64().unwrap_or(0.0);
-            wall += w;
-            total_wall += w;
-            finished += 1;
-            obs.extend(observation(r, horizon));
+            wall += rep.perf.wall_s;
+            total_wall += rep.perf.wall_s;
+            finished_n += 1;
+            obs.extend(observation(r));
         }
         let judged: usize = counts
             .iter()
@@ -374,21 +378,13 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             .map(|k| (k.to_string(), wilson(counts[*k], judged, CONFIDENCE)))
             .collect();
         let km = kaplan_meier(&obs, CONFIDENCE);
+        let reports: Vec<&RunReport> = recs.iter().filter_map(|r| r.report.as_ref()).collect();
         let linf = quantile_times
             .iter()
             .map(|&t| {
-                let v: Vec<f64> = recs
+                let v: Vec<f64> = reports
                     .iter()
-                    .filter_map(|r| {
-                        // The sample nearest t, within half a sample interval (a member's
-                        // samples fall on its own step grid).
-                        sample_near(
-                            &r["report"]["samples"],
-                            "linf_rel",
-                            t,
-                            0.5 * interval + 1e-12,
-                        )
-                    })
+                    .filter_map(|r| r.sample_near(t, tol).map(|s| s.linf_rel))
                     .collect();
                 ErrorQuantiles {
                     t,
@@ -399,30 +395,13 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                 }
             })
             .collect();
-        let series: Vec<Vec<(f64, f64)>> = recs
-            .iter()
-            .filter(|r| r["report"]["samples"].is_object())
-            .map(|r| {
-                let s = &r["report"]["samples"];
-                sample_column(s, "t")
-                    .into_iter()
-                    .zip(sample_column(s, "linf_rel"))
-                    .filter_map(|(t, v)| Some((t?, v.unwrap_or(f64::NAN))))
-                    .collect()
-            })
-            .collect();
         let steps = (horizon / interval).round().max(0.0) as usize;
         let band = (0..=steps)
             .filter_map(|k| {
                 let t = k as f64 * interval;
-                let v: Vec<f64> = series
+                let v: Vec<f64> = reports
                     .iter()
-                    .filter_map(|s| {
-                        s.iter()
-                            .filter(|(u, _)| (u - t).abs() <= 0.5 * interval + 1e-12)
-                            .min_by(|a, b| (a.0 - t).abs().total_cmp(&(b.0 - t).abs()))
-                            .map(|x| x.1)
-                    })
+                    .filter_map(|r| r.sample_near(t, tol).map(|s| s.linf_rel))
                     .collect();
                 Some((
                     t,
@@ -440,30 +419,28 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         let member_rows = ms
             .iter()
             .filter_map(|m| {
-                let id = m["id"].as_str()?;
-                let r = records.get(id)?;
-                let rep = &r["report"];
-                let d = &rep["drift"];
-                let near = |col: &str, t: f64| {
-                    sample_near(&rep["samples"], col, t, 0.5 * interval + 1e-12)
-                };
+                let r = records.get(&m.id)?;
+                let rep = r.report.as_ref();
+                let drift = rep.map(|x| &x.drift);
+                let at =
+                    |f: fn(&Sample) -> f64, t: f64| rep.and_then(|x| x.sample_near(t, tol)).map(f);
                 Some(MemberRow {
-                    id: id.to_string(),
-                    seed: m["seed"].as_u64(),
-                    status: if r["status"] == "finished" {
-                        d["status"].as_str().unwrap_or("undetermined").to_string()
-                    } else {
-                        "error".to_string()
+                    id: m.id.clone(),
+                    seed: Some(m.seed),
+                    status: match (r.status.as_str(), drift) {
+                        ("finished", Some(d)) => status_name(d.status).to_string(),
+                        ("finished", None) => "undetermined".to_string(),
+                        _ => "error".to_string(),
                     },
-                    onset_s: d["onset_s"].as_f64().or(d["divergence"]["t"].as_f64()),
-                    v0: rep["case"]["v0"].as_f64(),
-                    wall_s: rep["perf"]["wall_s"].as_f64(),
+                    onset_s: drift.and_then(|d| d.onset_s.or(d.divergence.as_ref().map(|x| x.t))),
+                    v0: rep.map(|x| x.case.v0),
+                    wall_s: rep.map(|x| x.perf.wall_s),
                     at: times
                         .iter()
                         .map(|&t| Checkpoint {
                             t,
-                            linf_rel: near("linf_rel", t),
-                            vmax: near("vmax", t),
+                            linf_rel: at(|s| s.linf_rel, t),
+                            vmax: at(|s| s.vmax, t),
                         })
                         .collect(),
                 })
@@ -472,8 +449,8 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         let n_rec = recs.len();
         cells.push(Cell {
             member_rows,
-            cell: c.clone(),
-            values: ms[0]["values"].clone(),
+            cell: c.to_string(),
+            values: serde_json::to_value(&ms[0].values)?,
             members: ms.len(),
             recorded: n_rec,
             counts,
@@ -483,51 +460,45 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             paper_like: wilson(paper, acc_n, CONFIDENCE),
             fig3_method: ms
                 .iter()
-                .all(|m| m["config"]["scheme"] == "sph" && m["config"]["viscosity"] == "stress"),
+                .all(|m| m.config.scheme == Scheme::Sph && m.config.viscosity == Viscosity::Stress),
             median_onset: km.median(),
             onset: km,
             linf,
             band,
             wall_s: wall,
             mean_wall_s: wall / (n_rec - errors).max(1) as f64,
-            member_ids: ms
-                .iter()
-                .filter_map(|m| m["id"].as_str().map(str::to_string))
-                .collect(),
+            member_ids: ms.iter().map(|m| m.id.clone()).collect(),
         });
     }
     // Observations of the members a selection picks.
-    let pick = |sel: &Value| -> Vec<Observation> {
+    let pick = |sel: &BTreeMap<String, Value>| -> Vec<Observation> {
         members
             .iter()
             .filter(|m| selects(m, sel))
-            .filter_map(|m| m["id"].as_str().and_then(|id| records.get(id)))
-            .filter_map(|r| observation(r, horizon))
+            .filter_map(|m| records.get(&m.id))
+            .filter_map(observation)
             .collect()
     };
-    let comparisons = study["compare"]
-        .as_array()
-        .map(|cs| {
-            cs.iter()
-                .map(|c| {
-                    let (a, b) = (pick(&c["a"]), pick(&c["b"]));
-                    Comparison {
-                        name: c["name"].as_str().unwrap_or("").to_string(),
-                        a: c["a"].clone(),
-                        b: c["b"].clone(),
-                        n: [a.len(), b.len()],
-                        median_onset: [
-                            kaplan_meier(&a, CONFIDENCE).median(),
-                            kaplan_meier(&b, CONFIDENCE).median(),
-                        ],
-                        test: log_rank(&a, &b),
-                    }
-                })
-                .collect()
+    let comparisons = study
+        .compare
+        .iter()
+        .map(|c| {
+            let (a, b) = (pick(&c.a), pick(&c.b));
+            Ok(Comparison {
+                name: c.name.clone(),
+                a: serde_json::to_value(&c.a)?,
+                b: serde_json::to_value(&c.b)?,
+                n: [a.len(), b.len()],
+                median_onset: [
+                    kaplan_meier(&a, CONFIDENCE).median(),
+                    kaplan_meier(&b, CONFIDENCE).median(),
+                ],
+                test: log_rank(&a, &b),
+            })
         })
-        .unwrap_or_default();
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let page = page_data(&head, &pick);
-    let mut nearest_fig3: Vec<Nearest> = if study["reproduction"] == "fig3" {
+    let mut nearest_fig3: Vec<Nearest> = if study.reproduction == "fig3" {
         cells
             .iter()
             .filter(|c| c.fig3_method)
@@ -549,23 +520,16 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     } else {
         Vec::new()
     };
+    let like = |x: f64| if x.is_nan() { 0.0 } else { x };
     nearest_fig3.sort_by(|a, b| {
-        let pa = if a.paper_like.is_nan() {
-            0.0
-        } else {
-            a.paper_like
-        };
-        let pb = if b.paper_like.is_nan() {
-            0.0
-        } else {
-            b.paper_like
-        };
-        pb.total_cmp(&pa).then(a.distance.total_cmp(&b.distance))
+        like(b.paper_like)
+            .total_cmp(&like(a.paper_like))
+            .then(a.distance.total_cmp(&b.distance))
     });
     nearest_fig3.truncate(8);
     let summary = Summary {
         provenance: Provenance::current(),
-        study: study["name"].as_str().unwrap_or("").to_string(),
+        study: study.name.clone(),
         definition_hash: hash,
         horizon_s: horizon,
         members: members.len(),
@@ -574,7 +538,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         cells_without_records,
         comparisons,
         members_per_thread_hour: if total_wall > 0.0 {
-            finished as f64 * 3600.0 / total_wall
+            finished_n as f64 * 3600.0 / total_wall
         } else {
             f64::NAN
         },
@@ -595,66 +559,71 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
 }
 
 /// The values an axis takes, in the study file's order.
-fn axis_values(study: &Value, axis: &str) -> Vec<Value> {
-    study["axes"]
-        .as_array()
-        .and_then(|a| a.iter().find(|x| x[0] == axis))
-        .and_then(|x| x[1].as_array().cloned())
-        .unwrap_or_default()
+fn axis_values<'a>(study: &'a Study, axis: &str) -> &'a [Value] {
+    study
+        .axes
+        .iter()
+        .find(|(k, _)| k == axis)
+        .map_or(&[], |(_, v)| v.as_slice())
 }
 
 /// The survival curves and the heat map the study file asks for.
-fn page_data(head: &Value, pick: &dyn Fn(&Value) -> Vec<Observation>) -> PageData {
-    let study = &head["study"];
-    let p = &study["plots"];
-    let survival = p["survival_by"].as_str().map(|axis| {
+fn page_data(
+    head: &StudyHeader,
+    pick: &dyn Fn(&BTreeMap<String, Value>) -> Vec<Observation>,
+) -> PageData {
+    let study = &head.study;
+    let p = &study.plots;
+    let sel = |pairs: &[(&str, &Value)]| -> BTreeMap<String, Value> {
+        pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), (*v).clone()))
+            .collect()
+    };
+    let survival = p.survival_by.as_deref().map(|axis| {
         let kms = axis_values(study, axis)
             .iter()
             .map(|v| {
-                let sel = serde_json::json!({ axis: v });
                 (
                     format!("{axis} = {}", label(v)),
-                    kaplan_meier(&pick(&sel), CONFIDENCE),
+                    kaplan_meier(&pick(&sel(&[(axis, v)])), CONFIDENCE),
                 )
             })
             .collect();
         (axis.to_string(), kms)
     });
-    let heatmap = match (p["heatmap"][0].as_str(), p["heatmap"][1].as_str()) {
-        (Some(xa), Some(ya)) => {
-            let (xs, ys) = (axis_values(study, xa), axis_values(study, ya));
-            let onset = p["heatmap_value"] == "median_onset";
-            let values = ys
-                .iter()
-                .map(|y| {
-                    xs.iter()
-                        .map(|x| {
-                            let obs = pick(&serde_json::json!({ xa: x, ya: y }));
-                            if obs.is_empty() {
-                                None
-                            } else if onset {
-                                kaplan_meier(&obs, CONFIDENCE).median().estimate
-                            } else {
-                                let stable = obs.iter().filter(|o| !o.event).count();
-                                Some(stable as f64 / obs.len() as f64)
-                            }
-                        })
-                        .collect()
-                })
-                .collect();
-            Some(Heatmap {
-                x_axis: xa.to_string(),
-                x_labels: xs.iter().map(label).collect(),
-                y_axis: ya.to_string(),
-                y_labels: ys.iter().map(label).collect(),
-                values,
-                onset,
+    let heatmap = p.heatmap.as_ref().map(|(xa, ya)| {
+        let (xs, ys) = (axis_values(study, xa), axis_values(study, ya));
+        let onset = p.heatmap_value == "median_onset";
+        let values = ys
+            .iter()
+            .map(|y| {
+                xs.iter()
+                    .map(|x| {
+                        let obs = pick(&sel(&[(xa, x), (ya, y)]));
+                        if obs.is_empty() {
+                            None
+                        } else if onset {
+                            kaplan_meier(&obs, CONFIDENCE).median().estimate
+                        } else {
+                            let stable = obs.iter().filter(|o| !o.event).count();
+                            Some(stable as f64 / obs.len() as f64)
+                        }
+                    })
+                    .collect()
             })
+            .collect();
+        Heatmap {
+            x_axis: xa.clone(),
+            x_labels: xs.iter().map(label).collect(),
+            y_axis: ya.clone(),
+            y_labels: ys.iter().map(label).collect(),
+            values,
+            onset,
         }
-        _ => None,
-    };
+    });
     PageData {
-        head: head.clone(),
+        head: Some(head.clone()),
         survival,
         heatmap,
     }

@@ -187,8 +187,8 @@ fn page(r: &ParetoReport) -> String {
     );
     h += &format!(
         "<p>sphx {} at commit <code>{}</code>, on {} ({} threads, {}); {} runs in {:.0} s. The scene of Liu &amp; Chang (2010), Sec. 4 (l = 1 mm, nu = 1e-6 m<sup>2</sup>/s, F = 2e-4 m/s<sup>2</sup>, Re = 0.025), h = 1.1 dx, the cubic spline, repulsive wall rows; dt = {} of the explicit limits (viscous at every resolution, so dt / dx<sup>2</sup> is fixed). Horizon {} s (the flow is steady to 5e-5 by 1 s); convergence runs to {} s.</p>\n",
-        esc(r.provenance.crate_version),
-        esc(r.provenance.git_commit),
+        esc(&r.provenance.crate_version),
+        esc(&r.provenance.git_commit),
         esc(&r.machine.cpu_model),
         r.machine.cores,
         r.machine.simd,

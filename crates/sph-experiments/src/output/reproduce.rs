@@ -6,8 +6,10 @@
 
 use super::plot;
 use crate::analysis::classify::error_at;
+use crate::analysis::pareto::ParetoReport;
+use crate::analysis::summary::Summary;
 use crate::records::{
-    esc, sample_near, write_atomic, write_json, Provenance, RunReport, Table1, SCHEMA_VERSION,
+    esc, read_json, write_atomic, write_json, Provenance, RunReport, Table1, SCHEMA_VERSION,
 };
 use crate::setup::paper::{Run, Which, FIG8_TIME};
 use serde::Serialize;
@@ -243,8 +245,8 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
         esc(&m.cpu_model),
         m.cores,
         m.simd,
-        esc(r.provenance.crate_version),
-        esc(r.provenance.git_commit),
+        esc(&r.provenance.crate_version),
+        esc(&r.provenance.git_commit),
         esc(json),
         esc(json)
     );
@@ -277,8 +279,8 @@ fn basic_page(
     }
     h += &format!(
         "<p>sphx {} at commit <code>{}</code>, on {} ({} logical CPUs). Every number: <a href=\"{}\">{}</a>.</p>\n</body></html>\n",
-        esc(p.crate_version),
-        esc(p.git_commit),
+        esc(&p.crate_version),
+        esc(&p.git_commit),
         esc(&m.cpu_model),
         m.cores,
         esc(json),
@@ -332,31 +334,26 @@ fn table1_html(t: &Table1) -> String {
 
 /// The speed-against-error study (`sphx pareto` into `out/pareto/`), if run: its front rows.
 fn pareto_section(out: &Path) -> String {
-    let Some(v) = std::fs::read_to_string(out.join("pareto").join("pareto.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-    else {
+    let Ok(v) = read_json::<ParetoReport>(&out.join("pareto").join("pareto.json")) else {
         return String::new();
     };
     let mut h = format!(
         "<h2>Speed against error</h2>\n<p>Every scheme at 10 x 20, 20 x 40 and 40 x 80 from three layouts, to {} s (<code>sphx pareto</code>): the runs no other run of their layout beats in both cost and error. The <a href=\"pareto/index.html\">page</a> has every run, the convergence orders and FPM's error budget.</p>\n<a href=\"pareto/index.html\"><img src=\"pareto/pareto.svg\" alt=\"Pareto plot\"></a>\n<table><tr><th>layout</th><th>scheme</th><th>nx x ny</th><th>wall s per simulated s</th><th>L-inf at the end</th></tr>\n",
-        v["t_end"].as_f64().map_or("?".into(), plot::fmt_sig)
+        plot::fmt_sig(v.t_end)
     );
-    for r in v["rows"].as_array().into_iter().flatten() {
-        if r["non_dominated"] != true {
-            continue;
-        }
+    for r in v.rows.iter().filter(|r| r.non_dominated) {
         h += &format!(
             "<tr><td>{}</td><td>{}</td><td>{} x {}</td><td>{}</td><td>{}</td></tr>\n",
-            esc(r["layout"].as_str().unwrap_or("")),
-            esc(&r["scheme"].as_str().unwrap_or("").to_uppercase()),
-            r["nx"],
-            r["ny"],
-            r["wall_s_per_sim_s"]
-                .as_f64()
-                .map_or("—".into(), plot::fmt_sig),
-            r["linf_rel_end"]
-                .as_f64()
+            esc(r.layout.name()),
+            esc(&r.scheme.name().to_uppercase()),
+            r.nx,
+            r.ny,
+            if r.wall_s_per_sim_s.is_finite() {
+                plot::fmt_sig(r.wall_s_per_sim_s)
+            } else {
+                "—".into()
+            },
+            r.linf_rel_end
                 .map_or("—".into(), |e| format!("{:.3} %", 100.0 * e))
         );
     }
@@ -364,7 +361,7 @@ fn pareto_section(out: &Path) -> String {
 }
 
 /// Fig. 8: the snapshot nearest 15 s, with velocity vectors.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Fig8 {
     pub schema_version: u32,
     #[serde(flatten)]
@@ -375,7 +372,7 @@ pub struct Fig8 {
     /// The time of the snapshot drawn.
     pub snapshot_t: Option<f64>,
     /// Drawn in `fig8.svg`, not written (particle data goes to `--vtk`).
-    #[serde(skip_serializing)]
+    #[serde(skip)]
     pub snapshot: Option<Snapshot>,
 }
 
@@ -427,7 +424,7 @@ pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
 }
 
 /// Fig. 2: the two initial layouts and their statistics.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Fig2 {
     pub schema_version: u32,
     #[serde(flatten)]
@@ -436,12 +433,12 @@ pub struct Fig2 {
     pub layouts: Vec<Fig2Layout>,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Fig2Layout {
     pub config: RunConfig,
     pub stats: LayoutStats,
     /// Drawn in `fig2.svg`, not written (particle data goes to `--vtk`).
-    #[serde(skip_serializing)]
+    #[serde(skip)]
     pub snapshot: Snapshot,
 }
 
@@ -545,28 +542,24 @@ fn choices_table(out: &Path) -> String {
     );
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
     for d in dirs {
-        let Ok(text) = std::fs::read_to_string(d.join("fig6.json")) else {
+        let Ok(r) = read_json::<RunReport>(&d.join("fig6.json")) else {
             continue;
         };
-        let Ok(r) = serde_json::from_str::<serde_json::Value>(&text) else {
-            continue;
-        };
-        let c = &r["case"]["config"];
-        let at = |t: f64| sample_near(&r["samples"], "linf_rel", t, 1e-9);
+        let c = &r.case.config;
+        let at = |t: f64| r.sample_near(t, 1e-9).map(|s| s.linf_rel);
         let d_name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        let drift = &r["drift"];
-        let verdict = drift["summary"].as_str().unwrap_or("?").to_string();
+        let verdict = r.drift.summary.clone();
         h += &format!(
             "<tr><td style=\"text-align:left\"><a href=\"{0}/fig6.json\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td><td>{7}</td><td>{8:.0} s</td></tr>\n",
             esc(d_name),
-            esc(c["scheme"].as_str().unwrap_or("")),
-            esc(c["kernel"].as_str().unwrap_or("")),
-            esc(c["wall"]["treatment"]["kind"].as_str().unwrap_or("")),
+            esc(c.scheme.name()),
+            esc(c.kernel.name()),
+            esc(c.wall.treatment.name()),
             pct(at(1.0)),
             pct(at(10.0)),
             pct(at(30.0)),
             esc(&verdict),
-            r["perf"]["wall_s"].as_f64().unwrap_or(f64::NAN)
+            r.perf.wall_s
         );
     }
     h += "</table>\n";
@@ -587,8 +580,8 @@ pub fn index_html(
     if let Some(r) = reports.first() {
         h += &format!(
             "<p>Generated by sphx {} at commit <code>{}</code>. Every figure links to the JSON it was drawn from.</p>\n",
-            esc(r.provenance.crate_version),
-            esc(r.provenance.git_commit)
+            esc(&r.provenance.crate_version),
+            esc(&r.provenance.git_commit)
         );
     }
     h += "<h2>Runs</h2>\n<table><tr><th>run</th><th>configuration</th><th>outcome</th><th>drift</th><th>L-inf error at 0.1 s</th><th>at 1 s</th><th>at the end</th><th>wall time</th></tr>\n";
@@ -727,28 +720,22 @@ pub fn index_html(
 /// paper's claim for FPM on the irregular layout), with its 95 % Wilson interval.
 fn table1_stabilisers(out: &Path) -> String {
     let dir = out.join("studies").join("fpm-mesh-survival");
-    let Ok(summary) = std::fs::read_to_string(dir.join("summary.json"))
-        .map_err(anyhow::Error::from)
-        .and_then(|t| Ok(serde_json::from_str::<serde_json::Value>(&t)?))
-    else {
+    let Ok(summary) = read_json::<Summary>(&dir.join("summary.json")) else {
         return String::new();
     };
     let mut h = String::from("<h3>Table 1, irregular layout, with stabilisers (study <a href=\"studies/fpm-mesh-survival/index.html\">fpm-mesh-survival</a>)</h3>\n<p>v<sub>max</sub> (1e-5 m/s) and its error on mesh seed 0 (the paper's row is the cell without a stabiliser at c = 1 x Morris's estimate); the last column counts the meshes whose v<sub>max</sub> stays within 1 % of v0 at 10, 20 and 30 s.</p>\n<table><tr><th>cell</th><th>10 s</th><th>20 s</th><th>30 s</th><th>within 1 % at all three</th><th>mean wall time</th></tr>\n");
-    for c in summary["cells"].as_array().into_iter().flatten() {
+    for c in &summary.cells {
         let mut held = 0;
         let mut judged = 0;
         let mut seed0 = String::new();
-        for m in c["member_rows"].as_array().into_iter().flatten() {
-            let v0 = m["v0"].as_f64().unwrap_or(f64::NAN);
+        for m in &c.member_rows {
+            let v0 = m.v0.unwrap_or(f64::NAN);
             let at: Vec<Option<f64>> = [10.0, 20.0, 30.0]
                 .iter()
                 .map(|&t| {
-                    m["at"]
-                        .as_array()
-                        .into_iter()
-                        .flatten()
-                        .find(|a| a["t"].as_f64().is_some_and(|u| (u - t).abs() < 1e-9))
-                        .and_then(|a| a["vmax"].as_f64())
+                    m.at.iter()
+                        .find(|a| (a.t - t).abs() < 1e-9)
+                        .and_then(|a| a.vmax)
                 })
                 .collect();
             judged += 1;
@@ -756,7 +743,7 @@ fn table1_stabilisers(out: &Path) -> String {
                 at.iter()
                     .all(|v| v.is_some_and(|v| ((v - v0) / v0).abs() <= 0.01)),
             );
-            if m["seed"] == 0 {
+            if m.seed == Some(0) {
                 seed0 = at
                     .iter()
                     .map(|v| {
@@ -775,11 +762,11 @@ fn table1_stabilisers(out: &Path) -> String {
         let w = crate::analysis::stats::wilson(held, judged, 0.95);
         h += &format!(
             "<tr><td style=\"text-align:left\">{}</td>{}<td>{held} / {judged} [{:.0}, {:.0} %]</td><td>{:.0} s</td></tr>\n",
-            esc(c["cell"].as_str().unwrap_or("")),
+            esc(&c.cell),
             seed0,
             100.0 * w.low,
             100.0 * w.high,
-            c["mean_wall_s"].as_f64().unwrap_or(f64::NAN)
+            c.mean_wall_s
         );
     }
     h + "</table>\n"
@@ -805,20 +792,21 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
     let mut found = false;
     for (name, v) in study_summaries(out) {
         let name = name.as_str();
-        for n in v["nearest_fig3"].as_array().into_iter().flatten().take(3) {
+        for n in v.nearest_fig3.iter().take(3) {
             found = true;
             h += &format!(
                 "<tr><td style=\"text-align:left\">study <a href=\"studies/{0}/index.html\">{0}</a>, a nearest cell</td><td style=\"text-align:left\">{1}</td><td>{2} (median)</td><td>{3} (median)</td><td>paper-like in {4:.0} % of the cell's members (distance {5})</td></tr>\n",
                 esc(name),
-                esc(n["cell"].as_str().unwrap_or("")),
-                pct(n["linf_1s"].as_f64()),
-                n["median_onset"]
-                    .as_f64()
+                esc(&n.cell),
+                pct(n.linf_1s),
+                n.median_onset
                     .map_or("not reached".to_string(), |t| format!("{} s", super::plot::fmt_sig(t))),
-                100.0 * n["paper_like"].as_f64().unwrap_or(0.0),
-                n["distance"]
-                    .as_f64()
-                    .map_or("not measured".to_string(), |d| format!("{d:.2}"))
+                100.0 * if n.paper_like.is_nan() { 0.0 } else { n.paper_like },
+                if n.distance.is_finite() {
+                    format!("{:.2}", n.distance)
+                } else {
+                    "not measured".to_string()
+                }
             );
         }
     }
@@ -831,16 +819,14 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
 
 /// The studies run into `out/studies/` (`sphx study`) that have a readable `summary.json`:
 /// (folder name, summary), in name order.
-fn study_summaries(out: &Path) -> Vec<(String, serde_json::Value)> {
+fn study_summaries(out: &Path) -> Vec<(String, Summary)> {
     let mut dirs: Vec<PathBuf> = std::fs::read_dir(out.join("studies"))
         .map(|e| e.filter_map(|e| e.ok()).map(|e| e.path()).collect())
         .unwrap_or_default();
     dirs.sort();
     dirs.into_iter()
         .filter_map(|d| {
-            let v = std::fs::read_to_string(d.join("summary.json"))
-                .ok()
-                .and_then(|t| serde_json::from_str(&t).ok())?;
+            let v = read_json::<Summary>(&d.join("summary.json")).ok()?;
             Some((d.file_name()?.to_str()?.to_string(), v))
         })
         .collect()
@@ -853,13 +839,13 @@ fn study_table(out: &Path) -> String {
         rows += &format!(
             "<tr><td style=\"text-align:left\"><a href=\"studies/{0}/index.html\">{0}</a></td><td>{1} / {2}</td><td>{3}</td><td>{4}</td><td>{5:.0} s</td><td>{6:.0}</td><td>{7:.0} %</td></tr>\n",
             esc(&name),
-            v["recorded"].as_u64().unwrap_or(0),
-            v["members"].as_u64().unwrap_or(0),
-            v["cells"].as_array().map_or(0, |c| c.len()),
-            v["comparisons"].as_array().map_or(0, |c| c.len()),
-            v["throughput"]["wall_s"].as_f64().unwrap_or(f64::NAN),
-            v["throughput"]["members_per_hour"].as_f64().unwrap_or(f64::NAN),
-            100.0 * v["throughput"]["solver_share"].as_f64().unwrap_or(f64::NAN),
+            v.recorded,
+            v.members,
+            v.cells.len(),
+            v.comparisons.len(),
+            v.throughput.wall_s,
+            v.throughput.members_per_hour,
+            100.0 * v.throughput.solver_share,
         );
     }
     if rows.is_empty() {

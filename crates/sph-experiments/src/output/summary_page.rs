@@ -11,10 +11,8 @@ use std::path::Path;
 /// Draw the plots and write the page into `dir`.
 pub fn write(dir: &Path, s: &Summary) -> anyhow::Result<()> {
     plots(dir, s)?;
-    write_atomic(
-        &dir.join("index.html"),
-        page(&s.page.head, s, dir).as_bytes(),
-    )?;
+    let head = serde_json::to_value(&s.page.head)?;
+    write_atomic(&dir.join("index.html"), page(&head, s, dir).as_bytes())?;
     Ok(())
 }
 

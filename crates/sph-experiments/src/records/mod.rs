@@ -1,6 +1,8 @@
 //! What runs leave behind: the report types with their JSON form (compact, samples as
-//! columns), provenance, and atomic writes.
+//! columns) both ways, provenance, and atomic writes.
 
+pub mod read;
 pub mod report;
 
+pub use read::{from_json_text, read_json};
 pub use report::*;

@@ -1,12 +1,13 @@
 //! Report types: what a reproduction writes as JSON, with a schema version and the build that
 //! wrote it.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sph_core::diagnostics::{DriftStatus, DriftVerdict, Profile, Sample, Snapshot};
 use sph_core::integrate::StepLimits;
 use sph_core::scene::LayoutStats;
 use sph_core::system::Health;
 use sph_core::RunConfig;
+use std::borrow::Cow;
 use std::path::Path;
 
 /// Bumped whenever a field changes meaning or disappears.
@@ -16,25 +17,30 @@ pub const SCHEMA_VERSION: u32 = 3;
 /// (FNV-1a of the golden state hashes `tests/golden/state-hashes.txt`, which the determinism
 /// test holds every build to): two builds with the same fingerprint run the same trajectories
 /// bit for bit, so a record is rerun only when the fingerprint changes, not for every commit.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Provenance {
-    pub crate_version: &'static str,
-    pub git_commit: &'static str,
-    pub physics: &'static str,
+    pub crate_version: Text,
+    pub git_commit: Text,
+    /// Empty in records written before it was recorded.
+    #[serde(default)]
+    pub physics: Text,
 }
+
+/// Text a build writes from its own constants and a record reads back as its own.
+pub type Text = Cow<'static, str>;
 
 impl Provenance {
     pub fn current() -> Self {
         Provenance {
-            crate_version: env!("CARGO_PKG_VERSION"),
-            git_commit: env!("SPHX_GIT_COMMIT"),
-            physics: env!("SPHX_PHYSICS"),
+            crate_version: Cow::Borrowed(env!("CARGO_PKG_VERSION")),
+            git_commit: Cow::Borrowed(env!("SPHX_GIT_COMMIT")),
+            physics: Cow::Borrowed(env!("SPHX_PHYSICS")),
         }
     }
 }
 
 /// Every parameter of a run and the quantities derived from them.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Case {
     pub config: RunConfig,
     pub t_end: f64,
@@ -43,7 +49,7 @@ pub struct Case {
     pub sound_speed: f64,
     pub dt_limits: StepLimits,
     /// Names of the limits dt exceeds.
-    pub dt_exceeds: Vec<&'static str>,
+    pub dt_exceeds: Vec<Text>,
     pub v0: f64,
     pub reynolds: f64,
     pub dx: f64,
@@ -55,13 +61,13 @@ pub struct Case {
     pub repulsion_r0: Option<f64>,
     /// The rate terms in force beyond pass 2 (the repulsive force, Laplacian viscosity,
     /// delta-SPH), by name and source.
-    pub terms: Vec<&'static str>,
+    pub terms: Vec<Text>,
     /// The initial layout: spacing, volumes, smoothing lengths, mesh quality.
     pub layout: LayoutStats,
 }
 
 /// Speed of a run.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Perf {
     pub wall_s: f64,
     pub steps: u64,
@@ -74,7 +80,7 @@ pub struct Perf {
 }
 
 /// One run, as written to `<name>.json`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct RunReport {
     pub schema_version: u32,
     pub name: String,
@@ -133,6 +139,21 @@ impl Serialize for Outcome {
     }
 }
 
+/// Read back from its sentence; a divergence's numbers at the printed precision.
+impl<'de> Deserialize<'de> for Outcome {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let s = String::deserialize(d)?;
+        Ok(match s.as_str() {
+            "ok" => Outcome::Completed,
+            "stopped on a confirmed drift" => Outcome::StoppedOnDrift,
+            _ => match s.strip_prefix("solver panicked: ") {
+                Some(m) => Outcome::Panicked(m.to_string()),
+                None => Outcome::Diverged(s.parse().map_err(serde::de::Error::custom)?),
+            },
+        })
+    }
+}
+
 impl RunReport {
     /// The sample taken for time t, if the run got there: samples fall every
     /// round(sample_interval / dt) steps, so the one for t is at the multiple of that spacing
@@ -148,11 +169,22 @@ impl RunReport {
         };
         self.samples.iter().find(|s| (s.t / dt).round() == step)
     }
+
+    /// The sample nearest t within `tol` (s), if any: for records whose sampling grid is not
+    /// known (a thinned member record keeps a sample a second and the last).
+    pub fn sample_near(&self, t: f64, tol: f64) -> Option<&Sample> {
+        self.samples
+            .iter()
+            .map(|s| (s, (s.t - t).abs()))
+            .filter(|&(_, d)| d <= tol)
+            .min_by(|a, b| a.1.total_cmp(&b.1))
+            .map(|(s, _)| s)
+    }
 }
 
 /// The paper's two particle distributions (Table 1's column), in the paper's order: regular
 /// before irregular.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Distribution {
     /// The lattice (Fig. 2a).
@@ -177,7 +209,7 @@ impl std::fmt::Display for Distribution {
 }
 
 /// One run behind Table 1.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Table1Run {
     pub name: String,
     /// Its report, beside the table's.
@@ -188,7 +220,7 @@ pub struct Table1Run {
 }
 
 /// One row of Table 1.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Table1Row {
     pub t: f64,
     pub layout: Distribution,
@@ -200,7 +232,7 @@ pub struct Table1Row {
     pub paper_error_pct: f64,
 }
 
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Table1 {
     pub schema_version: u32,
     #[serde(flatten)]

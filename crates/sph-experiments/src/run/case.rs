@@ -180,7 +180,11 @@ pub fn run_case_with(
         sample_interval: spec.sample_interval,
         sound_speed: cfg.sound_speed(),
         dt_limits: limits,
-        dt_exceeds: limits.exceeded(cfg.dt),
+        dt_exceeds: limits
+            .exceeded(cfg.dt)
+            .into_iter()
+            .map(Into::into)
+            .collect(),
         v0: cfg.scene.v0(),
         reynolds: cfg.scene.reynolds(),
         dx: cfg.scene.dx(),
@@ -188,7 +192,7 @@ pub fn run_case_with(
         n_fluid: sys.p.n_fluid,
         n_wall: sys.p.n_wall(),
         repulsion_r0: sys.repulsion_r0(),
-        terms: sys.term_names(),
+        terms: sys.term_names().into_iter().map(Into::into).collect(),
         layout: layout_stats(
             &cfg.scene,
             cfg.layout,
@@ -257,7 +261,7 @@ pub fn run_case_with(
         Ok(end) => (
             Outcome::Diverged(end.health),
             Some(diverged(
-                end.health.kind(),
+                end.health.kind().into(),
                 end.health.to_string(),
                 end.health.particle(),
             )),
@@ -270,7 +274,7 @@ pub fn run_case_with(
                 .unwrap_or_default();
             let outcome = Outcome::Panicked(msg);
             let reason = outcome.to_string();
-            (outcome, Some(diverged("panicked", reason, None)))
+            (outcome, Some(diverged("panicked".into(), reason, None)))
         }
     };
     let judged = assess(&rec.watch, &spec.drift, divergence);

@@ -3,30 +3,29 @@
 //! invocation of the runner), and the merge of shard directories.
 
 use super::file::{Member, Study};
-use crate::records::{write_atomic, Provenance, RunReport};
-use anyhow::{anyhow, bail, Context};
-use serde::Serialize;
-use serde_json::Value;
+use crate::records::{from_json_text, write_atomic, Provenance, RunReport};
+use anyhow::{bail, Context};
+use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
 /// The record format of a member.
 pub const MEMBER_SCHEMA: u32 = 1;
 
 /// A member's record, as written to `DIR/members/<id>.json`.
-#[derive(Serialize)]
-pub struct MemberRecord<'a> {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct MemberRecord {
     pub schema_version: u32,
     /// The build that ran the member (its report carries the same).
     #[serde(flatten)]
     pub provenance: Provenance,
-    pub study: &'a str,
-    pub definition_hash: &'a str,
-    pub member: &'a Member,
+    pub study: String,
+    pub definition_hash: String,
+    pub member: Member,
     pub stop_on_drift: bool,
     /// "finished" or "error".
-    pub status: &'a str,
+    pub status: String,
     pub error: Option<String>,
-    pub report: Option<&'a RunReport>,
+    pub report: Option<RunReport>,
 }
 
 /// One invocation of a study's runner, appended to `DIR/sessions.json`: how long it took and
@@ -52,34 +51,29 @@ pub struct Session {
 /// The sessions recorded in `dir` (none if there is no readable `sessions.json`).
 /// Reads both forms: `{..., "sessions": [...]}` and an older bare list.
 pub fn sessions(dir: &Path) -> Vec<Session> {
-    let Some(v) = std::fs::read_to_string(dir.join("sessions.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<Value>(&t).ok())
-    else {
+    let Ok(text) = std::fs::read_to_string(dir.join("sessions.json")) else {
         return Vec::new();
     };
-    let list = if v.is_array() {
-        v
-    } else {
-        v["sessions"].clone()
-    };
-    serde_json::from_value(list).unwrap_or_default()
+    from_json_text::<SessionsFile>(&text)
+        .map(|f| f.sessions)
+        .or_else(|_| from_json_text::<Vec<Session>>(&text))
+        .unwrap_or_default()
 }
 
 /// `DIR/sessions.json`: the sessions, under the provenance of the build writing the file.
-#[derive(Serialize)]
-struct SessionsFile<'a> {
-    schema_version: u32,
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct SessionsFile {
+    pub schema_version: u32,
     #[serde(flatten)]
-    provenance: Provenance,
-    sessions: &'a [Session],
+    pub provenance: Provenance,
+    pub sessions: Vec<Session>,
 }
 
 fn write_sessions(dir: &Path, sessions: &[Session]) -> anyhow::Result<()> {
     let file = SessionsFile {
         schema_version: MEMBER_SCHEMA,
         provenance: Provenance::current(),
-        sessions,
+        sessions: sessions.to_vec(),
     };
     write_atomic(
         &dir.join("sessions.json"),
@@ -113,20 +107,20 @@ pub fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
 }
 
 /// `DIR/study.json`: the definition and its members, without their records.
-#[derive(Serialize)]
-pub struct StudyHeader<'a> {
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct StudyHeader {
     pub schema_version: u32,
     #[serde(flatten)]
     pub provenance: Provenance,
-    pub study: &'a Study,
+    pub study: Study,
 }
 
-impl<'a> StudyHeader<'a> {
-    pub fn of(study: &'a Study) -> Self {
+impl StudyHeader {
+    pub fn of(study: &Study) -> Self {
         StudyHeader {
             schema_version: MEMBER_SCHEMA,
             provenance: Provenance::current(),
-            study,
+            study: study.clone(),
         }
     }
 }
@@ -159,12 +153,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
         let path = d.join("study.json");
         let text = std::fs::read_to_string(&path)
             .with_context(|| format!("reading {}", path.display()))?;
-        let v: Value = serde_json::from_str(&text)
-            .with_context(|| format!("{} is not JSON", path.display()))?;
-        let hash = v["study"]["definition_hash"]
-            .as_str()
-            .ok_or_else(|| anyhow!("{}: no definition_hash", path.display()))?
-            .to_string();
+        let study: StudyHeader = from_json_text(&text)
+            .with_context(|| format!("{} is not a study definition", path.display()))?;
+        let hash = study.study.definition_hash;
         match &head {
             None => head = Some((hash, text)),
             Some((h, _)) if *h != hash => bail!(
@@ -184,13 +175,17 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
             let Ok(rec) = std::fs::read_to_string(&p) else {
                 continue;
             };
-            let Ok(v) = serde_json::from_str::<Value>(&rec) else {
+            // A record that does not read (cut short by a kill) is left to `--resume`.
+            let Ok(r) = from_json_text::<MemberRecord>(&rec) else {
                 continue;
             };
-            if v["definition_hash"] != hash.as_str() {
+            if r.definition_hash != hash {
                 continue;
             }
-            let f = v["physics"].as_str().unwrap_or("none").to_string();
+            let f = match r.provenance.physics.as_ref() {
+                "" => "none".to_string(),
+                p => p.to_string(),
+            };
             match &physics {
                 None => physics = Some((f, p.clone())),
                 Some((first, at)) if *first != f => bail!(

@@ -28,7 +28,7 @@ pub struct StudyError {
 }
 
 /// One member: a cell of the axes and a seed.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Member {
     /// Stable id: a hash of the resolved case (configuration, horizon, sampling, criterion).
     pub id: String,
@@ -44,7 +44,7 @@ pub struct Member {
 }
 
 /// A parsed and validated study.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Study {
     pub name: String,
     pub description: String,
@@ -87,7 +87,7 @@ fn fnv1a(text: &str) -> String {
 }
 
 /// A log-rank comparison: the members whose axis values match `a`, against those matching `b`.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Compare {
     pub name: String,
     pub a: BTreeMap<String, Value>,
@@ -96,7 +96,7 @@ pub struct Compare {
 
 /// The axes of the page's plots: survival curves per value of `survival_by`, a heat map over
 /// `heatmap` (two axes) of `heatmap_value` (`stable_fraction` or `median_onset`).
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Plots {
     pub survival_by: Option<String>,
     pub heatmap: Option<(String, String)>,

@@ -60,6 +60,9 @@ pub mod dir;
 pub mod file;
 pub mod run;
 
-pub use dir::{member_files, merge, sessions, thin, Session, StudyHeader, MEMBER_SCHEMA};
+pub use dir::{
+    member_files, merge, sessions, thin, MemberRecord, Session, SessionsFile, StudyHeader,
+    MEMBER_SCHEMA,
+};
 pub use file::{Compare, Member, Plots, Study, StudyError, MAX_MEMBERS};
 pub use run::{estimate, run, verify_record, RunOpts};

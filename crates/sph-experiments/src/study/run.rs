@@ -3,11 +3,10 @@
 
 use super::dir::{record_session, thin, MemberRecord, Session, StudyHeader, MEMBER_SCHEMA};
 use super::file::{Member, Study};
-use crate::records::{json_text, write_atomic, write_json, Provenance};
+use crate::records::{json_text, read_json, write_atomic, write_json, Provenance};
 use crate::run::{run_case, Progress};
 use anyhow::Context;
 use rayon::prelude::*;
-use serde_json::Value;
 use sph_core::{RunConfig, System};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -35,22 +34,24 @@ pub fn verify_record(
     m: &Member,
     stop_on_drift: bool,
 ) -> Result<(), String> {
-    let text = std::fs::read_to_string(path).map_err(|e| e.to_string())?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| format!("not JSON ({e})"))?;
-    let ok = v["schema_version"] == MEMBER_SCHEMA
-        && v["definition_hash"] == study.definition_hash.as_str()
-        && v["member"]["id"] == m.id.as_str()
-        && v["stop_on_drift"] == stop_on_drift
-        && (v["status"] == "finished" && v["report"]["drift"]["status"].is_string()
-            || v["status"] == "error");
+    let r: MemberRecord = read_json(path).map_err(|e| format!("does not read ({e:#})"))?;
+    let ok = r.schema_version == MEMBER_SCHEMA
+        && r.definition_hash == study.definition_hash
+        && r.member.id == m.id
+        && r.stop_on_drift == stop_on_drift
+        && (r.status == "finished" && r.report.is_some() || r.status == "error");
     if !ok {
         return Err("is incomplete or from another study".into());
     }
     let physics = Provenance::current().physics;
-    if v["physics"] != physics {
+    if r.provenance.physics != physics {
         return Err(format!(
             "was written by a build of other physics (fingerprint {}, this build's {physics})",
-            v["physics"].as_str().unwrap_or("none")
+            if r.provenance.physics.is_empty() {
+                "none"
+            } else {
+                &r.provenance.physics
+            }
         ));
     }
     Ok(())
@@ -158,13 +159,13 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
                 let rec = MemberRecord {
                     schema_version: MEMBER_SCHEMA,
                     provenance: Provenance::current(),
-                    study: &study.name,
-                    definition_hash: &study.definition_hash,
-                    member: m,
+                    study: study.name.clone(),
+                    definition_hash: study.definition_hash.clone(),
+                    member: (*m).clone(),
                     stop_on_drift: opts.stop_on_drift || study.stop_on_drift,
-                    status,
+                    status: status.to_string(),
                     error: error.clone(),
-                    report: thinned.as_ref(),
+                    report: thinned,
                 };
                 let path = dir.join(format!("{}.json", m.id));
                 let written = json_text(&rec)
