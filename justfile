@@ -3,6 +3,7 @@
 
 sphx := "cargo run --release -p sph-experiments --"
 
+# List the recipes with what each does
 default:
     @just --list
 

@@ -234,6 +234,40 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     assert_eq!(cells.len(), 4);
     let total: u64 = cells.iter().map(|c| c["recorded"].as_u64().unwrap()).sum();
     assert_eq!(total as usize, a.len());
+    // Each cell's accurate and paper-like fractions are its verdicts' (the search's rule).
+    for c in cells {
+        let n = |k: &str| c["verdicts"][k].as_u64().unwrap_or(0) as f64;
+        let finished: f64 = c["verdicts"]
+            .as_object()
+            .unwrap()
+            .values()
+            .map(|x| x.as_f64().unwrap())
+            .sum();
+        assert_eq!(
+            finished as u64,
+            c["recorded"].as_u64().unwrap() - c["errors"].as_u64().unwrap(),
+            "{c}"
+        );
+        let judged = finished - n("diverged-early") - n("too-short");
+        let accurate = n("early-drift") + n("paper-like") + n("late-drift") + n("accurate");
+        if judged > 0.0 {
+            let close = |x: f64, y: f64| (x - y).abs() < 1e-6;
+            assert!(
+                close(
+                    c["accurate"]["estimate"].as_f64().unwrap(),
+                    accurate / judged
+                ),
+                "{c}"
+            );
+            assert!(
+                close(
+                    c["paper_like"]["estimate"].as_f64().unwrap(),
+                    n("paper-like") / judged
+                ),
+                "{c}"
+            );
+        }
+    }
     // ...and keeps each member in brief: its row's last checkpoint is its record's last sample.
     let by_id: std::collections::BTreeMap<String, &Value> = a
         .iter()

@@ -6,11 +6,12 @@
 //! Only leap-frog is searched over for the integrator: it is the one Liu & Liu's code uses and
 //! the only one implemented; halving dt is the probe of time-integration error.
 
-use super::classify::{classify, error_at, Verdict, EARLY_TOLERANCE, PAPER_ONSET};
+use super::classify::{classify, error_at, Verdict, PAPER_ONSET};
 use crate::records::{Outcome, Provenance, SCHEMA_VERSION};
 use crate::run::{run_ensemble, CaseSpec, Progress};
 use crate::setup::resolve::{resolve_strict, Override, SetupError};
 use serde::Serialize;
+use sph_core::diagnostics::DriftCriterion;
 use sph_core::physics::eos::Eos;
 use sph_core::wall::WallKind;
 use sph_core::{DensityModel, RunConfig, Viscosity};
@@ -135,6 +136,7 @@ pub struct SearchReport {
     #[serde(flatten)]
     pub provenance: Provenance,
     pub t_end: f64,
+    /// The accuracy tolerance of the developed flow (the drift criterion's `accuracy_tol`).
     pub early_tolerance: f64,
     pub paper_onset_window_s: (f64, f64),
     /// The paper-like runs within the paper's method (eq. 14 viscosity), if any.
@@ -185,7 +187,7 @@ pub fn search(
         schema_version: SCHEMA_VERSION,
         provenance: Provenance::current(),
         t_end,
-        early_tolerance: EARLY_TOLERANCE,
+        early_tolerance: DriftCriterion::default().accuracy_tol,
         paper_onset_window_s: PAPER_ONSET,
         paper_like: rows
             .iter()

@@ -4,6 +4,7 @@
 //! still stable at the end of their record right-censored) with its median, and error quantiles
 //! at chosen times. Written to `DIR/summary.json` and `DIR/index.html`.
 
+use super::classify::{verdict, Facts, Verdict};
 use super::stats::{
     kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
     Observation,
@@ -24,9 +25,7 @@ pub type Band = Vec<(f64, f64, f64, f64)>;
 /// Confidence level of every interval.
 pub const CONFIDENCE: f64 = 0.95;
 
-/// The drift onsets (s) of the paper's Fig. 3 behaviour: agreement to about 1 s, a visible
-/// departure by 10 s (Liu & Chang 2010, Sec. 4.1), widened to 5-20 s.
-pub const PAPER_ONSET_S: (f64, f64) = (5.0, 20.0);
+pub use super::classify::PAPER_ONSET as PAPER_ONSET_S;
 
 /// The verdict classes counted per cell.
 pub const CLASSES: [&str; 5] = [
@@ -59,10 +58,15 @@ pub struct Cell {
     pub errors: usize,
     /// Fraction of the judged members (all but undetermined and errors) in each class.
     pub fractions: BTreeMap<String, Interval>,
-    /// Fraction accurate once developed (of the members whose accuracy was measured).
+    /// The finished members by their verdict against the paper's Fig. 3
+    /// ([`super::classify`], the rule the search uses); empty in summaries written before it.
+    #[serde(default)]
+    pub verdicts: BTreeMap<Verdict, usize>,
+    /// Fraction accurate once developed (of the members whose accuracy was judged).
     pub accurate: Interval,
-    /// Fraction with the paper's Fig. 3 behaviour (of the same members): accurate once
-    /// developed, then a drift onset in [`PAPER_ONSET_S`].
+    /// Fraction with the paper's Fig. 3 behaviour (of the same members): the verdict
+    /// paper-like, accurate once developed, then a drift onset (or, with none before it, a
+    /// divergence) in [`PAPER_ONSET_S`].
     pub paper_like: Interval,
     /// Whether every member is conventional SPH with eq. 14's viscous term, the method of the
     /// paper's Fig. 3 (only such cells are ranked against it).
@@ -346,6 +350,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         let mut counts: BTreeMap<String, usize> =
             CLASSES.iter().map(|k| (k.to_string(), 0)).collect();
         let mut errors = 0;
+        let mut verdicts: BTreeMap<Verdict, usize> = BTreeMap::new();
         let (mut acc_yes, mut acc_n, mut paper) = (0, 0, 0);
         let mut obs = Vec::new();
         let mut wall = 0.0;
@@ -356,12 +361,13 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             };
             let d = &rep.drift;
             *counts.entry(status_name(d.status).to_string()).or_insert(0) += 1;
-            if let Some(a) = &d.accuracy {
+            // Accurate and paper-like by the one rule the search uses too.
+            let v = verdict(Facts::of(d));
+            *verdicts.entry(v).or_insert(0) += 1;
+            if v.judged() {
                 acc_n += 1;
-                acc_yes += usize::from(a.accurate);
-                let onset = d.onset_s.unwrap_or(f64::NAN);
-                paper +=
-                    usize::from(a.accurate && (PAPER_ONSET_S.0..=PAPER_ONSET_S.1).contains(&onset));
+                acc_yes += usize::from(v.accurate());
+                paper += usize::from(v == Verdict::PaperLike);
             }
             wall += rep.perf.wall_s;
             total_wall += rep.perf.wall_s;
@@ -456,6 +462,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             counts,
             errors,
             fractions,
+            verdicts,
             accurate: wilson(acc_yes, acc_n, CONFIDENCE),
             paper_like: wilson(paper, acc_n, CONFIDENCE),
             fig3_method: ms

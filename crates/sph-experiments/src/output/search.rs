@@ -49,7 +49,7 @@ pub fn markdown(r: &SearchReport) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2}", 100.0 * v));
     let t = |v: Option<f64>| v.map_or("-".to_string(), |v| format!("{v:.1}"));
     let mut s = format!(
-        "Conventional SPH from the lattice to {} s. Verdicts: accurate means L∞ error <= {} % of v0 at 1 s; paper-like means accurate and a drift onset between {} and {} s.\n\n| run | wall | offset (dx) | EOS | density | dt (s) | viscosity | L∞ 0.1 s (%) | L∞ 1 s (%) | L∞ 10 s (%) | L∞ end (%) | drift onset (s) | diverged (s) | verdict | wall time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "Conventional SPH from the lattice to {} s. Verdicts (the rule the studies use too): accurate means the developed flow's median L∞ error over 1-2 s is at most {} % of v0; paper-like means accurate and a drift onset (or, with no drift before it, a divergence) between {} and {} s.\n\n| run | wall | offset (dx) | EOS | density | dt (s) | viscosity | L∞ 0.1 s (%) | L∞ 1 s (%) | L∞ 10 s (%) | L∞ end (%) | drift onset (s) | diverged (s) | verdict | wall time (s) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
         r.t_end,
         100.0 * r.early_tolerance,
         r.paper_onset_window_s.0,
