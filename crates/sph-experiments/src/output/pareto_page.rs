@@ -183,7 +183,7 @@ fn pct(v: Option<f64>) -> String {
 /// The page: the frontier with its table, the convergence with its fits, the budget.
 fn page(r: &ParetoReport) -> String {
     let mut h = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Speed against error</title>\n<style>body{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}table{border-collapse:collapse;margin:.5em 0}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd}figcaption{color:#333;margin:.3em 0 1em}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>Speed against error: SPH, CSPM, KGC and FPM on the paper's Poiseuille flow</h1>\n",
+        "<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>Speed against error: SPH, CSPM, KGC and FPM on the paper's Poiseuille flow</h1>\n",
     );
     h += &format!(
         "<p>sphx {} at commit <code>{}</code>, on {} ({} threads, {}); {} runs in {:.0} s. The scene of Liu &amp; Chang (2010), Sec. 4 (l = 1 mm, nu = 1e-6 m<sup>2</sup>/s, F = 2e-4 m/s<sup>2</sup>, Re = 0.025), h = 1.1 dx, the cubic spline, repulsive wall rows; dt = {} of the explicit limits (viscous at every resolution, so dt / dx<sup>2</sup> is fixed). Horizon {} s (the flow is steady to 5e-5 by 1 s); convergence runs to {} s.</p>\n",
@@ -272,6 +272,6 @@ fn page(r: &ParetoReport) -> String {
         }
         h += "</table>\n";
     }
-    h += "<p><a href=\"pareto.json\">pareto.json</a> holds every number on this page.</p>\n</body></html>\n";
-    h
+    h += "<p><a href=\"pareto.json\">pareto.json</a> holds every number on this page.</p>\n";
+    super::page::shell_html("Speed against error", &h)
 }

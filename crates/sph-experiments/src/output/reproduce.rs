@@ -167,7 +167,7 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
     let title = format!("{} ({})", which.name(), r.name);
     let mut h = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}img{{max-width:100%;border:1px solid #ddd}}figcaption{{color:#333;margin:.3em 0 1.2em}}pre{{background:#f6f6f6;padding:.5em;overflow:auto}}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}: {1}</h1>\n",
+        "<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}: {1}</h1>\n",
         esc(&title),
         esc(&crate::setup::describe(&r.case.config))
     );
@@ -235,7 +235,7 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
     );
     let m = crate::analysis::bench::Machine::current();
     h += &format!(
-        "<h2>The run</h2>\n<p>{} steps in {:.1} s of wall time ({:.3e} particle-steps/s, {:.3e} pair evaluations/s, {} thread(s), {} neighbour-list builds) on {} ({} logical CPUs, {}); sphx {} at commit <code>{}</code>. Every number: <a href=\"{}\">{}</a>.</p>\n</body></html>\n",
+        "<h2>The run</h2>\n<p>{} steps in {:.1} s of wall time ({:.3e} particle-steps/s, {:.3e} pair evaluations/s, {} thread(s), {} neighbour-list builds) on {} ({} logical CPUs, {}); sphx {} at commit <code>{}</code>. Every number: <a href=\"{}\">{}</a>.</p>\n",
         r.perf.steps,
         r.perf.wall_s,
         r.perf.particle_steps_per_s,
@@ -250,7 +250,7 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
         esc(json),
         esc(json)
     );
-    h
+    super::page::shell_html(&title, &h)
 }
 
 /// A reproduction's page without a run of its own (Fig. 2, Fig. 8, Table 1): what the paper
@@ -265,7 +265,7 @@ fn basic_page(
     let p = Provenance::current();
     let m = crate::analysis::bench::Machine::current();
     let mut h = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>{0}</title>\n<style>body{{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse;margin:.5em 0}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}img{{max-width:100%;border:1px solid #ddd}}figcaption{{color:#333;margin:.3em 0 1.2em}}</style></head><body>\n<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}</h1>\n<p>Liu &amp; Chang (2010), {1}</p>\n{2}",
+        "<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}</h1>\n<p>Liu &amp; Chang (2010), {1}</p>\n{2}",
         esc(name),
         esc(paper),
         body
@@ -278,7 +278,7 @@ fn basic_page(
         );
     }
     h += &format!(
-        "<p>sphx {} at commit <code>{}</code>, on {} ({} logical CPUs). Every number: <a href=\"{}\">{}</a>.</p>\n</body></html>\n",
+        "<p>sphx {} at commit <code>{}</code>, on {} ({} logical CPUs). Every number: <a href=\"{}\">{}</a>.</p>\n",
         esc(&p.crate_version),
         esc(&p.git_commit),
         esc(&m.cpu_model),
@@ -286,7 +286,7 @@ fn basic_page(
         esc(json),
         esc(json)
     );
-    h
+    super::page::shell_html(name, &h)
 }
 
 /// Fig. 2's layout statistics as a table.
@@ -575,7 +575,7 @@ pub fn index_html(
 ) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
     let mut h = String::from(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>Liu &amp; Chang (2010) reproduction</title>\n<style>body{font-family:sans-serif;max-width:72em;margin:2em auto;padding:0 1em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}th{background:#eee}img{max-width:100%;border:1px solid #ddd;margin:.3em 0}</style></head><body>\n<h1>Particle distribution and numerical stability in SPH: reproduction</h1>\n",
+        "<h1>Particle distribution and numerical stability in SPH: reproduction</h1>\n",
     );
     if let Some(r) = reports.first() {
         h += &format!(
@@ -710,8 +710,7 @@ pub fn index_html(
     }
     h += &study_table(out);
     h += &pareto_section(out);
-    h += "</body></html>\n";
-    h
+    super::page::shell_html("Liu & Chang (2010) reproduction", &h)
 }
 
 /// Table 1's irregular rows with stabilisers, from the member rows of the summary of the study

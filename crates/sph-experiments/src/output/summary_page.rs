@@ -99,7 +99,7 @@ fn time(t: Option<f64>) -> String {
 fn page(head: &Value, s: &Summary, dir: &Path) -> String {
     let study = &head["study"];
     let mut h = format!(
-        "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">\n<title>study {0}</title>\n<style>body{{font-family:sans-serif;max-width:80em;margin:2em auto;padding:0 1em}}table{{border-collapse:collapse}}td,th{{border:1px solid #bbb;padding:.2em .5em;text-align:right}}th{{background:#eee}}pre{{background:#f6f6f6;padding:.5em}}</style></head><body>\n<h1>Study {0}</h1>\n<p>{1}</p>\n",
+        "<h1>Study {0}</h1>\n<p>{1}</p>\n",
         esc(&s.study),
         esc(study["description"].as_str().unwrap_or(""))
     );
@@ -250,6 +250,5 @@ fn page(head: &Value, s: &Summary, dir: &Path) -> String {
             );
         }
     }
-    h += "</body></html>\n";
-    h
+    super::page::shell_html(&format!("study {}", s.study), &h)
 }

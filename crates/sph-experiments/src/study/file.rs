@@ -6,7 +6,7 @@ use crate::run::CaseSpec;
 use crate::setup::paper::base_config;
 use crate::setup::resolve::{label, resolve, toml_to_json as to_json, Override, SetupError};
 use anyhow::Context;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 use sph_core::diagnostics::DriftCriterion;
 use sph_core::RunConfig;
@@ -103,117 +103,86 @@ pub struct Plots {
     pub heatmap_value: String,
 }
 
-fn compares(doc: &toml::Table, axes: &[String], file: &str) -> Result<Vec<Compare>, StudyError> {
+fn compares(
+    docs: Vec<CompareDoc>,
+    axes: &[String],
+    file: &str,
+) -> Result<Vec<Compare>, StudyError> {
     let err = |field: String, value: String, allowed: &str| StudyError {
         file: file.to_string(),
         field,
         value,
         allowed: allowed.to_string(),
     };
-    let Some(v) = doc.get("compare") else {
-        return Ok(Vec::new());
-    };
-    let toml::Value::Array(list) = v else {
-        return Err(err(
-            "compare".into(),
-            v.to_string(),
-            "an array of tables ([[compare]])",
-        ));
-    };
     let mut out = Vec::new();
-    for (i, t) in list.iter().enumerate() {
-        let toml::Value::Table(t) = t else {
-            return Err(err(
-                format!("compare[{i}]"),
-                t.to_string(),
-                "a table with name, a and b",
-            ));
-        };
-        for k in t.keys() {
-            if !["name", "a", "b"].contains(&k.as_str()) {
+    for (i, c) in docs.into_iter().enumerate() {
+        let side = |k: &str, s: &toml::Table| -> Result<BTreeMap<String, Value>, StudyError> {
+            if s.is_empty() {
                 return Err(err(
                     format!("compare[{i}].{k}"),
-                    t[k].to_string(),
-                    "name, a or b",
+                    "(missing or empty)".into(),
+                    "a non-empty table of axis values, e.g. { scheme = \"sph\" }",
                 ));
             }
-        }
-        let side = |k: &str| -> Result<BTreeMap<String, Value>, StudyError> {
-            match t.get(k) {
-                Some(toml::Value::Table(s)) if !s.is_empty() => {
-                    for key in s.keys() {
-                        if !axes.contains(key) && key != "variant" {
-                            return Err(err(
-                                format!("compare[{i}].{k}.{key}"),
-                                s[key].to_string(),
-                                "the name of an axis, or variant (\"base\" or \"key=value\" of a one-at-a-time change)",
-                            ));
-                        }
-                    }
-                    Ok(s.iter().map(|(k, v)| (k.clone(), to_json(v))).collect())
-                }
-                other => Err(err(
-                    format!("compare[{i}].{k}"),
-                    other.map_or("(missing)".into(), |v| v.to_string()),
-                    "a non-empty table of axis values, e.g. { scheme = \"sph\" }",
-                )),
+            if let Some(key) = s
+                .keys()
+                .find(|key| !axes.contains(key) && *key != "variant")
+            {
+                return Err(err(
+                    format!("compare[{i}].{k}.{key}"),
+                    s[key].to_string(),
+                    "the name of an axis, or variant (\"base\" or \"key=value\" of a one-at-a-time change)",
+                ));
             }
-        };
-        let name = match t.get("name") {
-            Some(toml::Value::String(s)) => s.clone(),
-            None => format!("comparison {}", i + 1),
-            Some(v) => return Err(err(format!("compare[{i}].name"), v.to_string(), "a string")),
+            Ok(s.iter().map(|(k, v)| (k.clone(), to_json(v))).collect())
         };
         out.push(Compare {
-            name,
-            a: side("a")?,
-            b: side("b")?,
+            name: c
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("comparison {}", i + 1)),
+            a: side("a", &c.a)?,
+            b: side("b", &c.b)?,
         });
     }
     Ok(out)
 }
 
-fn plots(t: &toml::Table, axes: &[String], file: &str) -> Result<Plots, StudyError> {
+fn plots(doc: PlotsDoc, axes: &[String], file: &str) -> Result<Plots, StudyError> {
     let err = |field: &str, value: String, allowed: &str| StudyError {
         file: file.to_string(),
         field: format!("plots.{field}"),
         value,
         allowed: allowed.to_string(),
     };
-    let axis = |k: &str, v: &toml::Value| -> Result<String, StudyError> {
-        match v {
-            toml::Value::String(s) if axes.contains(s) => Ok(s.clone()),
-            other => Err(err(k, other.to_string(), "the name of an axis")),
+    let axis = |k: &str, s: String| -> Result<String, StudyError> {
+        if axes.contains(&s) {
+            Ok(s)
+        } else {
+            Err(err(k, format!("{s:?}"), "the name of an axis"))
         }
     };
-    let mut p = Plots {
-        survival_by: axes.first().cloned(),
-        heatmap: (axes.len() >= 2).then(|| (axes[0].clone(), axes[1].clone())),
-        heatmap_value: "stable_fraction".into(),
-    };
-    for (k, v) in t {
-        match k.as_str() {
-            "survival_by" => p.survival_by = Some(axis(k, v)?),
-            "heatmap" => match v {
-                toml::Value::Array(a) if a.len() == 2 => {
-                    p.heatmap = Some((axis(k, &a[0])?, axis(k, &a[1])?))
-                }
-                other => return Err(err(k, other.to_string(), "two axis names")),
-            },
-            "heatmap_value" => match v.as_str() {
-                Some(s @ ("stable_fraction" | "median_onset")) => p.heatmap_value = s.into(),
-                _ => return Err(err(k, v.to_string(), "stable_fraction or median_onset")),
-            },
-            _ => {
+    Ok(Plots {
+        survival_by: match doc.survival_by {
+            Some(s) => Some(axis("survival_by", s)?),
+            None => axes.first().cloned(),
+        },
+        heatmap: match doc.heatmap {
+            Some((x, y)) => Some((axis("heatmap", x)?, axis("heatmap", y)?)),
+            None => (axes.len() >= 2).then(|| (axes[0].clone(), axes[1].clone())),
+        },
+        heatmap_value: match doc.heatmap_value.as_deref() {
+            None => "stable_fraction".into(),
+            Some(s @ ("stable_fraction" | "median_onset")) => s.into(),
+            Some(s) => {
                 return Err(err(
-                    k,
-                    v.to_string(),
-                    "survival_by, heatmap or heatmap_value",
+                    "heatmap_value",
+                    format!("{s:?}"),
+                    "stable_fraction or median_onset",
                 ))
             }
-        }
-    }
-    Ok(p)
+        },
+    })
 }
 
 /// A member's configuration: the study's keys through the one resolver, then its seed (the
@@ -248,6 +217,169 @@ fn member_config(
     Ok(r.config)
 }
 
+/// A study file as written, read by serde: every table's keys are the fields below (unknown
+/// ones refused), the open tables (`[base]`, `[axes]`, `[one_at_a_time]`, `[[exclude]]`) keep
+/// their keys in the file's order for [`StudyDoc::validate`] and the resolver.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StudyDoc {
+    pub study: MetaDoc,
+    pub base: toml::Table,
+    pub axes: toml::Table,
+    pub one_at_a_time: toml::Table,
+    pub exclude: Vec<toml::Table>,
+    pub drift: toml::Table,
+    pub compare: Vec<CompareDoc>,
+    pub plots: PlotsDoc,
+}
+
+/// `[study]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MetaDoc {
+    pub name: String,
+    pub description: String,
+    pub stage: String,
+    pub reproduction: Option<String>,
+    pub horizon_s: Option<f64>,
+    pub sample_interval_s: Option<f64>,
+    pub record_interval_s: Option<f64>,
+    pub seeds: Option<u64>,
+    pub stop_on_drift: bool,
+}
+
+/// One `[[compare]]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CompareDoc {
+    pub name: Option<String>,
+    pub a: toml::Table,
+    pub b: toml::Table,
+}
+
+/// `[plots]`.
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlotsDoc {
+    pub survival_by: Option<String>,
+    pub heatmap: Option<(String, String)>,
+    pub heatmap_value: Option<String>,
+}
+
+/// What a field of the file allows, as its refusal says it (for a value of the wrong type and
+/// for an unknown key, by the path serde reports).
+fn allowed_at(path: &str) -> String {
+    let last = path.rsplit('.').next().unwrap_or(path);
+    match path {
+        "" => "one of [study], [base], [axes], [one_at_a_time], [[exclude]], [drift], [[compare]], [plots]".into(),
+        "study" | "base" | "axes" | "one_at_a_time" | "drift" | "plots" => "a table".into(),
+        "exclude" => "an array of tables ([[exclude]])".into(),
+        "compare" => "an array of tables ([[compare]]) with name, a and b".into(),
+        "study.name" => "a string: a non-empty name of letters, digits, - and _".into(),
+        "study.horizon_s" => "a number, 0 < horizon_s <= 10000 s".into(),
+        "study.sample_interval_s" => "a number, 0 < sample_interval_s <= horizon_s".into(),
+        "study.record_interval_s" => {
+            "a number, a whole multiple of sample_interval_s, at most horizon_s".into()
+        }
+        "study.seeds" => "an integer, 1 <= seeds <= 10000".into(),
+        "study.stop_on_drift" => "true or false".into(),
+        p if p.starts_with("study.") => "a string".into(),
+        "plots.survival_by" => "the name of an axis".into(),
+        "plots.heatmap" => "two axis names".into(),
+        "plots.heatmap_value" => "stable_fraction or median_onset".into(),
+        p if p.starts_with("compare[") && last == "name" => "a string".into(),
+        p if p.starts_with("compare[") && (last == "a" || last == "b") => {
+            "a non-empty table of axis values, e.g. { scheme = \"sph\" }".into()
+        }
+        p if p.starts_with("exclude[") => "a table of axis values".into(),
+        _ => "a value of the field's type".into(),
+    }
+}
+
+impl MetaDoc {
+    const FIELDS: [&'static str; 9] = [
+        "name",
+        "description",
+        "stage",
+        "reproduction",
+        "horizon_s",
+        "sample_interval_s",
+        "record_interval_s",
+        "seeds",
+        "stop_on_drift",
+    ];
+}
+
+/// The value at a serde path (`study.seeds`, `compare[0].name`) of the parsed file, as written.
+fn value_at(doc: &toml::Table, path: &str) -> Option<String> {
+    let mut at: Option<&toml::Value> = None;
+    for part in path.split('.').filter(|p| !p.is_empty()) {
+        let (key, index) = match part.split_once('[') {
+            Some((k, i)) => (k, i.trim_end_matches(']').parse::<usize>().ok()),
+            None => (part, None),
+        };
+        let table = match at {
+            None => Some(doc),
+            Some(toml::Value::Table(t)) => Some(t),
+            _ => None,
+        }?;
+        at = table.get(key);
+        if let Some(i) = index {
+            at = at.and_then(|v| v.as_array()).and_then(|a| a.get(i));
+        }
+    }
+    at.map(|v| v.to_string())
+}
+
+impl StudyDoc {
+    /// Read the parsed TOML of `file` into its schema; a refusal names the field (its path in
+    /// the file), the value as written and what the field allows.
+    pub fn from_table(doc: toml::Table, file: &str) -> Result<StudyDoc, StudyError> {
+        let value = toml::Value::Table(doc.clone());
+        serde_path_to_error::deserialize(value).map_err(|e| {
+            let mut path = e.path().to_string();
+            let message = e.inner().to_string();
+            // An unknown key: serde names it in the message; the path is its table's.
+            let unknown = message
+                .strip_prefix("unknown field `")
+                .and_then(|m| m.split_once('`'))
+                .map(|(k, _)| k.to_string());
+            if let Some(k) = &unknown {
+                if !path.ends_with(k.as_str()) {
+                    path = match path.as_str() {
+                        "." | "" => k.clone(),
+                        p => format!("{p}.{k}"),
+                    };
+                }
+            }
+            let path = path.trim_start_matches('.').to_string();
+            let allowed = match &unknown {
+                None => allowed_at(&path),
+                // An unknown key: what its table allows.
+                Some(_) => match path.rsplit_once('.').map_or("", |(t, _)| t) {
+                    "" => allowed_at(""),
+                    "study" => format!("a known key: {}", MetaDoc::FIELDS.join(", ")),
+                    "plots" => "survival_by, heatmap or heatmap_value".into(),
+                    t if t.starts_with("compare[") => "name, a or b".into(),
+                    _ => "a known key".into(),
+                },
+            };
+            StudyError {
+                file: file.to_string(),
+                value: value_at(&doc, &path).unwrap_or_else(|| {
+                    if unknown.is_some() {
+                        "(table)".into()
+                    } else {
+                        "(as given)".into()
+                    }
+                }),
+                field: path,
+                allowed: format!("{allowed} ({message})"),
+            }
+        })
+    }
+}
+
 impl Study {
     /// Read and validate a study file: unknown keys, types, ranges and NaN are refused before
     /// anything runs, each with the file, the field, the value and the allowed range.
@@ -278,75 +410,18 @@ impl Study {
                 &format!("valid TOML: {}", e.message()),
             )
         })?;
-        for k in doc.keys() {
-            if ![
-                "study",
-                "base",
-                "axes",
-                "one_at_a_time",
-                "exclude",
-                "drift",
-                "compare",
-                "plots",
-            ]
-            .contains(&k.as_str())
-            {
-                return Err(err(
-                    k,
-                    "(table)".into(),
-                    "one of [study], [base], [axes], [[exclude]], [drift], [[compare]], [plots]",
-                )
-                .into());
-            }
-        }
-        let empty = toml::Table::new();
-        let table = |k: &str| -> Result<&toml::Table, StudyError> {
-            match doc.get(k) {
-                None => Ok(&empty),
-                Some(toml::Value::Table(t)) => Ok(t),
-                Some(v) => Err(err(k, v.to_string(), "a table")),
-            }
-        };
-        let meta = table("study")?;
-        for k in meta.keys() {
-            if ![
-                "name",
-                "description",
-                "stage",
-                "reproduction",
-                "horizon_s",
-                "sample_interval_s",
-                "record_interval_s",
-                "seeds",
-                "stop_on_drift",
-            ]
-            .contains(&k.as_str())
-            {
-                return Err(err(
-                    &format!("study.{k}"),
-                    meta[k].to_string(),
-                    "a known key: name, description, stage, reproduction, horizon_s, sample_interval_s, record_interval_s, seeds, stop_on_drift",
-                )
-                .into());
-            }
-        }
-        let string = |k: &str, default: &str| -> Result<String, StudyError> {
-            match meta.get(k) {
-                None => Ok(default.to_string()),
-                Some(toml::Value::String(s)) => Ok(s.clone()),
-                Some(v) => Err(err(&format!("study.{k}"), v.to_string(), "a string")),
-            }
-        };
-        let number = |k: &str, default: Option<f64>| -> Result<f64, StudyError> {
-            match meta.get(k) {
-                None => default
-                    .ok_or_else(|| err(&format!("study.{k}"), "(missing)".into(), "required")),
-                Some(toml::Value::Float(f)) => Ok(*f),
-                Some(toml::Value::Integer(i)) => Ok(*i as f64),
-                Some(v) => Err(err(&format!("study.{k}"), v.to_string(), "a number")),
-            }
-        };
-        let name = string("name", "")?;
+        let parsed = StudyDoc::from_table(doc, file)?;
+        let StudyDoc {
+            study: meta,
+            base,
+            axes: axes_doc,
+            one_at_a_time: one_doc,
+            exclude: exclude_doc,
+            drift: drift_doc,
+            compare: compare_doc,
+            plots: plots_doc,
+        } = parsed;
+        let name = meta.name;
         if name.is_empty()
             || !name
                 .chars()
@@ -359,7 +434,7 @@ impl Study {
             )
             .into());
         }
-        let reproduction = string("reproduction", "fig3")?;
+        let reproduction = meta.reproduction.unwrap_or_else(|| "fig3".into());
         let base_cfg = base_config(&reproduction).ok_or_else(|| {
             err(
                 "study.reproduction",
@@ -367,7 +442,9 @@ impl Study {
                 "fig3, fig5, fig6 or fig7",
             )
         })?;
-        let horizon_s = number("horizon_s", None)?;
+        let horizon_s = meta
+            .horizon_s
+            .ok_or_else(|| err("study.horizon_s", "(missing)".into(), "required"))?;
         if !(horizon_s.is_finite() && horizon_s > 0.0 && horizon_s <= 1e4) {
             return Err(err(
                 "study.horizon_s",
@@ -376,7 +453,7 @@ impl Study {
             )
             .into());
         }
-        let sample_interval_s = number("sample_interval_s", Some(0.1))?;
+        let sample_interval_s = meta.sample_interval_s.unwrap_or(0.1);
         if !(sample_interval_s.is_finite()
             && sample_interval_s > 0.0
             && sample_interval_s <= horizon_s)
@@ -390,7 +467,7 @@ impl Study {
         }
         let default_record =
             sample_interval_s * (horizon_s.min(1.0) / sample_interval_s).floor().max(1.0);
-        let record_interval_s = number("record_interval_s", Some(default_record))?;
+        let record_interval_s = meta.record_interval_s.unwrap_or(default_record);
         let ratio = record_interval_s / sample_interval_s;
         if !(record_interval_s.is_finite()
             && ratio >= 1.0 - 1e-9
@@ -404,8 +481,8 @@ impl Study {
             )
             .into());
         }
-        let seeds = number("seeds", Some(1.0))?;
-        if !(seeds.fract() == 0.0 && (1.0..=10_000.0).contains(&seeds)) {
+        let seeds = meta.seeds.unwrap_or(1);
+        if !(1..=10_000).contains(&seeds) {
             return Err(err(
                 "study.seeds",
                 seeds.to_string(),
@@ -413,22 +490,16 @@ impl Study {
             )
             .into());
         }
-        let seeds = seeds as u64;
-        let stop_on_drift = match meta.get("stop_on_drift") {
-            None => false,
-            Some(toml::Value::Boolean(b)) => *b,
-            Some(v) => {
-                return Err(err("study.stop_on_drift", v.to_string(), "true or false").into())
-            }
-        };
-        let base: BTreeMap<String, Value> = table("base")?
-            .iter()
-            .map(|(k, v)| (k.clone(), to_json(v)))
-            .collect();
+        let stop_on_drift = meta.stop_on_drift;
+        let base: BTreeMap<String, Value> =
+            base.iter().map(|(k, v)| (k.clone(), to_json(v))).collect();
         let mut axes = Vec::new();
         let mut one_at_a_time = Vec::new();
-        for (name, list) in [("axes", &mut axes), ("one_at_a_time", &mut one_at_a_time)] {
-            for (k, v) in table(name)? {
+        for (name, table, list) in [
+            ("axes", &axes_doc, &mut axes),
+            ("one_at_a_time", &one_doc, &mut one_at_a_time),
+        ] {
+            for (k, v) in table {
                 match v {
                     toml::Value::Array(a) if !a.is_empty() => {
                         list.push((k.clone(), a.iter().map(to_json).collect::<Vec<_>>()))
@@ -475,43 +546,24 @@ impl Study {
         }
         let all_axes: Vec<(String, Vec<Value>)> =
             axes.iter().chain(&one_at_a_time).cloned().collect();
-        let exclude: Vec<BTreeMap<String, Value>> = match doc.get("exclude") {
-            None => Vec::new(),
-            Some(toml::Value::Array(a)) => a
-                .iter()
-                .enumerate()
-                .map(|(i, t)| match t {
-                    toml::Value::Table(t) => {
-                        for k in t.keys() {
-                            if !all_axes.iter().any(|(a, _)| a == k) {
-                                return Err(err(
-                                    &format!("exclude[{i}].{k}"),
-                                    t[k].to_string(),
-                                    "the name of an axis",
-                                ));
-                            }
-                        }
-                        Ok(t.iter().map(|(k, v)| (k.clone(), to_json(v))).collect())
-                    }
-                    other => Err(err(
-                        &format!("exclude[{i}]"),
-                        other.to_string(),
-                        "a table of axis values",
-                    )),
-                })
-                .collect::<Result<_, _>>()?,
-            Some(v) => {
-                return Err(
-                    err("exclude", v.to_string(), "an array of tables ([[exclude]])").into(),
+        let mut exclude: Vec<BTreeMap<String, Value>> = Vec::new();
+        for (i, t) in exclude_doc.iter().enumerate() {
+            if let Some(k) = t.keys().find(|k| !all_axes.iter().any(|(a, _)| a == *k)) {
+                return Err(err(
+                    &format!("exclude[{i}].{k}"),
+                    t[k].to_string(),
+                    "the name of an axis",
                 )
+                .into());
             }
-        };
+            exclude.push(t.iter().map(|(k, v)| (k.clone(), to_json(v))).collect());
+        }
         // The drift criterion: the defaults, with the file's fields over them.
         let mut crit = serde_json::to_value(DriftCriterion::default())?;
-        for (k, v) in table("drift")? {
+        for (k, v) in &drift_doc {
             let obj = crit.as_object_mut().expect("a struct");
             if !obj.contains_key(k) {
-                return Err(err(&format!("drift.{k}"), v.to_string(), "a field of the drift criterion (developed_s, reference_from_s, reference_to_s, accuracy_tol, departure_tol, persist_s, trend_confidence)").into());
+                return Err(err(&format!("drift.{k}"), v.to_string(), "a field of the drift criterion (developed_s, reference_from_s, reference_to_s, accuracy_tol, departure_tol, return_fraction, persist_s, trend_confidence)").into());
             }
             if matches!(v, toml::Value::Float(f) if !f.is_finite()) {
                 return Err(err(&format!("drift.{k}"), v.to_string(), "a finite number").into());
@@ -526,8 +578,8 @@ impl Study {
             .map_err(|e| err(e.field, e.value, e.allowed))?;
         let mut study = Study {
             name,
-            description: string("description", "")?,
-            stage: string("stage", "")?,
+            description: meta.description,
+            stage: meta.stage,
             reproduction,
             horizon_s,
             sample_interval_s,
@@ -539,8 +591,8 @@ impl Study {
             one_at_a_time,
             exclude,
             drift,
-            compare: compares(&doc, &axes_names, file)?,
-            plots: plots(table("plots")?, &axes_names, file)?,
+            compare: compares(compare_doc, &axes_names, file)?,
+            plots: plots(plots_doc, &axes_names, file)?,
             definition_hash: String::new(),
             members: Vec::new(),
         };
