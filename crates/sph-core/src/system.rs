@@ -217,10 +217,7 @@ impl System {
                 c,
             }));
         }
-        let repulsion_r0 = match treatment {
-            WallTreatment::Repulsive(r) => Some(r.r0(fluid_wall)),
-            _ => None,
-        };
+        let repulsion_r0 = treatment.repulsion_r0(fluid_wall);
         // The force acts over the listed pairs only: a cut-off beyond the smallest fluid-wall
         // listing radius would be cut short silently.
         let h_fluid_min = sites.iter().fold(h, |m, s| m.min(s.h));

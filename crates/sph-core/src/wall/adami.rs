@@ -19,7 +19,7 @@
 //! their own velocity-gradient sums over the ghost and fluid velocities, their pressure is p_w.
 //! A wall particle with no fluid neighbour keeps rho0 and the rest pressure and is at rest.
 
-use super::{StressFields, WallModel, WallPrep, WallSetup};
+use super::{filled_rows, StressFields, Treatment, WallKind, WallModel, WallPrep, WallSetup};
 use crate::error::ConfigError;
 use crate::particles::Particles;
 use crate::physics::eos::Eos;
@@ -35,8 +35,20 @@ pub struct Adami {
     pub rows: Option<usize>,
 }
 
-impl Adami {
-    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+impl Treatment for Adami {
+    const KIND: WallKind = WallKind::Adami;
+    type Model = AdamiModel;
+
+    /// Rows at (k + 1/2) dx beyond each wall plane, as many as fill the kernel's reach.
+    fn depths(&self, dx: f64, reach: f64) -> Vec<f64> {
+        filled_rows(self.rows, dx, reach)
+    }
+
+    fn walls_are_rows(&self) -> bool {
+        true
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
         if let Some(rows) = self.rows {
             ConfigError::check(
                 (1..=16).contains(&rows),
@@ -48,7 +60,7 @@ impl Adami {
         Ok(())
     }
 
-    pub(crate) fn model(&self, s: &WallSetup) -> AdamiModel {
+    fn model(&self, s: &WallSetup) -> AdamiModel {
         AdamiModel {
             n_fluid: s.n_fluid,
             ghost: vec![(0.0, 0.0); s.n_wall],

@@ -9,13 +9,14 @@
 //! - [`adami`], Adami, Hu & Adams (2012): the generalised wall boundary condition; rows beyond the
 //!   wall that take a pressure and a no-slip velocity from the fluid around them every step.
 //!
-//! A new treatment is a file here with a [`WallModel`], a variant of [`WallTreatment`] and of
-//! [`WallKind`], and its arm in [`WallTreatment::visit`].
+//! A new treatment is a file here with its parameters (a [`Treatment`]) and its [`WallModel`],
+//! a line in the table of `walls!` and its name in [`WallKind`].
 
 pub mod adami;
 pub mod morris;
 pub mod repulsive;
 
+use crate::error::ConfigError;
 use crate::neighbours::NeighbourList;
 use crate::pairs::Pairs;
 use crate::particles::{Particles, Side};
@@ -43,10 +44,97 @@ crate::choice! {
     }
 }
 
-/// A wall treatment with its own parameters (in files: `kind = "repulsive"` and its fields).
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
-pub enum WallTreatment {
+/// A wall treatment's parameters, as a run's configuration holds them: its rows, its
+/// validation and the model it runs. A new treatment implements this in its own file and takes
+/// one line in the table of [`walls!`] below (and its name in [`WallKind`]).
+pub trait Treatment: Copy + Default {
+    /// Its name in files and on the command line.
+    const KIND: WallKind;
+    /// The model it runs, what the fluid sees of it each step.
+    type Model: WallModel;
+    /// Depths of its rows of particles beyond each wall plane (m), for lattice spacing dx and
+    /// a kernel reach (support times the largest h) of `reach`.
+    fn depths(&self, dx: f64, reach: f64) -> Vec<f64>;
+    /// Do its particles gather sums of their own (are they rows of the neighbour list)?
+    fn walls_are_rows(&self) -> bool;
+    /// Check its own parameters; the error names the field and its allowed range.
+    fn validate(&self) -> Result<(), ConfigError>;
+    /// Its model for one run.
+    fn model(&self, setup: &WallSetup) -> Self::Model;
+    /// The cut-off of a repulsive force (m), for a layout whose nearest fluid particle is
+    /// `fluid_wall` from a wall plane; `None` for a treatment without one.
+    fn repulsion_r0(&self, _fluid_wall: f64) -> Option<f64> {
+        None
+    }
+}
+
+/// The treatments: each line a variant of [`WallTreatment`] holding the parameters of its
+/// [`Treatment`], and every dispatch over them (`of`, `kind`, `depths`, `walls_are_rows`,
+/// `validate`, `repulsion_r0`, `visit`) generated from the one table.
+macro_rules! walls {
+    ($($variant:ident($params:ty)),* $(,)?) => {
+        /// A wall treatment with its own parameters (in files: `kind = "repulsive"` and its
+        /// fields).
+        #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+        #[serde(tag = "kind", rename_all = "kebab-case")]
+        pub enum WallTreatment {
+            $($variant($params)),*
+        }
+
+        impl WallTreatment {
+            /// The treatment of this kind with its default parameters.
+            pub fn of(kind: WallKind) -> Self {
+                match kind {
+                    $(WallKind::$variant => WallTreatment::$variant(<$params>::default())),*
+                }
+            }
+
+            pub fn kind(&self) -> WallKind {
+                match self {
+                    $(WallTreatment::$variant(_) => <$params as Treatment>::KIND),*
+                }
+            }
+
+            /// See [`Treatment::depths`].
+            pub fn depths(&self, dx: f64, reach: f64) -> Vec<f64> {
+                match self {
+                    $(WallTreatment::$variant(t) => t.depths(dx, reach)),*
+                }
+            }
+
+            /// See [`Treatment::walls_are_rows`].
+            pub fn walls_are_rows(&self) -> bool {
+                match self {
+                    $(WallTreatment::$variant(t) => t.walls_are_rows()),*
+                }
+            }
+
+            /// See [`Treatment::validate`].
+            pub fn validate(&self) -> Result<(), ConfigError> {
+                match self {
+                    $(WallTreatment::$variant(t) => t.validate()),*
+                }
+            }
+
+            /// See [`Treatment::repulsion_r0`].
+            pub fn repulsion_r0(&self, fluid_wall: f64) -> Option<f64> {
+                match self {
+                    $(WallTreatment::$variant(t) => t.repulsion_r0(fluid_wall)),*
+                }
+            }
+
+            /// Call `v` with the treatment's [`WallModel`] as a type: the one place a wall
+            /// choice becomes code.
+            pub fn visit<V: WallVisitor>(&self, setup: &WallSetup, v: V) -> V::Output {
+                match self {
+                    $(WallTreatment::$variant(t) => v.visit(t.model(setup))),*
+                }
+            }
+        }
+    };
+}
+
+walls! {
     Repulsive(Repulsive),
     Morris(Morris),
     Adami(Adami),
@@ -59,69 +147,14 @@ impl Default for WallTreatment {
 }
 
 impl WallTreatment {
-    /// The treatment of this kind with its default parameters.
-    pub fn of(kind: WallKind) -> Self {
-        match kind {
-            WallKind::Repulsive => WallTreatment::Repulsive(Repulsive::default()),
-            WallKind::Morris => WallTreatment::Morris(Morris::default()),
-            WallKind::Adami => WallTreatment::Adami(Adami::default()),
-        }
-    }
-
-    pub fn kind(&self) -> WallKind {
-        match self {
-            WallTreatment::Repulsive(_) => WallKind::Repulsive,
-            WallTreatment::Morris(_) => WallKind::Morris,
-            WallTreatment::Adami(_) => WallKind::Adami,
-        }
-    }
-
     pub fn name(&self) -> &'static str {
         self.kind().name()
-    }
-
-    /// Depths of the rows of wall particles beyond each wall plane (m), for lattice spacing dx
-    /// and a kernel reach (support times the largest h) of `reach`.
-    pub fn depths(&self, dx: f64, reach: f64) -> Vec<f64> {
-        match self {
-            WallTreatment::Repulsive(_) => vec![0.0],
-            WallTreatment::Morris(m) => filled_rows(m.rows, dx, reach),
-            WallTreatment::Adami(a) => filled_rows(a.rows, dx, reach),
-        }
-    }
-
-    /// Do the wall particles gather sums of their own (are they rows of the neighbour list)?
-    pub fn walls_are_rows(&self) -> bool {
-        match self {
-            WallTreatment::Repulsive(r) => r.stress == RepulsiveStress::Own,
-            WallTreatment::Morris(_) => false,
-            WallTreatment::Adami(_) => true,
-        }
-    }
-
-    /// Check the treatment's own parameters.
-    pub fn validate(&self) -> Result<(), crate::error::ConfigError> {
-        match self {
-            WallTreatment::Repulsive(r) => r.validate(),
-            WallTreatment::Morris(m) => m.validate(),
-            WallTreatment::Adami(a) => a.validate(),
-        }
-    }
-
-    /// Call `v` with the treatment's [`WallModel`] as a type: the one place a wall choice
-    /// becomes code.
-    pub fn visit<V: WallVisitor>(&self, setup: &WallSetup, v: V) -> V::Output {
-        match self {
-            WallTreatment::Repulsive(r) => v.visit(r.model(setup)),
-            WallTreatment::Morris(m) => v.visit(m.model(setup)),
-            WallTreatment::Adami(a) => v.visit(a.model(setup)),
-        }
     }
 }
 
 /// Rows at depths (k + 1/2) dx, enough to cover every point within `reach` of the fluid (which
 /// comes no closer to the wall than the wall plane itself), or `rows` of them.
-fn filled_rows(rows: Option<usize>, dx: f64, reach: f64) -> Vec<f64> {
+pub(crate) fn filled_rows(rows: Option<usize>, dx: f64, reach: f64) -> Vec<f64> {
     let n = rows.unwrap_or_else(|| (reach / dx).ceil().max(1.0) as usize);
     (0..n).map(|k| (k as f64 + 0.5) * dx).collect()
 }

@@ -11,7 +11,7 @@
 //! (sigma_j = sigma_i) is the zero-gradient alternative; it halves the shear-stress gradient the
 //! first rows see. The boundary particles are not rows: what they show depends on who looks.
 
-use super::{StressFields, WallModel, WallPrep, WallSetup};
+use super::{filled_rows, StressFields, Treatment, WallKind, WallModel, WallPrep, WallSetup};
 use crate::error::ConfigError;
 use crate::particles::{Particles, Side};
 use crate::physics::stress::{newtonian, Stress, VelocityGradient};
@@ -51,8 +51,20 @@ impl Default for Morris {
     }
 }
 
-impl Morris {
-    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+impl Treatment for Morris {
+    const KIND: WallKind = WallKind::Morris;
+    type Model = MorrisModel;
+
+    /// Rows at (k + 1/2) dx beyond each wall plane, as many as fill the kernel's reach.
+    fn depths(&self, dx: f64, reach: f64) -> Vec<f64> {
+        filled_rows(self.rows, dx, reach)
+    }
+
+    fn walls_are_rows(&self) -> bool {
+        false
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
         if let Some(rows) = self.rows {
             ConfigError::check(
                 (1..=16).contains(&rows),
@@ -69,7 +81,7 @@ impl Morris {
         )
     }
 
-    pub(crate) fn model(&self, s: &WallSetup) -> MorrisModel {
+    fn model(&self, s: &WallSetup) -> MorrisModel {
         MorrisModel {
             beta_max: self.beta_max,
             mirror: self.stress == MorrisStress::Mirror,

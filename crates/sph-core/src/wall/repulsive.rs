@@ -6,7 +6,7 @@
 //! a_i += D ((r0/r)^n1 - (r0/r)^n2) (x_i - x_j) / r^2 for r < r0, and 0 otherwise
 //! (Liu & Liu 2003, eq. 4.93; n1 = 12, n2 = 4, and the book's code uses D = 1e-2).
 
-use super::{StressFields, WallModel, WallPrep, WallSetup};
+use super::{StressFields, Treatment, WallKind, WallModel, WallPrep, WallSetup};
 use crate::error::ConfigError;
 use crate::particles::Particles;
 use crate::physics::stress::Stress;
@@ -70,7 +70,31 @@ pub struct Repulsive {
 }
 
 impl Repulsive {
-    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+    /// The cut-off in force for a layout whose nearest fluid particle is `fluid_wall` from a
+    /// wall plane (m).
+    pub fn r0(&self, fluid_wall: f64) -> f64 {
+        self.repulsion.r0.unwrap_or(fluid_wall)
+    }
+}
+
+impl Treatment for Repulsive {
+    const KIND: WallKind = WallKind::Repulsive;
+    type Model = RepulsiveModel;
+
+    /// One row on each wall plane.
+    fn depths(&self, _dx: f64, _reach: f64) -> Vec<f64> {
+        vec![0.0]
+    }
+
+    fn walls_are_rows(&self) -> bool {
+        self.stress == RepulsiveStress::Own
+    }
+
+    fn repulsion_r0(&self, fluid_wall: f64) -> Option<f64> {
+        Some(self.r0(fluid_wall))
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
         let r = &self.repulsion;
         ConfigError::check(
             r.d.is_finite() && r.d >= 0.0,
@@ -101,13 +125,7 @@ impl Repulsive {
         Ok(())
     }
 
-    /// The cut-off in force for a layout whose nearest fluid particle is `fluid_wall` from a
-    /// wall plane (m).
-    pub fn r0(&self, fluid_wall: f64) -> f64 {
-        self.repulsion.r0.unwrap_or(fluid_wall)
-    }
-
-    pub(crate) fn model(&self, s: &WallSetup) -> RepulsiveModel {
+    fn model(&self, s: &WallSetup) -> RepulsiveModel {
         RepulsiveModel {
             own: self.stress == RepulsiveStress::Own,
             repulsion: self.repulsion,

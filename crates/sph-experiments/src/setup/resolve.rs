@@ -150,6 +150,15 @@ fn err(field: &str, value: &Value, allowed: &str) -> SetupError {
     }
 }
 
+/// The names of a choice, as a refusal lists them: "a, b or c".
+fn names<'a>(all: impl Iterator<Item = &'a str>) -> String {
+    let all: Vec<&str> = all.collect();
+    match all.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => all.join(""),
+    }
+}
+
 fn number(k: &str, v: &Value) -> Result<f64, SetupError> {
     v.as_f64().ok_or_else(|| err(k, v, "a number"))
 }
@@ -225,7 +234,13 @@ pub fn resolve(base: RunConfig, overrides: &[Override]) -> Result<Resolved, Setu
                 amplitude: 0.1,
                 seed: 0,
             },
-            None => return Err(err("layout", v, "lattice, mesh or jittered")),
+            None => {
+                return Err(err(
+                    "layout",
+                    v,
+                    &names(LayoutKind::ALL.iter().map(|k| k.name())),
+                ))
+            }
         };
     }
     if let Some(v) = get("jitter") {
@@ -249,7 +264,7 @@ pub fn resolve(base: RunConfig, overrides: &[Override]) -> Result<Resolved, Setu
         let kind = v
             .as_str()
             .and_then(|s| WallKind::from_str(s).ok())
-            .ok_or_else(|| err("wall", v, "repulsive, morris or adami"))?;
+            .ok_or_else(|| err("wall", v, &names(WallKind::ALL.iter().map(|k| k.name()))))?;
         cfg.wall = cfg.wall.with_kind(kind);
     }
     if let Some(v) = get("wall_d") {
