@@ -5,7 +5,7 @@
 
 use crate::cli::read_json;
 use serde_json::Value;
-use sph_experiments::records::sample_near;
+use sph_experiments::records::{from_json_text, RunReport};
 use std::path::{Path, PathBuf};
 
 fn root() -> PathBuf {
@@ -81,7 +81,8 @@ fn agrees(cell: &str, value: Option<f64>, scale: f64, what: &str) {
 }
 
 fn linf_at(report: &Value, t: f64) -> Option<f64> {
-    sample_near(&report["samples"], "linf_rel", t, 1e-6)
+    let r: RunReport = from_json_text(&report.to_string()).expect("a run report");
+    r.sample_near(t, 1e-6).map(|s| s.linf_rel)
 }
 
 #[test]

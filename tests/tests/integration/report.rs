@@ -3,7 +3,7 @@
 
 use serde_json::{json, Value};
 use sph_core::{RunConfig, Scheme};
-use sph_experiments::records::{json_text, round_sig, sample_column, sample_near, SERIES_DIGITS};
+use sph_experiments::records::{from_json_text, json_text, round_sig, RunReport, SERIES_DIGITS};
 use sph_experiments::run::Progress;
 use sph_experiments::run::{run_case, CaseSpec};
 use sph_tests::jittered;
@@ -57,13 +57,13 @@ fn a_run_report_reads_back_within_its_rounding_and_exact_where_it_must() {
     spec.profile_times = vec![0.02];
     spec.snapshot_times = vec![0.05];
     let r = run_case(&spec, &Progress::new(true)).unwrap();
-    let v: Value = serde_json::from_str(&json_text(&r).unwrap()).unwrap();
-    let ts = sample_column(&v["samples"], "t");
-    assert_eq!(ts.len(), r.samples.len());
-    let linf = sample_column(&v["samples"], "linf_rel");
+    let text = json_text(&r).unwrap();
+    let v: Value = serde_json::from_str(&text).unwrap();
+    let read: RunReport = from_json_text(&text).unwrap();
+    assert_eq!(read.samples.len(), r.samples.len());
     let tol = 10f64.powi(1 - SERIES_DIGITS as i32);
-    for (s, (t, e)) in r.samples.iter().zip(ts.iter().zip(&linf)) {
-        let (t, e) = (t.unwrap(), e.unwrap());
+    for (s, b) in r.samples.iter().zip(&read.samples) {
+        let (t, e) = (b.t, b.linf_rel);
         assert!((t - s.t).abs() <= tol * s.t.abs(), "t {t} against {}", s.t);
         assert!(
             (e - s.linf_rel).abs() <= tol * s.linf_rel.abs(),
@@ -85,9 +85,9 @@ fn a_run_report_reads_back_within_its_rounding_and_exact_where_it_must() {
         .iter()
         .position(|s| (s.t - 0.03).abs() < 1e-9)
         .unwrap();
-    let near = sample_near(&v["samples"], "linf_rel", 0.03, 1e-9).unwrap();
+    let near = read.sample_near(0.03, 1e-9).unwrap().linf_rel;
     assert!((near - r.samples[k].linf_rel).abs() <= tol * r.samples[k].linf_rel);
-    assert!(sample_near(&v["samples"], "linf_rel", 7.0, 0.5).is_none());
+    assert!(read.sample_near(7.0, 0.5).is_none());
 }
 
 #[test]

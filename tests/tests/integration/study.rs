@@ -4,7 +4,6 @@
 
 use crate::cli::{assert_no_output, read_json, s, sphx};
 use serde_json::Value;
-use sph_experiments::records::sample_column;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -279,8 +278,16 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         for m in rows {
             let rec = by_id[m["id"].as_str().unwrap()];
             let samples = &rec["report"]["samples"];
-            let t = sample_column(samples, "t");
-            let vmax = sample_column(samples, "vmax");
+            // The record's own columns, as written.
+            let col = |k: &str| -> Vec<Option<f64>> {
+                samples[k]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64())
+                    .collect()
+            };
+            let (t, vmax) = (col("t"), col("vmax"));
             let at = m["at"].as_array().unwrap();
             assert_eq!(at.len(), 2, "1 s and the 5 s horizon: {m}");
             for cp in at {

@@ -164,6 +164,11 @@ pub fn jobs(given: Option<usize>) -> Result<usize, ConfigError> {
             allowed: ">= 1",
         }),
         Some(n) => Ok(n),
-        None => Ok(std::thread::available_parallelism().map_or(1, |n| n.get())),
+        None => Ok(default_jobs()),
     }
+}
+
+/// Jobs when none are given: the machine's cores.
+pub fn default_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
 }

@@ -36,9 +36,7 @@ pub fn run(a: ParetoArgs) -> anyhow::Result<()> {
         t_end: a.t_end,
         fine_t_end: a.fine_t_end,
         no_budget: a.no_budget,
-        jobs: a
-            .jobs
-            .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())),
+        jobs: a.jobs.unwrap_or_else(super::default_jobs),
     };
     opts.validate()?;
     let progress = Progress::new(a.quiet);

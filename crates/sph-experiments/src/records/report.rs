@@ -342,35 +342,6 @@ fn columns(v: &serde_json::Value) -> Option<serde_json::Value> {
     Some(serde_json::Value::Object(out))
 }
 
-/// One column of a report's `samples` (as [`json_text`] writes them), as numbers (None where
-/// null).
-pub fn sample_column(samples: &serde_json::Value, key: &str) -> Vec<Option<f64>> {
-    samples[key]
-        .as_array()
-        .map(|a| a.iter().map(|x| x.as_f64()).collect())
-        .unwrap_or_default()
-}
-
-/// The value of column `key` at the sample nearest `t` within `tol`, from a report's `samples`
-/// (NaN where the value is null); None if no sample lies within `tol`.
-pub fn sample_near(samples: &serde_json::Value, key: &str, t: f64, tol: f64) -> Option<f64> {
-    let ts = sample_column(samples, "t");
-    let i = ts
-        .iter()
-        .enumerate()
-        .filter_map(|(i, u)| Some((i, (u.as_ref()? - t).abs())))
-        .filter(|&(_, d)| d <= tol)
-        .min_by(|a, b| a.1.total_cmp(&b.1))?
-        .0;
-    Some(
-        sample_column(samples, key)
-            .get(i)
-            .copied()
-            .flatten()
-            .unwrap_or(f64::NAN),
-    )
-}
-
 /// Write [`json_text`] atomically.
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
     write_atomic(path, json_text(value)?.as_bytes())?;

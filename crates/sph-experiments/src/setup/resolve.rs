@@ -313,22 +313,23 @@ pub fn resolve_strict(base: RunConfig, overrides: &[Override]) -> Result<RunConf
     let r = resolve(base, overrides)?;
     match r.unused.first() {
         None => Ok(r.config),
-        Some(&key) => {
-            let v = overrides
-                .iter()
-                .rev()
-                .find(|o| o.key == key)
-                .map_or(Value::Null, |o| o.value.clone());
-            Err(err(
-                key,
-                &v,
-                match key {
-                    "seed" => {
-                        "only where the layout is seeded (mesh or jittered); the lattice has none"
-                    }
-                    _ => "only with repulsive walls (wall = repulsive)",
-                },
-            ))
-        }
+        Some(&key) => Err(unused_error(key, overrides)),
     }
+}
+
+/// The refusal of a setup-dependent key of `overrides` that took no effect.
+pub fn unused_error(key: &str, overrides: &[Override]) -> SetupError {
+    let v = overrides
+        .iter()
+        .rev()
+        .find(|o| o.key == key)
+        .map_or(Value::Null, |o| o.value.clone());
+    err(
+        key,
+        &v,
+        match key {
+            "seed" => "only where the layout is seeded (mesh or jittered); the lattice has none",
+            _ => "only with repulsive walls (wall = repulsive)",
+        },
+    )
 }

@@ -4,7 +4,9 @@
 
 use crate::run::CaseSpec;
 use crate::setup::paper::base_config;
-use crate::setup::resolve::{label, resolve, toml_to_json as to_json, Override, SetupError};
+use crate::setup::resolve::{
+    label, resolve, toml_to_json as to_json, unused_error, Override, SetupError,
+};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -196,16 +198,7 @@ fn member_config(
 ) -> Result<RunConfig, SetupError> {
     let r = resolve(base, keys)?;
     if r.unused.contains(&"wall_d") {
-        let v = keys
-            .iter()
-            .rev()
-            .find(|o| o.key == "wall_d")
-            .map_or(Value::Null, |o| o.value.clone());
-        return Err(SetupError {
-            field: "wall_d".into(),
-            value: label(&v),
-            allowed: "only with repulsive walls".into(),
-        });
+        return Err(unused_error("wall_d", keys));
     }
     if r.unused.contains(&"seed") && seeded {
         return Err(SetupError {
