@@ -7,6 +7,8 @@ use crate::integrate::StepLimits;
 use crate::kernel::KernelKind;
 use crate::physics::eos::{morris_sound_speed, Eos};
 use crate::scene::{Layout, Poiseuille};
+pub use crate::terms::Viscosity;
+use crate::terms::{self, DensityDiffusion, Optional, Shifting, Xsph};
 use crate::wall::WallConfig;
 use serde::{Deserialize, Serialize};
 
@@ -20,20 +22,6 @@ crate::choice! {
         /// rho_i from sum_j m_j W_ij (Monaghan 1992) every step, through the scheme's value
         /// operator (normalised for CSPM, eq. 22 for FPM).
         Summation = "summation",
-    }
-}
-
-crate::choice! {
-    /// How the viscous term is formed.
-    #[derive(Default)]
-    pub enum Viscosity {
-        /// The paper's eq. 14: the viscous stress mu eps from the velocity gradients, then its
-        /// divergence (two first-derivative sums).
-        #[default]
-        Stress = "stress",
-        /// Morris, Fox & Zhu (1997) eq. 8: one Laplacian sum over pairs, as a rate term; the
-        /// stress then carries the pressure only. Not the paper's method.
-        Morris = "morris",
     }
 }
 
@@ -54,12 +42,12 @@ pub struct RunConfig {
     pub viscosity: Viscosity,
     /// delta of delta-SPH density diffusion (Molteni & Colagrossi 2009; they use 0.1); 0, the
     /// paper's, is off. With the continuity equation only.
-    pub density_diffusion: f64,
+    pub density_diffusion: DensityDiffusion,
     /// C of Xu et al. (2009) particle shifting (they use 0.01-0.1); 0, the paper's, is off.
-    pub shifting: f64,
+    pub shifting: Shifting,
     /// eps of XSPH velocity averaging in the position update (Monaghan 1989; Liu & Liu's code
     /// uses 0.3); 0, the paper's, is off.
-    pub xsph: f64,
+    pub xsph: Xsph,
     /// Sound speed c (m/s). `None`: Morris's estimate, paper eq. 17, with `delta`.
     pub sound_speed: Option<f64>,
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
@@ -93,9 +81,9 @@ impl Default for RunConfig {
             eos: Eos::Linear,
             density: DensityModel::Continuity,
             viscosity: Viscosity::Stress,
-            density_diffusion: 0.0,
-            shifting: 0.0,
-            xsph: 0.0,
+            density_diffusion: DensityDiffusion::default(),
+            shifting: Shifting::default(),
+            xsph: Xsph::default(),
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),
@@ -217,30 +205,10 @@ impl RunConfig {
                 });
             }
         }
-        check(
-            self.density_diffusion.is_finite() && (0.0..=1.0).contains(&self.density_diffusion),
-            "density_diffusion",
-            self.density_diffusion,
-            "0..=1 (delta of delta-SPH; 0 is off)",
-        )?;
-        check(
-            self.density_diffusion == 0.0 || self.density == DensityModel::Continuity,
-            "density_diffusion",
-            self.density_diffusion,
-            "0 with density summation (it diffuses the continuity equation's density)",
-        )?;
-        check(
-            self.shifting.is_finite() && (0.0..=10.0).contains(&self.shifting),
-            "shifting",
-            self.shifting,
-            "0..=10 (C of Xu et al. 2009; 0 is off)",
-        )?;
-        check(
-            self.xsph.is_finite() && (0.0..=1.0).contains(&self.xsph),
-            "xsph",
-            self.xsph,
-            "0..=1 (eps of Monaghan's XSPH; 0 is off)",
-        )?;
+        let cx = self.context();
+        for t in self.optional() {
+            t.validate(&cx)?;
+        }
         check(
             self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),
             "h_ratio",
@@ -285,6 +253,27 @@ impl RunConfig {
         w.treatment.validate()?;
         self.limits.validate()?;
         Ok(())
+    }
+
+    /// The optional physics, one entry per field that holds a piece of it ([`crate::terms`]),
+    /// in the order the step applies them: validation, the step, the command line's options
+    /// and the descriptions all read this list.
+    pub fn optional(&self) -> [&dyn Optional; 4] {
+        [
+            &self.viscosity,
+            &self.density_diffusion,
+            &self.shifting,
+            &self.xsph,
+        ]
+    }
+
+    /// What the optional physics reads of the rest of the configuration.
+    pub fn context(&self) -> terms::Context {
+        terms::Context {
+            continuity: self.density == DensityModel::Continuity,
+            mu: self.scene.mu(),
+            c: self.sound_speed(),
+        }
     }
 
     /// Smoothing length of the lattice (m).

@@ -27,12 +27,10 @@ pub mod physics;
 pub mod pipeline;
 pub mod run;
 pub mod scene;
-mod shifting;
 pub mod simd;
 pub mod system;
 pub mod terms;
 pub mod wall;
-pub mod xsph;
 
 pub use config::{ConfigError, DensityModel, RunConfig, Viscosity};
 pub use correction::Scheme;

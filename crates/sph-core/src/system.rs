@@ -3,17 +3,19 @@
 //! The run's choices become code once, in [`System::new`]: the kernel ([`KernelKind::visit`])
 //! picks the monomorphised pair pass; the scheme and the wall ([`Scheme::visit`],
 //! [`crate::wall::WallTreatment::visit`]) pick one [`Solver`] of the [`crate::pipeline`]; the
-//! optional physics becomes a list of [`RateTerm`]s. One step ([`System::advance`]):
+//! optional physics ([`crate::terms`]) installs its rate terms, its velocity correction and its
+//! post-steps. One step ([`System::advance`]):
 //!
 //! 1. rebuild the neighbour list if any particle moved more than skin / 2 since the last build;
 //! 2. the pair pass: W and grad W at every entry ([`crate::pairs`]);
 //! 3. the pipeline: density summation (if chosen), the wall's state, pass 1 (velocity gradient,
 //!    density rate), stress (eq. 12-13), pass 2 (div sigma / rho);
 //! 4. the body force and the rate terms (repulsive wall force, Laplacian viscosity, delta-SPH);
-//! 5. leap-frog update of densities, velocities and positions, then the health check;
+//! 5. the velocity correction of the position update (XSPH), if any; leap-frog update of
+//!    densities, velocities and positions, then the health check;
 //! 6. post-steps (particle shifting), each followed by the health check again.
 
-use crate::config::{ConfigError, DensityModel, RunConfig, Viscosity};
+use crate::config::{ConfigError, DensityModel, RunConfig};
 use crate::correction::{Correction, CorrectionVisitor, Scheme};
 use crate::domain::Domain;
 use crate::health::check;
@@ -26,8 +28,7 @@ use crate::particles::Particles;
 use crate::physics::stress::VelocityGradient;
 use crate::pipeline::{Buffers, Ctx, Imposed, Params, Rates, Solver};
 use crate::scene::poiseuille::fluid_layout;
-use crate::shifting;
-use crate::terms::{DensityDiffusion, MorrisViscosity, RateTerm, TermCtx, TermRates};
+use crate::terms::{Plan, PositionVelocity, PostCtx, PostStep, RateTerm, TermCtx, TermRates};
 use crate::wall::{WallModel, WallSetup, WallTreatment, WallVisitor};
 use std::marker::PhantomData;
 
@@ -149,9 +150,9 @@ pub struct System {
     repulsion_r0: Option<f64>,
     /// The settings the step reads, frozen at construction like everything else of the run.
     dt: f64,
-    shifting: f64,
-    xsph: f64,
-    /// XSPH's velocity correction of the last step.
+    position_velocity: Option<Box<dyn PositionVelocity>>,
+    post_steps: Vec<Box<dyn PostStep>>,
+    /// The velocity correction of the position update of the last step (XSPH).
     xsph_dv: (Vec<f64>, Vec<f64>),
     summed: bool,
 }
@@ -184,10 +185,14 @@ impl System {
         let treatment = &cfg.wall.treatment;
         let n_rows = if treatment.walls_are_rows() { n } else { nf };
         let c = cfg.sound_speed();
-        let morris_visc = cfg.viscosity == Viscosity::Morris;
-        // With Morris's viscous term the stress carries the pressure only, and so does what a
-        // wall shows (its drag comes through its velocity in the viscous sum).
-        let stress_mu = if morris_visc { 0.0 } else { scene.mu() };
+        let mut plan = Plan::default();
+        let cx = cfg.context();
+        for t in cfg.optional() {
+            t.install(&cx, &mut plan);
+        }
+        // A rate term that replaces the viscous stress leaves the stress the pressure only, and
+        // so what a wall shows.
+        let stress_mu = if plan.viscous_stress { scene.mu() } else { 0.0 };
         let fluid_wall = p.y[..nf]
             .iter()
             .fold(f64::INFINITY, |m, &y| m.min(y).min(scene.gap - y));
@@ -208,15 +213,7 @@ impl System {
             n_rows,
         });
         let mut terms = rates.wall().terms();
-        if morris_visc {
-            terms.push(Box::new(MorrisViscosity { mu: scene.mu() }));
-        }
-        if cfg.density_diffusion > 0.0 {
-            terms.push(Box::new(DensityDiffusion {
-                delta: cfg.density_diffusion,
-                c,
-            }));
-        }
+        terms.append(&mut plan.rate_terms);
         let repulsion_r0 = treatment.repulsion_r0(fluid_wall);
         // The force acts over the listed pairs only: a cut-off beyond the smallest fluid-wall
         // listing radius would be cut short silently.
@@ -267,8 +264,8 @@ impl System {
             skin: cfg.skin_ratio * h,
             repulsion_r0,
             dt: cfg.dt,
-            shifting: cfg.shifting,
-            xsph: cfg.xsph,
+            position_velocity: plan.position_velocity,
+            post_steps: plan.post_steps,
             xsph_dv: (Vec::new(), Vec::new()),
             summed: cfg.density == DensityModel::Summation,
             p,
@@ -313,6 +310,15 @@ impl System {
         self.terms.iter().map(|t| t.name()).collect()
     }
 
+    /// Every piece of optional physics in force, by name: the rate terms, the velocity
+    /// correction of the position update, the post-steps.
+    pub fn optional_names(&self) -> Vec<&'static str> {
+        let mut v = self.term_names();
+        v.extend(self.position_velocity.iter().map(|t| t.name()));
+        v.extend(self.post_steps.iter().map(|t| t.name()));
+        v
+    }
+
     /// Rows whose sums the solver evaluates (fluid, then walls that are rows).
     pub fn n_rows(&self) -> usize {
         self.n_rows
@@ -355,15 +361,14 @@ impl System {
         self.refresh_pairs();
         self.counters.pair_evals += self.nl.n_entries() as u64;
         self.rates(&Imposed::default());
-        if self.xsph > 0.0 {
+        if let Some(pv) = &self.position_velocity {
             let nf = self.p.n_fluid;
             self.xsph_dv.0.resize(nf, 0.0);
             self.xsph_dv.1.resize(nf, 0.0);
-            crate::xsph::correction(
+            pv.correction(
                 &self.p,
                 &self.nl,
                 &self.pairs,
-                self.xsph,
                 &mut self.xsph_dv.0,
                 &mut self.xsph_dv.1,
             );
@@ -372,7 +377,10 @@ impl System {
             drho: &self.drho,
             ax: &self.ax,
             ay: &self.ay,
-            xsph: (self.xsph > 0.0).then_some((&self.xsph_dv.0[..], &self.xsph_dv.1[..])),
+            xsph: self
+                .position_velocity
+                .as_ref()
+                .map(|_| (&self.xsph_dv.0[..], &self.xsph_dv.1[..])),
         };
         let first = self.step == 0;
         leapfrog::step(
@@ -388,18 +396,20 @@ impl System {
         if self.health == Health::Ok {
             self.health = self.sanity();
         }
-        if self.shifting > 0.0 && self.health == Health::Ok {
-            let kappa = self.kappa();
-            shifting::shift(
-                &mut self.p,
-                &mut self.half,
-                &self.nl,
-                &self.domain,
-                &self.bufs.grad,
-                self.shifting,
+        let kappa = self.kappa();
+        for post in &self.post_steps {
+            if self.health != Health::Ok {
+                break;
+            }
+            post.apply(PostCtx {
+                p: &mut self.p,
+                half: &mut self.half,
+                nl: &self.nl,
+                domain: &self.domain,
+                grad: &self.bufs.grad,
                 kappa,
-                self.dt,
-            );
+                dt: self.dt,
+            });
             self.health = check(&self.p, self.domain.gap);
         }
         self.step += 1;

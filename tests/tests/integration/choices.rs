@@ -6,7 +6,7 @@ use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
 use sph_core::scene::{Layout, LayoutKind};
 use sph_core::wall::{MorrisStress, RepulsiveStress, WallKind, WallTreatment};
-use sph_core::{DensityModel, RunConfig, Scheme, Viscosity};
+use sph_core::{DensityModel, RunConfig, Scheme, System, Viscosity};
 use std::collections::HashSet;
 use std::process::ExitCode;
 
@@ -172,8 +172,8 @@ fn a_config_survives_json_unchanged() {
             seed: 7,
         },
         sound_speed: Some(0.0125),
-        density_diffusion: 0.1,
-        shifting: 0.05,
+        density_diffusion: sph_core::terms::DensityDiffusion { delta: 0.1 },
+        shifting: sph_core::terms::Shifting { c: 0.05 },
         h_ratio: 1.3,
         ..d
     };
@@ -299,4 +299,63 @@ fn cli_layout_values_are_the_serde_names() {
         &names(LayoutKind::ALL, LayoutKind::name),
         "/layout/kind",
     );
+}
+
+/// The optional physics as one list (`RunConfig::optional`): every entry is a field of the
+/// configuration, off by default (no words in a description, nothing installed), and when set
+/// it installs one piece into the step and says so in words; its named option and `--set`
+/// give the same configuration.
+#[test]
+fn every_piece_of_optional_physics_is_one_field_off_by_default() {
+    let d = RunConfig::default();
+    let json = serde_json::to_value(d).unwrap();
+    let on = [
+        ("viscosity", "morris"),
+        ("density_diffusion", "0.1"),
+        ("shifting", "0.1"),
+        ("xsph", "0.3"),
+    ];
+    assert_eq!(d.optional().len(), on.len(), "a piece without a case here");
+    let base = System::new(d).unwrap().optional_names();
+    let tmp = tempfile::tempdir().unwrap();
+    let config_of = |args: &[&str], dir: &str| {
+        let out = tmp.path().join(dir);
+        let mut a = vec![
+            "reproduce",
+            "fig3",
+            "--t-end",
+            "0.001",
+            "--quiet",
+            "--out",
+            s(&out),
+        ];
+        a.extend_from_slice(args);
+        assert_eq!(sphx(&a), ExitCode::SUCCESS, "{args:?}");
+        read_json(&out.join("fig3.json"))["case"]["config"].clone()
+    };
+    for (t, (field, value)) in d.optional().into_iter().zip(on) {
+        assert_eq!(t.field(), field);
+        assert!(
+            json.get(field).is_some(),
+            "{field} is not a configuration field"
+        );
+        assert_eq!(t.describe(), None, "{field} is on by default");
+        let v: serde_json::Value = value.parse().unwrap_or_else(|_| value.into());
+        let mut j = json.clone();
+        j[field] = v.clone();
+        let cfg: RunConfig = serde_json::from_value(j).unwrap();
+        let words: Vec<String> = cfg.optional().iter().filter_map(|t| t.describe()).collect();
+        assert_eq!(words.len(), 1, "{field}: {words:?}");
+        let names = System::new(cfg).unwrap().optional_names();
+        assert_eq!(names.len(), base.len() + 1, "{field}: {names:?}");
+        let flag = format!("--{}", t.flag().0);
+        let set = format!("{field}={value}");
+        let named = config_of(&[&flag, value], &format!("{field}-named"));
+        assert_eq!(named[field], v, "{flag} {value}");
+        assert_eq!(
+            named,
+            config_of(&["--set", &set], &format!("{field}-set")),
+            "{flag}"
+        );
+    }
 }

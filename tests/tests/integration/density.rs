@@ -59,7 +59,7 @@ fn density_diffusion_smooths_a_bump_and_conserves_the_volume_weighted_density() 
     // delta-SPH (Molteni & Colagrossi 2009): at rest, only the diffusion moves rho.
     let rates = |delta: f64| {
         let cfg = RunConfig {
-            density_diffusion: delta,
+            density_diffusion: sph_core::terms::DensityDiffusion { delta },
             scheme: sph_core::Scheme::Fpm,
             ..RunConfig::default()
         };

@@ -228,7 +228,7 @@ fn particle_shifting_spreads_the_mesh_particles_and_keeps_the_flow() {
         let cfg = RunConfig {
             scheme: Scheme::Fpm,
             layout: Layout::mesh(0),
-            shifting,
+            shifting: sph_core::terms::Shifting { c: shifting },
             ..RunConfig::default()
         };
         let mut sys = System::new(cfg).unwrap();

@@ -22,7 +22,7 @@ fn jittered() -> System {
 fn correction(sys: &System, eps: f64) -> (Vec<f64>, Vec<f64>) {
     let nf = sys.p.n_fluid;
     let (mut x, mut y) = (vec![f64::NAN; nf], vec![f64::NAN; nf]);
-    sph_core::xsph::correction(&sys.p, &sys.nl, &sys.pairs, eps, &mut x, &mut y);
+    sph_core::terms::xsph::correction(&sys.p, &sys.nl, &sys.pairs, eps, &mut x, &mut y);
     (x, y)
 }
 
@@ -75,7 +75,7 @@ fn the_correction_conserves_momentum_and_pulls_towards_the_neighbours() {
 fn a_run_with_xsph_moves_differently_and_stays_healthy() {
     let run = |xsph: f64| {
         let mut sys = System::new(RunConfig {
-            xsph,
+            xsph: sph_core::terms::Xsph { eps: xsph },
             layout: Layout::Jittered {
                 amplitude: 0.1,
                 seed: 1,
@@ -97,7 +97,7 @@ fn a_run_with_xsph_moves_differently_and_stays_healthy() {
         .fold(0.0, f64::max);
     assert!(moved > 1e-12, "XSPH changed no position ({moved:e} m)");
     let refused = System::new(RunConfig {
-        xsph: 1.5,
+        xsph: sph_core::terms::Xsph { eps: 1.5 },
         ..RunConfig::default()
     });
     assert!(matches!(refused, Err(e) if e.field == "xsph"));

@@ -17,7 +17,7 @@ use crate::particles::Particles;
 
 /// Half-step state of the fluid particles.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct HalfStep {
+pub struct HalfStep {
     pub vx: Vec<f64>,
     pub vy: Vec<f64>,
     pub rho: Vec<f64>,

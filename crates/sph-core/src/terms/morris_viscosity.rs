@@ -9,7 +9,53 @@
 //! velocity they show the fluid particle; the stress then carries the pressure only, or the wall
 //! drag counts twice.
 
-use super::{RateTerm, TermCtx, TermRates};
+use super::{Context, Optional, Plan, RateTerm, TermCtx, TermRates};
+use crate::error::ConfigError;
+
+crate::choice! {
+    /// The `viscosity` field: how the viscous term is formed.
+    #[derive(Default)]
+    pub enum Viscosity {
+        /// The paper's eq. 14: the viscous stress mu eps from the velocity gradients, then its
+        /// divergence (two first-derivative sums).
+        #[default]
+        Stress = "stress",
+        /// Morris, Fox & Zhu (1997) eq. 8: one Laplacian sum over pairs, as a rate term; the
+        /// stress then carries the pressure only. Not the paper's method.
+        Morris = "morris",
+    }
+}
+
+impl Optional for Viscosity {
+    fn field(&self) -> &'static str {
+        "viscosity"
+    }
+    fn flag(&self) -> (&'static str, &'static str, &'static str) {
+        (
+            "viscosity",
+            "FORM",
+            "The viscous term: eq. 14's stress (the paper's) or Morris et al.'s (1997) Laplacian",
+        )
+    }
+    fn choices(&self) -> Vec<&'static str> {
+        Viscosity::ALL.iter().map(|v| v.name()).collect()
+    }
+    fn validate(&self, _: &Context) -> Result<(), ConfigError> {
+        Ok(())
+    }
+    fn describe(&self) -> Option<String> {
+        (*self != Viscosity::Stress).then(|| format!("{} viscosity", self.name()))
+    }
+    fn install(&self, cx: &Context, plan: &mut Plan) {
+        if *self == Viscosity::Morris {
+            // The stress then carries the pressure only, and so does what a wall shows (its
+            // drag comes through its velocity in the viscous sum).
+            plan.viscous_stress = false;
+            plan.rate_terms
+                .push(Box::new(MorrisViscosity { mu: cx.mu }));
+        }
+    }
+}
 
 /// The Laplacian viscous term with dynamic viscosity `mu` (Pa s).
 pub struct MorrisViscosity {

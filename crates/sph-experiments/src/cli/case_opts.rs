@@ -5,13 +5,14 @@
 
 use crate::setup::resolve::{resolve, Override, SetupError, SETUP_DEPENDENT};
 use crate::setup::Variant;
-use clap::Args;
+use clap::builder::PossibleValuesParser;
+use clap::{Arg, ArgMatches, Args, FromArgMatches};
 use serde_json::Value;
 use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
 use sph_core::scene::LayoutKind;
 use sph_core::wall::WallKind;
-use sph_core::{DensityModel, RunConfig, Scheme, Viscosity};
+use sph_core::{DensityModel, RunConfig, Scheme};
 
 /// Options that change a reproduction's case; unset ones keep the reproduction's defaults. The
 /// choices are the core's own enums, so their names are those of the JSON reports.
@@ -30,18 +31,8 @@ pub struct CaseOpts {
     pub eos: Option<Eos>,
     #[arg(long, value_enum)]
     pub density: Option<DensityModel>,
-    #[arg(long, value_enum)]
-    pub viscosity: Option<Viscosity>,
-    /// delta of delta-SPH density diffusion (0: off, the paper's; Molteni & Colagrossi: 0.1).
-    #[arg(long)]
-    pub density_diffusion: Option<f64>,
-    /// C of Xu et al. (2009) particle shifting (0: off, the paper's).
-    #[arg(long)]
-    pub shifting: Option<f64>,
-    /// eps of XSPH velocity averaging in the position update (Monaghan 1989; 0: off, the
-    /// paper's; Liu & Liu's code: 0.3).
-    #[arg(long)]
-    pub xsph: Option<f64>,
+    #[command(flatten)]
+    pub optional: OptionalOpts,
     #[arg(long, value_enum)]
     pub kernel: Option<KernelKind>,
     /// Time step (s).
@@ -81,6 +72,61 @@ pub struct CaseOpts {
     /// still drawn from them): for variants kept beside the literal results.
     #[arg(long)]
     pub slim: bool,
+}
+
+/// The named options of the optional physics, one per entry of [`RunConfig::optional`] (its
+/// flag, value name and help come from the entry): the fields given, with their values.
+#[derive(Clone, Debug, Default)]
+pub struct OptionalOpts(pub Vec<(&'static str, Value)>);
+
+impl OptionalOpts {
+    fn get(&self, field: &str) -> Option<&Value> {
+        self.0.iter().find(|(f, _)| *f == field).map(|(_, v)| v)
+    }
+}
+
+impl Args for OptionalOpts {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        RunConfig::default()
+            .optional()
+            .into_iter()
+            .fold(cmd, |cmd, t| {
+                let (flag, value_name, help) = t.flag();
+                let arg = Arg::new(t.field())
+                    .long(flag)
+                    .value_name(value_name)
+                    .help(help);
+                let choices = t.choices();
+                cmd.arg(if choices.is_empty() {
+                    arg.value_parser(clap::value_parser!(f64))
+                } else {
+                    arg.value_parser(PossibleValuesParser::new(choices))
+                })
+            })
+    }
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
+}
+
+impl FromArgMatches for OptionalOpts {
+    fn from_arg_matches(m: &ArgMatches) -> Result<Self, clap::Error> {
+        let mut given = Vec::new();
+        for t in RunConfig::default().optional() {
+            let value = if t.choices().is_empty() {
+                m.get_one::<f64>(t.field()).map(|&x| Value::from(x))
+            } else {
+                m.get_one::<String>(t.field())
+                    .map(|s| Value::from(s.as_str()))
+            };
+            given.extend(value.map(|v| (t.field(), v)));
+        }
+        Ok(OptionalOpts(given))
+    }
+    fn update_from_arg_matches(&mut self, m: &ArgMatches) -> Result<(), clap::Error> {
+        *self = Self::from_arg_matches(m)?;
+        Ok(())
+    }
 }
 
 fn parse_set(s: &str) -> Result<Override, String> {
@@ -133,10 +179,9 @@ impl CaseOpts {
         push("wall", self.wall.map(name));
         push("eos", self.eos.map(name));
         push("density", self.density.map(name));
-        push("viscosity", self.viscosity.map(name));
-        push("density_diffusion", self.density_diffusion.map(Value::from));
-        push("shifting", self.shifting.map(Value::from));
-        push("xsph", self.xsph.map(Value::from));
+        for (field, value) in &self.optional.0 {
+            push(field, Some(value.clone()));
+        }
         push("kernel", self.kernel.map(name));
         push("dt", self.dt.map(Value::from));
         push("h_ratio", self.h_ratio.map(Value::from));
@@ -164,13 +209,10 @@ impl CaseOpts {
         named("wall", self.wall.map(|v| v.to_string()));
         named("eos", self.eos.map(|v| v.to_string()));
         named("density", self.density.map(|v| v.to_string()));
-        named("viscosity", self.viscosity.map(|v| v.to_string()));
-        named(
-            "density-diffusion",
-            self.density_diffusion.map(|v| v.to_string()),
-        );
-        named("shifting", self.shifting.map(|v| v.to_string()));
-        named("xsph", self.xsph.map(|v| v.to_string()));
+        for t in RunConfig::default().optional() {
+            let value = self.optional.get(t.field());
+            named(t.flag().0, value.map(crate::setup::resolve::label));
+        }
         named("kernel", self.kernel.map(|v| v.to_string()));
         named("dt", self.dt.map(|v| v.to_string()));
         named("h-ratio", self.h_ratio.map(|v| v.to_string()));

@@ -2,7 +2,7 @@
 //! and the equation of state always, then every choice that differs from the paper's.
 
 use sph_core::scene::Layout;
-use sph_core::{DensityModel, RunConfig, Viscosity};
+use sph_core::{DensityModel, RunConfig};
 
 /// The choices that set a run apart, in words; the paper's defaults are left unsaid.
 pub fn describe(c: &RunConfig) -> String {
@@ -19,17 +19,8 @@ pub fn describe(c: &RunConfig) -> String {
     if c.density != DensityModel::Continuity {
         s += &format!(", density {}", c.density.name());
     }
-    if c.viscosity != Viscosity::Stress {
-        s += &format!(", {} viscosity", c.viscosity.name());
-    }
-    if c.density_diffusion > 0.0 {
-        s += &format!(", delta-SPH {}", c.density_diffusion);
-    }
-    if c.xsph > 0.0 {
-        s += &format!(", XSPH {}", c.xsph);
-    }
-    if c.shifting > 0.0 {
-        s += &format!(", shifting {}", c.shifting);
+    for words in c.optional().iter().filter_map(|t| t.describe()) {
+        s += &format!(", {words}");
     }
     let d = RunConfig::default();
     if c.kernel != d.kernel {

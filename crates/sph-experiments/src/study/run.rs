@@ -86,7 +86,7 @@ pub fn estimate(study: &Study, members: &[&Member], jobs: usize) -> f64 {
             c.layout.name(),
             c.wall.treatment.kind(),
             c.h_ratio,
-            c.shifting
+            c.shifting.c
         );
         let rate = *measured.entry(key).or_insert_with(|| throughput(*c));
         let n = System::new(*c).map_or(0.0, |s| s.p.n_fluid as f64);

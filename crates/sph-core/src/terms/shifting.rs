@@ -4,16 +4,67 @@
 //! its velocity (both leap-frog levels) is carried to the new position to first order with its
 //! velocity gradient. Not in the paper. The health check runs again after it.
 
+use super::{Context, Optional, Plan, PostCtx, PostStep};
 use crate::domain::Domain;
+use crate::error::ConfigError;
 use crate::integrate::leapfrog::HalfStep;
 use crate::neighbours::NeighbourList;
 use crate::particles::Particles;
 use crate::physics::stress::VelocityGradient;
+use serde::{Deserialize, Serialize};
+
+/// The `shifting` field: C of Xu et al. (2009), who use 0.01-0.1 (a plain number in the
+/// configuration); 0 is off.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(transparent)]
+pub struct Shifting {
+    pub c: f64,
+}
+
+impl Optional for Shifting {
+    fn field(&self) -> &'static str {
+        "shifting"
+    }
+    fn flag(&self) -> (&'static str, &'static str, &'static str) {
+        (
+            "shifting",
+            "C",
+            "C of Xu et al. (2009) particle shifting (0: off, the paper's)",
+        )
+    }
+    fn validate(&self, _: &Context) -> Result<(), ConfigError> {
+        ConfigError::check(
+            self.c.is_finite() && (0.0..=10.0).contains(&self.c),
+            "shifting",
+            self.c,
+            "0..=10 (C of Xu et al. 2009; 0 is off)",
+        )
+    }
+    fn describe(&self) -> Option<String> {
+        (self.c > 0.0).then(|| format!("shifting {}", self.c))
+    }
+    fn install(&self, _: &Context, plan: &mut Plan) {
+        if self.c > 0.0 {
+            plan.post_steps.push(Box::new(*self));
+        }
+    }
+}
+
+impl PostStep for Shifting {
+    fn name(&self) -> &'static str {
+        "particle shifting (Xu, Stansby & Laurence 2009, eq. 21-22)"
+    }
+    fn apply(&self, cx: PostCtx) {
+        shift(
+            cx.p, cx.half, cx.nl, cx.domain, cx.grad, self.c, cx.kappa, cx.dt,
+        );
+    }
+}
 
 /// Shift the fluid particles with coefficient `c`, kernel support `kappa` (in h) and step `dt`,
 /// using the velocity gradients `grad` of the step just taken.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn shift(
+fn shift(
     p: &mut Particles,
     half: &mut HalfStep,
     nl: &NeighbourList,
