@@ -1,7 +1,9 @@
 # Recipes mirror the README's quick start; `just` alone lists them. Runs go to out/ (ignored);
 # only `regenerate` writes the committed reference results in reports/ (SPHX_OUT=reports).
 
-sphx := "cargo run --release -p sph-experiments --"
+# The binary a recipe runs: built on demand by cargo, or the one named by $SPHX (`regenerate`
+# runs every step with the one binary it built, so every record comes from one clean build).
+sphx := env_var_or_default("SPHX", "cargo run --release -p sph-experiments --")
 
 # List the recipes with what each does
 default:
@@ -96,24 +98,23 @@ check:
 regenerate:
     cargo build --release -p sph-experiments
     rm -rf reports/studies
-    SPHX_OUT=reports {{sphx}} study experiments/paper-claims.toml --quiet
-    SPHX_OUT=reports {{sphx}} study experiments/fig3-calibration.toml --quiet
-    SPHX_OUT=reports {{sphx}} study experiments/fig3-calibration-ensemble.toml --quiet
-    SPHX_OUT=reports {{sphx}} study experiments/fpm-mesh-survival.toml --quiet
-    SPHX_OUT=reports {{sphx}} study experiments/overnight.toml --shard 1/120 --out reports/scratch/overnight-shard-1-of-120 --quiet
-    SPHX_OUT=reports just fig6-choices
-    SPHX_OUT=reports {{sphx}} search --quiet
-    SPHX_OUT=reports {{sphx}} spectrum --times 0,5,10,15,16.5,17,17.2,17.4 --quiet
-    SPHX_OUT=reports {{sphx}} spectrum --scheme kgc --layout lattice --times 0,2,4,5,5.5,5.9 --quiet
-    SPHX_OUT=reports just fig3-matrix
-    SPHX_OUT=reports {{sphx}} reproduce fig3 --variant morris-offset-summation --slim --quiet
-    SPHX_OUT=reports {{sphx}} reproduce fig5 --variant morris-offset-summation --slim --quiet
-    SPHX_OUT=reports {{sphx}} reproduce fig7 --density-diffusion 0.1 --out reports/fig7-density-diffusion --slim --quiet
-    SPHX_OUT=reports {{sphx}} reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --slim --quiet
-    SPHX_OUT=reports {{sphx}} pareto --t-end 30 --quiet
-    SPHX_OUT=reports {{sphx}} reproduce all --quiet
-    just check-pages reports
-    SPHX_OUT=reports just bench
+    SPHX=target/release/sphx SPHX_OUT=reports just fig6-choices fig3-matrix
+    target/release/sphx reproduce fig6 --variant wendland-c4-h1 --out reports/fig6-wendland-c4-h1 --slim --quiet
+    target/release/sphx reproduce fig3 --variant morris-offset-summation --out reports/fig3-morris-offset-summation --slim --quiet
+    target/release/sphx reproduce fig5 --variant morris-offset-summation --out reports/fig5-morris-offset-summation --slim --quiet
+    target/release/sphx reproduce fig7 --density-diffusion 0.1 --out reports/fig7-density-diffusion --slim --quiet
+    target/release/sphx reproduce fig7 --shifting 0.1 --out reports/fig7-shifting --slim --quiet
+    SPHX_OUT=reports target/release/sphx search --quiet
+    SPHX_OUT=reports target/release/sphx spectrum --times 0,5,10,15,16.5,17,17.2,17.4 --quiet
+    SPHX_OUT=reports target/release/sphx spectrum --scheme kgc --layout lattice --times 0,2,4,5,5.5,5.9 --quiet
+    SPHX_OUT=reports target/release/sphx study experiments/fig3-calibration.toml --quiet
+    SPHX_OUT=reports target/release/sphx study experiments/fig3-calibration-ensemble.toml --quiet
+    SPHX_OUT=reports target/release/sphx study experiments/paper-claims.toml --quiet
+    SPHX_OUT=reports target/release/sphx study experiments/fpm-mesh-survival.toml --quiet
+    SPHX_OUT=reports target/release/sphx bench --scale --json reports/bench.json
+    SPHX_OUT=reports target/release/sphx pareto --t-end 30 --quiet
+    SPHX_OUT=reports target/release/sphx reproduce all --quiet
+    target/release/sphx check-pages reports
 
 # FPM on the lattice to t = 300 s: stable, with memory flat per step (5-8 minutes)
 long-horizon:
