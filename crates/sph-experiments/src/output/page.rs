@@ -9,6 +9,7 @@ pub const STYLE: &str = "body{font-family:sans-serif;max-width:80em;margin:2em a
 table{border-collapse:collapse;margin:.5em 0}\
 td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}\
 th{background:#eee}\
+td.l,th.l{text-align:left}\
 img{max-width:100%;border:1px solid #ddd}\
 figcaption{color:#333;margin:.3em 0 1.2em}\
 pre{background:#f6f6f6;padding:.5em;overflow:auto}";
@@ -27,9 +28,4 @@ pub fn shell(title: &str, body: Markup) -> String {
         }
     }
     .into_string()
-}
-
-/// [`shell`] around markup built as text (escaped where it was built).
-pub fn shell_html(title: &str, body: &str) -> String {
-    shell(title, PreEscaped(body.to_string()))
 }

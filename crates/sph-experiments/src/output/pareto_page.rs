@@ -3,8 +3,9 @@
 
 use super::plot::{self, LogLogPanel, LogLogSeries, Marker};
 use crate::analysis::pareto::{ParetoReport, Row, JITTER, LAYOUTS, RESOLUTIONS, SCHEMES};
-use crate::records::{esc, write_atomic, write_json};
+use crate::records::{write_atomic, write_json};
 use anyhow::Context;
+use maud::html;
 use sph_core::scene::LayoutKind;
 use sph_core::Scheme;
 use std::path::Path;
@@ -182,96 +183,139 @@ fn pct(v: Option<f64>) -> String {
 
 /// The page: the frontier with its table, the convergence with its fits, the budget.
 fn page(r: &ParetoReport) -> String {
-    let mut h = String::from(
-        "<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>Speed against error: SPH, CSPM, KGC and FPM on the paper's Poiseuille flow</h1>\n",
-    );
-    h += &format!(
-        "<p>sphx {} at commit <code>{}</code>, on {} ({} threads, {}); {} runs in {:.0} s. The scene of Liu &amp; Chang (2010), Sec. 4 (l = 1 mm, nu = 1e-6 m<sup>2</sup>/s, F = 2e-4 m/s<sup>2</sup>, Re = 0.025), h = 1.1 dx, the cubic spline, repulsive wall rows; dt = {} of the explicit limits (viscous at every resolution, so dt / dx<sup>2</sup> is fixed). Horizon {} s (the flow is steady to 5e-5 by 1 s); convergence runs to {} s.</p>\n",
-        esc(&r.provenance.crate_version),
-        esc(&r.provenance.git_commit),
-        esc(&r.machine.cpu_model),
-        r.machine.cores,
-        r.machine.simd,
-        r.rows.len() + r.convergence.len() + r.budget.len(),
-        r.wall_s,
-        r.dt_fraction,
-        plot::fmt_sig(r.t_end),
-        plot::fmt_sig(r.fine_t_end)
-    );
-    h += "<figure><a href=\"pareto.svg\"><img src=\"pareto.svg\" alt=\"Pareto plot\"></a><figcaption>Wall time per simulated second against the L-inf error of v<sub>x</sub> over v0 at the horizon, one panel per layout; colour = resolution, shape = scheme (circle SPH, square CSPM, triangle KGC, cross FPM); ringed: no other run of the layout is both cheaper and more accurate. The paper has no such figure: it compares SPH and FPM at one resolution (Figs. 3-7).</figcaption></figure>\n";
-    h += "<h2>The runs</h2>\n<table><tr><th>layout</th><th>scheme</th><th>nx x ny</th><th>dt (s)</th><th>threads</th><th>wall s per sim. s</th><th>particle-steps/s</th><th>L-inf at 1 s</th><th>RMS at 1 s</th><th>L-inf at end</th><th>RMS at end</th><th>(v<sub>max</sub> - v0) / v0</th><th>drift</th><th>heap</th><th>front</th></tr>\n";
-    for x in &r.rows {
-        h += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{} x {}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td title=\"{}\">{}</td><td>{:.1} MB</td><td>{}</td></tr>\n",
-            x.layout.name(),
-            x.scheme.name().to_uppercase(),
-            x.nx,
-            x.ny,
-            x.dt,
-            x.threads,
-            plot::fmt_sig(x.wall_s_per_sim_s),
-            x.particle_steps_per_s,
-            pct(x.linf_rel_1s),
-            pct(x.rms_rel_1s),
-            match x.linf_rel_end {
-                None if x.t_reached < r.t_end => format!(
-                    "<span title=\"{}\">lost at {} s</span>",
-                    esc(&x.outcome.to_string()),
-                    plot::fmt_sig(x.t_reached)
-                ),
-                v => pct(v),
-            },
-            pct(x.rms_rel_end),
-            pct(x.vmax_rel_end),
-            esc(&x.drift_summary),
-            esc(&x.drift),
-            x.heap_bytes / 1e6,
-            if x.non_dominated { "yes" } else { "" }
-        );
-    }
-    h += "</table>\n";
-    h += &format!("<h2>Convergence on the lattice</h2>\n<figure><a href=\"convergence.svg\"><img src=\"convergence.svg\" alt=\"convergence plot\"></a><figcaption>RMS error of v<sub>x</sub> over v0 at t = {} s (the transient, against the analytic series) against dx, with the least-squares fit of ln e on ln dx per scheme (faer) and guides of slope 1 and 2. dt is 0.9 of the viscous limit at every dx, so dt / dx<sup>2</sup> is fixed and the time-step error falls with the spatial one; the budget below shows dt's own share. The paper gives no convergence study.</figcaption></figure>\n<table><tr><th>scheme</th><th>measure</th><th>fitted order</th><th>r<sup>2</sup></th><th>points</th></tr>\n", plot::fmt_sig(r.fine_t_end));
-    for f in &r.fits {
-        h += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{:.2}</td><td>{:.3}</td><td>{}</td></tr>\n",
-            f.scheme.name().to_uppercase(),
-            f.measure,
-            f.order,
-            f.r2,
-            f.points
-        );
-    }
-    h += "</table>\n<table><tr><th>scheme</th><th>nx x ny</th><th>dx (m)</th><th>dt (s)</th><th>L-inf</th><th>RMS</th><th>wall time</th></tr>\n";
-    for c in &r.convergence {
-        h += &format!(
-            "<tr><td>{}</td><td>{} x {}</td><td>{:.3e}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{:.1} s</td></tr>\n",
-            c.scheme.name().to_uppercase(),
-            c.nx,
-            c.ny,
-            c.dx,
-            c.dt,
-            pct(c.linf_rel),
-            pct(c.rms_rel),
-            c.wall_s
-        );
-    }
-    h += "</table>\n";
-    if !r.budget.is_empty() {
-        h += &format!("<h2>FPM on the lattice: what its error is made of</h2>\n<p>The paper's FPM setup at 20 x 40 (Table 1, regular rows: v<sub>max</sub> 0.053-0.056 % above v0), one setting changed per row, each run to {} s.</p>\n<table><tr><th>group</th><th>change</th><th>(v<sub>max</sub> - v0) / v0</th><th>L-inf</th><th>RMS</th><th>wall time</th><th>outcome</th></tr>\n", plot::fmt_sig(r.t_end));
-        for b in &r.budget {
-            h += &format!(
-                "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.1} s</td><td style=\"text-align:left\">{}</td></tr>\n",
-                b.group,
-                esc(&b.change),
-                pct(b.vmax_rel_end),
-                pct(b.linf_rel_end),
-                pct(b.rms_rel_end),
-                b.wall_s,
-                esc(&b.outcome.to_string())
-            );
+    let body = html! {
+        p { a href="../index.html" { "all reproductions" } }
+        h1 { "Speed against error: SPH, CSPM, KGC and FPM on the paper's Poiseuille flow" }
+        p {
+            "sphx " (r.provenance.crate_version) " at commit " code { (r.provenance.git_commit) }
+            ", on " (r.machine.cpu_model) " (" (r.machine.cores) " threads, " (r.machine.simd)
+            "); " (r.rows.len() + r.convergence.len() + r.budget.len()) " runs in "
+            (format!("{:.0}", r.wall_s)) " s. The scene of Liu & Chang (2010), Sec. 4 (l = 1 mm, "
+            "nu = 1e-6 m" sup { "2" } "/s, F = 2e-4 m/s" sup { "2" } ", Re = 0.025), h = 1.1 dx, "
+            "the cubic spline, repulsive wall rows; dt = " (r.dt_fraction)
+            " of the explicit limits (viscous at every resolution, so dt / dx" sup { "2" }
+            " is fixed). Horizon " (plot::fmt_sig(r.t_end))
+            " s (the flow is steady to 5e-5 by 1 s); convergence runs to "
+            (plot::fmt_sig(r.fine_t_end)) " s."
         }
-        h += "</table>\n";
-    }
-    h += "<p><a href=\"pareto.json\">pareto.json</a> holds every number on this page.</p>\n";
-    super::page::shell_html("Speed against error", &h)
+        figure {
+            a href="pareto.svg" { img src="pareto.svg" alt="Pareto plot"; }
+            figcaption {
+                "Wall time per simulated second against the L-inf error of v" sub { "x" }
+                " over v0 at the horizon, one panel per layout; colour = resolution, shape = "
+                "scheme (circle SPH, square CSPM, triangle KGC, cross FPM); ringed: no other run "
+                "of the layout is both cheaper and more accurate. The paper has no such figure: "
+                "it compares SPH and FPM at one resolution (Figs. 3-7)."
+            }
+        }
+        h2 { "The runs" }
+        table {
+            tr {
+                th { "layout" } th { "scheme" } th { "nx x ny" } th { "dt (s)" } th { "threads" }
+                th { "wall s per sim. s" } th { "particle-steps/s" } th { "L-inf at 1 s" }
+                th { "RMS at 1 s" } th { "L-inf at end" } th { "RMS at end" }
+                th { "(v" sub { "max" } " - v0) / v0" } th { "drift" } th { "heap" }
+                th { "front" }
+            }
+            @for x in &r.rows {
+                tr {
+                    td { (x.layout.name()) }
+                    td { (x.scheme.name().to_uppercase()) }
+                    td { (x.nx) " x " (x.ny) }
+                    td { (format!("{:.2e}", x.dt)) }
+                    td { (x.threads) }
+                    td { (plot::fmt_sig(x.wall_s_per_sim_s)) }
+                    td { (format!("{:.2e}", x.particle_steps_per_s)) }
+                    td { (pct(x.linf_rel_1s)) }
+                    td { (pct(x.rms_rel_1s)) }
+                    td {
+                        @match x.linf_rel_end {
+                            None if x.t_reached < r.t_end => {
+                                span title=(x.outcome.to_string()) {
+                                    "lost at " (plot::fmt_sig(x.t_reached)) " s"
+                                }
+                            }
+                            v => { (pct(v)) }
+                        }
+                    }
+                    td { (pct(x.rms_rel_end)) }
+                    td { (pct(x.vmax_rel_end)) }
+                    td title=(x.drift_summary) { (x.drift) }
+                    td { (format!("{:.1} MB", x.heap_bytes / 1e6)) }
+                    td { @if x.non_dominated { "yes" } }
+                }
+            }
+        }
+        h2 { "Convergence on the lattice" }
+        figure {
+            a href="convergence.svg" { img src="convergence.svg" alt="convergence plot"; }
+            figcaption {
+                "RMS error of v" sub { "x" } " over v0 at t = " (plot::fmt_sig(r.fine_t_end))
+                " s (the transient, against the analytic series) against dx, with the "
+                "least-squares fit of ln e on ln dx per scheme (faer) and guides of slope 1 and "
+                "2. dt is 0.9 of the viscous limit at every dx, so dt / dx" sup { "2" }
+                " is fixed and the time-step error falls with the spatial one; the budget below "
+                "shows dt's own share. The paper gives no convergence study."
+            }
+        }
+        table {
+            tr {
+                th { "scheme" } th { "measure" } th { "fitted order" } th { "r" sup { "2" } }
+                th { "points" }
+            }
+            @for f in &r.fits {
+                tr {
+                    td { (f.scheme.name().to_uppercase()) }
+                    td { (f.measure) }
+                    td { (format!("{:.2}", f.order)) }
+                    td { (format!("{:.3}", f.r2)) }
+                    td { (f.points) }
+                }
+            }
+        }
+        table {
+            tr {
+                th { "scheme" } th { "nx x ny" } th { "dx (m)" } th { "dt (s)" } th { "L-inf" }
+                th { "RMS" } th { "wall time" }
+            }
+            @for c in &r.convergence {
+                tr {
+                    td { (c.scheme.name().to_uppercase()) }
+                    td { (c.nx) " x " (c.ny) }
+                    td { (format!("{:.3e}", c.dx)) }
+                    td { (format!("{:.2e}", c.dt)) }
+                    td { (pct(c.linf_rel)) }
+                    td { (pct(c.rms_rel)) }
+                    td { (format!("{:.1} s", c.wall_s)) }
+                }
+            }
+        }
+        @if !r.budget.is_empty() {
+            h2 { "FPM on the lattice: what its error is made of" }
+            p {
+                "The paper's FPM setup at 20 x 40 (Table 1, regular rows: v" sub { "max" }
+                " 0.053-0.056 % above v0), one setting changed per row, each run to "
+                (plot::fmt_sig(r.t_end)) " s."
+            }
+            table {
+                tr {
+                    th { "group" } th { "change" } th { "(v" sub { "max" } " - v0) / v0" }
+                    th { "L-inf" } th { "RMS" } th { "wall time" } th { "outcome" }
+                }
+                @for b in &r.budget {
+                    tr {
+                        td { (b.group) }
+                        td.l { (b.change) }
+                        td { (pct(b.vmax_rel_end)) }
+                        td { (pct(b.linf_rel_end)) }
+                        td { (pct(b.rms_rel_end)) }
+                        td { (format!("{:.1} s", b.wall_s)) }
+                        td.l { (b.outcome.to_string()) }
+                    }
+                }
+            }
+        }
+        p { a href="pareto.json" { "pareto.json" } " holds every number on this page." }
+    };
+    super::page::shell("Speed against error", body)
 }

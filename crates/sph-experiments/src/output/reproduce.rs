@@ -9,9 +9,10 @@ use crate::analysis::classify::error_at;
 use crate::analysis::pareto::ParetoReport;
 use crate::analysis::summary::Summary;
 use crate::records::{
-    esc, read_json, write_atomic, write_json, Provenance, RunReport, Table1, SCHEMA_VERSION,
+    read_json, write_atomic, write_json, Provenance, RunReport, Table1, SCHEMA_VERSION,
 };
 use crate::setup::paper::{Run, Which, FIG8_TIME};
+use maud::{html, Markup};
 use serde::Serialize;
 use sph_core::diagnostics::{snapshot, Snapshot};
 use sph_core::scene::{fluid_layout, layout_stats, LayoutStats};
@@ -103,7 +104,6 @@ pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyh
     Ok(())
 }
 
-/// What the paper's figure for `which` shows (Liu & Chang 2010, Sec. 4).
 /// Table 1's files in `d`: `table1.json`, `table1.md` and its page.
 pub fn write_table1(t: &Table1, d: &Path) -> anyhow::Result<()> {
     write_json(&d.join("table1.json"), t)?;
@@ -113,7 +113,7 @@ pub fn write_table1(t: &Table1, d: &Path) -> anyhow::Result<()> {
         basic_page(
             "table1",
             paper_says(Which::Table1),
-            &table1_html(t),
+            table1_html(t),
             &[],
             "table1.json",
         )
@@ -122,6 +122,7 @@ pub fn write_table1(t: &Table1, d: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// What the paper's figure for `which` shows (Liu & Chang 2010, Sec. 4).
 pub fn paper_says(which: Which) -> &'static str {
     match which {
         Which::Fig2 => "Fig. 2: (a) the regular 20 x 40 lattice; (b) 1040 particles at the centroids of a triangle mesh of the channel, the irregular distribution.",
@@ -160,49 +161,35 @@ const ERROR_CAPTION: &str = "The L-inf and RMS error of v_x over v0 against time
 
 const CONSISTENCY_CAPTION: &str = "Mean zeroth- and first-moment residuals of the plain SPH sums, the disorder of the distribution and, for corrected schemes, the correction's condition number, beside the L-inf error: the distribution goes before the velocity. Not in the paper, whose Sec. 3 argues this link.";
 
+/// A figure that links to itself, with its caption.
+fn figure(src: &str, caption: &str) -> Markup {
+    html! {
+        figure {
+            a href=(src) { img src=(src) alt=(src); }
+            figcaption { (caption) }
+        }
+    }
+}
+
+/// The link back to the index of all reproductions.
+fn back() -> Markup {
+    html! { p { a href="../index.html" { "all reproductions" } } }
+}
+
 /// The figure page of one run: what the paper shows and what this run gives, the figures with
 /// captions, the case's parameters, the drift criterion, the run's time, the machine and the
 /// commit.
 fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &str) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
     let title = format!("{} ({})", which.name(), r.name);
-    let mut h = format!(
-        "<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}: {1}</h1>\n",
-        esc(&title),
-        esc(&crate::setup::describe(&r.case.config))
-    );
-    h += "<h2>The paper and this run</h2>\n<table><tr><th></th><th style=\"text-align:left\">what it shows</th></tr>\n";
-    h += &format!(
-        "<tr><td>Liu &amp; Chang (2010)</td><td style=\"text-align:left\">{}</td></tr>\n",
-        esc(paper_says(which))
-    );
     let at: Vec<String> = [0.01, 0.1, 1.0, 10.0, 30.0]
         .iter()
         .filter(|&&t| t <= r.case.t_end + 1e-9)
         .map(|&t| format!("{} at {} s", pct(error_at(r, t)), plot::fmt_sig(t)))
         .collect();
-    h += &format!(
-        "<tr><td>this run</td><td style=\"text-align:left\">L-inf error of v<sub>x</sub> over v0: {}. Drift: {}. Outcome: {}.</td></tr>\n</table>\n",
-        at.join(", "),
-        esc(&r.drift.summary),
-        esc(&r.outcome.to_string())
-    );
-    for (f, caption) in figures {
-        h += &format!(
-            "<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{0}\"></a><figcaption>{1}</figcaption></figure>\n",
-            esc(f),
-            esc(caption)
-        );
-    }
     let c = &r.case;
-    h += &format!(
-        "<h2>The case</h2>\n<p>{} fluid and {} wall particles, dx = {:.4e} m, h = {:.4e} m, c = {:.4e} m/s, dt = {:e} s (limits: acoustic {:.3e}, viscous {:.3e}, body force {:.3e} s{}), Re = {:.3}, v0 = {:.4e} m/s, to t = {} s, sampled every {} s. Rate terms: {}.</p>\n<pre>{}</pre>\n",
-        c.n_fluid,
-        c.n_wall,
-        c.dx,
-        c.h,
-        c.sound_speed,
-        c.config.dt,
+    let limits = format!(
+        "acoustic {:.3e}, viscous {:.3e}, body force {:.3e} s{}",
         c.dt_limits.acoustic,
         c.dt_limits.viscous,
         c.dt_limits.force,
@@ -210,47 +197,66 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
             String::new()
         } else {
             format!("; dt exceeds the {} limit", c.dt_exceeds.join(" and "))
-        },
-        c.reynolds,
-        c.v0,
-        plot::fmt_sig(c.t_end),
-        plot::fmt_sig(c.sample_interval),
-        if c.terms.is_empty() {
-            "none".to_string()
-        } else {
-            c.terms.join(", ")
-        },
-        esc(&serde_json::to_string_pretty(&c.config).unwrap_or_default())
+        }
     );
+    let terms = if c.terms.is_empty() {
+        "none".to_string()
+    } else {
+        c.terms.join(", ")
+    };
     let d = &r.drift.criterion;
-    h += &format!(
-        "<h2>The drift criterion</h2>\n<p>The flow counts as developed from {} s; its reference state is the median profile over {}-{} s, accurate if the median L-inf error there is at most {} % of v0. A drift is a departure from that state above {} % of v0 that holds for {} s and never falls back below {} of it.</p>\n",
-        plot::fmt_sig(d.developed_s),
-        plot::fmt_sig(d.reference_from_s),
-        plot::fmt_sig(d.reference_to_s),
-        plot::fmt_sig(100.0 * d.accuracy_tol),
-        plot::fmt_sig(100.0 * d.departure_tol),
-        plot::fmt_sig(d.persist_s),
-        plot::fmt_sig(d.return_fraction)
-    );
     let m = crate::analysis::bench::Machine::current();
-    h += &format!(
-        "<h2>The run</h2>\n<p>{} steps in {:.1} s of wall time ({:.3e} particle-steps/s, {:.3e} pair evaluations/s, {} thread(s), {} neighbour-list builds) on {} ({} logical CPUs, {}); sphx {} at commit <code>{}</code>. Every number: <a href=\"{}\">{}</a>.</p>\n",
-        r.perf.steps,
-        r.perf.wall_s,
-        r.perf.particle_steps_per_s,
-        r.perf.pair_evals_per_s,
-        r.perf.threads,
-        r.perf.neighbour_builds,
-        esc(&m.cpu_model),
-        m.cores,
-        m.simd,
-        esc(&r.provenance.crate_version),
-        esc(&r.provenance.git_commit),
-        esc(json),
-        esc(json)
-    );
-    super::page::shell_html(&title, &h)
+    let body = html! {
+        (back())
+        h1 { (title) ": " (crate::setup::describe(&r.case.config)) }
+        h2 { "The paper and this run" }
+        table {
+            tr { th {} th.l { "what it shows" } }
+            tr { td { "Liu & Chang (2010)" } td.l { (paper_says(which)) } }
+            tr {
+                td { "this run" }
+                td.l {
+                    "L-inf error of v" sub { "x" } " over v0: " (at.join(", "))
+                    ". Drift: " (r.drift.summary) ". Outcome: " (r.outcome.to_string()) "."
+                }
+            }
+        }
+        @for (f, caption) in figures { (figure(f, caption)) }
+        h2 { "The case" }
+        p {
+            (c.n_fluid) " fluid and " (c.n_wall) " wall particles, dx = "
+            (format!("{:.4e}", c.dx)) " m, h = " (format!("{:.4e}", c.h)) " m, c = "
+            (format!("{:.4e}", c.sound_speed)) " m/s, dt = " (format!("{:e}", c.config.dt))
+            " s (limits: " (limits) "), Re = " (format!("{:.3}", c.reynolds)) ", v0 = "
+            (format!("{:.4e}", c.v0)) " m/s, to t = " (plot::fmt_sig(c.t_end))
+            " s, sampled every " (plot::fmt_sig(c.sample_interval)) " s. Rate terms: "
+            (terms) "."
+        }
+        pre { (serde_json::to_string_pretty(&c.config).unwrap_or_default()) }
+        h2 { "The drift criterion" }
+        p {
+            "The flow counts as developed from " (plot::fmt_sig(d.developed_s))
+            " s; its reference state is the median profile over "
+            (plot::fmt_sig(d.reference_from_s)) "-" (plot::fmt_sig(d.reference_to_s))
+            " s, accurate if the median L-inf error there is at most "
+            (plot::fmt_sig(100.0 * d.accuracy_tol))
+            " % of v0. A drift is a departure from that state above "
+            (plot::fmt_sig(100.0 * d.departure_tol)) " % of v0 that holds for "
+            (plot::fmt_sig(d.persist_s)) " s and never falls back below "
+            (plot::fmt_sig(d.return_fraction)) " of it."
+        }
+        h2 { "The run" }
+        p {
+            (r.perf.steps) " steps in " (format!("{:.1}", r.perf.wall_s)) " s of wall time ("
+            (format!("{:.3e}", r.perf.particle_steps_per_s)) " particle-steps/s, "
+            (format!("{:.3e}", r.perf.pair_evals_per_s)) " pair evaluations/s, "
+            (r.perf.threads) " thread(s), " (r.perf.neighbour_builds)
+            " neighbour-list builds) on " (m.cpu_model) " (" (m.cores) " logical CPUs, "
+            (m.simd) "); sphx " (r.provenance.crate_version) " at commit "
+            code { (r.provenance.git_commit) } ". Every number: " a href=(json) { (json) } "."
+        }
+    };
+    super::page::shell(&title, body)
 }
 
 /// A reproduction's page without a run of its own (Fig. 2, Fig. 8, Table 1): what the paper
@@ -258,106 +264,113 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
 fn basic_page(
     name: &str,
     paper: &str,
-    body: &str,
+    body: Markup,
     figures: &[(String, String)],
     json: &str,
 ) -> String {
     let p = Provenance::current();
     let m = crate::analysis::bench::Machine::current();
-    let mut h = format!(
-        "<p><a href=\"../index.html\">all reproductions</a></p>\n<h1>{0}</h1>\n<p>Liu &amp; Chang (2010), {1}</p>\n{2}",
-        esc(name),
-        esc(paper),
-        body
-    );
-    for (f, caption) in figures {
-        h += &format!(
-            "<figure><a href=\"{0}\"><img src=\"{0}\" alt=\"{0}\"></a><figcaption>{1}</figcaption></figure>\n",
-            esc(f),
-            esc(caption)
-        );
-    }
-    h += &format!(
-        "<p>sphx {} at commit <code>{}</code>, on {} ({} logical CPUs). Every number: <a href=\"{}\">{}</a>.</p>\n",
-        esc(&p.crate_version),
-        esc(&p.git_commit),
-        esc(&m.cpu_model),
-        m.cores,
-        esc(json),
-        esc(json)
-    );
-    super::page::shell_html(name, &h)
+    let page = html! {
+        (back())
+        h1 { (name) }
+        p { "Liu & Chang (2010), " (paper) }
+        (body)
+        @for (f, caption) in figures { (figure(f, caption)) }
+        p {
+            "sphx " (p.crate_version) " at commit " code { (p.git_commit) } ", on "
+            (m.cpu_model) " (" (m.cores) " logical CPUs). Every number: "
+            a href=(json) { (json) } "."
+        }
+    };
+    super::page::shell(name, page)
 }
 
 /// Fig. 2's layout statistics as a table.
-fn layout_table(f: &Fig2) -> String {
-    let mut h = String::from("<table><tr><th>layout</th><th>fluid particles</th><th>min spacing (dx)</th><th>nearest wall (dx)</th><th>volumes (dx²)</th><th>h (dx)</th><th>smallest triangle angle</th></tr>\n");
-    for l in &f.layouts {
-        let s = &l.stats;
-        let dx = l.config.scene.dx();
-        h += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{:.3}</td><td>{:.3}-{:.3}</td><td>{:.3}-{:.3}</td><td>{}</td></tr>\n",
-            esc(&l.config.layout.name()),
-            s.n_fluid,
-            s.min_spacing_rel,
-            s.min_wall_distance_rel,
-            s.volume_min / dx.powi(2),
-            s.volume_max / dx.powi(2),
-            s.h_min / dx,
-            s.h_max / dx,
-            s.mesh_min_angle_deg
-                .map_or("—".to_string(), |a| format!("{a:.1}°"))
-        );
+fn layout_table(f: &Fig2) -> Markup {
+    html! {
+        table {
+            tr {
+                th { "layout" } th { "fluid particles" } th { "min spacing (dx)" }
+                th { "nearest wall (dx)" } th { "volumes (dx²)" } th { "h (dx)" }
+                th { "smallest triangle angle" }
+            }
+            @for l in &f.layouts {
+                @let s = &l.stats;
+                @let dx = l.config.scene.dx();
+                tr {
+                    td { (l.config.layout.name()) }
+                    td { (s.n_fluid) }
+                    td { (format!("{:.3}", s.min_spacing_rel)) }
+                    td { (format!("{:.3}", s.min_wall_distance_rel)) }
+                    td { (format!("{:.3}-{:.3}", s.volume_min / dx.powi(2), s.volume_max / dx.powi(2))) }
+                    td { (format!("{:.3}-{:.3}", s.h_min / dx, s.h_max / dx)) }
+                    td { (s.mesh_min_angle_deg.map_or("—".to_string(), |a| format!("{a:.1}°"))) }
+                }
+            }
+        }
     }
-    h + "</table>\n"
 }
 
 /// Table 1, the paper's values beside this reproduction's.
-fn table1_html(t: &Table1) -> String {
-    let mut h = String::from("<table><tr><th>t (s)</th><th>layout</th><th>v<sub>max</sub> (1e-5 m/s)</th><th>error (%)</th><th>paper v<sub>max</sub> (1e-5 m/s)</th><th>paper error (%)</th></tr>\n");
-    for r in &t.rows {
-        h += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.6}</td><td>{:.4}</td></tr>\n",
-            r.t,
-            r.layout,
-            r.vmax.map_or("n/a".into(), |v| format!("{:.6}", v * 1e5)),
-            r.error_pct.map_or("n/a".into(), |v| format!("{v:.4}")),
-            r.paper_vmax * 1e5,
-            r.paper_error_pct
-        );
+fn table1_html(t: &Table1) -> Markup {
+    html! {
+        table {
+            tr {
+                th { "t (s)" } th { "layout" } th { "v" sub { "max" } " (1e-5 m/s)" }
+                th { "error (%)" } th { "paper v" sub { "max" } " (1e-5 m/s)" }
+                th { "paper error (%)" }
+            }
+            @for r in &t.rows {
+                tr {
+                    td { (r.t) }
+                    td { (r.layout) }
+                    td { (r.vmax.map_or("n/a".into(), |v| format!("{:.6}", v * 1e5))) }
+                    td { (r.error_pct.map_or("n/a".into(), |v| format!("{v:.4}"))) }
+                    td { (format!("{:.6}", r.paper_vmax * 1e5)) }
+                    td { (format!("{:.4}", r.paper_error_pct)) }
+                }
+            }
+        }
+        p {
+            "v0 = " (format!("{:.6e}", t.v0)) " m/s; error = (v" sub { "max" } " - v0) / v0."
+        }
     }
-    h + &format!(
-        "</table>\n<p>v0 = {:.6e} m/s; error = (v<sub>max</sub> - v0) / v0.</p>\n",
-        t.v0
-    )
 }
 
 /// The speed-against-error study (`sphx pareto` into `out/pareto/`), if run: its front rows.
-fn pareto_section(out: &Path) -> String {
+fn pareto_section(out: &Path) -> Markup {
     let Ok(v) = read_json::<ParetoReport>(&out.join("pareto").join("pareto.json")) else {
-        return String::new();
+        return html! {};
     };
-    let mut h = format!(
-        "<h2>Speed against error</h2>\n<p>Every scheme at 10 x 20, 20 x 40 and 40 x 80 from three layouts, to {} s (<code>sphx pareto</code>): the runs no other run of their layout beats in both cost and error. The <a href=\"pareto/index.html\">page</a> has every run, the convergence orders and FPM's error budget.</p>\n<a href=\"pareto/index.html\"><img src=\"pareto/pareto.svg\" alt=\"Pareto plot\"></a>\n<table><tr><th>layout</th><th>scheme</th><th>nx x ny</th><th>wall s per simulated s</th><th>L-inf at the end</th></tr>\n",
-        plot::fmt_sig(v.t_end)
-    );
-    for r in v.rows.iter().filter(|r| r.non_dominated) {
-        h += &format!(
-            "<tr><td>{}</td><td>{}</td><td>{} x {}</td><td>{}</td><td>{}</td></tr>\n",
-            esc(r.layout.name()),
-            esc(&r.scheme.name().to_uppercase()),
-            r.nx,
-            r.ny,
-            if r.wall_s_per_sim_s.is_finite() {
-                plot::fmt_sig(r.wall_s_per_sim_s)
-            } else {
-                "—".into()
-            },
-            r.linf_rel_end
-                .map_or("—".into(), |e| format!("{:.3} %", 100.0 * e))
-        );
+    html! {
+        h2 { "Speed against error" }
+        p {
+            "Every scheme at 10 x 20, 20 x 40 and 40 x 80 from three layouts, to "
+            (plot::fmt_sig(v.t_end)) " s (" code { "sphx pareto" } "): the runs no other run "
+            "of their layout beats in both cost and error. The "
+            a href="pareto/index.html" { "page" }
+            " has every run, the convergence orders and FPM's error budget."
+        }
+        a href="pareto/index.html" { img src="pareto/pareto.svg" alt="Pareto plot"; }
+        table {
+            tr {
+                th { "layout" } th { "scheme" } th { "nx x ny" } th { "wall s per simulated s" }
+                th { "L-inf at the end" }
+            }
+            @for r in v.rows.iter().filter(|r| r.non_dominated) {
+                tr {
+                    td { (r.layout.name()) }
+                    td { (r.scheme.name().to_uppercase()) }
+                    td { (r.nx) " x " (r.ny) }
+                    td {
+                        @if r.wall_s_per_sim_s.is_finite() { (plot::fmt_sig(r.wall_s_per_sim_s)) }
+                        @else { "—" }
+                    }
+                    td { (r.linf_rel_end.map_or("—".into(), |e| format!("{:.3} %", 100.0 * e))) }
+                }
+            }
+        }
     }
-    h + "</table>\n"
 }
 
 /// Fig. 8: the snapshot nearest 15 s, with velocity vectors.
@@ -396,12 +409,12 @@ pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
         basic_page(
             "fig8",
             paper_says(Which::Fig8),
-            &format!(
-                "<p>{}: {}; the snapshot at t = {} s.</p>\n",
-                esc(&r.name),
-                esc(&crate::setup::describe(&r.case.config)),
-                snap.as_ref().map_or("—".to_string(), |s| plot::fmt_sig(s.t))
-            ),
+            html! {
+                p {
+                    (r.name) ": " (crate::setup::describe(&r.case.config)) "; the snapshot at t = "
+                    (snap.as_ref().map_or("—".to_string(), |s| plot::fmt_sig(s.t))) " s."
+                }
+            },
             &[(
                 "fig8.svg".into(),
                 "Fluid particles (dots) with their velocity vectors (scaled to 1.5 wall spacings at the largest speed) and the wall particles (squares), at the snapshot nearest 15 s. The paper's Fig. 8 shows the same for its FPM run: orderly vectors parallel to the walls.".into(),
@@ -487,7 +500,7 @@ pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
         basic_page(
             "fig2",
             paper_says(Which::Fig2),
-            &layout_table(&fig),
+            layout_table(&fig),
             &[(
                 "fig2.svg".into(),
                 "The two initial distributions: (a) the lattice, (b) one particle at the centroid of each triangle of a seeded quality mesh (volume = area, h = the diameter of the circle of that area); wall particles as squares. The paper's Fig. 2 shows the same two, its mesh with 1040 triangles.".into(),
@@ -520,7 +533,7 @@ fn table1_markdown(t: &Table1) -> String {
 
 /// Fig. 6's case run with another scheme, kernel or wall (`reports/fig6-<option>-<value>/`, as
 /// `just fig6-choices` writes them), if any are in `out`: one row per run, from its JSON.
-fn choices_table(out: &Path) -> String {
+fn choices_table(out: &Path) -> Markup {
     let mut dirs: Vec<PathBuf> = std::fs::read_dir(out)
         .map(|rd| {
             rd.filter_map(|e| e.ok().map(|e| e.path()))
@@ -534,36 +547,45 @@ fn choices_table(out: &Path) -> String {
         })
         .unwrap_or_default();
     dirs.sort();
-    if dirs.is_empty() {
-        return String::new();
+    let runs: Vec<(String, RunReport)> = dirs
+        .iter()
+        .filter_map(|d| {
+            let r = read_json::<RunReport>(&d.join("fig6.json")).ok()?;
+            Some((d.file_name()?.to_str()?.to_string(), r))
+        })
+        .collect();
+    if runs.is_empty() {
+        return html! {};
     }
-    let mut h = String::from(
-        "<h2>Fig. 6's case with other schemes, kernels and walls</h2>\n<p>The lattice, the paper's EOS and density model; one choice changed per row (<code>just fig6-choices</code>). L-inf error of v_x over v0.</p>\n<table><tr><th>run</th><th>scheme</th><th>kernel</th><th>wall</th><th>at 1 s</th><th>at 10 s</th><th>at 30 s</th><th>verdict</th><th>wall time</th></tr>\n",
-    );
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
-    for d in dirs {
-        let Ok(r) = read_json::<RunReport>(&d.join("fig6.json")) else {
-            continue;
-        };
-        let c = &r.case.config;
-        let at = |t: f64| r.sample_near(t, 1e-9).map(|s| s.linf_rel);
-        let d_name = d.file_name().and_then(|n| n.to_str()).unwrap_or("");
-        let verdict = r.drift.summary.clone();
-        h += &format!(
-            "<tr><td style=\"text-align:left\"><a href=\"{0}/fig6.json\">{0}</a></td><td>{1}</td><td>{2}</td><td>{3}</td><td>{4}</td><td>{5}</td><td>{6}</td><td>{7}</td><td>{8:.0} s</td></tr>\n",
-            esc(d_name),
-            esc(c.scheme.name()),
-            esc(c.kernel.name()),
-            esc(c.wall.treatment.name()),
-            pct(at(1.0)),
-            pct(at(10.0)),
-            pct(at(30.0)),
-            esc(&verdict),
-            r.perf.wall_s
-        );
+    html! {
+        h2 { "Fig. 6's case with other schemes, kernels and walls" }
+        p {
+            "The lattice, the paper's EOS and density model; one choice changed per row ("
+            code { "just fig6-choices" } "). L-inf error of v_x over v0."
+        }
+        table {
+            tr {
+                th { "run" } th { "scheme" } th { "kernel" } th { "wall" } th { "at 1 s" }
+                th { "at 10 s" } th { "at 30 s" } th { "verdict" } th { "wall time" }
+            }
+            @for (name, r) in &runs {
+                @let c = &r.case.config;
+                @let at = |t: f64| r.sample_near(t, 1e-9).map(|s| s.linf_rel);
+                tr {
+                    td.l { a href=(format!("{name}/fig6.json")) { (name) } }
+                    td { (c.scheme.name()) }
+                    td { (c.kernel.name()) }
+                    td { (c.wall.treatment.name()) }
+                    td { (pct(at(1.0))) }
+                    td { (pct(at(10.0))) }
+                    td { (pct(at(30.0))) }
+                    td { (r.drift.summary) }
+                    td { (format!("{:.0} s", r.perf.wall_s)) }
+                }
+            }
+        }
     }
-    h += "</table>\n";
-    h
 }
 
 /// A plain page linking every figure, with the runs' verdicts and Table 1.
@@ -574,39 +596,7 @@ pub fn index_html(
     out: &Path,
 ) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
-    let mut h = String::from(
-        "<h1>Particle distribution and numerical stability in SPH: reproduction</h1>\n",
-    );
-    if let Some(r) = reports.first() {
-        h += &format!(
-            "<p>Generated by sphx {} at commit <code>{}</code>. Every figure links to the JSON it was drawn from.</p>\n",
-            esc(&r.provenance.crate_version),
-            esc(&r.provenance.git_commit)
-        );
-    }
-    h += "<h2>Runs</h2>\n<table><tr><th>run</th><th>configuration</th><th>outcome</th><th>drift</th><th>L-inf error at 0.1 s</th><th>at 1 s</th><th>at the end</th><th>wall time</th></tr>\n";
-    for r in reports {
-        let drift = &r.drift.summary;
-        h += &format!(
-            "<tr><td>{}</td><td style=\"text-align:left\">{}</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{:.0} s</td></tr>\n",
-            esc(&r.name),
-            esc(&crate::setup::describe(&r.case.config)),
-            esc(&r.outcome.to_string()),
-            esc(drift),
-            pct(error_at(r, 0.1)),
-            pct(error_at(r, 1.0)),
-            pct(r.samples.last().map(|s| s.linf_rel)),
-            r.perf.wall_s
-        );
-    }
-    h += "</table>\n";
-    if let Some(t) = table {
-        h += "<h2>Table 1: FPM maximum velocity</h2>\n";
-        h += &table1_html(t);
-        h += "<p><a href=\"table1/index.html\">page</a> · <a href=\"table1/table1.json\">table1.json</a> · <a href=\"table1/table1.md\">table1.md</a></p>\n";
-        h += &table1_stabilisers(out);
-    }
-    let figs: [(&str, &str, &[&str]); 7] = [
+    let figs: [(&str, &str, &[&str]); 6] = [
         ("fig2", "Fig. 2: initial layouts", &["fig2.svg"]),
         (
             "fig3",
@@ -648,44 +638,7 @@ pub fn index_html(
             "Fig. 8: FPM from the mesh-centroid layout, velocity vectors at 15 s (or the run's last snapshot before)",
             &["fig8.svg"],
         ),
-        ("table1", "", &[]),
     ];
-    for (dir, title, files) in figs {
-        if files.is_empty() {
-            continue;
-        }
-        h += &format!(
-            "<h2>{}</h2>\n<p><a href=\"{dir}/index.html\">page, with captions and the case</a> · <a href=\"{dir}/{dir}.json\">{dir}.json</a></p>\n",
-            esc(title)
-        );
-        if dir == "fig2" {
-            if let Some(f) = fig2 {
-                for l in &f.layouts {
-                    let s = &l.stats;
-                    h += &format!(
-                        "<p>{}: {} particles, min spacing {:.3} dx, nearest wall {:.3} dx, volumes {:.3}-{:.3} dx², h {:.3}-{:.3} dx{}</p>\n",
-                        esc(&l.config.layout.name()),
-                        s.n_fluid,
-                        s.min_spacing_rel,
-                        s.min_wall_distance_rel,
-                        s.volume_min / l.config.scene.dx().powi(2),
-                        s.volume_max / l.config.scene.dx().powi(2),
-                        s.h_min / l.config.scene.dx(),
-                        s.h_max / l.config.scene.dx(),
-                        s.mesh_min_angle_deg
-                            .map_or(String::new(), |a| format!(", smallest triangle angle {a:.1}°"))
-                    );
-                }
-            }
-        }
-        if dir == "fig3" {
-            h += &fig3_sides(reports, out);
-        }
-        for f in files {
-            h += &format!("<a href=\"{dir}/{f}\"><img src=\"{dir}/{f}\" alt=\"{dir} {f}\"></a>\n");
-        }
-    }
-    h += &choices_table(out);
     // The studies, if they have been run into the same folder.
     let studies: Vec<&str> = [
         "search/search.md",
@@ -698,122 +651,242 @@ pub fn index_html(
     .into_iter()
     .filter(|f| out.join(f).is_file())
     .collect();
-    if !studies.is_empty() {
-        h += "<h2>Studies</h2>\n<p>The search over the paper's open choices (<code>sphx search</code>), and the linear stability (<code>sphx spectrum</code>) of FPM from the mesh and of KGC on the lattice.</p>\n<ul>\n";
-        for f in &studies {
-            h += &format!("<li><a href=\"{f}\">{f}</a></li>\n");
+    let body = html! {
+        h1 { "Particle distribution and numerical stability in SPH: reproduction" }
+        @if let Some(r) = reports.first() {
+            p {
+                "Generated by sphx " (r.provenance.crate_version) " at commit "
+                code { (r.provenance.git_commit) }
+                ". Every figure links to the JSON it was drawn from."
+            }
         }
-        h += "</ul>\n";
-        for f in studies.iter().filter(|f| f.ends_with(".svg")) {
-            h += &format!("<a href=\"{f}\"><img src=\"{f}\" alt=\"{f}\"></a>\n");
+        h2 { "Runs" }
+        table {
+            tr {
+                th { "run" } th { "configuration" } th { "outcome" } th { "drift" }
+                th { "L-inf error at 0.1 s" } th { "at 1 s" } th { "at the end" }
+                th { "wall time" }
+            }
+            @for r in reports {
+                tr {
+                    td { (r.name) }
+                    td.l { (crate::setup::describe(&r.case.config)) }
+                    td.l { (r.outcome.to_string()) }
+                    td { (r.drift.summary) }
+                    td { (pct(error_at(r, 0.1))) }
+                    td { (pct(error_at(r, 1.0))) }
+                    td { (pct(r.samples.last().map(|s| s.linf_rel))) }
+                    td { (format!("{:.0} s", r.perf.wall_s)) }
+                }
+            }
         }
-    }
-    h += &study_table(out);
-    h += &pareto_section(out);
-    super::page::shell_html("Liu & Chang (2010) reproduction", &h)
+        @if let Some(t) = table {
+            h2 { "Table 1: FPM maximum velocity" }
+            (table1_html(t))
+            p {
+                a href="table1/index.html" { "page" } " · "
+                a href="table1/table1.json" { "table1.json" } " · "
+                a href="table1/table1.md" { "table1.md" }
+            }
+            (table1_stabilisers(out))
+        }
+        @for (dir, title, files) in figs {
+            h2 { (title) }
+            p {
+                a href=(format!("{dir}/index.html")) { "page, with captions and the case" } " · "
+                a href=(format!("{dir}/{dir}.json")) { (dir) ".json" }
+            }
+            @if dir == "fig2" {
+                @if let Some(f) = fig2 {
+                    @for l in &f.layouts {
+                        @let s = &l.stats;
+                        @let dx = l.config.scene.dx();
+                        p {
+                            (l.config.layout.name()) ": " (s.n_fluid) " particles, min spacing "
+                            (format!("{:.3}", s.min_spacing_rel)) " dx, nearest wall "
+                            (format!("{:.3}", s.min_wall_distance_rel)) " dx, volumes "
+                            (format!("{:.3}-{:.3}", s.volume_min / dx.powi(2), s.volume_max / dx.powi(2)))
+                            " dx², h " (format!("{:.3}-{:.3}", s.h_min / dx, s.h_max / dx)) " dx"
+                            @if let Some(a) = s.mesh_min_angle_deg {
+                                ", smallest triangle angle " (format!("{a:.1}°"))
+                            }
+                        }
+                    }
+                }
+            }
+            @if dir == "fig3" { (fig3_sides(reports, out)) }
+            @for f in files {
+                @let src = format!("{dir}/{f}");
+                a href=(src) { img src=(src) alt=(format!("{dir} {f}")); }
+            }
+        }
+        (choices_table(out))
+        @if !studies.is_empty() {
+            h2 { "Studies" }
+            p {
+                "The search over the paper's open choices (" code { "sphx search" }
+                "), and the linear stability (" code { "sphx spectrum" }
+                ") of FPM from the mesh and of KGC on the lattice."
+            }
+            ul { @for f in &studies { li { a href=(f) { (f) } } } }
+            @for f in studies.iter().filter(|f| f.ends_with(".svg")) {
+                a href=(f) { img src=(f) alt=(f); }
+            }
+        }
+        (study_table(out))
+        (pareto_section(out))
+    };
+    super::page::shell("Liu & Chang (2010) reproduction", body)
 }
 
 /// Table 1's irregular rows with stabilisers, from the member rows of the summary of the study
 /// `out/studies/fpm-mesh-survival/`: per cell, v_max at 10, 20 and 30 s on mesh seed 0, and in
 /// how many of the cell's meshes |v_max - v0| / v0 stays within 1 % at all three times (the
 /// paper's claim for FPM on the irregular layout), with its 95 % Wilson interval.
-fn table1_stabilisers(out: &Path) -> String {
+fn table1_stabilisers(out: &Path) -> Markup {
     let dir = out.join("studies").join("fpm-mesh-survival");
     let Ok(summary) = read_json::<Summary>(&dir.join("summary.json")) else {
-        return String::new();
+        return html! {};
     };
-    let mut h = String::from("<h3>Table 1, irregular layout, with stabilisers (study <a href=\"studies/fpm-mesh-survival/index.html\">fpm-mesh-survival</a>)</h3>\n<p>v<sub>max</sub> (1e-5 m/s) and its error on mesh seed 0 (the paper's row is the cell without a stabiliser at c = 1 x Morris's estimate); the last column counts the meshes whose v<sub>max</sub> stays within 1 % of v0 at 10, 20 and 30 s.</p>\n<table><tr><th>cell</th><th>10 s</th><th>20 s</th><th>30 s</th><th>within 1 % at all three</th><th>mean wall time</th></tr>\n");
-    for c in &summary.cells {
-        let mut held = 0;
-        let mut judged = 0;
-        let mut seed0 = String::new();
-        for m in &c.member_rows {
-            let v0 = m.v0.unwrap_or(f64::NAN);
-            let at: Vec<Option<f64>> = [10.0, 20.0, 30.0]
-                .iter()
-                .map(|&t| {
-                    m.at.iter()
-                        .find(|a| (a.t - t).abs() < 1e-9)
-                        .and_then(|a| a.vmax)
-                })
-                .collect();
-            judged += 1;
-            held += usize::from(
-                at.iter()
-                    .all(|v| v.is_some_and(|v| ((v - v0) / v0).abs() <= 0.01)),
-            );
-            if m.seed == Some(0) {
-                seed0 = at
+    struct Row<'a> {
+        cell: &'a str,
+        seed0: Vec<String>,
+        held: usize,
+        judged: usize,
+        wall_s: f64,
+    }
+    let rows: Vec<Row> = summary
+        .cells
+        .iter()
+        .map(|c| {
+            let mut row = Row {
+                cell: &c.cell,
+                seed0: Vec::new(),
+                held: 0,
+                judged: 0,
+                wall_s: c.mean_wall_s,
+            };
+            for m in &c.member_rows {
+                let v0 = m.v0.unwrap_or(f64::NAN);
+                let at: Vec<Option<f64>> = [10.0, 20.0, 30.0]
                     .iter()
-                    .map(|v| {
-                        format!(
-                            "<td>{}</td>",
-                            v.map_or("n/a".into(), |v| format!(
-                                "{:.4} ({:+.2} %)",
-                                v * 1e5,
-                                100.0 * (v - v0) / v0
-                            ))
-                        )
+                    .map(|&t| {
+                        m.at.iter()
+                            .find(|a| (a.t - t).abs() < 1e-9)
+                            .and_then(|a| a.vmax)
                     })
                     .collect();
+                row.judged += 1;
+                row.held += usize::from(
+                    at.iter()
+                        .all(|v| v.is_some_and(|v| ((v - v0) / v0).abs() <= 0.01)),
+                );
+                if m.seed == Some(0) {
+                    row.seed0 = at
+                        .iter()
+                        .map(|v| {
+                            v.map_or("n/a".into(), |v| {
+                                format!("{:.4} ({:+.2} %)", v * 1e5, 100.0 * (v - v0) / v0)
+                            })
+                        })
+                        .collect();
+                }
+            }
+            row
+        })
+        .collect();
+    html! {
+        h3 {
+            "Table 1, irregular layout, with stabilisers (study "
+            a href="studies/fpm-mesh-survival/index.html" { "fpm-mesh-survival" } ")"
+        }
+        p {
+            "v" sub { "max" } " (1e-5 m/s) and its error on mesh seed 0 (the paper's row is the "
+            "cell without a stabiliser at c = 1 x Morris's estimate); the last column counts the "
+            "meshes whose v" sub { "max" } " stays within 1 % of v0 at 10, 20 and 30 s."
+        }
+        table {
+            tr {
+                th { "cell" } th { "10 s" } th { "20 s" } th { "30 s" }
+                th { "within 1 % at all three" } th { "mean wall time" }
+            }
+            @for r in &rows {
+                @let w = crate::analysis::stats::wilson(r.held, r.judged, 0.95);
+                tr {
+                    td.l { (r.cell) }
+                    @for v in &r.seed0 { td { (v) } }
+                    td {
+                        (r.held) " / " (r.judged) " ["
+                        (format!("{:.0}, {:.0} %", 100.0 * w.low, 100.0 * w.high)) "]"
+                    }
+                    td { (format!("{:.0} s", r.wall_s)) }
+                }
             }
         }
-        let w = crate::analysis::stats::wilson(held, judged, 0.95);
-        h += &format!(
-            "<tr><td style=\"text-align:left\">{}</td>{}<td>{held} / {judged} [{:.0}, {:.0} %]</td><td>{:.0} s</td></tr>\n",
-            esc(&c.cell),
-            seed0,
-            100.0 * w.low,
-            100.0 * w.high,
-            c.mean_wall_s
-        );
     }
-    h + "</table>\n"
 }
 
 /// Fig. 3 three ways: the paper's description, the literal setup's run, and the conventional
 /// SPH cells of the studies (`out/studies/*/summary.json`, `nearest_fig3`) nearest the paper.
-fn fig3_sides(reports: &[RunReport], out: &Path) -> String {
+fn fig3_sides(reports: &[RunReport], out: &Path) -> Markup {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.2} %", 100.0 * v));
-    let mut h = String::from("<h3>The paper, the literal setup and the calibration</h3>\n<table><tr><th></th><th>setup</th><th>L-inf at 1 s</th><th>drift onset</th><th>at 30 s</th></tr>\n");
-    h += "<tr><td style=\"text-align:left\">the paper (Sec. 4.1, Fig. 3)</td><td style=\"text-align:left\">conventional SPH, eq. 14, repulsive wall row; EOS, density model, c and wall offset not all stated</td><td>close to the analytic profile</td><td>departs between 1 s and 10 s, clearly by 10-11.5 s</td><td>not shown (disordered particles)</td></tr>\n";
-    if let Some(r) = reports.iter().find(|r| r.name == Run::SphLattice.name()) {
-        h += &format!(
-            "<tr><td style=\"text-align:left\">literal (this page's Fig. 3)</td><td style=\"text-align:left\">{}</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
-            esc(&crate::setup::describe(&r.case.config)),
-            pct(error_at(r, 1.0)),
-            r.drift
-                .onset_s
-                .map_or("none".to_string(), |t| format!("{t:.1} s")),
-            esc(&r.drift.summary)
-        );
-    }
-    let mut found = false;
-    for (name, v) in study_summaries(out) {
-        let name = name.as_str();
-        for n in v.nearest_fig3.iter().take(3) {
-            found = true;
-            h += &format!(
-                "<tr><td style=\"text-align:left\">study <a href=\"studies/{0}/index.html\">{0}</a>, a nearest cell</td><td style=\"text-align:left\">{1}</td><td>{2} (median)</td><td>{3} (median)</td><td>paper-like in {4:.0} % of the cell's members (distance {5})</td></tr>\n",
-                esc(name),
-                esc(&n.cell),
-                pct(n.linf_1s),
-                n.median_onset
-                    .map_or("not reached".to_string(), |t| format!("{} s", super::plot::fmt_sig(t))),
-                100.0 * if n.paper_like.is_nan() { 0.0 } else { n.paper_like },
-                if n.distance.is_finite() {
-                    format!("{:.2}", n.distance)
-                } else {
-                    "not measured".to_string()
+    let summaries = study_summaries(out);
+    let found = summaries.iter().any(|(_, v)| !v.nearest_fig3.is_empty());
+    html! {
+        h3 { "The paper, the literal setup and the calibration" }
+        table {
+            tr { th {} th { "setup" } th { "L-inf at 1 s" } th { "drift onset" } th { "at 30 s" } }
+            tr {
+                td.l { "the paper (Sec. 4.1, Fig. 3)" }
+                td.l {
+                    "conventional SPH, eq. 14, repulsive wall row; EOS, density model, c and wall "
+                    "offset not all stated"
                 }
-            );
+                td { "close to the analytic profile" }
+                td { "departs between 1 s and 10 s, clearly by 10-11.5 s" }
+                td { "not shown (disordered particles)" }
+            }
+            @if let Some(r) = reports.iter().find(|r| r.name == Run::SphLattice.name()) {
+                tr {
+                    td.l { "literal (this page's Fig. 3)" }
+                    td.l { (crate::setup::describe(&r.case.config)) }
+                    td { (pct(error_at(r, 1.0))) }
+                    td { (r.drift.onset_s.map_or("none".to_string(), |t| format!("{t:.1} s"))) }
+                    td { (r.drift.summary) }
+                }
+            }
+            @for (name, v) in &summaries {
+                @for n in v.nearest_fig3.iter().take(3) {
+                    tr {
+                        td.l {
+                            "study " a href=(format!("studies/{name}/index.html")) { (name) }
+                            ", a nearest cell"
+                        }
+                        td.l { (n.cell) }
+                        td { (pct(n.linf_1s)) " (median)" }
+                        td {
+                            (n.median_onset.map_or("not reached".to_string(), |t| format!("{} s", plot::fmt_sig(t))))
+                            " (median)"
+                        }
+                        td {
+                            "paper-like in "
+                            (format!("{:.0}", 100.0 * if n.paper_like.is_nan() { 0.0 } else { n.paper_like }))
+                            " % of the cell's members (distance "
+                            @if n.distance.is_finite() { (format!("{:.2}", n.distance)) }
+                            @else { "not measured" }
+                            ")"
+                        }
+                    }
+                }
+            }
+        }
+        @if !found {
+            p {
+                "No calibration study in " code { "studies/" } " yet ("
+                code { "sphx study experiments/fig3-calibration.toml" } ")."
+            }
         }
     }
-    h += "</table>\n";
-    if !found {
-        h += "<p>No calibration study in <code>studies/</code> yet (<code>sphx study experiments/fig3-calibration.toml</code>).</p>\n";
-    }
-    h
 }
 
 /// The studies run into `out/studies/` (`sphx study`) that have a readable `summary.json`:
@@ -832,23 +905,34 @@ fn study_summaries(out: &Path) -> Vec<(String, Summary)> {
 }
 
 /// The studies run into `out/studies/` (`sphx study`), one row each from its summary.
-fn study_table(out: &Path) -> String {
-    let mut rows = String::new();
-    for (name, v) in study_summaries(out) {
-        rows += &format!(
-            "<tr><td style=\"text-align:left\"><a href=\"studies/{0}/index.html\">{0}</a></td><td>{1} / {2}</td><td>{3}</td><td>{4}</td><td>{5:.0} s</td><td>{6:.0}</td><td>{7:.0} %</td></tr>\n",
-            esc(&name),
-            v.recorded,
-            v.members,
-            v.cells.len(),
-            v.comparisons.len(),
-            v.throughput.wall_s,
-            v.throughput.members_per_hour,
-            100.0 * v.throughput.solver_share,
-        );
+fn study_table(out: &Path) -> Markup {
+    let studies = study_summaries(out);
+    if studies.is_empty() {
+        return html! {};
     }
-    if rows.is_empty() {
-        return rows;
+    html! {
+        h2 { "Study files" }
+        p {
+            "Ensembles run with " code { "sphx study experiments/<name>.toml" }
+            "; each page gives the verdict fractions with Wilson intervals, the onset survival "
+            "curves, the log-rank comparisons and every member's record."
+        }
+        table {
+            tr {
+                th { "study" } th { "members recorded" } th { "cells" } th { "comparisons" }
+                th { "wall time" } th { "members per hour" } th { "time in the solver" }
+            }
+            @for (name, v) in &studies {
+                tr {
+                    td.l { a href=(format!("studies/{name}/index.html")) { (name) } }
+                    td { (v.recorded) " / " (v.members) }
+                    td { (v.cells.len()) }
+                    td { (v.comparisons.len()) }
+                    td { (format!("{:.0} s", v.throughput.wall_s)) }
+                    td { (format!("{:.0}", v.throughput.members_per_hour)) }
+                    td { (format!("{:.0} %", 100.0 * v.throughput.solver_share)) }
+                }
+            }
+        }
     }
-    format!("<h2>Study files</h2>\n<p>Ensembles run with <code>sphx study experiments/&lt;name&gt;.toml</code>; each page gives the verdict fractions with Wilson intervals, the onset survival curves, the log-rank comparisons and every member's record.</p>\n<table><tr><th>study</th><th>members recorded</th><th>cells</th><th>comparisons</th><th>wall time</th><th>members per hour</th><th>time in the solver</th></tr>\n{rows}</table>\n")
 }
