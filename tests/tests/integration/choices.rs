@@ -97,6 +97,16 @@ fn every_choice_has_one_name_in_json_display_and_from_str() {
     check_choice!(LayoutKind, ["lattice", "jittered", "mesh"]);
     check_choice!(RepulsiveStress, ["own", "mirror"]);
     check_choice!(MorrisStress, ["extrapolated", "mirror"]);
+    check_choice!(
+        sph_core::diagnostics::drift::DriftStatus,
+        [
+            "stable",
+            "stable-wrong-state",
+            "drifting",
+            "diverged",
+            "undetermined"
+        ]
+    );
 }
 
 #[test]

@@ -145,16 +145,18 @@ pub struct Watch {
     pub profile: Vec<f64>,
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum DriftStatus {
-    Stable,
-    /// Steady, but the developed state is not within `accuracy_tol` of the analytic solution.
-    StableWrongState,
-    Drifting,
-    Diverged,
-    /// Too short to judge.
-    Undetermined,
+crate::choice! {
+    /// The detector's verdict on a run.
+    pub enum DriftStatus {
+        Stable = "stable",
+        /// Steady, but the developed state is not within `accuracy_tol` of the analytic
+        /// solution.
+        StableWrongState = "stable-wrong-state",
+        Drifting = "drifting",
+        Diverged = "diverged",
+        /// Too short to judge.
+        Undetermined = "undetermined",
+    }
 }
 
 /// How and when a run stopped unhealthy.

@@ -272,17 +272,6 @@ fn finished(r: &MemberRecord) -> Option<&RunReport> {
         .flatten()
 }
 
-/// A verdict's name, as the records write it (`stable`, `stable-wrong-state`, ...).
-pub fn status_name(s: DriftStatus) -> &'static str {
-    match s {
-        DriftStatus::Stable => "stable",
-        DriftStatus::StableWrongState => "stable-wrong-state",
-        DriftStatus::Drifting => "drifting",
-        DriftStatus::Diverged => "diverged",
-        DriftStatus::Undetermined => "undetermined",
-    }
-}
-
 /// Does a member's cell match every (axis, value) of `sel`? The key `variant` matches the
 /// member's one-at-a-time change ("base" for none).
 fn selects(member: &Member, sel: &BTreeMap<String, Value>) -> bool {
@@ -360,7 +349,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                 continue;
             };
             let d = &rep.drift;
-            *counts.entry(status_name(d.status).to_string()).or_insert(0) += 1;
+            *counts.entry(d.status.name().to_string()).or_insert(0) += 1;
             // Accurate and paper-like by the one rule the search uses too.
             let v = verdict(Facts::of(d));
             *verdicts.entry(v).or_insert(0) += 1;
@@ -434,7 +423,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                     id: m.id.clone(),
                     seed: Some(m.seed),
                     status: match (r.status.as_str(), drift) {
-                        ("finished", Some(d)) => status_name(d.status).to_string(),
+                        ("finished", Some(d)) => d.status.name().to_string(),
                         ("finished", None) => "undetermined".to_string(),
                         _ => "error".to_string(),
                     },
