@@ -138,8 +138,19 @@ pub fn paper_says(which: Which) -> &'static str {
 
 fn profile_caption(which: Which, r: &RunReport) -> String {
     let times: Vec<String> = r.profiles.iter().map(|p| plot::fmt_sig(p.t)).collect();
+    let scene = r.case.config.scene;
+    let axis = plot::profile_axis(&r.profiles, r.case.v0, scene.gap, &|y, t| scene.vx(y, t));
+    let beyond = plot::profile_points_beyond(&r.profiles, axis);
+    let total: usize = r.profiles.iter().map(|p| p.vx.len()).sum();
+    let edge = if beyond > 0 {
+        format!(
+            " The v_x axis spans the analytic profiles; {beyond} of the {total} particle values lie beyond it and are drawn at its edge as triangles."
+        )
+    } else {
+        String::new()
+    };
     format!(
-        "v_x of every fluid particle against its height (dots) and the analytic series (open circles) at t = {} s. The paper's {}",
+        "v_x of every fluid particle against its height (dots) and the analytic series (open circles of the same colour) at t = {} s.{edge} The paper's {}",
         times.join(", "),
         paper_says(which)
     )
