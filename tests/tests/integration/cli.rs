@@ -305,6 +305,20 @@ fn reproduce_all_writes_every_figure_the_table_and_an_index() {
     for l in links {
         assert!(out.join(l).is_file(), "index links to missing {l}");
     }
+    // Every page passes the static checks (each reachable from the index) and leads with its
+    // finding.
+    let pages = sph_experiments::devtools::check_pages::check_pages_static(&out).unwrap();
+    assert!(pages.passed(), "{pages}");
+    assert!(pages.pages.len() >= 8, "{pages}");
+    for p in &pages.pages {
+        let html = std::fs::read_to_string(out.join(&p.path)).unwrap();
+        let at = html.find("<section class=\"finding\">");
+        assert!(
+            at.is_some_and(|i| html[..i].matches("<table").count() == 0),
+            "{}: no finding before the first table",
+            p.path.display()
+        );
+    }
     // Six rows, regular and irregular; the runs only reached 0.02 s, so no values.
     let t = read_json(&out.join("table1/table1.json"));
     let rows = t["rows"].as_array().unwrap();

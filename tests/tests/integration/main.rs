@@ -12,6 +12,7 @@ mod determinism;
 mod disorder;
 mod divergence;
 mod drift;
+mod finding;
 mod fpm_matrix;
 mod health;
 mod kernel;

@@ -14,8 +14,17 @@ use std::process::ExitCode;
 /// A 10 x 10 red square: an image with an intrinsic size.
 const SVG: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rect width="10" height="10" fill="red"/></svg>"#;
 
-/// A page with `body` in a standard head.
+/// The finding every page leads with.
+const FINDING: &str = r#"<section class="finding"><p>Asked: x?</p><p>Found: y.</p></section>"#;
+
+/// A page with its finding, then `body`, in a standard head.
 fn page(body: &str) -> String {
+    // On the body's line, so that the page's own line numbers stay those of `bare_page`.
+    bare_page(&format!("{FINDING}{body}"))
+}
+
+/// A page with `body` alone (no finding) in a standard head.
+fn bare_page(body: &str) -> String {
     format!(
         "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>t</title></head><body>\n{body}\n</body></html>\n"
     )
@@ -75,6 +84,17 @@ fn tree(root: &Path) {
         &root.join("throws.html"),
         &page(r#"<p>x</p><script>throw new Error("boom from the page");</script>"#),
     );
+    // And these three: a page without its finding, one whose finding is below the first
+    // screen, one wider than the window.
+    write(&root.join("no-finding.html"), &bare_page("<p>x</p>"));
+    write(
+        &root.join("late-finding.html"),
+        &bare_page(&format!(r#"<div style="height:1200px"></div>{FINDING}"#)),
+    );
+    write(
+        &root.join("too-wide.html"),
+        &page(r#"<div style="width:2400px">a wide table</div>"#),
+    );
     for skipped in ["members", "vtk"] {
         write(
             &root.join(skipped).join("bad.html"),
@@ -98,6 +118,9 @@ fn statically_good(r: &PageReport) {
         "sub/other.html",
         "unrendered.html",
         "throws.html",
+        "no-finding.html",
+        "late-finding.html",
+        "too-wide.html",
     ] {
         assert_eq!(failures(r, ok), "", "{ok} should pass:\n{r}");
     }
@@ -138,7 +161,7 @@ fn static_checks_pass_the_good_page_and_name_each_broken_reference() {
     let r = check_pages_static(tmp.path()).unwrap();
     assert!(r.browser.is_none());
     let checked: Vec<PathBuf> = r.pages.iter().map(|p| p.path.clone()).collect();
-    assert_eq!(checked.len(), 8, "{checked:?}");
+    assert_eq!(checked.len(), 11, "{checked:?}");
     assert!(
         !checked
             .iter()
@@ -152,7 +175,7 @@ fn static_checks_pass_the_good_page_and_name_each_broken_reference() {
     // Five links and the CSS url().
     assert_eq!(good.links, 6, "{r}");
     assert!(!r.passed());
-    assert!(r.to_string().contains("8 pages under"), "{r}");
+    assert!(r.to_string().contains("11 pages under"), "{r}");
 }
 
 #[test]
@@ -180,6 +203,17 @@ fn headless_chromium_renders_the_good_page_and_catches_an_unrendered_image_and_a
         f.contains(r#"<img src="fig/not-an-image.svg">"#) && f.contains("naturalWidth 0"),
         "{f}"
     );
+    let f = failures(&r, "no-finding.html");
+    assert!(f.contains("no finding"), "{f}");
+    let f = failures(&r, "late-finding.html");
+    assert!(
+        // Below the 1200 px spacer (and the body's margin).
+        f.contains("finding not on the first screen: its section spans 12"),
+        "{f}"
+    );
+    let f = failures(&r, "too-wide.html");
+    // 2400 px of content and the body's margins.
+    assert!(f.contains("horizontal overflow: the page is 24"), "{f}");
     let f = failures(&r, "throws.html");
     assert!(
         // The page's own line: the probe is inserted on the line of <head>.
@@ -193,6 +227,35 @@ fn headless_chromium_renders_the_good_page_and_catches_an_unrendered_image_and_a
         .filter(|n| n.starts_with(".check-"))
         .collect();
     assert!(left.is_empty(), "{left:?}");
+}
+
+#[test]
+fn every_page_must_be_reachable_from_the_index() {
+    let tmp = tempfile::tempdir().unwrap();
+    let root = tmp.path();
+    write(
+        &root.join("index.html"),
+        &page(r#"<a href="a.html">a</a> <a href="sub/">sub</a>"#),
+    );
+    write(
+        &root.join("a.html"),
+        &page(r#"<a href="deep/b.html#x">b</a>"#),
+    );
+    write(&root.join("deep/b.html"), &page(r#"<p id="x">b</p>"#));
+    write(&root.join("sub/index.html"), &page("<p>sub</p>"));
+    // Linked from nowhere, and linked only from an unreachable page.
+    write(
+        &root.join("orphan.html"),
+        &page(r#"<a href="lost.html">l</a>"#),
+    );
+    write(&root.join("lost.html"), &page("<p>lost</p>"));
+    let r = check_pages_static(root).unwrap();
+    for ok in ["index.html", "a.html", "deep/b.html", "sub/index.html"] {
+        assert_eq!(failures(&r, ok), "", "{ok}:\n{r}");
+    }
+    for lost in ["orphan.html", "lost.html"] {
+        assert!(failures(&r, lost).contains("not reachable"), "{lost}:\n{r}");
+    }
 }
 
 #[test]

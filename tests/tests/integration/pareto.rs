@@ -179,3 +179,50 @@ fn the_budget_variant_beats_the_paper_setup_of_fpm_on_the_lattice() {
         "variant {variant:?} against {paper:?}"
     );
 }
+
+/// `pareto --from` draws the page and figures again from a finished study's record, running
+/// nothing: the committed 30 s study, with its own provenance kept and its finding first.
+#[test]
+fn pareto_from_a_record_redraws_the_page_and_keeps_its_provenance() {
+    use crate::cli::{s, sphx};
+    use std::process::ExitCode;
+    let committed =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports/pareto/pareto.json");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("drawn");
+    let start = std::time::Instant::now();
+    assert_eq!(
+        sphx(&["pareto", "--from", s(&committed), "--out", s(&out)]),
+        ExitCode::SUCCESS
+    );
+    // Nothing ran: the 30 s study takes most of an hour.
+    assert!(
+        start.elapsed().as_secs_f64() < 30.0,
+        "{:?}",
+        start.elapsed()
+    );
+    let read = |p: &std::path::Path| -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+    };
+    let (a, b) = (read(&committed), read(&out.join("pareto.json")));
+    assert_eq!(a["git_commit"], b["git_commit"]);
+    assert_eq!(a["rows"], b["rows"]);
+    for f in ["pareto.svg", "convergence.svg"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(page.contains("<section class=\"finding\">"), "no finding");
+    // A run option beside --from is refused.
+    assert_eq!(
+        sphx(&[
+            "pareto",
+            "--from",
+            s(&committed),
+            "--t-end",
+            "2",
+            "--out",
+            s(&out)
+        ]),
+        ExitCode::from(2)
+    );
+}

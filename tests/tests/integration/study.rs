@@ -315,6 +315,32 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     assert_eq!(cmp["n"], serde_json::json!([2, 2]));
     assert_eq!(cmp["test"]["observed"], serde_json::json!([2, 0]));
     assert!(cmp["test"]["p_value"].as_f64().unwrap() < 0.1);
+    // The page leads with the finding, which quotes the comparison's log-rank p as the summary
+    // has it (two digits, or two significant ones below 0.01).
+    let page = std::fs::read_to_string(one.join("index.html")).unwrap();
+    let finding = page
+        .split("<section class=\"finding\">")
+        .nth(1)
+        .and_then(|f| f.split("</section>").next())
+        .expect("a finding section");
+    let p = cmp["test"]["p_value"].as_f64().unwrap();
+    let quoted = if p >= 0.01 {
+        format!("{p:.2}")
+    } else {
+        format!("{p:.1e}")
+    };
+    assert!(
+        finding.contains(&format!("log-rank p = {quoted}")),
+        "{quoted}: {finding}"
+    );
+    let recorded = sum["recorded"].as_u64().unwrap();
+    assert!(
+        finding.contains(&format!(
+            "{recorded} of {} members recorded",
+            sum["members"]
+        )),
+        "{finding}"
+    );
     // Shards of another study definition are refused.
     let other = tmp.path().join("other.toml");
     std::fs::write(

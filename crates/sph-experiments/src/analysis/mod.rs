@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod classify;
+pub mod finding;
 pub mod pareto;
 pub mod search;
 pub mod spectrum;

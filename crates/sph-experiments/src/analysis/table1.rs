@@ -24,6 +24,11 @@ pub fn table1(runs: &[(&RunReport, String)]) -> Table1 {
                 layout,
                 vmax,
                 error_pct: vmax.map(|v| 100.0 * (v - r.case.v0) / r.case.v0),
+                missing: if vmax.is_none() {
+                    super::finding::lost(r)
+                } else {
+                    None
+                },
                 paper_vmax,
                 paper_error_pct,
             });

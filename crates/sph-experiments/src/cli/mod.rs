@@ -23,6 +23,10 @@ use std::process::ExitCode;
 /// (`just regenerate` sets `SPHX_OUT=reports`); `--out` names the folder of one command.
 pub const OUT_ROOT: &str = "out";
 
+/// The committed reference results (`just regenerate` writes them), which the Fig. 3 page reads
+/// the runs that explain its finding from.
+pub const REFERENCE_ROOT: &str = "reports";
+
 /// The output root: `SPHX_OUT`, or [`OUT_ROOT`].
 pub fn out_root() -> PathBuf {
     std::env::var_os("SPHX_OUT")

@@ -1,7 +1,7 @@
 //! `sphx pareto`: speed against error for every scheme, resolution and layout; the convergence
 //! with dx; FPM's error budget.
 
-use crate::analysis::pareto::{pareto, ParetoOptions};
+use crate::analysis::pareto::{pareto, ParetoOptions, ParetoReport};
 use crate::output::plot::fmt_sig;
 use crate::run::Progress;
 use clap::Args;
@@ -28,9 +28,29 @@ pub struct ParetoArgs {
     /// Hide the progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Run nothing: draw the page and the figures again from a finished study's `pareto.json`
+    /// (into its own folder unless `--out` says otherwise), keeping the record's provenance.
+    #[arg(long, value_name = "PARETO_JSON", conflicts_with_all = ["t_end", "fine_t_end", "no_budget", "jobs"])]
+    pub from: Option<PathBuf>,
 }
 
 pub fn run(a: ParetoArgs) -> anyhow::Result<()> {
+    if let Some(file) = &a.from {
+        let r: ParetoReport = crate::records::read_json(file)?;
+        let out = a.out.clone().unwrap_or_else(|| {
+            file.parent()
+                .map_or_else(|| PathBuf::from("."), std::path::Path::to_path_buf)
+        });
+        std::fs::create_dir_all(&out)?;
+        crate::output::pareto_page::write_outputs(&r, &out)?;
+        println!(
+            "pareto: drew {} from {} (commit {}), running nothing",
+            out.display(),
+            file.display(),
+            r.provenance.git_commit
+        );
+        return Ok(());
+    }
     let opts = ParetoOptions {
         out: a.out.unwrap_or_else(|| super::default_out("pareto")),
         t_end: a.t_end,

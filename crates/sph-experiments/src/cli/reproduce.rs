@@ -108,6 +108,14 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
         out.display(),
         start.elapsed().as_secs_f64()
     );
+    // Last, the finding in words: each run's ending, verdict and errors.
+    let found: Vec<String> = reports
+        .iter()
+        .map(|r| format!("{}: {}", r.name, crate::analysis::finding::run_brief(r)))
+        .collect();
+    if !found.is_empty() {
+        println!("finding: {}.", found.join("; "));
+    }
     Ok(())
 }
 
@@ -189,17 +197,27 @@ pub fn reproduce(
                 .map(|f| fig2 = Some(f)),
         );
     }
+    // Fig. 3 last: its page reads Fig. 6's record beside it, this run's when both are written.
     for (w, run) in [
-        (Which::Fig3, Run::SphLattice),
         (Which::Fig5, Run::SphMesh),
         (Which::Fig6, Run::FpmLattice),
         (Which::Fig7, Run::FpmMesh),
+        (Which::Fig3, Run::SphLattice),
     ] {
         if which == w || which == Which::All {
             if let Some(r) = get(run) {
                 attempt(
                     w.name(),
-                    dir(w).and_then(|d| page::write_figure(w, r, &d, slim)),
+                    dir(w).and_then(|d| {
+                        // The literal Fig. 3 is shown beside the committed runs that explain
+                        // it.
+                        let beside = if w == Which::Fig3 && !slim {
+                            page::fig3_beside(Path::new(super::REFERENCE_ROOT), &d)
+                        } else {
+                            Vec::new()
+                        };
+                        page::write_figure(w, r, &d, slim, &beside)
+                    }),
                 );
             }
         }

@@ -12,27 +12,32 @@
 //!   (`file:`, `javascript:`) in any of them; `data:` URLs are allowed (they request nothing);
 //! - external `<a href="https://...">` links are allowed: following one is the reader's
 //!   navigation, not a request the page makes (a page may cite a paper by its DOI);
-//! - every SVG shown with `<img>` has the same properties (its `href`s, `xlink:href`s and CSS).
+//! - every SVG shown with `<img>` has the same properties (its `href`s, `xlink:href`s and CSS);
+//! - if the root has an `index.html`, every page is reachable from it by a chain of links (a
+//!   page no reader can find is a result nobody sees).
 //!
 //! **Browser checks**: an instrumented copy of the page is written next to it (so that its
 //! relative paths resolve the same) under a hidden name, `.check-<pid>-<n>-<name>`, and deleted
 //! afterwards, on error too. The copy has a script right after `<head>` that records uncaught
 //! errors, unhandled promise rejections, `console.error` calls and resources that failed to
 //! load (a capture-phase `error` listener on `window`); on `load` (and 200 ms more) it writes
-//! every `<img>`'s `src`, `complete` and `naturalWidth`, the errors and any resource fetched
-//! over the network into `<pre id="__sphx_check">` as JSON. The browser runs as
+//! every `<img>`'s `src`, `complete` and `naturalWidth`, the errors, any resource fetched
+//! over the network, the finding's box and the page's width into `<pre id="__sphx_check">` as
+//! JSON. The browser runs as
 //!
 //! ```text
 //! chromium --headless --no-sandbox --disable-gpu --allow-file-access-from-files
 //!     --virtual-time-budget=5000 --user-data-dir=<temp dir> --no-first-run
-//!     --no-default-browser-check --disable-background-networking
+//!     --no-default-browser-check --disable-background-networking --window-size=1400,900
 //!     --host-resolver-rules="MAP * ~NOTFOUND" --dump-dom file:///.../.check-<pid>-<n>-<name>
 //! ```
 //!
-//! (a fresh profile per page; no host name resolves, so nothing reaches the network even if a
-//! check missed a URL), killed after 60 s. A page fails if an image has `naturalWidth` 0, an
-//! error was recorded, a network resource was fetched, or the result is missing from the
-//! dumped DOM (the page never finished loading, or the browser failed).
+//! (a fresh profile per page, in a 1400 x 900 window; no host name resolves, so nothing reaches
+//! the network even if a check missed a URL), killed after 60 s. A page fails if an image has
+//! `naturalWidth` 0, an error was recorded, a network resource was fetched, the result is
+//! missing from the dumped DOM (the page never finished loading, or the browser failed), the
+//! page has no `<section class="finding">` or it does not end within the first 900 px (a
+//! reader's first screen), or the page is wider than the window (horizontal overflow).
 
 use anyhow::{anyhow, Context};
 use sph_core::ConfigError;
@@ -50,6 +55,8 @@ const SKIPPED_DIRS: [&str; 2] = ["members", "vtk"];
 const BROWSERS: [&str; 3] = ["chromium", "chromium-browser", "google-chrome"];
 /// The browser is killed after this long on one page.
 const BROWSER_TIMEOUT: Duration = Duration::from_secs(60);
+/// The browser window (px): a reader's first screen, as wide as the page must fit.
+const WINDOW: (u32, u32) = (1400, 900);
 /// The id of the element the instrumentation writes its result into.
 const RESULT_ID: &str = "__sphx_check";
 
@@ -182,15 +189,43 @@ fn check(root: &Path, browser: Option<&Path>) -> anyhow::Result<PageReport> {
         root: canon.clone(),
         ids: HashMap::new(),
         svgs: HashMap::new(),
+        links: HashMap::new(),
     };
     let mut pages = Vec::new();
-    for file in files {
-        let mut page = checker.page(&file)?;
+    for file in &files {
+        let mut page = checker.page(file)?;
         if let Some(b) = browser {
-            page.failures.extend(in_browser(&file, b)?);
+            page.failures.extend(in_browser(file, b)?);
         }
-        page.path = file.strip_prefix(&canon).unwrap_or(&file).to_path_buf();
         pages.push(page);
+    }
+    // Every page reachable from the root's index by links, if the root has one.
+    let index = canon.join("index.html");
+    if index.is_file() {
+        let mut reached = std::collections::HashSet::from([index.clone()]);
+        let mut queue = vec![index];
+        while let Some(p) = queue.pop() {
+            for t in checker.links.get(&p).into_iter().flatten() {
+                if reached.insert(t.clone()) {
+                    queue.push(t.clone());
+                }
+            }
+        }
+        for page in &mut pages {
+            if !reached.contains(&page.path) {
+                page.failures.push(
+                    "not reachable: no chain of links from the root's index.html leads to this page"
+                        .to_string(),
+                );
+            }
+        }
+    }
+    for page in &mut pages {
+        page.path = page
+            .path
+            .strip_prefix(&canon)
+            .unwrap_or(&page.path)
+            .to_path_buf();
     }
     Ok(PageReport {
         root: root.to_path_buf(),
@@ -457,6 +492,8 @@ struct Static {
     root: PathBuf,
     ids: HashMap<PathBuf, Vec<String>>,
     svgs: HashMap<PathBuf, Vec<String>>,
+    /// The pages each page links to (absolute paths; a folder as its `index.html`).
+    links: HashMap<PathBuf, Vec<PathBuf>>,
 }
 
 impl Static {
@@ -496,6 +533,19 @@ impl Static {
                 );
                 match self.reference(value, how, &dir, &own_ids) {
                     Err(why) => page.failures.push(format!("{element}: {why}")),
+                    Ok(Some(target)) if how == Use::Navigation => {
+                        let target = if target.is_dir() {
+                            target.join("index.html")
+                        } else {
+                            target
+                        };
+                        if is_html(&target) {
+                            self.links
+                                .entry(file.to_path_buf())
+                                .or_default()
+                                .push(target);
+                        }
+                    }
                     Ok(Some(target)) if image && is_svg(&target) => {
                         for why in self.svg(&target)? {
                             page.failures.push(format!("{element}: {why}"));
@@ -695,7 +745,10 @@ console.error=function(){
 function report(){
   var images=Array.prototype.map.call(document.images,function(i){return {src:i.getAttribute('src'),complete:i.complete,naturalWidth:i.naturalWidth};});
   var network=performance.getEntriesByType('resource').map(function(r){return r.name;}).filter(function(n){return !/^(file|data|blob|about):/i.test(n);});
-  var json=JSON.stringify({images:images,errors:errors,network:network}).replace(/[<>&\u00a0]/g,function(c){return '\\u'+('000'+c.charCodeAt(0).toString(16)).slice(-4);});
+  var f=document.querySelector('section.finding');
+  var finding=f?{top:f.getBoundingClientRect().top+window.scrollY,bottom:f.getBoundingClientRect().bottom+window.scrollY}:null;
+  var de=document.documentElement;
+  var json=JSON.stringify({images:images,errors:errors,network:network,finding:finding,scrollWidth:de.scrollWidth,clientWidth:de.clientWidth}).replace(/[<>&\u00a0]/g,function(c){return '\\u'+('000'+c.charCodeAt(0).toString(16)).slice(-4);});
   var pre=document.createElement('pre');pre.id='__sphx_check';pre.textContent=json;
   (document.body||document.documentElement).appendChild(pre);
 }
@@ -750,10 +803,21 @@ fn file_url(p: &Path) -> String {
 
 /// What the probe wrote.
 #[derive(serde::Deserialize)]
+#[serde(rename_all = "camelCase")]
 struct Probe {
     images: Vec<ProbeImage>,
     errors: Vec<ProbeError>,
     network: Vec<String>,
+    /// The page's `<section class="finding">`, its top and bottom in page pixels.
+    finding: Option<ProbeBox>,
+    scroll_width: f64,
+    client_width: f64,
+}
+
+#[derive(serde::Deserialize)]
+struct ProbeBox {
+    top: f64,
+    bottom: f64,
 }
 
 #[derive(serde::Deserialize)]
@@ -798,6 +862,7 @@ fn in_browser(file: &Path, browser: &Path) -> anyhow::Result<Vec<String>> {
         "--disable-background-networking",
         "--host-resolver-rules=MAP * ~NOTFOUND",
     ])
+    .arg(format!("--window-size={},{}", WINDOW.0, WINDOW.1))
     .arg(format!("--user-data-dir={}", profile.display()))
     .arg("--dump-dom")
     .arg(file_url(&copy))
@@ -871,6 +936,23 @@ fn in_browser(file: &Path, browser: &Path) -> anyhow::Result<Vec<String>> {
                 img.complete
             ));
         }
+    }
+    match &probe.finding {
+        None => failures.push(
+            "no finding: the page has no <section class=\"finding\"> stating what was asked and found"
+                .to_string(),
+        ),
+        Some(b) if b.bottom > WINDOW.1 as f64 => failures.push(format!(
+            "finding not on the first screen: its section spans {:.0}-{:.0} px, the first screen at {} x {} ends at {} px",
+            b.top, b.bottom, WINDOW.0, WINDOW.1, WINDOW.1
+        )),
+        Some(_) => {}
+    }
+    if probe.scroll_width > probe.client_width + 0.5 {
+        failures.push(format!(
+            "horizontal overflow: the page is {:.0} px wide in a {:.0} px window",
+            probe.scroll_width, probe.client_width
+        ));
     }
     for e in &probe.errors {
         // An image that failed to load is reported above, with its state.

@@ -186,6 +186,10 @@ fn page(r: &ParetoReport) -> String {
     let body = html! {
         p { a href="../index.html" { "all reproductions" } }
         h1 { "Speed against error: SPH, CSPM, KGC and FPM on the paper's Poiseuille flow" }
+        (super::page::finding(
+            "What does each scheme's accuracy cost, from each layout and at each resolution, and which runs no other beats in both?",
+            html! { (crate::analysis::finding::pareto_answer(r)) },
+        ))
         p {
             "sphx " (r.provenance.crate_version) " at commit " code { (r.provenance.git_commit) }
             ", on " (r.machine.cpu_model) " (" (r.machine.cores) " threads, " (r.machine.simd)

@@ -6,6 +6,7 @@
 
 use super::plot;
 use crate::analysis::classify::error_at;
+use crate::analysis::finding;
 use crate::analysis::pareto::ParetoReport;
 use crate::analysis::summary::Summary;
 use crate::records::{
@@ -26,11 +27,79 @@ fn label(r: &RunReport) -> String {
 /// The interval of the samples a `--slim` report keeps (its figures use them all).
 pub const SLIM_RECORD_INTERVAL_S: f64 = 1.0;
 
+/// The runs that explain Fig. 3's finding beside the literal one, as the committed results
+/// hold them: (folder, its JSON, what the run is).
+/// (folder, its JSON, a panel's name for the run, what the run is).
+pub const FIG3_BESIDE: [(&str, &str, &str, &str); 3] = [
+    (
+        "fig3-morris-offset-summation",
+        "fig3.json",
+        "closest within the open choices",
+        "the closest to Fig. 3 within the paper's open choices (Morris wall rows, offset EOS, density summation)",
+    ),
+    (
+        "fig3-morris-offset-morrisvisc",
+        "fig3.json",
+        "with Morris's viscous term",
+        "Morris wall rows and the offset EOS with Morris's Laplacian viscous term instead of eq. 14's (continuity density)",
+    ),
+    (
+        "fig6",
+        "fig6.json",
+        "FPM from the lattice",
+        "FPM from the lattice (Fig. 6)",
+    ),
+];
+
+/// A run shown beside the literal Fig. 3, read from the committed results.
+pub struct Beside {
+    /// A panel's name for it, and what it is.
+    pub short: &'static str,
+    pub what: &'static str,
+    /// Where it was read from, as the page names it.
+    pub file: PathBuf,
+    pub report: RunReport,
+    /// Its page, relative to the Fig. 3 page, if that page sits among the committed results.
+    pub link: Option<String>,
+}
+
+/// The runs of [`FIG3_BESIDE`] found under `reference` (the committed results); each is linked
+/// when `out`, the Fig. 3 folder being written, is itself a folder of `reference`.
+pub fn fig3_beside(reference: &Path, out: &Path) -> Vec<Beside> {
+    let among = match (
+        reference.canonicalize(),
+        out.parent().map(Path::canonicalize),
+    ) {
+        (Ok(a), Some(Ok(b))) => a == b,
+        _ => false,
+    };
+    FIG3_BESIDE
+        .iter()
+        .filter_map(|&(dir, file, short, what)| {
+            let path = reference.join(dir).join(file);
+            let report = read_json::<RunReport>(&path).ok()?;
+            Some(Beside {
+                short,
+                what,
+                file: path,
+                report,
+                link: among.then(|| format!("../{dir}/index.html")),
+            })
+        })
+        .collect()
+}
+
 /// Write one run's JSON and figures as Fig. 3, 5, 6 or 7. The JSON leaves the particle
 /// snapshots out (the positions figure draws them; `--vtk` writes them for ParaView); `slim`
 /// also leaves out the per-particle profiles, keeps a sample a second and draws only the
 /// profile and error figures: for variants kept beside the literal results.
-pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyhow::Result<()> {
+pub fn write_figure(
+    which: Which,
+    r: &RunReport,
+    out: &Path,
+    slim: bool,
+    beside: &[Beside],
+) -> anyhow::Result<()> {
     let scene = r.case.config.scene;
     let exact = move |y: f64, t: f64| scene.vx(y, t);
     let title = label(r);
@@ -75,9 +144,19 @@ pub fn write_figure(which: Which, r: &RunReport, out: &Path, slim: bool) -> anyh
         figures.push((pos.clone(), positions_caption(which, r)));
         figures.push(("consistency.svg".into(), CONSISTENCY_CAPTION.into()));
     }
+    if !beside.is_empty() {
+        let mut panels = vec![run_panel(r, "the literal setup")];
+        panels.extend(beside.iter().map(|b| run_panel(&b.report, b.short)));
+        plot::runs_panels_svg(
+            &out.join(BESIDE_SVG),
+            "SPH from the lattice: the literal setup and the runs that explain it",
+            &panels,
+            Some(r.drift.criterion.departure_tol),
+        )?;
+    }
     write_atomic(
         &out.join("index.html"),
-        run_page(which, r, &figures, &format!("{stem}.json")).as_bytes(),
+        run_page(which, r, &figures, &format!("{stem}.json"), beside).as_bytes(),
     )?;
     if slim {
         return Ok(());
@@ -111,8 +190,9 @@ pub fn write_table1(t: &Table1, d: &Path) -> anyhow::Result<()> {
     write_atomic(
         &d.join("index.html"),
         basic_page(
-            "table1",
+            Which::Table1,
             paper_says(Which::Table1),
+            html! { (table1_answer(t)) },
             table1_html(t),
             &[],
             "table1.json",
@@ -133,6 +213,21 @@ pub fn paper_says(which: Which) -> &'static str {
         Which::Fig8 => "Fig. 8: FPM from the irregular distribution at 15 s: orderly velocity vectors parallel to the walls.",
         Which::Table1 => "Table 1: FPM's maximum velocity at 10, 20 and 30 s on both distributions, within 0.06 % (regular) and 1 % (irregular) of v0.",
         Which::All => "",
+    }
+}
+
+/// The question a reproduction answers, as its page's finding asks it (Liu & Chang 2010,
+/// Sec. 4).
+pub fn asks(which: Which) -> &'static str {
+    match which {
+        Which::Fig2 => "What do the paper's two initial distributions look like, and how irregular is the mesh-centroid one?",
+        Which::Fig3 => "Does conventional SPH from the regular lattice follow the analytic Poiseuille profile at about 1 s and then drift away from it by 10 s, as in the paper's Fig. 3?",
+        Which::Fig5 => "Is conventional SPH from the irregular distribution wrong from the start, as in the paper's Fig. 5?",
+        Which::Fig6 => "Does FPM from the regular lattice stay on the analytic profile to 30 s (the paper: v_max within 0.06 % of v0)?",
+        Which::Fig7 => "Does FPM from the irregular distribution stay on the analytic profile to 30 s (the paper: v_max within 1 % of v0)?",
+        Which::Fig8 => "Are FPM's velocity vectors from the irregular distribution orderly and parallel to the walls at 15 s, as in the paper's Fig. 8?",
+        Which::Table1 => "Is FPM's maximum velocity within 0.06 % (regular lattice) and 1 % (irregular distribution) of v0 at 10, 20 and 30 s, as the paper's Table 1 has it?",
+        Which::All => "Does conventional SPH on periodic Poiseuille flow drift away from the steady solution once its particles disorder, and start wrong from an irregular distribution, while FPM stays within 1 % to 30 s, as Liu & Chang (2010) found?",
     }
 }
 
@@ -190,7 +285,84 @@ fn back() -> Markup {
 /// The figure page of one run: what the paper shows and what this run gives, the figures with
 /// captions, the case's parameters, the drift criterion, the run's time, the machine and the
 /// commit.
-fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &str) -> String {
+/// The small multiples of the literal Fig. 3 run beside the runs that explain it.
+const BESIDE_SVG: &str = "fig3-beside.svg";
+
+/// A run's panel in the small multiples: its name, its verdict in brief, its samples.
+fn run_panel<'a>(r: &'a RunReport, what: &str) -> plot::RunPanel<'a> {
+    plot::RunPanel {
+        title: format!("{what}: {}", finding::run_outline(r)),
+        samples: &r.samples,
+        onset: r.drift.onset_s,
+        lost: r
+            .drift
+            .divergence
+            .as_ref()
+            .and_then(|d| finding::lost(r).map(|w| (d.t, w))),
+    }
+}
+
+/// The section of the Fig. 3 page that puts the literal run beside the runs that explain it.
+fn beside_section(r: &RunReport, beside: &[Beside]) -> Markup {
+    let pct = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{:.3} %", 100.0 * v));
+    html! {
+        h2 { "The literal run beside the runs that explain it" }
+        (figure(BESIDE_SVG, "L-inf error of v_x over v0 and the departure from each run's own developed state (the drift detector's measure) against time, on shared axes; dashed: the drift onset, dotted: the detector's tolerance, red: where a run was lost. The literal setup freezes; within the paper's open choices the closest setup is accurate once developed and then drifts, as Fig. 3 shows; Morris's viscous term and FPM hold."))
+        table {
+            tr {
+                th.l { "run" } th { "at 1 s" } th { "at 10 s" } th { "at 30 s" }
+                th.l { "verdict" } th.l { "from" }
+            }
+            tr {
+                td.l { "the literal setup (this page)" }
+                td { (pct(error_at(r, 1.0))) } td { (pct(error_at(r, 10.0))) }
+                td { (pct(error_at(r, 30.0))) }
+                td.l { (finding::run_state(r)) }
+                td.l { "this run, commit " code { (r.provenance.git_commit) } }
+            }
+            @for b in beside {
+                @let x = &b.report;
+                tr {
+                    td.l {
+                        @if let Some(l) = &b.link { a href=(l) { (b.what) } } @else { (b.what) }
+                    }
+                    td { (pct(error_at(x, 1.0))) } td { (pct(error_at(x, 10.0))) }
+                    td { (pct(error_at(x, 30.0))) }
+                    td.l { (finding::run_state(x)) }
+                    td.l {
+                        code { (b.file.display().to_string()) } ", commit "
+                        code { (x.provenance.git_commit) }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A run page's answer: the run itself, then each run beside it (Fig. 3's) in a list.
+fn run_answer(r: &RunReport, beside: &[Beside]) -> Markup {
+    html! {
+        @if beside.is_empty() {
+            (finding::run_answer(r))
+        } @else {
+            "the literal setup: " (finding::run_answer(r))
+            " Beside it, from the committed results:"
+            ul {
+                @for b in beside {
+                    li { strong { (b.what) } ": " (finding::run_brief(&b.report)) "." }
+                }
+            }
+        }
+    }
+}
+
+fn run_page(
+    which: Which,
+    r: &RunReport,
+    figures: &[(String, String)],
+    json: &str,
+    beside: &[Beside],
+) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
     let title = format!("{} ({})", which.name(), r.name);
     let at: Vec<String> = [0.01, 0.1, 1.0, 10.0, 30.0]
@@ -220,6 +392,8 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
     let body = html! {
         (back())
         h1 { (title) ": " (crate::setup::describe(&r.case.config)) }
+        (super::page::finding(asks(which), run_answer(r, beside)))
+        @if !beside.is_empty() { (beside_section(r, beside)) }
         h2 { "The paper and this run" }
         table {
             tr { th {} th.l { "what it shows" } }
@@ -228,7 +402,7 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
                 td { "this run" }
                 td.l {
                     "L-inf error of v" sub { "x" } " over v0: " (at.join(", "))
-                    ". Drift: " (r.drift.summary) ". Outcome: " (r.outcome.to_string()) "."
+                    ". Drift: " (r.drift.summary) ". The run " (finding::ending(r)) "."
                 }
             }
         }
@@ -273,17 +447,20 @@ fn run_page(which: Which, r: &RunReport, figures: &[(String, String)], json: &st
 /// A reproduction's page without a run of its own (Fig. 2, Fig. 8, Table 1): what the paper
 /// shows, the body, the figures with captions, the commit and the machine.
 fn basic_page(
-    name: &str,
+    which: Which,
     paper: &str,
+    found: Markup,
     body: Markup,
     figures: &[(String, String)],
     json: &str,
 ) -> String {
     let p = Provenance::current();
     let m = crate::analysis::bench::Machine::current();
+    let name = which.name();
     let page = html! {
         (back())
         h1 { (name) }
+        (super::page::finding(asks(which), found))
         p { "Liu & Chang (2010), " (paper) }
         (body)
         @for (f, caption) in figures { (figure(f, caption)) }
@@ -322,6 +499,44 @@ fn layout_table(f: &Fig2) -> Markup {
     }
 }
 
+/// Table 1's answer in words: each layout's errors at 10, 20 and 30 s against the paper's
+/// bound, or how its run was lost.
+pub fn table1_answer(t: &Table1) -> String {
+    use crate::records::Distribution;
+    let mut parts = Vec::new();
+    for (layout, bound) in [
+        (Distribution::Regular, 0.06),
+        (Distribution::Irregular, 1.0),
+    ] {
+        let rows: Vec<_> = t.rows.iter().filter(|r| r.layout == layout).collect();
+        if rows.is_empty() {
+            continue;
+        }
+        let at: Vec<String> = rows
+            .iter()
+            .filter_map(|r| r.error_pct.map(|e| format!("{e:+.3} % at {} s", r.t)))
+            .collect();
+        let within = rows
+            .iter()
+            .all(|r| r.error_pct.is_some_and(|e| e.abs() <= bound));
+        let lost = rows.iter().find_map(|r| r.missing.clone());
+        let verdict = match (within, &lost) {
+            (true, _) => format!("within the paper's {bound} %"),
+            (false, Some(l)) => format!("{l}, so not within the paper's {bound} % to 30 s"),
+            (false, None) => format!("outside the paper's {bound} %"),
+        };
+        parts.push(format!(
+            "{layout}: v_max error {}; {verdict}",
+            if at.is_empty() {
+                "none".to_string()
+            } else {
+                at.join(", ")
+            }
+        ));
+    }
+    format!("{}.", parts.join(". "))
+}
+
 /// Table 1, the paper's values beside this reproduction's.
 fn table1_html(t: &Table1) -> Markup {
     html! {
@@ -335,7 +550,13 @@ fn table1_html(t: &Table1) -> Markup {
                 tr {
                     td { (r.t) }
                     td { (r.layout) }
-                    td { (r.vmax.map_or("n/a".into(), |v| format!("{:.6}", v * 1e5))) }
+                    td {
+                        @match (r.vmax, &r.missing) {
+                            (Some(v), _) => (format!("{:.6}", v * 1e5)),
+                            (None, Some(why)) => (format!("n/a: {why}")),
+                            (None, None) => "n/a",
+                        }
+                    }
                     td { (r.error_pct.map_or("n/a".into(), |v| format!("{v:.4}"))) }
                     td { (format!("{:.6}", r.paper_vmax * 1e5)) }
                     td { (format!("{:.4}", r.paper_error_pct)) }
@@ -400,6 +621,34 @@ pub struct Fig8 {
     pub snapshot: Option<Snapshot>,
 }
 
+/// Fig. 8's answer: the snapshot's time, or how the run was lost before 15 s, and how far its
+/// velocities are from parallel to the walls (the largest |v_y| against the largest |v_x|).
+fn fig8_answer(r: &RunReport, snap: Option<&Snapshot>) -> String {
+    let Some(s) = snap else {
+        return format!("no snapshot: the run {}.", finding::ending(r));
+    };
+    let vx = s.vx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let vy = s.vy.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let when = if (s.t - FIG8_TIME).abs() > 1e-6 {
+        format!(
+            "the last snapshot before 15 s is at {} s, because the run {}",
+            plot::fmt_sig(s.t),
+            finding::ending(r)
+        )
+    } else {
+        "the snapshot at 15 s".to_string()
+    };
+    format!(
+        "{when}; its largest |v_y| is {} of its largest |v_x| ({vx:.3e} m/s), {}.",
+        finding::pct(if vx > 0.0 { vy / vx } else { f64::NAN }),
+        if vy <= 0.05 * vx {
+            "so the vectors are parallel to the walls"
+        } else {
+            "so the vectors are not parallel to the walls"
+        }
+    )
+}
+
 pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
     let snap = r
         .snapshots
@@ -418,8 +667,9 @@ pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
     write_atomic(
         &out.join("index.html"),
         basic_page(
-            "fig8",
+            Which::Fig8,
             paper_says(Which::Fig8),
+            html! { (fig8_answer(r, snap.as_ref())) },
             html! {
                 p {
                     (r.name) ": " (crate::setup::describe(&r.case.config)) "; the snapshot at t = "
@@ -509,8 +759,9 @@ pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
     write_atomic(
         &out.join("index.html"),
         basic_page(
-            "fig2",
+            Which::Fig2,
             paper_says(Which::Fig2),
+            html! { (fig2_answer(&fig)) },
             layout_table(&fig),
             &[(
                 "fig2.svg".into(),
@@ -523,6 +774,34 @@ pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
     Ok(fig)
 }
 
+/// Fig. 2's answer: each layout's particle count, closest spacing and spread of volumes.
+fn fig2_answer(f: &Fig2) -> String {
+    let parts: Vec<String> = f
+        .layouts
+        .iter()
+        .map(|l| {
+            let s = &l.stats;
+            let dx2 = l.config.scene.dx().powi(2);
+            let angle = s
+                .mesh_min_angle_deg
+                .map_or(String::new(), |a| format!(", smallest triangle angle {a:.1}°"));
+            format!(
+                "the {} has {} fluid particles, closest pair {:.3} dx apart, volumes {:.3}-{:.3} dx²{angle}",
+                l.config.layout.name(),
+                s.n_fluid,
+                s.min_spacing_rel,
+                s.volume_min / dx2,
+                s.volume_max / dx2
+            )
+        })
+        .collect();
+    let mut text = parts.join("; ");
+    if let Some(c) = text.get_mut(0..1) {
+        c.make_ascii_uppercase();
+    }
+    format!("{text}.")
+}
+
 fn table1_markdown(t: &Table1) -> String {
     let mut s = String::from("| t (s) | layout | vmax (1e-5 m/s) | error (%) | paper vmax (1e-5 m/s) | paper error (%) |\n|---|---|---|---|---|---|\n");
     for r in &t.rows {
@@ -533,7 +812,10 @@ fn table1_markdown(t: &Table1) -> String {
             "| {} | {} | {} | {} | {:.6} | {:.4} |\n",
             r.t,
             r.layout,
-            f(r.vmax, 1e5, 6),
+            match (&r.missing, r.vmax) {
+                (Some(why), None) => format!("n/a: {why}"),
+                _ => f(r.vmax, 1e5, 6),
+            },
             f(r.error_pct, 1.0, 4),
             r.paper_vmax * 1e5,
             r.paper_error_pct
@@ -545,53 +827,59 @@ fn table1_markdown(t: &Table1) -> String {
 /// Fig. 6's case run with another scheme, kernel or wall (`reports/fig6-<option>-<value>/`, as
 /// `just fig6-choices` writes them), if any are in `out`: one row per run, from its JSON.
 fn choices_table(out: &Path) -> Markup {
-    let mut dirs: Vec<PathBuf> = std::fs::read_dir(out)
-        .map(|rd| {
-            rd.filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|p| {
-                    p.file_name()
-                        .and_then(|n| n.to_str())
-                        .is_some_and(|n| n.starts_with("fig6-"))
-                        && p.join("fig6.json").is_file()
-                })
-                .collect()
-        })
-        .unwrap_or_default();
-    dirs.sort();
-    let runs: Vec<(String, RunReport)> = dirs
-        .iter()
-        .filter_map(|d| {
-            let r = read_json::<RunReport>(&d.join("fig6.json")).ok()?;
-            Some((d.file_name()?.to_str()?.to_string(), r))
-        })
-        .collect();
+    // Every variant folder beside the literal results: `fig3-*`, `fig5-*`, `fig6-*`, `fig7-*`,
+    // each with its run's JSON.
+    let figures = [Which::Fig3, Which::Fig5, Which::Fig6, Which::Fig7];
+    let mut runs: Vec<(Which, String, RunReport)> = Vec::new();
+    for w in figures {
+        let mut dirs: Vec<PathBuf> = std::fs::read_dir(out)
+            .map(|rd| {
+                rd.filter_map(|e| e.ok().map(|e| e.path()))
+                    .filter(|p| {
+                        p.file_name()
+                            .and_then(|n| n.to_str())
+                            .is_some_and(|n| n.starts_with(&format!("{}-", w.name())))
+                            && p.join(format!("{}.json", w.name())).is_file()
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        dirs.sort();
+        for d in dirs {
+            let Ok(r) = read_json::<RunReport>(&d.join(format!("{}.json", w.name()))) else {
+                continue;
+            };
+            if let Some(name) = d.file_name().and_then(|n| n.to_str()) {
+                runs.push((w, name.to_string(), r));
+            }
+        }
+    }
     if runs.is_empty() {
         return html! {};
     }
-    let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
+    let pct = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{:.3} %", 100.0 * v));
     html! {
-        h2 { "Fig. 6's case with other schemes, kernels and walls" }
+        h2 { "The paper's runs with other choices" }
         p {
-            "The lattice, the paper's EOS and density model; one choice changed per row ("
-            code { "just fig6-choices" } "). L-inf error of v_x over v0."
+            "One or a few choices changed against the literal setup per row ("
+            code { "just fig6-choices" } ", " code { "just fig3-matrix" }
+            ", the search's closest to Fig. 3 and the stabilisers); each links to its page. "
+            "L-inf error of v" sub { "x" } " over v0."
         }
         table {
             tr {
-                th { "run" } th { "scheme" } th { "kernel" } th { "wall" } th { "at 1 s" }
-                th { "at 10 s" } th { "at 30 s" } th { "verdict" } th { "wall time" }
+                th.l { "run" } th.l { "setup" } th { "at 1 s" } th { "at 10 s" } th { "at 30 s" }
+                th.l { "verdict" } th { "wall time" }
             }
-            @for (name, r) in &runs {
-                @let c = &r.case.config;
+            @for (w, name, r) in &runs {
                 @let at = |t: f64| r.sample_near(t, 1e-9).map(|s| s.linf_rel);
                 tr {
-                    td.l { a href=(format!("{name}/fig6.json")) { (name) } }
-                    td { (c.scheme.name()) }
-                    td { (c.kernel.name()) }
-                    td { (c.wall.treatment.name()) }
+                    td.l { a href=(format!("{name}/index.html")) { (name) } }
+                    td.l { (w.name()) ": " (crate::setup::describe(&r.case.config)) }
                     td { (pct(at(1.0))) }
                     td { (pct(at(10.0))) }
                     td { (pct(at(30.0))) }
-                    td { (r.drift.summary) }
+                    td.l { (finding::run_state(r)) }
                     td { (format!("{:.0} s", r.perf.wall_s)) }
                 }
             }
@@ -662,8 +950,10 @@ pub fn index_html(
     .into_iter()
     .filter(|f| out.join(f).is_file())
     .collect();
+    let closest = read_json::<RunReport>(&out.join("fig3-morris-offset-summation/fig3.json")).ok();
     let body = html! {
         h1 { "Particle distribution and numerical stability in SPH: reproduction" }
+        (super::page::finding(asks(Which::All), index_answer(reports, closest.as_ref())))
         @if let Some(r) = reports.first() {
             p {
                 "Generated by sphx " (r.provenance.crate_version) " at commit "
@@ -682,7 +972,7 @@ pub fn index_html(
                 tr {
                     td { (r.name) }
                     td.l { (crate::setup::describe(&r.case.config)) }
-                    td.l { (r.outcome.to_string()) }
+                    td.l { (finding::ending(r)) }
                     td { (r.drift.summary) }
                     td { (pct(error_at(r, 0.1))) }
                     td { (pct(error_at(r, 1.0))) }
@@ -748,6 +1038,36 @@ pub fn index_html(
         (pareto_section(out))
     };
     super::page::shell("Liu & Chang (2010) reproduction", body)
+}
+
+/// The index's answer: the four runs of the paper's setup taken literally, each in a clause,
+/// then the closest setup to Fig. 3 within the paper's open choices, if it was run.
+fn index_answer(reports: &[RunReport], closest: Option<&RunReport>) -> Markup {
+    fn name(r: &RunReport) -> &str {
+        match r.name.as_str() {
+            "sph-lattice" => "conventional SPH from the lattice (Fig. 3)",
+            "sph-mesh" => "SPH from the mesh (Fig. 5)",
+            "fpm-lattice" => "FPM from the lattice (Fig. 6)",
+            "fpm-mesh" => "FPM from the mesh (Fig. 7)",
+            other => other,
+        }
+    }
+    html! {
+        "with the paper's setup taken literally,"
+        ul {
+            @for r in reports {
+                li { strong { (name(r)) } ": " (finding::run_brief(r)) "." }
+            }
+            @if let Some(c) = closest {
+                li {
+                    "within the paper's open choices (its wall, EOS and density model), "
+                    strong { "the closest to Fig. 3" } ", "
+                    a href="fig3-morris-offset-summation/index.html" { (crate::setup::describe(&c.case.config)) }
+                    ": " (finding::run_brief(c)) "."
+                }
+            }
+        }
+    }
 }
 
 /// Table 1's irregular rows with stabilisers, from the member rows of the summary of the study

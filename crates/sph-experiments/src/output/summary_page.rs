@@ -119,7 +119,11 @@ fn page(s: &Summary, dir: &Path) -> String {
     let tp = &s.throughput;
     let body = html! {
         h1 { "Study " (s.study) }
-        p { (study.map_or("", |st| st.description.as_str())) }
+        (super::page::finding_as(
+            "Studied",
+            study.map_or("", |st| st.description.as_str()),
+            study_found(s),
+        ))
         p {
             "Stage: " (study.map_or("—", |st| st.stage.as_str())) ". "
             (s.recorded) " of " (s.members) " members recorded; horizon " (s.horizon_s) " s; sphx "
@@ -141,9 +145,66 @@ fn page(s: &Summary, dir: &Path) -> String {
                 "."
             }
         }
-        @if let Some(d) = &definition {
-            h2 { "Definition" }
-            pre { (d) }
+        @if !s.comparisons.is_empty() {
+            h2 { "Comparisons" }
+            p {
+                "Log-rank test of the onset (drift, or divergence when no drift came first; stable members right-censored) between two selections of members."
+            }
+            table {
+                tr {
+                    th { "comparison" } th { "a" } th { "b" } th { "members" }
+                    th { "drifted: observed / expected" } th { "median onset a (s)" }
+                    th { "median onset b (s)" } th { "chi-square" } th { "p" }
+                }
+                @for c in &s.comparisons {
+                    tr {
+                        td style=(left) { (c.name) }
+                        td.l { (crate::analysis::finding::selector_words(&c.a)) }
+                        td.l { (crate::analysis::finding::selector_words(&c.b)) }
+                        td { (c.n[0]) " / " (c.n[1]) }
+                        td {
+                            (c.test.observed[0]) " / " (format!("{:.1}", c.test.expected[0])) ", "
+                            (c.test.observed[1]) " / " (format!("{:.1}", c.test.expected[1]))
+                        }
+                        td { (median(&c.median_onset[0])) }
+                        td { (median(&c.median_onset[1])) }
+                        td { (format!("{:.2}", c.test.chi2)) }
+                        td { (format!("{:.2e}", c.test.p_value)) }
+                    }
+                }
+            }
+        }
+        @if !s.nearest_fig3.is_empty() {
+            h2 { "Nearest the paper's Fig. 3" }
+            p {
+                "The cells of conventional SPH with eq. 14 (the method of the paper's Fig. 3), nearest first. The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = accurate once developed (median L-inf over the reference window at most 5 % of v0) and a drift onset (or, with no drift before it, a divergence) in "
+                (PAPER_ONSET_S.0) "-" (PAPER_ONSET_S.1)
+                " s; distance = ln(L-inf median at 1 s / 5 %) where above 5 %, plus the log distance of the median onset from that window (0 inside)."
+            }
+            table {
+                tr {
+                    th { "cell" } th { "paper-like" } th { "L-inf median at 1 s" }
+                    th { "median onset (s)" } th { "distance" }
+                }
+                @for n in &s.nearest_fig3 {
+                    tr {
+                        td style=(left) { (n.cell) }
+                        td { (format!("{:.0} %", 100.0 * n.paper_like)) }
+                        td { (pct(n.linf_1s)) }
+                        td { (time(n.median_onset)) }
+                        td { (format!("{:.2}", n.distance)) }
+                    }
+                }
+            }
+        }
+        h2 { "Plots" }
+        @for (f, what) in FIGURES {
+            @if dir.join(f).is_file() {
+                figure {
+                    a href=(f) { img src=(f) alt=(f) style="max-width:100%"; }
+                    figcaption { (what) }
+                }
+            }
         }
         @if s.cells_without_records > 0 {
             p {
@@ -161,6 +222,8 @@ fn page(s: &Summary, dir: &Path) -> String {
             " and " a href="sessions.json" { "sessions.json" }
             "). Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached)."
         }
+        details {
+        summary { (s.cells.len()) " cells: the full table" }
         table {
             tr {
                 th { "cell" } th { "members" } th { "stable" } th { "stable, wrong state" }
@@ -189,28 +252,6 @@ fn page(s: &Summary, dir: &Path) -> String {
                 }
             }
         }
-        @if !s.nearest_fig3.is_empty() {
-            h2 { "Nearest the paper's Fig. 3" }
-            p {
-                "The cells of conventional SPH with eq. 14 (the method of the paper's Fig. 3), nearest first. The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = accurate once developed (median L-inf over the reference window at most 5 % of v0) and a drift onset (or, with no drift before it, a divergence) in "
-                (PAPER_ONSET_S.0) "-" (PAPER_ONSET_S.1)
-                " s; distance = ln(L-inf median at 1 s / 5 %) where above 5 %, plus the log distance of the median onset from that window (0 inside)."
-            }
-            table {
-                tr {
-                    th { "cell" } th { "paper-like" } th { "L-inf median at 1 s" }
-                    th { "median onset (s)" } th { "distance" }
-                }
-                @for n in &s.nearest_fig3 {
-                    tr {
-                        td style=(left) { (n.cell) }
-                        td { (format!("{:.0} %", 100.0 * n.paper_like)) }
-                        td { (pct(n.linf_1s)) }
-                        td { (time(n.median_onset)) }
-                        td { (format!("{:.2}", n.distance)) }
-                    }
-                }
-            }
         }
         @if !tp.sessions.is_empty() {
             h2 { "Throughput" }
@@ -223,46 +264,26 @@ fn page(s: &Summary, dir: &Path) -> String {
                 " % of the thread time (the rest: the estimate before the start, record writing, threads idle at the end)."
             }
         }
-        @if !s.comparisons.is_empty() {
-            h2 { "Comparisons" }
-            p {
-                "Log-rank test of the onset (drift, or divergence when no drift came first; stable members right-censored) between two selections of members."
-            }
-            table {
-                tr {
-                    th { "comparison" } th { "a" } th { "b" } th { "members" }
-                    th { "drifted: observed / expected" } th { "median onset a (s)" }
-                    th { "median onset b (s)" } th { "chi-square" } th { "p" }
-                }
-                @for c in &s.comparisons {
-                    tr {
-                        td style=(left) { (c.name) }
-                        td { (c.a.to_string()) }
-                        td { (c.b.to_string()) }
-                        td { (c.n[0]) " / " (c.n[1]) }
-                        td {
-                            (c.test.observed[0]) " / " (format!("{:.1}", c.test.expected[0])) ", "
-                            (c.test.observed[1]) " / " (format!("{:.1}", c.test.expected[1]))
-                        }
-                        td { (median(&c.median_onset[0])) }
-                        td { (median(&c.median_onset[1])) }
-                        td { (format!("{:.2}", c.test.chi2)) }
-                        td { (format!("{:.2e}", c.test.p_value)) }
-                    }
-                }
-            }
-        }
-        h2 { "Plots" }
-        @for (f, what) in FIGURES {
-            @if dir.join(f).is_file() {
-                figure {
-                    a href=(f) { img src=(f) alt=(f) style="max-width:100%"; }
-                    figcaption { (what) }
-                }
+        @if let Some(d) = &definition {
+            h2 { "Definition" }
+            details {
+                summary { "The study as it was run (" a href="study.json" { "study.json" } ")" }
+                pre { (d) }
             }
         }
     };
     super::page::shell(&format!("study {}", s.study), body)
+}
+
+/// The study's answer: the headline, then one item per cell or comparison that answers it.
+fn study_found(s: &Summary) -> maud::Markup {
+    let (head, items) = crate::analysis::finding::study_answer(s);
+    html! {
+        (head)
+        @if !items.is_empty() {
+            ul { @for i in &items { li { (i) "." } } }
+        }
+    }
 }
 
 /// A median onset with its interval.

@@ -228,6 +228,10 @@ pub struct Table1Row {
     pub vmax: Option<f64>,
     /// (vmax - v0) / v0 in percent.
     pub error_pct: Option<f64>,
+    /// Why `vmax` is missing: how the run was lost before t ("lost at 17.94 s (a particle
+    /// through the wall)").
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub missing: Option<String>,
     pub paper_vmax: f64,
     pub paper_error_pct: f64,
 }

@@ -1,0 +1,445 @@
+//! A run's result in words a reader can check against its numbers: how it ended, its verdict
+//! against the analytic solution (the one rule of [`super::classify`]) and, where it applies,
+//! that the flow froze. The pages lead with these sentences; they format no HTML.
+
+use super::classify::{classify, error_at, Verdict, PAPER_ONSET};
+use super::pareto::{ParetoReport, Row as ParetoRow};
+use super::stats::{Interval, MedianTime};
+use super::summary::{Cell, Summary, CONFIDENCE};
+use crate::records::{Outcome, RunReport};
+use sph_core::scene::LayoutKind;
+
+/// A final v_max below this fraction of v0 is a frozen flow: the lattice held by a pressure
+/// field that stops the body force from driving it (the literal Fig. 3 setup).
+pub const FROZEN_VMAX: f64 = 0.01;
+
+/// A percentage with three significant digits ("74.8 %", "0.279 %", "1053 %").
+pub fn pct(x: f64) -> String {
+    let p = 100.0 * x;
+    if !p.is_finite() {
+        return "n/a".into();
+    }
+    let digits = if p.abs() >= 100.0 {
+        0
+    } else {
+        (2 - p.abs().log10().floor() as i32).clamp(0, 6) as usize
+    };
+    format!("{p:.digits$} %")
+}
+
+/// A time in seconds, as the records round it ("17.94 s", "0.03 s", "30 s").
+pub fn secs(t: f64) -> String {
+    let s = format!("{t:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    format!("{s} s")
+}
+
+/// What ended a lost run, in a reader's words, from its divergence's stable kind.
+pub fn loss_words(kind: &str) -> &'static str {
+    match kind {
+        "escaped" => "a particle through the wall",
+        "non-finite" => "a non-finite state",
+        "density" => "the density out of its band",
+        "fallbacks" => "the correction failing at many particles",
+        "step-collapse" => "the stable time step collapsing",
+        "panicked" => "the solver panicked",
+        "non-finite-record" => "a non-finite value in the record",
+        _ => "an unphysical state",
+    }
+}
+
+/// "lost at 17.94 s (a particle through the wall)", if the run was lost.
+pub fn lost(r: &RunReport) -> Option<String> {
+    let d = r.drift.divergence.as_ref()?;
+    Some(format!("lost at {} ({})", secs(d.t), loss_words(&d.kind)))
+}
+
+/// How the run ended: "completed to 30 s", "stopped on a confirmed drift at 12 s", or its loss.
+pub fn ending(r: &RunReport) -> String {
+    let last = r.samples.last().map_or(0.0, |s| s.t);
+    match &r.outcome {
+        Outcome::Completed => format!("completed to {}", secs(r.case.t_end)),
+        Outcome::StoppedOnDrift => format!("stopped on a confirmed drift at {}", secs(last)),
+        Outcome::Diverged(_) | Outcome::Panicked(_) => {
+            lost(r).unwrap_or_else(|| format!("lost at {}", secs(last)))
+        }
+    }
+}
+
+/// The verdict against the analytic solution in words, with the numbers it rests on.
+pub fn verdict_words(r: &RunReport) -> String {
+    let d = &r.drift;
+    let window = format!(
+        "{}-{}",
+        secs(d.criterion.reference_from_s).trim_end_matches(" s"),
+        secs(d.criterion.reference_to_s)
+    );
+    let median = d.accuracy.as_ref().map(|a| {
+        format!(
+            "median L-inf error {} of v0 over {window}",
+            pct(a.reference_median)
+        )
+    });
+    let onset = d.onset_s.map(secs).unwrap_or_default();
+    match classify(r) {
+        Verdict::DivergedEarly => "blew up before the flow developed".into(),
+        Verdict::TooShort => "too short to judge the developed flow".into(),
+        Verdict::WrongFromStart => format!("wrong from the start ({})", median.unwrap_or_default()),
+        Verdict::EarlyDrift => format!(
+            "accurate once developed ({}), then drifting from {onset}, before the paper's {}-{}",
+            median.unwrap_or_default(),
+            PAPER_ONSET.0,
+            secs(PAPER_ONSET.1)
+        ),
+        Verdict::PaperLike => format!(
+            "accurate once developed ({}), then drifting from {onset} (within {}-{}: the paper's Fig. 3 behaviour)",
+            median.unwrap_or_default(),
+            PAPER_ONSET.0,
+            secs(PAPER_ONSET.1)
+        ),
+        Verdict::LateDrift => format!(
+            "accurate once developed ({}), drifting only from {onset}",
+            median.unwrap_or_default()
+        ),
+        Verdict::Accurate => format!(
+            "accurate and steady to the end ({}; at most {} from 1 s on)",
+            median.unwrap_or_default(),
+            pct(d.accuracy.as_ref().map_or(f64::NAN, |a| a.developed_max))
+        ),
+    }
+}
+
+/// "frozen (v_max 3.2e-11 of v0 at 30 s)" if the flow stopped; the literal lattice's fate.
+pub fn frozen(r: &RunReport) -> Option<String> {
+    let s = r.samples.last()?;
+    (r.outcome.completed() && s.vmax < FROZEN_VMAX * r.case.v0).then(|| {
+        format!(
+            "frozen (v_max {:.1e} of v0 at {})",
+            s.vmax / r.case.v0,
+            secs(s.t)
+        )
+    })
+}
+
+/// The L-inf errors at the times a reader compares with the paper (1, 10 and 30 s, those the
+/// run reached): "74.8 % at 1 s, 99.9 % at 10 s, 99.9 % at 30 s".
+pub fn errors(r: &RunReport) -> String {
+    [1.0, 10.0, 30.0]
+        .iter()
+        .filter(|&&t| t <= r.case.t_end + 1e-9)
+        .filter_map(|&t| error_at(r, t).map(|e| format!("{} at {}", pct(e), secs(t))))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The whole answer for one run: "completed to 30 s; wrong from the start (...); frozen (...).
+/// L-inf error of v_x over v0: 74.8 % at 1 s, ...".
+pub fn run_answer(r: &RunReport) -> String {
+    let mut parts = vec![ending(r), verdict_words(r)];
+    if let Some(f) = frozen(r) {
+        parts.push(f);
+    }
+    let errs = errors(r);
+    if errs.is_empty() {
+        format!("{}.", parts.join("; "))
+    } else {
+        format!("{}. L-inf error of v_x over v0: {errs}.", parts.join("; "))
+    }
+}
+
+/// One run in a clause, for a page over several: "completed to 30 s; wrong from the start;
+/// frozen (L-inf error 74.8 % at 1 s, 99.9 % at 30 s)".
+pub fn run_brief(r: &RunReport) -> String {
+    let errs = errors(r);
+    if errs.is_empty() {
+        run_state(r)
+    } else {
+        format!("{} (L-inf error {errs})", run_state(r))
+    }
+}
+
+/// A run in a few words, for a panel's title: "wrong from the start, frozen", "drifts from
+/// 3.4 s", "holds", "lost at 17.94 s".
+pub fn run_outline(r: &RunReport) -> String {
+    let onset = r.drift.onset_s.map(secs).unwrap_or_default();
+    let mut words = match classify(r) {
+        Verdict::DivergedEarly => "blew up".to_string(),
+        Verdict::TooShort => "too short to judge".to_string(),
+        Verdict::WrongFromStart => "wrong from the start".to_string(),
+        Verdict::EarlyDrift | Verdict::PaperLike | Verdict::LateDrift => {
+            format!("drifts from {onset}")
+        }
+        Verdict::Accurate => "holds".to_string(),
+    };
+    if frozen(r).is_some() {
+        words += ", frozen";
+    }
+    if let Some(d) = &r.drift.divergence {
+        words += &format!(", lost at {}", secs(d.t));
+    }
+    words
+}
+
+/// [`run_brief`] without the errors: "completed to 30 s; wrong from the start; frozen".
+pub fn run_state(r: &RunReport) -> String {
+    let onset = r.drift.onset_s.map(secs).unwrap_or_default();
+    let head = match classify(r) {
+        Verdict::DivergedEarly => "blew up before the flow developed".to_string(),
+        Verdict::TooShort => "too short to judge".to_string(),
+        Verdict::WrongFromStart => "wrong from the start".to_string(),
+        Verdict::EarlyDrift | Verdict::PaperLike | Verdict::LateDrift => {
+            format!("accurate once developed, then drifting from {onset}")
+        }
+        Verdict::Accurate => "accurate and steady to the end".to_string(),
+    };
+    let mut parts = vec![ending(r), head];
+    if frozen(r).is_some() {
+        parts.push("frozen".into());
+    }
+    parts.join("; ")
+}
+
+/// A cell's name in words: "sound_speed_factor=1.0 shifting=0.1" -> "sound speed factor 1.0,
+/// shifting 0.1"; the base of a one-at-a-time study is "the base setup".
+pub fn cell_words(cell: &str) -> String {
+    let parts: Vec<String> = cell
+        .split_whitespace()
+        .map(|p| match p {
+            "base" => "the base setup".to_string(),
+            p => p.replace('_', " ").replacen('=', " ", 1),
+        })
+        .collect();
+    parts.join(", ")
+}
+
+/// A time to three significant digits without a unit: 19.2, 0.06, 10.
+fn sig3(t: f64) -> String {
+    if t == 0.0 || !t.is_finite() {
+        return format!("{t}");
+    }
+    let digits = (2 - t.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{t:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// A median survival time with its 95 % interval: "19.2 s [17.8, 20.9]" (an open end as —),
+/// or "not reached" where more than half the members never drifted.
+pub fn median_words(m: &MedianTime) -> String {
+    let b = |t: Option<f64>| t.map_or("—".to_string(), sig3);
+    match (m.estimate, m.low) {
+        (Some(t), _) => format!("{} s [{}, {}]", sig3(t), b(m.low), b(m.high)),
+        (None, Some(lo)) => format!(
+            "not reached (more than half never drifted; at least {} s)",
+            sig3(lo)
+        ),
+        (None, None) => "not reached (more than half never drifted)".to_string(),
+    }
+}
+
+/// A percentage for an interval's ends: one decimal below 10 %, none above ("1.8", "40").
+fn end_pct(x: f64) -> String {
+    let p = 100.0 * x;
+    if p < 10.0 && p > 0.0 {
+        format!("{p:.1}")
+    } else {
+        format!("{p:.0}")
+    }
+}
+
+/// A proportion with its interval: "1 of 10 (10 %; 95 % Wilson interval 1.8-40 %)".
+pub fn fraction_words(k: usize, n: usize, i: &Interval) -> String {
+    format!(
+        "{k} of {n} ({} %; {:.0} % Wilson interval {}-{} %)",
+        end_pct(i.estimate),
+        100.0 * CONFIDENCE,
+        end_pct(i.low),
+        end_pct(i.high)
+    )
+}
+
+/// A study's selection of members in words: {"variant": "shifting=0.1"} -> "shifting 0.1",
+/// {"variant": "base"} -> "the base setup", {"scheme": "sph", "dt_factor": 0.9} -> "dt factor
+/// 0.9, scheme sph".
+pub fn selector_words(v: &serde_json::Value) -> String {
+    let Some(map) = v.as_object() else {
+        return v.to_string();
+    };
+    let parts: Vec<String> = map
+        .iter()
+        .map(|(k, v)| {
+            let value = match v {
+                serde_json::Value::String(s) => s.clone(),
+                other => other.to_string(),
+            };
+            if k == "variant" {
+                cell_words(&value)
+            } else {
+                format!("{} {value}", k.replace('_', " "))
+            }
+        })
+        .collect();
+    parts.join(", ")
+}
+
+/// The members of a cell that the detector judged (all but undetermined ones and errors).
+fn judged(c: &Cell) -> usize {
+    c.counts
+        .iter()
+        .filter(|(k, _)| k.as_str() != "undetermined")
+        .map(|(_, v)| v)
+        .sum()
+}
+
+/// A study's answer: how many members stayed stable (the headline), then the longest- and
+/// shortest-lived cells by their stable fraction and median drift onset, the cell nearest the
+/// paper's Fig. 3 and each comparison's log-rank test (the items).
+pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
+    let mut out = Vec::new();
+    let stable: usize = s
+        .cells
+        .iter()
+        .map(|c| c.counts.get("stable").copied().unwrap_or(0))
+        .sum();
+    let n: usize = s.cells.iter().map(judged).sum();
+    out.push(format!(
+        "{} of {} members recorded; {stable} of the {n} judged stayed stable (accurate, no drift) to {} s",
+        s.recorded,
+        s.members,
+        fmt_s(s.horizon_s)
+    ));
+    // Longest-lived first: the stable fraction, then the median onset (not reached is longest).
+    let key = |c: &Cell| {
+        (
+            c.fractions.get("stable").map_or(0.0, |i| i.estimate),
+            c.median_onset.estimate.unwrap_or(f64::INFINITY),
+        )
+    };
+    let mut cells: Vec<&Cell> = s.cells.iter().filter(|c| judged(c) > 0).collect();
+    cells.sort_by(|a, b| {
+        let (ka, kb) = (key(a), key(b));
+        kb.0.total_cmp(&ka.0).then(kb.1.total_cmp(&ka.1))
+    });
+    let describe = |c: &Cell| {
+        let i = c.fractions.get("stable").cloned().unwrap_or(Interval {
+            estimate: f64::NAN,
+            low: 0.0,
+            high: 1.0,
+        });
+        format!(
+            "{}: stable {}, median drift onset {}",
+            cell_words(&c.cell),
+            fraction_words(c.counts.get("stable").copied().unwrap_or(0), judged(c), &i),
+            median_words(&c.median_onset)
+        )
+    };
+    if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
+        if cells.len() > 1 {
+            out.push(format!("longest-lived cell, {}", describe(first)));
+            out.push(format!("shortest-lived cell, {}", describe(last)));
+        } else {
+            out.push(describe(first));
+        }
+    }
+    if let Some(near) = s.nearest_fig3.first() {
+        out.push(format!(
+            "nearest the paper's Fig. 3: {} (median L-inf error at 1 s {}, median drift onset {})",
+            cell_words(&near.cell),
+            near.linf_1s.map_or("—".to_string(), pct),
+            near.median_onset.map_or("not reached".to_string(), secs)
+        ));
+    }
+    for c in &s.comparisons {
+        let p = c.test.p_value;
+        let verdict = if p < 1.0 - CONFIDENCE {
+            "the onsets differ"
+        } else {
+            "no difference shown"
+        };
+        out.push(format!(
+            "{}: median onset {} against {}, log-rank p = {}, {verdict}",
+            c.name,
+            median_words(&c.median_onset[0]),
+            median_words(&c.median_onset[1]),
+            p_words(p)
+        ));
+    }
+    let head = out.remove(0);
+    (format!("{head}."), out)
+}
+
+/// A p-value as a reader compares it with 0.05: "0.40", "1.5e-8".
+pub fn p_words(p: f64) -> String {
+    if p >= 0.01 {
+        format!("{p:.2}")
+    } else {
+        format!("{p:.1e}")
+    }
+}
+
+fn fmt_s(t: f64) -> String {
+    secs(t).trim_end_matches(" s").to_string()
+}
+
+/// The speed-against-error study's answer: per layout, the runs on the front (none cheaper and
+/// more accurate) and how many were lost before the horizon; then the fitted orders.
+pub fn pareto_answer(r: &ParetoReport) -> String {
+    let mut out = Vec::new();
+    let mut layouts: Vec<LayoutKind> = Vec::new();
+    for row in &r.rows {
+        if !layouts.contains(&row.layout) {
+            layouts.push(row.layout);
+        }
+    }
+    for layout in layouts {
+        let rows: Vec<&ParetoRow> = r.rows.iter().filter(|x| x.layout == layout).collect();
+        let lost = rows.iter().filter(|x| x.linf_rel_end.is_none()).count();
+        let front: Vec<String> = rows
+            .iter()
+            .filter(|x| x.non_dominated)
+            .map(|x| {
+                format!(
+                    "{} {} x {} ({} at {:.3} wall s per simulated s)",
+                    x.scheme.name().to_uppercase(),
+                    x.nx,
+                    x.ny,
+                    x.linf_rel_end.map_or("—".to_string(), pct),
+                    x.wall_s_per_sim_s
+                )
+            })
+            .collect();
+        let front = if front.is_empty() {
+            "no run reached the horizon".to_string()
+        } else {
+            format!("front {}", front.join(", "))
+        };
+        out.push(format!(
+            "from the {}: {front}; {lost} of {} runs lost before {}",
+            layout.name(),
+            rows.len(),
+            secs(r.t_end)
+        ));
+    }
+    for f in &r.fits {
+        out.push(format!(
+            "{}'s {} error falls as dx^{:.2} (R² {:.3}, {} resolutions)",
+            f.scheme.name().to_uppercase(),
+            if f.measure == "rms_rel" {
+                "RMS"
+            } else {
+                "L-inf"
+            },
+            f.order,
+            f.r2,
+            f.points
+        ));
+    }
+    let mut text = out.join("; ");
+    if let Some(c) = text.get_mut(0..1) {
+        c.make_ascii_uppercase();
+    }
+    format!("{text}.")
+}

@@ -1,0 +1,104 @@
+//! The findings every page leads with: words that match the run's own numbers (the verdict,
+//! the ending, the errors quoted), and numbers written as a reader compares them.
+
+use sph_core::RunConfig;
+use sph_experiments::analysis::finding::{cell_words, p_words, pct, run_answer, secs};
+use sph_experiments::run::{run_case, CaseSpec, Progress};
+
+#[test]
+fn numbers_are_written_as_a_reader_compares_them() {
+    assert_eq!(pct(0.748), "74.8 %");
+    assert_eq!(pct(0.00279), "0.279 %");
+    assert_eq!(pct(10.53), "1053 %");
+    assert_eq!(pct(0.000_123_4), "0.0123 %");
+    assert_eq!(pct(-0.002_64), "-0.264 %");
+    assert_eq!(pct(f64::NAN), "n/a");
+    assert_eq!(secs(17.94), "17.94 s");
+    assert_eq!(secs(30.0), "30 s");
+    assert_eq!(secs(0.03), "0.03 s");
+    assert_eq!(secs(4.5), "4.5 s");
+    assert_eq!(
+        cell_words("sound_speed_factor=1.0 shifting=0.1"),
+        "sound speed factor 1.0, shifting 0.1"
+    );
+    assert_eq!(cell_words("base"), "the base setup");
+    assert_eq!(p_words(0.400_113_6), "0.40");
+    assert_eq!(p_words(1.484_422e-8), "1.5e-8");
+}
+
+/// The number right after `after` in `text` ("74.8 %" -> 74.8).
+fn number_after(text: &str, after: &str) -> f64 {
+    let at = text
+        .find(after)
+        .unwrap_or_else(|| panic!("no {after:?} in {text:?}"));
+    let rest = &text[at + after.len()..];
+    let end = rest
+        .find(|c: char| !(c.is_ascii_digit() || c == '.' || c == '-' || c == 'e'))
+        .unwrap_or(rest.len());
+    rest[..end]
+        .parse()
+        .unwrap_or_else(|_| panic!("no number after {after:?} in {text:?}"))
+}
+
+#[test]
+fn the_literal_lattice_run_reads_completed_and_wrong_from_the_start_with_its_numbers() {
+    // SPH from the lattice, the paper's setup taken literally, past the reference window.
+    let spec = CaseSpec::new("sph-lattice", RunConfig::default(), 2.5);
+    let r = run_case(&spec, &Progress::hidden()).unwrap();
+    let a = run_answer(&r);
+    let acc = r.drift.accuracy.as_ref().expect("judged by 2.5 s");
+    assert!(!acc.accurate, "the literal lattice is wrong once developed");
+    assert!(
+        a.starts_with("completed to 2.5 s; wrong from the start (median L-inf error "),
+        "{a}"
+    );
+    // The quoted median and the error at 1 s are the record's, to the digits shown.
+    let median = number_after(&a, "median L-inf error ");
+    assert!(
+        (median - 100.0 * acc.reference_median).abs() <= 0.051,
+        "{median} against {}: {a}",
+        acc.reference_median
+    );
+    let at_1 = r.samples.iter().find(|s| (s.t - 1.0).abs() < 1e-9).unwrap();
+    let quoted = number_after(&a, "L-inf error of v_x over v0: ");
+    assert!(
+        (quoted - 100.0 * at_1.linf_rel).abs() <= 0.051,
+        "{quoted} against {}: {a}",
+        at_1.linf_rel
+    );
+    assert!(a.contains(" at 1 s") && !a.contains("at 10 s"), "{a}");
+    // "frozen" exactly when the last v_max is below 1 % of v0.
+    let last = r.samples.last().unwrap();
+    assert_eq!(
+        a.contains("frozen"),
+        last.vmax < 0.01 * r.case.v0,
+        "{a} (v_max {})",
+        last.vmax
+    );
+}
+
+#[test]
+fn a_lost_run_reads_lost_at_its_divergence_time_with_the_reason() {
+    // dt far above its limits: the run blows up within a few tenths of a second.
+    let cfg = RunConfig {
+        dt: 5e-3,
+        ..RunConfig::default()
+    };
+    let mut spec = CaseSpec::new("lost", cfg, 1.0);
+    spec.sample_interval = cfg.dt;
+    let r = run_case(&spec, &Progress::hidden()).unwrap();
+    let d = r.drift.divergence.as_ref().expect("diverged");
+    let a = run_answer(&r);
+    assert!(a.starts_with("lost at "), "{a}");
+    let t = number_after(&a, "lost at ");
+    assert!((t - d.t).abs() <= 0.005 + 1e-12, "{t} against {}: {a}", d.t);
+    let reason = match d.kind.as_ref() {
+        "escaped" => "(a particle through the wall)",
+        "non-finite" => "(a non-finite state)",
+        "density" => "(the density out of its band)",
+        "step-collapse" => "(the stable time step collapsing)",
+        other => panic!("unexpected divergence kind {other}: {a}"),
+    };
+    assert!(a.contains(reason), "{a}");
+    assert!(a.contains("blew up before the flow developed"), "{a}");
+}
