@@ -102,3 +102,30 @@ fn a_lost_run_reads_lost_at_its_divergence_time_with_the_reason() {
     assert!(a.contains(reason), "{a}");
     assert!(a.contains("blew up before the flow developed"), "{a}");
 }
+
+/// The heat maps' colour scale: onsets on a log axis from 0.1 s to the horizon (1 s sits a
+/// third of the way to 30 s, not at 3 %), an onset never reached at the top, fractions linear.
+#[test]
+fn the_heat_scale_spreads_onsets_on_a_log_axis() {
+    use sph_experiments::output::plot::HeatScale;
+    let onset = HeatScale {
+        lo: 0.1,
+        hi: 30.0,
+        log: true,
+    };
+    let at_1 = onset.fraction(1.0);
+    assert!((at_1 - (10f64.ln() / 300f64.ln())).abs() < 1e-12, "{at_1}");
+    assert!((0.39..0.41).contains(&at_1), "{at_1}");
+    assert_eq!(onset.fraction(f64::INFINITY), 1.0);
+    assert_eq!(onset.fraction(0.01), 0.0);
+    for f in [0.0, 0.25, 0.5, 1.0] {
+        assert!((onset.fraction(onset.value_at(f)) - f).abs() < 1e-12);
+    }
+    let fraction = HeatScale {
+        lo: 0.0,
+        hi: 1.0,
+        log: false,
+    };
+    assert_eq!(fraction.fraction(0.25), 0.25);
+    assert_eq!(fraction.value_at(0.5), 0.5);
+}

@@ -310,6 +310,17 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     for f in ["index.html", "survival.svg", "heatmap.svg", "bands.svg"] {
         assert!(one.join(f).exists(), "{f}");
     }
+    // The heat map has a cell for every pair of the two axes' values, each with a record.
+    let copy = tmp.path().join("heatmap");
+    copy_study(&one, &copy);
+    let summary = sph_experiments::analysis::summary::summarize(&copy).unwrap();
+    let h = summary.page.heatmap.as_ref().expect("a heat map");
+    assert_eq!((h.x_labels.len(), h.y_labels.len()), (2, 2));
+    assert_eq!(h.values.len(), h.y_labels.len());
+    assert!(h
+        .values
+        .iter()
+        .all(|row| row.len() == h.x_labels.len() && row.iter().all(Option::is_some)));
     // The shipped comparison: SPH drifts or freezes on the coarse channel, FPM holds.
     let cmp = &sum["comparisons"][0];
     assert_eq!(cmp["n"], serde_json::json!([2, 2]));
@@ -735,4 +746,59 @@ fn a_write_error_stops_the_study_and_keeps_what_was_written() {
         "--quiet",
     ]);
     assert_eq!(records(&out).len(), study.members.len());
+}
+
+/// `summarize --study FILE` gives a finished study the page of a restyled file (other plots,
+/// comparisons, description) without a rerun; a file that defines other members is refused,
+/// naming what differs, and leaves the directory as it was.
+#[test]
+fn a_study_page_is_restyled_from_its_file_without_a_rerun() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("restyled");
+    copy_study(quick_study(), &dir);
+    let text = std::fs::read_to_string(quick()).unwrap();
+    let restyled = tmp.path().join("restyled.toml");
+    std::fs::write(
+        &restyled,
+        text.replace("survival_by = \"scheme\"", "survival_by = \"dt_factor\"")
+            .replace("Smoke study:", "Restyled smoke study:"),
+    )
+    .unwrap();
+    let before = std::fs::read_to_string(dir.join("study.json")).unwrap();
+    run(&["summarize", s(&dir), "--study", s(&restyled)]);
+    let head: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("study.json")).unwrap()).unwrap();
+    let old: serde_json::Value = serde_json::from_str(&before).unwrap();
+    assert_eq!(head["study"]["plots"]["survival_by"], "dt_factor");
+    assert!(head["study"]["description"]
+        .as_str()
+        .unwrap()
+        .starts_with("Restyled"));
+    // What the records were run under stays: members, hash, provenance.
+    assert_eq!(head["study"]["members"], old["study"]["members"]);
+    assert_eq!(
+        head["study"]["definition_hash"],
+        old["study"]["definition_hash"]
+    );
+    assert_eq!(head["git_commit"], old["git_commit"]);
+    let sum = read_json(&dir.join("summary.json"));
+    assert_eq!(sum["recorded"], 8, "every record still counts");
+    let page = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(
+        page.contains("Restyled smoke study"),
+        "the page takes the file's words"
+    );
+    // Another horizon is another study: refused with exit 2, naming the field.
+    let other = tmp.path().join("other.toml");
+    std::fs::write(&other, text.replace("horizon_s = 5.0", "horizon_s = 4.5")).unwrap();
+    let now = std::fs::read_to_string(dir.join("study.json")).unwrap();
+    let args = ["sphx", "summarize", s(&dir), "--study", s(&other)];
+    let f = sph_experiments::cli::try_main_with(args.iter().map(std::ffi::OsString::from))
+        .expect_err("another horizon is refused");
+    assert_eq!(f.code, 2, "{}", f.message);
+    assert!(f.message.contains("horizon_s differs"), "{}", f.message);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("study.json")).unwrap(),
+        now
+    );
 }

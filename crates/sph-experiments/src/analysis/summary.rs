@@ -180,7 +180,8 @@ pub struct Heatmap {
     pub x_labels: Vec<String>,
     pub y_axis: String,
     pub y_labels: Vec<String>,
-    /// Rows by y, columns by x; `None` where no member has a record.
+    /// Rows by y, columns by x; `None` where no member has a record; a median onset not
+    /// reached is +inf.
     pub values: Vec<Vec<Option<f64>>>,
     /// The median onset (s) if true, else the fraction without drift or divergence.
     pub onset: bool,
@@ -554,13 +555,27 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     Ok(summary)
 }
 
-/// The values an axis takes, in the study file's order.
-fn axis_values<'a>(study: &'a Study, axis: &str) -> &'a [Value] {
+/// The values an axis takes, in the study file's order: a product axis's or a one-at-a-time
+/// axis's values, or for `variant` the base and each one-at-a-time change ("base",
+/// "shifting=0.1", ...), as members name theirs.
+fn axis_values(study: &Study, axis: &str) -> Vec<Value> {
+    if axis == "variant" {
+        let mut v = vec![Value::String("base".into())];
+        for (k, values) in &study.one_at_a_time {
+            v.extend(
+                values
+                    .iter()
+                    .map(|x| Value::String(format!("{k}={}", label(x)))),
+            );
+        }
+        return v;
+    }
     study
         .axes
         .iter()
+        .chain(&study.one_at_a_time)
         .find(|(k, _)| k == axis)
-        .map_or(&[], |(_, v)| v.as_slice())
+        .map_or_else(Vec::new, |(_, v)| v.clone())
 }
 
 /// The survival curves and the heat map the study file asks for.
@@ -590,6 +605,7 @@ fn page_data(
     });
     let heatmap = p.heatmap.as_ref().map(|(xa, ya)| {
         let (xs, ys) = (axis_values(study, xa), axis_values(study, ya));
+        let (xs, ys) = (xs.as_slice(), ys.as_slice());
         let onset = p.heatmap_value == "median_onset";
         let values = ys
             .iter()
@@ -600,7 +616,13 @@ fn page_data(
                         if obs.is_empty() {
                             None
                         } else if onset {
-                            kaplan_meier(&obs, CONFIDENCE).median().estimate
+                            // Not reached: beyond the horizon.
+                            Some(
+                                kaplan_meier(&obs, CONFIDENCE)
+                                    .median()
+                                    .estimate
+                                    .unwrap_or(f64::INFINITY),
+                            )
                         } else {
                             let stable = obs.iter().filter(|o| !o.event).count();
                             Some(stable as f64 / obs.len() as f64)

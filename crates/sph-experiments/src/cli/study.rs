@@ -38,6 +38,10 @@ pub struct StudyArgs {
 #[derive(Args, Debug)]
 pub struct SummarizeArgs {
     pub dir: PathBuf,
+    /// Take the page's presentation (description, stage, comparisons, plots) from this study
+    /// file, which must define the same members as DIR: a page changes without a rerun.
+    #[arg(long, value_name = "FILE")]
+    pub study: Option<PathBuf>,
 }
 
 #[derive(Args, Debug)]
@@ -117,6 +121,9 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
 }
 
 pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
+    if let Some(file) = &a.study {
+        crate::study::restyle(&a.dir, file)?;
+    }
     let s = summarize_dir(&a.dir)?;
     println!(
         "{}: {} of {} members recorded, {} cells; wrote {}",

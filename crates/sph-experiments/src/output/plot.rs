@@ -19,18 +19,17 @@ const TITLE_SIZE: u32 = 22;
 const CAPTION_SIZE: u32 = 18;
 const LABEL_SIZE: u32 = 15;
 
-/// Colour-blind-friendly categorical colours (matplotlib's "tab10").
-const PALETTE: [RGBColor; 10] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
+/// Colour-blind-safe categorical colours (Okabe & Ito 2008, "Color universal design"), their
+/// yellow last: it is the faintest on white.
+const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(213, 94, 0),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
 ];
 
 /// The i-th categorical colour, cycling.
@@ -1113,8 +1112,9 @@ pub fn runs_svg(
 }
 
 /// Survival curves of the drift onset: for each group, the Kaplan-Meier step function S(t)
-/// (solid) and its pointwise band (thin dashed, same colour), over `[0, horizon]`. A group
-/// with no step stays at S = 1 to the horizon (every member censored).
+/// (solid) over its pointwise 95 % band (shaded, same colour), over `[0, horizon]`, the legend
+/// right of the plot. A group with no step stays at S = 1 to the horizon (every member
+/// censored).
 pub fn survival_svg(
     path: &Path,
     title: &str,
@@ -1126,12 +1126,18 @@ pub fn survival_svg(
     } else {
         1.0
     };
-    let root = canvas(path, (900, 560))?;
-    let mut chart = ChartBuilder::on(&root)
+    let labels: Vec<String> = curves
+        .iter()
+        .map(|(name, km)| format!("{name} ({} members, {} drifted)", km.n, km.events))
+        .collect();
+    let legend_w = legend_width(labels.iter().map(String::as_str));
+    let root = canvas(path, (760 + legend_w, 560))?;
+    let body = root.titled(title, (FONT, TITLE_SIZE))?;
+    let (plot, legend) = body.split_horizontally(760);
+    let mut chart = ChartBuilder::on(&plot)
         .margin(15)
         .x_label_area_size(45)
         .y_label_area_size(70)
-        .caption(title, (FONT, TITLE_SIZE))
         .build_cartesian_2d(0.0..t1, 0.0..1.05)?;
     let tf = tick_labels(0.0, t1);
     chart
@@ -1156,40 +1162,51 @@ pub fn survival_svg(
         pts.push((t1, last));
         pts
     };
-    for (i, (name, km)) in curves.iter().enumerate() {
+    for (i, (_, km)) in curves.iter().enumerate() {
         let c = colour(i);
-        let s: Vec<(f64, f64)> = km.steps.iter().map(|k| (k.t, k.survival)).collect();
         let lo: Vec<(f64, f64)> = km.steps.iter().map(|k| (k.t, k.low)).collect();
         let hi: Vec<(f64, f64)> = km.steps.iter().map(|k| (k.t, k.high)).collect();
-        let style = c.stroke_width(2);
-        chart
-            .draw_series(std::iter::once(PathElement::new(steps(&s), style)))?
-            .label(format!("{name} ({} members, {} drifted)", km.n, km.events))
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        for band in [lo, hi] {
-            chart.draw_series(std::iter::once(DashedPathElement::new(
-                steps(&band),
-                4,
-                4,
-                c.mix(0.6).stroke_width(1),
-            )))?;
-        }
+        // The band: the upper steps, then the lower ones back.
+        let mut band = steps(&hi);
+        band.extend(steps(&lo).into_iter().rev());
+        chart.draw_series(std::iter::once(Polygon::new(band, c.mix(0.15).filled())))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerLeft)
-        .label_font((FONT, LABEL_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
+    for (i, (_, km)) in curves.iter().enumerate() {
+        let s: Vec<(f64, f64)> = km.steps.iter().map(|k| (k.t, k.survival)).collect();
+        chart.draw_series(std::iter::once(PathElement::new(
+            steps(&s),
+            colour(i).stroke_width(2),
+        )))?;
+    }
+    draw_legend(&legend, &labels)?;
     finish(root, path)
+}
+
+/// The width (px) of a legend column holding `labels`.
+fn legend_width<'a>(labels: impl Iterator<Item = &'a str>) -> u32 {
+    let n = labels.map(|l| l.chars().count()).max().unwrap_or(0);
+    let text_w = (n as f64 * 0.56 * LABEL_SIZE as f64).ceil() as u32;
+    30 + 30 + text_w
+}
+
+/// A legend column: a line of the i-th colour and its label per row.
+fn draw_legend(area: &Svg<'_>, labels: &[String]) -> Result<()> {
+    for (row, label) in labels.iter().enumerate() {
+        let y = 30 + row as i32 * 24;
+        area.draw(&PathElement::new(
+            vec![(10, y), (34, y)],
+            colour(row).stroke_width(3),
+        ))?;
+        area.draw(&Text::new(label.as_str(), (40, y), legend_text()))?;
+    }
+    Ok(())
 }
 
 pub use crate::analysis::summary::Band;
 
-/// Error against time per group: the median (solid) and the 10-90 % range (thin, same colour)
-/// of the members' L-infinity error, on a log axis. `bands` is (label, Vec<(t, q10, median,
-/// q90)>); values that are not finite and positive break the lines.
+/// The L∞ error's median (line) and 10-90 % band (shaded) against time, one small panel per
+/// group on shared log axes fitted to the data (down to 1e-4 of v0 at most, lower values on
+/// the axis), four panels a row, each titled with its group.
 pub fn bands_svg(path: &Path, title: &str, bands: &[(String, Band)]) -> Result<()> {
     let (mut ts, mut vs) = (Extent::EMPTY, Extent::EMPTY);
     for (_, b) in bands {
@@ -1203,46 +1220,74 @@ pub fn bands_svg(path: &Path, title: &str, bands: &[(String, Band)]) -> Result<(
         }
     }
     let (t0, t1) = ts.range(0.0, (0.0, 1.0));
+    let t1 = t1 + 0.02 * (t1 - t0);
     let (lo, hi) = log_range(&vs);
-    let root = canvas(path, (900, 560))?;
+    let lo = lo.max(1e-4).min(hi / 10.0);
+    let cols = bands.len().clamp(1, 4);
+    let rows = bands.len().div_ceil(cols).max(1);
+    let (w, h) = (1200u32, 50 + 300 * rows as u32);
+    let root = canvas(path, (w, h))?;
     let missing: Vec<String> = if vs.is_empty() {
         vec!["no samples".into()]
     } else {
         Vec::new()
     };
-    let mut chart = log_chart(
-        &root,
-        Some(&caption(title, &missing)),
-        (t0, t1),
-        (lo, hi),
-        "L∞ error / v0",
-    )?;
-    for (i, (name, b)) in bands.iter().enumerate() {
-        let c = colour(i);
-        let median = stretches(b.iter().map(|x| (x.0, x.2)), (lo, hi));
-        let style = c.stroke_width(2);
+    let body = root.titled(&caption(title, &missing), (FONT, TITLE_SIZE))?;
+    let clamp = |v: f64| if v > 0.0 { v.max(lo) } else { v };
+    for (i, ((name, b), area)) in bands
+        .iter()
+        .zip(body.split_evenly((rows, cols)))
+        .enumerate()
+    {
+        let _ = i;
+        let mut chart = ChartBuilder::on(&area)
+            .margin(8)
+            .caption(name.as_str(), (FONT, LABEL_SIZE))
+            .x_label_area_size(35)
+            .y_label_area_size(55)
+            .build_cartesian_2d(t0..t1, (lo..hi).log_scale())?;
+        let tf = tick_labels(t0, t1);
+        let vf = |v: &f64| fmt_sig(*v);
         chart
-            .draw_series(median.iter().map(|r| PathElement::new(r.clone(), style)))?
-            .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
-        for q in [1, 3] {
-            let line = stretches(
-                b.iter().map(|x| (x.0, if q == 1 { x.1 } else { x.3 })),
-                (lo, hi),
-            );
-            chart.draw_series(
-                line.iter()
-                    .map(|r| PathElement::new(r.clone(), c.mix(0.5).stroke_width(1))),
-            )?;
+            .configure_mesh()
+            .x_desc("t (s)")
+            .x_labels(4)
+            .y_labels(5)
+            .x_label_formatter(&tf)
+            .y_label_formatter(&vf)
+            .label_style((FONT, LABEL_SIZE))
+            .light_line_style(BLACK.mix(0.04))
+            .draw()?;
+        let c = colour(0);
+        // The band over each unbroken stretch of finite quantiles.
+        let mut stretch: Vec<(f64, f64, f64)> = Vec::new();
+        let mut bands_drawn = Vec::new();
+        // From the first time after the start, where the flow is at rest and the error zero
+        // by construction.
+        let b: Vec<_> = b.iter().copied().filter(|x| x.0 > 0.0).collect();
+        for &(t, q10, _, q90) in &b {
+            if t.is_finite() && q10 > 0.0 && q90 > 0.0 {
+                stretch.push((t, clamp(q10).min(hi), clamp(q90).min(hi)));
+            } else if !stretch.is_empty() {
+                bands_drawn.push(std::mem::take(&mut stretch));
+            }
         }
+        if !stretch.is_empty() {
+            bands_drawn.push(stretch);
+        }
+        for st in bands_drawn.iter().filter(|s| s.len() > 1) {
+            let mut poly: Vec<Pt> = st.iter().map(|&(t, _, q90)| (t, q90)).collect();
+            poly.extend(st.iter().rev().map(|&(t, q10, _)| (t, q10)));
+            chart.draw_series(std::iter::once(Polygon::new(poly, c.mix(0.25).filled())))?;
+        }
+        let median = stretches(b.iter().map(|x| (x.0, clamp(x.2))), (lo, hi));
+        chart.draw_series(
+            median
+                .iter()
+                .map(|r| PathElement::new(r.clone(), c.stroke_width(2))),
+        )?;
+        chart.draw_series(lone_points(&median, c))?;
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .label_font((FONT, LABEL_SIZE))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .draw()?;
     finish(root, path)
 }
 
@@ -1255,11 +1300,12 @@ pub fn heatmap_svg(
     (y_name, y_labels): (&str, &[String]),
     values: &[Vec<Option<f64>>],
     value_fmt: &dyn Fn(f64) -> String,
-    vmax: f64,
+    scale: HeatScale,
 ) -> Result<()> {
     let (nx, ny) = (x_labels.len().max(1), y_labels.len().max(1));
     let root = canvas(path, (900, 140 + 60 * ny as u32))?;
-    let mut chart = ChartBuilder::on(&root)
+    let (plot_area, bar_area) = root.split_horizontally(790);
+    let mut chart = ChartBuilder::on(&plot_area)
         .margin(15)
         .x_label_area_size(50)
         .y_label_area_size(150)
@@ -1287,28 +1333,23 @@ pub fn heatmap_svg(
         .y_label_formatter(&yl)
         .label_style((FONT, LABEL_SIZE))
         .draw()?;
-    let vmax = if vmax.is_finite() && vmax > 0.0 {
-        vmax
-    } else {
-        1.0
-    };
     for (j, row) in values.iter().enumerate() {
         for (i, v) in row.iter().enumerate() {
             let (x, y) = (i as f64, j as f64);
-            let fill = match v {
-                Some(v) if v.is_finite() => {
-                    let a = (v / vmax).clamp(0.0, 1.0);
-                    let mix = |w: u8, b: u8| (w as f64 + (b as f64 - w as f64) * a).round() as u8;
-                    RGBColor(mix(255, 31), mix(255, 119), mix(255, 180))
-                }
-                _ => RGBColor(210, 210, 210),
-            };
+            let a = v.map(|v| scale.fraction(v));
+            let fill = a.map_or(RGBColor(210, 210, 210), heat_colour);
             chart.draw_series(std::iter::once(Rectangle::new(
                 [(x, y), (x + 1.0, y + 1.0)],
                 fill.filled(),
             )))?;
-            let text = v.filter(|v| v.is_finite()).map_or("n/a".into(), value_fmt);
-            let dark = v.is_some_and(|v| v / vmax > 0.6);
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x, y), (x + 1.0, y + 1.0)],
+                WHITE.stroke_width(1),
+            )))?;
+            let text = v
+                .filter(|v| !v.is_nan())
+                .map_or("no record".into(), value_fmt);
+            let dark = a.is_some_and(|a| a > 0.6);
             chart.draw_series(std::iter::once(Text::new(
                 text,
                 (x + 0.5, y + 0.5),
@@ -1318,7 +1359,95 @@ pub fn heatmap_svg(
             )))?;
         }
     }
+    // The colour bar, its ends and middle labelled in the values' own format.
+    let (w, h) = bar_area.dim_in_pixel();
+    let (top, bottom) = (60i32, h as i32 - 60);
+    let (x0, x1) = (10i32, 34i32);
+    let steps = 50;
+    for k in 0..steps {
+        let f0 = k as f64 / steps as f64;
+        let y = |f: f64| bottom - ((bottom - top) as f64 * f).round() as i32;
+        bar_area.draw(&Rectangle::new(
+            [(x0, y(f0 + 1.0 / steps as f64)), (x1, y(f0))],
+            heat_colour(f0 + 0.5 / steps as f64).filled(),
+        ))?;
+    }
+    bar_area.draw(&Rectangle::new(
+        [(x0, top), (x1, bottom)],
+        BLACK.stroke_width(1),
+    ))?;
+    for f in [0.0, 0.5, 1.0] {
+        let y = bottom - ((bottom - top) as f64 * f).round() as i32;
+        bar_area.draw(&PathElement::new(
+            vec![(x1, y), (x1 + 4, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        bar_area.draw(&Text::new(
+            value_fmt(scale.value_at(f)),
+            (x1 + 6, y),
+            legend_text(),
+        ))?;
+    }
+    let _ = w;
     finish(root, path)
+}
+
+/// The colour scale of a heat map: values from `lo` to `hi`, linear or logarithmic; a value
+/// beyond `hi` (an onset never reached, as +inf) takes the top colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeatScale {
+    pub lo: f64,
+    pub hi: f64,
+    pub log: bool,
+}
+
+impl HeatScale {
+    /// Where `v` falls on the scale, 0 to 1.
+    pub fn fraction(&self, v: f64) -> f64 {
+        let f = if self.log {
+            (v.max(self.lo).ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        };
+        if v == f64::INFINITY {
+            1.0
+        } else if f.is_finite() {
+            f.clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The value at fraction `f` of the scale.
+    pub fn value_at(&self, f: f64) -> f64 {
+        if self.log {
+            (self.lo.ln() + f * (self.hi.ln() - self.lo.ln())).exp()
+        } else {
+            self.lo + f * (self.hi - self.lo)
+        }
+    }
+}
+
+/// A sequential colour from light yellow (0) through green to dark blue (1), after viridis
+/// (readable in grey and to colour-blind readers).
+fn heat_colour(f: f64) -> RGBColor {
+    const STOPS: [(f64, (u8, u8, u8)); 5] = [
+        (0.0, (253, 231, 37)),
+        (0.25, (94, 201, 98)),
+        (0.5, (33, 145, 140)),
+        (0.75, (59, 82, 139)),
+        (1.0, (68, 1, 84)),
+    ];
+    let f = f.clamp(0.0, 1.0);
+    let k = STOPS
+        .iter()
+        .rposition(|(x, _)| *x <= f)
+        .unwrap_or(0)
+        .min(STOPS.len() - 2);
+    let ((fa, a), (fb, b)) = (STOPS[k], STOPS[k + 1]);
+    let t = (f - fa) / (fb - fa);
+    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * t).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
 }
 
 #[cfg(test)]

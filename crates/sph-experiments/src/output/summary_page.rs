@@ -30,17 +30,33 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
         )?;
     }
     if let Some(h) = &s.page.heatmap {
-        let (what, fmt, vmax): (&str, Box<dyn Fn(f64) -> String>, f64) = if h.onset {
+        // Onsets on a log axis from 0.1 s to the horizon (not reached: beyond it); fractions
+        // from 0 to 1.
+        let (what, fmt, scale): (&str, Box<dyn Fn(f64) -> String>, plot::HeatScale) = if h.onset {
             (
                 "median drift onset (s)",
-                Box::new(|v| format!("{v:.1} s")),
-                horizon,
+                Box::new(move |v| {
+                    if v.is_infinite() {
+                        format!("> {} s", plot::fmt_sig(horizon))
+                    } else {
+                        format!("{} s", plot::fmt_sig(v))
+                    }
+                }),
+                plot::HeatScale {
+                    lo: 0.1,
+                    hi: horizon.max(0.2),
+                    log: true,
+                },
             )
         } else {
             (
                 "fraction without drift or divergence",
                 Box::new(|v| format!("{:.0} %", 100.0 * v)),
-                1.0,
+                plot::HeatScale {
+                    lo: 0.0,
+                    hi: 1.0,
+                    log: false,
+                },
             )
         };
         plot::heatmap_svg(
@@ -50,7 +66,7 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
             (&h.y_axis, &h.y_labels),
             &h.values,
             &*fmt,
-            vmax,
+            scale,
         )?;
     }
     let mut shown: Vec<&Cell> = s.cells.iter().collect();
@@ -68,10 +84,43 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
     } else {
         format!("{name}: L-inf error, median and 10-90 % per cell")
     };
+    // Each panel is named by what sets its cell apart; what all shown cells share goes in the
+    // title once.
+    let parts: Vec<Vec<&str>> = shown
+        .iter()
+        .map(|c| c.cell.split_whitespace().collect())
+        .collect();
+    let common: Vec<&str> = parts
+        .first()
+        .map(|first| {
+            first
+                .iter()
+                .copied()
+                .filter(|p| parts.iter().all(|q| q.contains(p)))
+                .collect()
+        })
+        .unwrap_or_default();
     let bands: Vec<(String, plot::Band)> = shown
         .iter()
-        .map(|c| (c.cell.clone(), c.band.clone()))
+        .zip(&parts)
+        .map(|(c, p)| {
+            let own: Vec<&str> = p.iter().copied().filter(|x| !common.contains(x)).collect();
+            let name = if own.is_empty() {
+                c.cell.clone()
+            } else {
+                own.join(" ")
+            };
+            (crate::analysis::finding::cell_words(&name), c.band.clone())
+        })
         .collect();
+    let title = if common.is_empty() || shown.len() < 2 {
+        title
+    } else {
+        format!(
+            "{title}; all {}",
+            crate::analysis::finding::cell_words(&common.join(" "))
+        )
+    };
     plot::bands_svg(&dir.join("bands.svg"), &title, &bands)?;
     Ok(())
 }

@@ -125,6 +125,62 @@ impl StudyHeader {
     }
 }
 
+/// Give the study directory `dir` the presentation of the study file `file` (its description,
+/// stage, comparisons and plots), keeping what its records were run under: the members (by
+/// id, in order), the horizon, the sampling, the drift criterion and the definition hash the
+/// records carry. `study.json` is rewritten with its provenance unchanged. Refused, naming
+/// the first part that differs, if the file defines other members.
+pub fn restyle(dir: &Path, file: &Path) -> anyhow::Result<()> {
+    let path = dir.join("study.json");
+    let mut head: StudyHeader = crate::records::read_json(&path)?;
+    let new = Study::load(file)?;
+    let old = &head.study;
+    let json = |c: &sph_core::diagnostics::DriftCriterion| serde_json::to_string(c).ok();
+    let differs = [
+        ("name", old.name != new.name),
+        ("reproduction", old.reproduction != new.reproduction),
+        ("horizon_s", old.horizon_s != new.horizon_s),
+        (
+            "sample_interval_s",
+            old.sample_interval_s != new.sample_interval_s,
+        ),
+        (
+            "record_interval_s",
+            old.record_interval_s != new.record_interval_s,
+        ),
+        ("seeds", old.seeds != new.seeds),
+        ("stop_on_drift", old.stop_on_drift != new.stop_on_drift),
+        ("drift", json(&old.drift) != json(&new.drift)),
+        (
+            "members",
+            old.members
+                .iter()
+                .map(|m| &m.id)
+                .ne(new.members.iter().map(|m| &m.id)),
+        ),
+    ]
+    .into_iter()
+    .find(|(_, d)| *d);
+    if let Some((field, _)) = differs {
+        return Err(sph_core::ConfigError {
+            field: "study",
+            value: format!(
+                "{} (its {field} differs from {})",
+                file.display(),
+                path.display()
+            ),
+            allowed: "a study file with the same members, horizon, sampling and drift criterion as the directory's study.json",
+        }
+        .into());
+    }
+    head.study.description = new.description;
+    head.study.stage = new.stage;
+    head.study.compare = new.compare;
+    head.study.plots = new.plots;
+    crate::records::write_json(&path, &head)?;
+    Ok(())
+}
+
 /// The member record files of a study directory (`DIR/members/*.json`), in name order; none if
 /// the folder is missing.
 pub fn member_files(dir: &Path) -> Vec<PathBuf> {

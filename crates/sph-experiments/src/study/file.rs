@@ -150,7 +150,9 @@ fn compares(
     Ok(out)
 }
 
-fn plots(doc: PlotsDoc, axes: &[String], file: &str) -> Result<Plots, StudyError> {
+/// The plots' axes: each the name of an axis, or `variant` where the study has one-at-a-time
+/// changes (`variants`).
+fn plots(doc: PlotsDoc, axes: &[String], variants: bool, file: &str) -> Result<Plots, StudyError> {
     let err = |field: &str, value: String, allowed: &str| StudyError {
         file: file.to_string(),
         field: format!("plots.{field}"),
@@ -158,10 +160,18 @@ fn plots(doc: PlotsDoc, axes: &[String], file: &str) -> Result<Plots, StudyError
         allowed: allowed.to_string(),
     };
     let axis = |k: &str, s: String| -> Result<String, StudyError> {
-        if axes.contains(&s) {
+        if axes.contains(&s) || (s == "variant" && variants) {
             Ok(s)
         } else {
-            Err(err(k, format!("{s:?}"), "the name of an axis"))
+            Err(err(
+                k,
+                format!("{s:?}"),
+                if variants {
+                    "the name of an axis, or variant (the base and each one-at-a-time change)"
+                } else {
+                    "the name of an axis"
+                },
+            ))
         }
     };
     Ok(Plots {
@@ -569,6 +579,7 @@ impl Study {
         drift
             .validate()
             .map_err(|e| err(e.field, e.value, e.allowed))?;
+        let has_variants = !one_at_a_time.is_empty();
         let mut study = Study {
             name,
             description: meta.description,
@@ -585,7 +596,7 @@ impl Study {
             exclude,
             drift,
             compare: compares(compare_doc, &axes_names, file)?,
-            plots: plots(plots_doc, &axes_names, file)?,
+            plots: plots(plots_doc, &axes_names, has_variants, file)?,
             definition_hash: String::new(),
             members: Vec::new(),
         };

@@ -61,7 +61,7 @@ pub mod file;
 pub mod run;
 
 pub use dir::{
-    member_files, merge, sessions, thin, MemberRecord, Session, SessionsFile, StudyHeader,
+    member_files, merge, restyle, sessions, thin, MemberRecord, Session, SessionsFile, StudyHeader,
     MEMBER_SCHEMA,
 };
 pub use file::{Compare, Member, Plots, Study, StudyError, MAX_MEMBERS};
