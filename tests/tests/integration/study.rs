@@ -802,3 +802,50 @@ fn a_study_page_is_restyled_from_its_file_without_a_rerun() {
         now
     );
 }
+
+/// `study FILE --only ID` reruns one member: the same record as the whole study wrote for it
+/// (bit for bit but the timing), and its figures and page beside it; an unknown id is bad
+/// input.
+#[test]
+fn one_member_reruns_alone_with_its_record_and_figures() {
+    let all = records(quick_study());
+    let (name, whole) = all
+        .iter()
+        .find(|(_, r)| r["status"] == "finished" && r["report"]["outcome"] == "ok")
+        .expect("a finished member");
+    let id = name.trim_end_matches(".json");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("one");
+    run(&[
+        "study",
+        s(&quick()),
+        "--only",
+        id,
+        "--out",
+        s(&out),
+        "--quiet",
+    ]);
+    let alone = records(&out);
+    assert_eq!(alone.len(), 1, "one record");
+    assert_eq!(&alone[0].0, name);
+    assert_eq!(alone[0].1["report"], whole["report"], "the same record");
+    let page = std::fs::read_to_string(out.join("members").join(id).join("index.html")).unwrap();
+    assert!(page.contains("<section class=\"finding\">"), "its page");
+    for f in ["fig3.svg", "error.svg"] {
+        assert!(out.join("members").join(id).join(f).is_file(), "{f}");
+    }
+    let file = quick();
+    let args = [
+        "sphx",
+        "study",
+        s(&file),
+        "--only",
+        "0000",
+        "--out",
+        s(&out),
+    ];
+    let f = sph_experiments::cli::try_main_with(args.iter().map(std::ffi::OsString::from))
+        .expect_err("an unknown id");
+    assert_eq!(f.code, 2, "{}", f.message);
+    assert!(f.message.contains("only"), "{}", f.message);
+}

@@ -33,6 +33,10 @@ pub struct StudyArgs {
     /// Hide the progress bars.
     #[arg(long)]
     pub quiet: bool,
+    /// Run this member alone (its id, as the study's page and `--dry-run` list them): its
+    /// record into DIR/members/ID.json, its figures and page into DIR/members/ID/.
+    #[arg(long, value_name = "ID", conflicts_with_all = ["shard", "resume", "dry_run"])]
+    pub only: Option<String>,
 }
 
 #[derive(Args, Debug)]
@@ -97,6 +101,24 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
         );
         return Ok(());
     }
+    // One member alone, with the figures of its reproduction.
+    let figures = match &a.only {
+        None => None,
+        Some(id) => {
+            if !study.members.iter().any(|m| &m.id == id) {
+                return Err(ConfigError {
+                    field: "only",
+                    value: id.clone(),
+                    allowed: "the id of one of the study's members (sphx study FILE --dry-run lists them)",
+                }
+                .into());
+            }
+            let (_, run) = crate::setup::paper::reproduction(&study.reproduction)
+                .unwrap_or((crate::setup::Which::Fig3, crate::setup::Run::SphLattice));
+            let spec = run.spec(sph_core::RunConfig::default(), study.horizon_s);
+            Some((spec.profile_times, spec.snapshot_times))
+        }
+    };
     let start = std::time::Instant::now();
     let ran = crate::study::run(
         &study,
@@ -107,9 +129,30 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
             shard,
             stop_on_drift: a.stop_on_drift,
             quiet: a.quiet,
+            only: a.only.clone(),
+            figures,
         },
     );
-    ran?;
+    let reports = ran?;
+    if let Some(id) = &a.only {
+        let (which, _) = crate::setup::paper::reproduction(&study.reproduction)
+            .unwrap_or((crate::setup::Which::Fig3, crate::setup::Run::SphLattice));
+        let dir = out.join("members").join(id);
+        std::fs::create_dir_all(&dir)?;
+        for r in &reports {
+            crate::output::reproduce::write_figure(which, r, &dir, false, &[])?;
+        }
+        println!(
+            "{}: member {id}: {}; wrote {}/index.html",
+            study.name,
+            reports
+                .first()
+                .map_or("ended in an error (see its record)".to_string(), |r| {
+                    crate::analysis::finding::run_brief(r)
+                }),
+            dir.display()
+        );
+    }
     summarize_dir(&out).map_err(|e| e.context("summarizing the study"))?;
     println!(
         "{}: wrote {} in {:.1} s",

@@ -3,7 +3,7 @@
 
 use super::plot;
 use crate::analysis::stats::{Interval, KaplanMeier, MedianTime};
-use crate::analysis::summary::{Cell, Summary, BAND_CELLS, PAPER_ONSET_S};
+use crate::analysis::summary::{Cell, Summary, BAND_CELLS, CHECKPOINTS_S, PAPER_ONSET_S};
 use crate::records::write_atomic;
 use maud::html;
 use std::path::Path;
@@ -301,6 +301,43 @@ fn page(s: &Summary, dir: &Path) -> String {
                 }
             }
         }
+        }
+        h2 { "Members" }
+        details {
+            summary {
+                (s.cells.iter().map(|c| c.member_rows.len()).sum::<usize>())
+                " members: each with its verdict, onset and errors, and how to rerun one"
+            }
+            p {
+                "Rerun one member, with its record and its figures: "
+                code { "sphx study experiments/" (s.study) ".toml --only ID" }
+                " (its page goes to " code { "out/studies/" (s.study) "/members/ID/" } ")."
+            }
+            table {
+                tr {
+                    th.l { "cell" } th.l { "id" } th { "seed" } th.l { "verdict" }
+                    th { "onset (s)" }
+                    @for t in CHECKPOINTS_S { th { "L-inf at " (t) " s" } }
+                    th { "wall time" }
+                }
+                @for c in &s.cells {
+                    @for m in &c.member_rows {
+                        tr {
+                            td.l { (c.cell) }
+                            td.l { code { (m.id) } }
+                            td { (m.seed.map_or("—".to_string(), |x| x.to_string())) }
+                            td.l { (m.status) }
+                            td { (time(m.onset_s)) }
+                            @for t in CHECKPOINTS_S {
+                                td {
+                                    (pct(m.at.iter().find(|a| (a.t - t).abs() < 1e-9).and_then(|a| a.linf_rel)))
+                                }
+                            }
+                            td { (m.wall_s.map_or("—".to_string(), |w| format!("{w:.1} s"))) }
+                        }
+                    }
+                }
+            }
         }
         @if !tp.sessions.is_empty() {
             h2 { "Throughput" }

@@ -105,6 +105,17 @@ impl Run {
     }
 }
 
+/// A reproduction by the name a study file gives it (fig3, fig5, fig6, fig7), with its run.
+pub fn reproduction(name: &str) -> Option<(Which, Run)> {
+    Some(match name {
+        "fig3" => (Which::Fig3, Run::SphLattice),
+        "fig5" => (Which::Fig5, Run::SphMesh),
+        "fig6" => (Which::Fig6, Run::FpmLattice),
+        "fig7" => (Which::Fig7, Run::FpmMesh),
+        _ => return None,
+    })
+}
+
 /// The case a study starts from, by reproduction name: fig3 (SPH, lattice), fig5 (SPH, mesh),
 /// fig6 (FPM, lattice) or fig7 (FPM, mesh).
 pub fn base_config(name: &str) -> Option<RunConfig> {

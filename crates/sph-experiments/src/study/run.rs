@@ -22,6 +22,11 @@ pub struct RunOpts {
     pub shard: Option<(usize, usize)>,
     pub stop_on_drift: bool,
     pub quiet: bool,
+    /// Run this member alone (by id).
+    pub only: Option<String>,
+    /// Record each member's profiles and snapshots at these times (profiles, snapshots) and
+    /// return the full reports, for its figures.
+    pub figures: Option<(Vec<f64>, Vec<f64>)>,
 }
 
 /// Is the record at `path` a complete one of this member, written by a build of this build's
@@ -95,12 +100,48 @@ pub fn estimate(study: &Study, members: &[&Member], jobs: usize) -> f64 {
     total / jobs.max(1) as f64
 }
 
-/// Run the study's members (or those of a shard) into `opts.out`.
-pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
-    let members: Vec<&Member> = match opts.shard {
-        Some((k, n)) => study.shard(k, n),
-        None => study.members.iter().collect(),
+/// A member's record of its run: the report thinned to the study's record interval, or the
+/// error that ended it.
+pub fn member_record(
+    study: &Study,
+    m: &Member,
+    stop_on_drift: bool,
+    result: &Result<crate::records::RunReport, sph_core::ConfigError>,
+) -> MemberRecord {
+    let every = (study.record_interval_s / study.sample_interval_s).round() as u64;
+    let (status, error, report) = match result {
+        Ok(r) => {
+            // As every member's record: samples only (a run for its figures recorded more).
+            let mut kept = thin(r, study.sample_interval_s, every);
+            kept.profiles.clear();
+            kept.snapshots.clear();
+            ("finished", None, Some(kept))
+        }
+        Err(e) => ("error", Some(e.to_string()), None),
     };
+    MemberRecord {
+        schema_version: MEMBER_SCHEMA,
+        provenance: Provenance::current(),
+        study: study.name.clone(),
+        definition_hash: study.definition_hash.clone(),
+        member: m.clone(),
+        stop_on_drift,
+        status: status.to_string(),
+        error,
+        report,
+    }
+}
+
+/// Run the study's members (those of a shard, or the one of `only`) into `opts.out`; with
+/// `figures`, each member also records profiles and snapshots at those times, and the full
+/// reports are returned for the figures.
+pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<Vec<crate::records::RunReport>> {
+    let members: Vec<&Member> = match (&opts.only, opts.shard) {
+        (Some(id), _) => study.members.iter().filter(|m| &m.id == id).collect(),
+        (None, Some((k, n))) => study.shard(k, n),
+        (None, None) => study.members.iter().collect(),
+    };
+    let reports = std::sync::Mutex::new(Vec::new());
     let dir = opts.out.join("members");
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     write_json(&opts.out.join("study.json"), &StudyHeader::of(study))?;
@@ -145,28 +186,21 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
                 if write_failed.load(std::sync::atomic::Ordering::SeqCst) {
                     return (0.0, None, false);
                 }
-                let spec = study.spec(m, opts.stop_on_drift || study.stop_on_drift);
+                let stop = opts.stop_on_drift || study.stop_on_drift;
+                let mut spec = study.spec(m, stop);
+                if let Some((profiles, snapshots)) = &opts.figures {
+                    spec.profile_times = profiles.clone();
+                    spec.snapshot_times = snapshots.clone();
+                }
                 let result = run_case(&spec, &progress);
-                let every = (study.record_interval_s / study.sample_interval_s).round() as u64;
-                let thinned = result
-                    .as_ref()
-                    .ok()
-                    .map(|r| thin(r, study.sample_interval_s, every));
-                let (status, error) = match &result {
-                    Ok(_) => ("finished", None),
-                    Err(e) => ("error", Some(e.to_string())),
-                };
-                let rec = MemberRecord {
-                    schema_version: MEMBER_SCHEMA,
-                    provenance: Provenance::current(),
-                    study: study.name.clone(),
-                    definition_hash: study.definition_hash.clone(),
-                    member: (*m).clone(),
-                    stop_on_drift: opts.stop_on_drift || study.stop_on_drift,
-                    status: status.to_string(),
-                    error: error.clone(),
-                    report: thinned,
-                };
+                let rec = member_record(study, m, stop, &result);
+                let error = rec.error.clone();
+                if let (Some(_), Ok(r)) = (&opts.figures, &result) {
+                    reports
+                        .lock()
+                        .unwrap_or_else(|e| e.into_inner())
+                        .push(r.clone());
+                }
                 let path = dir.join(format!("{}.json", m.id));
                 let written = json_text(&rec)
                     .and_then(|t| write_atomic(&path, t.as_bytes()).map_err(Into::into));
@@ -237,5 +271,5 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<()> {
             failures.join("; ")
         ));
     }
-    Ok(())
+    Ok(reports.into_inner().unwrap_or_else(|e| e.into_inner()))
 }
