@@ -260,3 +260,151 @@ fn a_report_reads_back_as_it_was_written() {
         }
     }
 }
+
+/// Every provenance block (an object with `git_commit`) anywhere in `value`, with its JSON path.
+fn provenances<'a>(value: &'a Value, path: String, out: &mut Vec<(String, &'a Value)>) {
+    match value {
+        Value::Object(map) => {
+            if map.contains_key("git_commit") {
+                out.push((path.clone(), value));
+            }
+            for (k, v) in map {
+                provenances(v, format!("{path}.{k}"), out);
+            }
+        }
+        Value::Array(items) => {
+            for (i, v) in items.iter().enumerate() {
+                provenances(v, format!("{path}[{i}]"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+/// The committed records written before records carried a physics fingerprint, which the
+/// regeneration (`just regenerate`, run step by step over sessions) has not reached yet. The
+/// list only shrinks: a file regenerated must leave it, and no other file may lack the
+/// fingerprint.
+const AWAITING_REGENERATION: &[&str] = &[
+    "reports/bench.json",
+    "reports/fig2/fig2.json",
+    "reports/fig3-morris-linear/fig3.json",
+    "reports/fig3-morris-offset-morrisvisc/fig3.json",
+    "reports/fig3-morris-offset-summation/fig3.json",
+    "reports/fig3-morris-offset/fig3.json",
+    "reports/fig3-repulsive-offset/fig3.json",
+    "reports/fig3/fig3.json",
+    "reports/fig5-morris-offset-summation/fig5.json",
+    "reports/fig5/fig5.json",
+    "reports/fig6-kernel-gaussian/fig6.json",
+    "reports/fig6-kernel-quintic-spline/fig6.json",
+    "reports/fig6-kernel-wendland-c2/fig6.json",
+    "reports/fig6-kernel-wendland-c4/fig6.json",
+    "reports/fig6-scheme-cspm/fig6.json",
+    "reports/fig6-scheme-kgc/fig6.json",
+    "reports/fig6-scheme-sph/fig6.json",
+    "reports/fig6-wall-adami-viscosity-morris/fig6.json",
+    "reports/fig6-wall-adami/fig6.json",
+    "reports/fig6-wall-morris/fig6.json",
+    "reports/fig6-wendland-c4-h1/fig6.json",
+    "reports/fig6/fig6.json",
+    "reports/fig7-density-diffusion/fig7.json",
+    "reports/fig7-shifting/fig7.json",
+    "reports/fig7/fig7.json",
+    "reports/fig8/fig8.json",
+    "reports/pareto/pareto.json",
+    "reports/studies/fig3-calibration-ensemble/sessions.json",
+    "reports/studies/fig3-calibration-ensemble/study.json",
+    "reports/studies/fig3-calibration-ensemble/summary.json",
+    "reports/studies/fig3-calibration/sessions.json",
+    "reports/studies/fig3-calibration/study.json",
+    "reports/studies/fig3-calibration/summary.json",
+    "reports/studies/fpm-mesh-survival/sessions.json",
+    "reports/studies/fpm-mesh-survival/study.json",
+    "reports/studies/fpm-mesh-survival/summary.json",
+    "reports/studies/paper-claims/sessions.json",
+    "reports/studies/paper-claims/study.json",
+    "reports/studies/paper-claims/summary.json",
+    "reports/table1/table1.json",
+];
+
+/// A committed result is rerun only when the physics changes: every record under `reports/`
+/// carries the physics fingerprint of the build that wrote it (the golden state hashes), which
+/// must be the current build's, and comes from a clean commit.
+#[test]
+fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
+    use sph_experiments::records::Provenance;
+    let current = Provenance::current();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let out = std::process::Command::new("git")
+        .args(["ls-files", "-z", "--", "reports/*.json"])
+        .current_dir(&root)
+        .output()
+        .expect("git ls-files");
+    let mut checked = 0;
+    let mut wrong = Vec::new();
+    let mut awaiting = Vec::new();
+    for f in out.stdout.split(|&b| b == 0).filter(|f| !f.is_empty()) {
+        let f = String::from_utf8_lossy(f).into_owned();
+        let text = std::fs::read_to_string(root.join(&f)).expect("a committed file reads");
+        let value: Value = serde_json::from_str(&text).expect("committed JSON parses");
+        let mut found = Vec::new();
+        provenances(&value, String::new(), &mut found);
+        let listed = AWAITING_REGENERATION.contains(&f.as_str());
+        let unstamped = found.iter().any(|(_, p)| {
+            p.get("physics")
+                .and_then(Value::as_str)
+                .unwrap_or("")
+                .is_empty()
+        });
+        if listed {
+            awaiting.push(f.clone());
+            if !unstamped {
+                wrong.push(format!(
+                    "{f}: regenerated, so it leaves AWAITING_REGENERATION"
+                ));
+            }
+            continue;
+        }
+        for (path, p) in found {
+            checked += 1;
+            let physics = p.get("physics").and_then(Value::as_str).unwrap_or("");
+            let commit = p.get("git_commit").and_then(Value::as_str).unwrap_or("");
+            if physics != current.physics {
+                wrong.push(format!(
+                    "{f}{path}: physics {physics:?}, the build's is {:?}",
+                    current.physics
+                ));
+            }
+            if commit.is_empty() || commit.ends_with("-dirty") || commit == "unknown" {
+                wrong.push(format!(
+                    "{f}{path}: written by {commit:?}, not a clean commit"
+                ));
+            }
+        }
+    }
+    for f in AWAITING_REGENERATION {
+        if !awaiting.iter().any(|a| a == f) {
+            wrong.push(format!(
+                "{f}: listed as awaiting regeneration, not committed"
+            ));
+        }
+    }
+    let files = out
+        .stdout
+        .split(|&b| b == 0)
+        .filter(|f| !f.is_empty())
+        .count();
+    assert!(files > 30, "{files} committed JSON files");
+    assert!(
+        checked >= 1 && checked + awaiting.len() >= files,
+        "{checked} provenance blocks checked and {} files awaiting, of {files}",
+        awaiting.len()
+    );
+    assert!(
+        wrong.is_empty(),
+        "{} problems ({checked} provenance blocks checked):\n{}",
+        wrong.len(),
+        wrong.join("\n")
+    );
+}

@@ -1727,9 +1727,11 @@ mod tests {
         let s = read_svg(&path);
         assert!(s.contains("run 0") && s.contains("run 39"));
         assert!(!s.contains("no finite data"));
-        assert_eq!(dash(9), None);
-        assert_ne!(dash(10), None);
-        assert_ne!(dash(10), dash(20));
+        // Solid while the colours last, then another dash for each further round of them.
+        let n = PALETTE.len();
+        assert_eq!(dash(n - 1), None);
+        assert_ne!(dash(n), None);
+        assert_ne!(dash(n), dash(2 * n));
 
         let path = dir.path().join("empty.svg");
         runs_svg(&path, "nothing", "L∞ error / v0", &[]).unwrap();
