@@ -190,20 +190,27 @@ fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
     }
 }
 
-#[test]
-fn every_committed_json_loads_into_its_type() {
+/// The repository's root, and the JSON files committed under `reports/` (`git ls-files`, so a
+/// local run into `reports/` does not count).
+fn committed_json() -> (std::path::PathBuf, Vec<String>) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let out = std::process::Command::new("git")
         .args(["ls-files", "-z", "--", "reports/*.json"])
         .current_dir(&root)
         .output()
         .expect("git ls-files");
-    let files: Vec<String> = out
+    let files = out
         .stdout
         .split(|&b| b == 0)
         .filter(|f| !f.is_empty())
         .map(|f| String::from_utf8_lossy(f).into_owned())
         .collect();
+    (root, files)
+}
+
+#[test]
+fn every_committed_json_loads_into_its_type() {
+    let (root, files) = committed_json();
     assert!(files.len() > 30, "{} committed JSON files", files.len());
     let failed: Vec<String> = files
         .iter()
@@ -332,18 +339,12 @@ const AWAITING_REGENERATION: &[&str] = &[
 fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
     use sph_experiments::records::Provenance;
     let current = Provenance::current();
-    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
-    let out = std::process::Command::new("git")
-        .args(["ls-files", "-z", "--", "reports/*.json"])
-        .current_dir(&root)
-        .output()
-        .expect("git ls-files");
+    let (root, files) = committed_json();
     let mut checked = 0;
     let mut wrong = Vec::new();
     let mut awaiting = Vec::new();
-    for f in out.stdout.split(|&b| b == 0).filter(|f| !f.is_empty()) {
-        let f = String::from_utf8_lossy(f).into_owned();
-        let text = std::fs::read_to_string(root.join(&f)).expect("a committed file reads");
+    for f in &files {
+        let text = std::fs::read_to_string(root.join(f)).expect("a committed file reads");
         let value: Value = serde_json::from_str(&text).expect("committed JSON parses");
         let mut found = Vec::new();
         provenances(&value, String::new(), &mut found);
@@ -387,11 +388,7 @@ fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
             ));
         }
     }
-    let files = out
-        .stdout
-        .split(|&b| b == 0)
-        .filter(|f| !f.is_empty())
-        .count();
+    let files = files.len();
     assert!(files > 30, "{files} committed JSON files");
     assert!(
         checked >= 1 && checked + awaiting.len() >= files,
