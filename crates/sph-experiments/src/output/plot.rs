@@ -32,6 +32,9 @@ const PALETTE: [RGBColor; 8] = [
     RGBColor(240, 228, 66),
 ];
 
+/// The grey of what no series colour belongs to (a shape-only legend entry, a guide line).
+const NEUTRAL: RGBColor = RGBColor(110, 110, 110);
+
 /// The i-th categorical colour, cycling.
 fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
@@ -681,7 +684,7 @@ pub fn positions_panels_svg(
         let r = (0.3 * spacing * px_per_m).clamp(1.0, r_max).round() as i32;
         chart.draw_series(std::iter::once(Rectangle::new(
             [(0.0, 0.0), (width, gap)],
-            colour(7).mix(0.6).stroke_width(1),
+            NEUTRAL.mix(0.6).stroke_width(1),
         )))?;
         chart.draw_series(wl.iter().map(|&p| {
             EmptyElement::at(p) + Rectangle::new([(-r, -r), (r, r)], wall_colour.stroke_width(1))
@@ -1832,7 +1835,7 @@ pub fn loglog_panels_svg(
             .light_line_style(BLACK.mix(0.04))
             .draw()?;
         for s in &panel.series {
-            let c = s.colour.map_or(colour(7), colour);
+            let c = s.colour.map_or(NEUTRAL, colour);
             let pts: Vec<Pt> = s.points.iter().copied().filter(ok).collect();
             let style = c.stroke_width(2);
             let mut named = s.name.is_none();
