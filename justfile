@@ -69,6 +69,10 @@ bench:
 pareto *ARGS:
     {{sphx}} pareto {{ARGS}}
 
+# Draw every page and figure of a results folder again from its records, running nothing
+render DIR="reports":
+    {{sphx}} render {{DIR}}
+
 # Run a study file from experiments/ (e.g. `just study quick`) into out/studies/<name>/
 study NAME *ARGS:
     {{sphx}} study experiments/{{NAME}}.toml {{ARGS}}

@@ -22,6 +22,7 @@ mod neighbours;
 mod pages;
 mod pareto;
 mod readme;
+mod render;
 mod report;
 mod spectrum;
 mod stats;

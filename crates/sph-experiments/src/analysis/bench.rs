@@ -28,47 +28,7 @@ pub struct Speed {
     pub cost_vs_sph: f64,
 }
 
-/// The machine a bench ran on.
-#[derive(Clone, Debug, Serialize, serde::Deserialize)]
-pub struct Machine {
-    pub cpu_model: String,
-    /// Logical CPUs the process may use.
-    pub cores: usize,
-    /// The widest vector instruction set the pair pass found.
-    pub simd: crate::records::Text,
-}
-
-impl Machine {
-    pub fn current() -> Machine {
-        let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
-            .ok()
-            .and_then(|s| {
-                s.lines()
-                    .find(|l| l.starts_with("model name"))
-                    .and_then(|l| l.split(':').nth(1))
-                    .map(|m| m.trim().to_string())
-            })
-            .unwrap_or_else(|| "unknown".to_string());
-        Machine {
-            cpu_model,
-            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
-            simd: simd_level().into(),
-        }
-    }
-}
-
-fn simd_level() -> &'static str {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::arch::is_x86_feature_detected!("avx512f") {
-            return "avx512f";
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            return "avx2";
-        }
-    }
-    "portable"
-}
+pub use crate::records::Machine;
 
 /// One refinement of the scene, timed.
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]

@@ -5,6 +5,7 @@
 pub mod bench;
 pub mod case_opts;
 pub mod pareto;
+pub mod render;
 pub mod reproduce;
 pub mod search;
 pub mod spectrum;
@@ -54,6 +55,9 @@ pub struct Cli {
 pub enum Command {
     /// Run one of the paper's reproductions and write its JSON, SVG and HTML files.
     Reproduce(reproduce::ReproduceArgs),
+    /// Draw the pages and figures of a results folder again from its records, running
+    /// nothing (the positions figures and the studies without member records stay as drawn).
+    Render(render::RenderArgs),
     /// Search the paper's open choices (wall, wall offset, EOS, density model, dt) for
     /// conventional SPH on the lattice, and classify each run against the paper's Fig. 3.
     Search(search::SearchArgs),
@@ -148,6 +152,7 @@ pub fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> ExitCode
 fn execute(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Reproduce(a) => reproduce::run(a),
+        Command::Render(a) => render::run(a),
         Command::Search(a) => search::run(a),
         Command::Spectrum(a) => spectrum::run(a),
         Command::Study(a) => study::run(a),

@@ -100,11 +100,6 @@ pub fn write_figure(
     slim: bool,
     beside: &[Beside],
 ) -> anyhow::Result<()> {
-    let scene = r.case.config.scene;
-    let exact = move |y: f64, t: f64| scene.vx(y, t);
-    let title = label(r);
-    let stem = which.name();
-    let json = out.join(format!("{stem}.json"));
     let mut kept = if slim {
         let interval = r.case.sample_interval;
         let every = (SLIM_RECORD_INTERVAL_S / interval).round().max(1.0) as u64;
@@ -115,15 +110,47 @@ pub fn write_figure(
         r.clone()
     };
     kept.snapshots.clear();
-    write_json(&json, &kept)?;
-    plot::profiles_svg(
-        &out.join(format!("{stem}.svg")),
-        &format!("{title}: v_x across the channel"),
-        &r.profiles,
-        r.case.v0,
-        scene.gap,
-        &exact,
-    )?;
+    write_json(&out.join(format!("{}.json", which.name())), &kept)?;
+    draw_figure(which, &kept, Some(r), out, slim, beside)
+}
+
+/// The positions figure's file name in a run's folder.
+pub fn positions_file(which: Which) -> String {
+    if which == Which::Fig3 {
+        "fig4.svg".to_string()
+    } else {
+        format!("{}-positions.svg", which.name())
+    }
+}
+
+/// Draw one run's figures and page (not its JSON) as Fig. 3, 5, 6 or 7, from its record `r`
+/// as written: every number on the page and every curve against time is the record's. The
+/// figures from data the record leaves out (the positions from the snapshots, and a slim
+/// record's profiles) are drawn from `run`, the run itself, when it is given; from a record
+/// read back (`sphx render`, `run` = `None`) they are left as the run drew them.
+pub fn draw_figure(
+    which: Which,
+    r: &RunReport,
+    run: Option<&RunReport>,
+    out: &Path,
+    slim: bool,
+    beside: &[Beside],
+) -> anyhow::Result<()> {
+    let scene = r.case.config.scene;
+    let exact = move |y: f64, t: f64| scene.vx(y, t);
+    let title = label(r);
+    let stem = which.name();
+    let profiles = if slim { run } else { run.or(Some(r)) };
+    if let Some(p) = profiles {
+        plot::profiles_svg(
+            &out.join(format!("{stem}.svg")),
+            &format!("{title}: v_x across the channel"),
+            &p.profiles,
+            r.case.v0,
+            scene.gap,
+            &exact,
+        )?;
+    }
     plot::errors_svg(
         &out.join("error.svg"),
         &format!("{title}: error against time"),
@@ -131,11 +158,7 @@ pub fn write_figure(
         r.drift.onset_s,
         Some(r.drift.criterion.departure_tol),
     )?;
-    let pos = if which == Which::Fig3 {
-        "fig4.svg".to_string()
-    } else {
-        format!("{stem}-positions.svg")
-    };
+    let pos = positions_file(which);
     let mut figures: Vec<(String, String)> = vec![
         (format!("{stem}.svg"), profile_caption(which, r)),
         ("error.svg".into(), ERROR_CAPTION.into()),
@@ -161,19 +184,21 @@ pub fn write_figure(
     if slim {
         return Ok(());
     }
-    plot::positions_svg(
-        &out.join(&pos),
-        // Short: one panel (a short run) is narrow.
-        &format!(
-            "{} {}: positions",
-            r.name,
-            r.case.config.scheme.name().to_uppercase()
-        ),
-        &r.snapshots,
-        scene.width,
-        scene.gap,
-        false,
-    )?;
+    if let Some(run) = run {
+        plot::positions_svg(
+            &out.join(&pos),
+            // Short: one panel (a short run) is narrow.
+            &format!(
+                "{} {}: positions",
+                r.name,
+                r.case.config.scheme.name().to_uppercase()
+            ),
+            &run.snapshots,
+            scene.width,
+            scene.gap,
+            false,
+        )?;
+    }
     plot::consistency_svg(
         &out.join("consistency.svg"),
         &format!("{title}: consistency and disorder"),
@@ -186,6 +211,11 @@ pub fn write_figure(
 /// Table 1's files in `d`: `table1.json`, `table1.md` and its page.
 pub fn write_table1(t: &Table1, d: &Path) -> anyhow::Result<()> {
     write_json(&d.join("table1.json"), t)?;
+    draw_table1(t, d)
+}
+
+/// Table 1's `table1.md` and page (not its JSON).
+pub fn draw_table1(t: &Table1, d: &Path) -> anyhow::Result<()> {
     write_atomic(&d.join("table1.md"), table1_markdown(t).as_bytes())?;
     write_atomic(
         &d.join("index.html"),
@@ -232,18 +262,28 @@ pub fn asks(which: Which) -> &'static str {
 }
 
 fn profile_caption(which: Which, r: &RunReport) -> String {
-    let times: Vec<String> = r.profiles.iter().map(|p| plot::fmt_sig(p.t)).collect();
-    let scene = r.case.config.scene;
-    let axis = plot::profile_axis(&r.profiles, r.case.v0, scene.gap, &|y, t| scene.vx(y, t));
-    let beyond = plot::profile_points_beyond(&r.profiles, axis);
-    let total: usize = r.profiles.iter().map(|p| p.vx.len()).sum();
-    let edge = if beyond > 0 {
-        format!(
-            " The v_x axis spans the analytic profiles; {beyond} of the {total} particle values lie beyond it and are drawn at its edge as triangles."
+    let (times, edge) = if r.profiles.is_empty() {
+        // A slim record leaves the profiles out: their times are the planned ones the run
+        // reached.
+        (
+            planned(which, r, |s| s.profile_times),
+            " Values beyond the v_x axis (which spans the analytic profiles) are drawn at its edge as triangles.".to_string(),
         )
     } else {
-        String::new()
+        let scene = r.case.config.scene;
+        let axis = plot::profile_axis(&r.profiles, r.case.v0, scene.gap, &|y, t| scene.vx(y, t));
+        let beyond = plot::profile_points_beyond(&r.profiles, axis);
+        let total: usize = r.profiles.iter().map(|p| p.vx.len()).sum();
+        let edge = if beyond > 0 {
+            format!(
+                " The v_x axis spans the analytic profiles; {beyond} of the {total} particle values lie beyond it and are drawn at its edge as triangles."
+            )
+        } else {
+            String::new()
+        };
+        (r.profiles.iter().map(|p| p.t).collect(), edge)
     };
+    let times: Vec<String> = times.iter().map(|&t| plot::fmt_sig(t)).collect();
     format!(
         "v_x of every fluid particle against its height (dots) and the analytic series (open circles of the same colour) at t = {} s.{edge} The paper's {}",
         times.join(", "),
@@ -251,12 +291,51 @@ fn profile_caption(which: Which, r: &RunReport) -> String {
     )
 }
 
+/// The times of `which`'s plan (`pick`: its profile or snapshot times) that the run of `r`
+/// reached, each once: what a record that leaves the data out was drawn at.
+fn planned(
+    which: Which,
+    r: &RunReport,
+    pick: impl Fn(crate::run::CaseSpec) -> Vec<f64>,
+) -> Vec<f64> {
+    let reached = r.samples.last().map_or(0.0, |s| s.t);
+    let Some(&run) = which.runs().first() else {
+        return Vec::new();
+    };
+    let mut times: Vec<f64> = pick(run.spec(r.case.config, r.case.t_end))
+        .into_iter()
+        .filter(|&t| t <= reached + 1e-9)
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    times
+}
+
+/// The times of a run's snapshots: its own, or for a record read back (which leaves them out)
+/// the planned ones the run reached.
+fn snapshot_times(which: Which, r: &RunReport) -> Vec<f64> {
+    if r.snapshots.is_empty() {
+        planned(which, r, |s| s.snapshot_times)
+    } else {
+        r.snapshots.iter().map(|p| p.t).collect()
+    }
+}
+
 fn positions_caption(which: Which, r: &RunReport) -> String {
-    let times: Vec<String> = r.snapshots.iter().map(|p| plot::fmt_sig(p.t)).collect();
+    let times: Vec<String> = snapshot_times(which, r)
+        .iter()
+        .map(|&t| plot::fmt_sig(t))
+        .collect();
     let paper = match which {
         Which::Fig3 => "The paper's Fig. 4: the lattice at 1 s, disordered at 10 and 11.5 s, when the profile leaves the analytic one.",
         _ => "The paper shows no positions for this run (compare its Fig. 4 for SPH on the lattice).",
     };
+    if times.is_empty() {
+        return format!(
+            "No snapshot: the run {} before the first snapshot time. {paper}",
+            finding::ending(r)
+        );
+    }
     format!(
         "Fluid (dots) and wall (squares) particles at t = {} s. {paper}",
         times.join(", ")
@@ -365,9 +444,13 @@ fn run_page(
 ) -> String {
     let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.3} %", 100.0 * v));
     let title = format!("{} ({})", which.name(), r.name);
+    // The times the record has a sample at, and "n/a" at those the run did not reach (a
+    // slim record, which keeps a sample a second, has none at 0.01 and 0.1 s).
+    let reached = r.samples.last().map_or(0.0, |s| s.t);
     let at: Vec<String> = [0.01, 0.1, 1.0, 10.0, 30.0]
         .iter()
         .filter(|&&t| t <= r.case.t_end + 1e-9)
+        .filter(|&&t| t > reached + 1e-9 || error_at(r, t).is_some())
         .map(|&t| format!("{} at {} s", pct(error_at(r, t)), plot::fmt_sig(t)))
         .collect();
     let c = &r.case;
@@ -388,7 +471,10 @@ fn run_page(
         c.terms.join(", ")
     };
     let d = &r.drift.criterion;
-    let m = crate::analysis::bench::Machine::current();
+    let machine = r.perf.machine.as_ref().map_or_else(
+        || "a machine its record does not name".to_string(),
+        |m| format!("{} ({} logical CPUs, {})", m.cpu_model, m.cores, m.simd),
+    );
     let body = html! {
         (back())
         h1 { (title) ": " (crate::setup::describe(&r.case.config)) }
@@ -436,12 +522,26 @@ fn run_page(
             (format!("{:.3e}", r.perf.particle_steps_per_s)) " particle-steps/s, "
             (format!("{:.3e}", r.perf.pair_evals_per_s)) " pair evaluations/s, "
             (r.perf.threads) " thread(s), " (r.perf.neighbour_builds)
-            " neighbour-list builds) on " (m.cpu_model) " (" (m.cores) " logical CPUs, "
-            (m.simd) "); sphx " (r.provenance.crate_version) " at commit "
-            code { (r.provenance.git_commit) } ". Every number: " a href=(json) { (json) } "."
+            " neighbour-list builds) on " (machine) "; sphx " (r.provenance.crate_version)
+            " at commit " code { (r.provenance.git_commit) } ". " (drawn_by(&r.provenance))
+            "Every number: " a href=(json) { (json) } "."
         }
     };
     super::page::shell(&title, body)
+}
+
+/// "This page was drawn by commit X. ", when the build drawing a page is not the one that
+/// wrote the record it shows (`sphx render`); nothing otherwise.
+pub fn drawn_by(record: &Provenance) -> String {
+    let now = Provenance::current();
+    if now.git_commit == record.git_commit {
+        String::new()
+    } else {
+        format!(
+            "This page was drawn from its record by sphx {} at commit {}. ",
+            now.crate_version, now.git_commit
+        )
+    }
 }
 
 /// A reproduction's page without a run of its own (Fig. 2, Fig. 8, Table 1): what the paper
@@ -616,6 +716,12 @@ pub struct Fig8 {
     pub config: RunConfig,
     /// The time of the snapshot drawn.
     pub snapshot_t: Option<f64>,
+    /// The snapshot's largest |v_x| and |v_y| (m/s), what the page's answer compares; `None`
+    /// without a snapshot, and in records written before they were recorded.
+    #[serde(default)]
+    pub vx_max: Option<f64>,
+    #[serde(default)]
+    pub vy_max: Option<f64>,
     /// Drawn in `fig8.svg`, not written (particle data goes to `--vtk`).
     #[serde(skip)]
     pub snapshot: Option<Snapshot>,
@@ -623,16 +729,14 @@ pub struct Fig8 {
 
 /// Fig. 8's answer: the snapshot's time, or how the run was lost before 15 s, and how far its
 /// velocities are from parallel to the walls (the largest |v_y| against the largest |v_x|).
-fn fig8_answer(r: &RunReport, snap: Option<&Snapshot>) -> String {
-    let Some(s) = snap else {
+fn fig8_answer(r: &RunReport, f: &Fig8) -> String {
+    let (Some(t), Some(vx), Some(vy)) = (f.snapshot_t, f.vx_max, f.vy_max) else {
         return format!("no snapshot: the run {}.", finding::ending(r));
     };
-    let vx = s.vx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let vy = s.vy.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    let when = if (s.t - FIG8_TIME).abs() > 1e-6 {
+    let when = if (t - FIG8_TIME).abs() > 1e-6 {
         format!(
             "the last snapshot before 15 s is at {} s, because the run {}",
-            plot::fmt_sig(s.t),
+            plot::fmt_sig(t),
             finding::ending(r)
         )
     } else {
@@ -649,12 +753,14 @@ fn fig8_answer(r: &RunReport, snap: Option<&Snapshot>) -> String {
     )
 }
 
+/// Fig. 8's record, figure and page from the run `r` (FPM from the mesh) with its snapshots.
 pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
     let snap = r
         .snapshots
         .iter()
         .min_by(|a, b| (a.t - FIG8_TIME).abs().total_cmp(&(b.t - FIG8_TIME).abs()))
         .cloned();
+    let largest = |v: &[f64]| v.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let scene = r.case.config.scene;
     plot::positions_svg(
         &out.join("fig8.svg"),
@@ -664,16 +770,32 @@ pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
         scene.gap,
         true,
     )?;
+    let f = Fig8 {
+        schema_version: SCHEMA_VERSION,
+        provenance: Provenance::current(),
+        run: r.name.clone(),
+        config: r.case.config,
+        snapshot_t: snap.as_ref().map(|s| s.t),
+        vx_max: snap.as_ref().map(|s| largest(&s.vx)),
+        vy_max: snap.as_ref().map(|s| largest(&s.vy)),
+        snapshot: snap,
+    };
+    write_json(&out.join("fig8.json"), &f)?;
+    draw_fig8_page(r, &f, out)
+}
+
+/// Fig. 8's page from its record `f` and its run's `r` (the figure is drawn with the record).
+pub fn draw_fig8_page(r: &RunReport, f: &Fig8, out: &Path) -> anyhow::Result<()> {
     write_atomic(
         &out.join("index.html"),
         basic_page(
             Which::Fig8,
             paper_says(Which::Fig8),
-            html! { (fig8_answer(r, snap.as_ref())) },
+            html! { (fig8_answer(r, f)) },
             html! {
                 p {
                     (r.name) ": " (crate::setup::describe(&r.case.config)) "; the snapshot at t = "
-                    (snap.as_ref().map_or("—".to_string(), |s| plot::fmt_sig(s.t))) " s."
+                    (f.snapshot_t.map_or("—".to_string(), plot::fmt_sig)) " s."
                 }
             },
             &[(
@@ -684,17 +806,7 @@ pub fn write_fig8(r: &RunReport, out: &Path) -> anyhow::Result<()> {
         )
         .as_bytes(),
     )?;
-    write_json(
-        &out.join("fig8.json"),
-        &Fig8 {
-            schema_version: SCHEMA_VERSION,
-            provenance: Provenance::current(),
-            run: r.name.clone(),
-            config: r.case.config,
-            snapshot_t: snap.as_ref().map(|s| s.t),
-            snapshot: snap,
-        },
-    )
+    Ok(())
 }
 
 /// Fig. 2: the two initial layouts and their statistics.
@@ -716,7 +828,17 @@ pub struct Fig2Layout {
     pub snapshot: Snapshot,
 }
 
+/// Fig. 2's record, figure and page: the layouts of `configs` (lattice, then mesh), built
+/// again (they take no time step).
 pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
+    let fig = fig2_layouts(configs)?;
+    write_json(&out.join("fig2.json"), &fig)?;
+    draw_fig2(&fig, out)?;
+    Ok(fig)
+}
+
+/// The layouts of `configs` and their statistics.
+pub fn fig2_layouts(configs: &[RunConfig]) -> anyhow::Result<Fig2> {
     let mut layouts = Vec::new();
     for c in configs {
         let sys = System::new(*c)?;
@@ -727,7 +849,17 @@ pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
             snapshot: snapshot(&sys),
         });
     }
-    let captions: Vec<String> = layouts
+    Ok(Fig2 {
+        schema_version: SCHEMA_VERSION,
+        provenance: Provenance::current(),
+        layouts,
+    })
+}
+
+/// Fig. 2's figure and page (not its JSON).
+pub fn draw_fig2(fig: &Fig2, out: &Path) -> anyhow::Result<()> {
+    let captions: Vec<String> = fig
+        .layouts
         .iter()
         .zip(["(a)", "(b)"])
         .map(|(l, tag)| {
@@ -739,8 +871,10 @@ pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
             )
         })
         .collect();
-    let snaps: Vec<Snapshot> = layouts.iter().map(|l| l.snapshot.clone()).collect();
-    let scene = configs[0].scene;
+    let snaps: Vec<Snapshot> = fig.layouts.iter().map(|l| l.snapshot.clone()).collect();
+    let Some(scene) = fig.layouts.first().map(|l| l.config.scene) else {
+        anyhow::bail!("fig2: no layouts to draw");
+    };
     plot::positions_panels_svg(
         &out.join("fig2.svg"),
         "Initial layouts, wall particles as squares",
@@ -750,19 +884,13 @@ pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
         scene.gap,
         false,
     )?;
-    let fig = Fig2 {
-        schema_version: SCHEMA_VERSION,
-        provenance: Provenance::current(),
-        layouts,
-    };
-    write_json(&out.join("fig2.json"), &fig)?;
     write_atomic(
         &out.join("index.html"),
         basic_page(
             Which::Fig2,
             paper_says(Which::Fig2),
-            html! { (fig2_answer(&fig)) },
-            layout_table(&fig),
+            html! { (fig2_answer(fig)) },
+            layout_table(fig),
             &[(
                 "fig2.svg".into(),
                 "The two initial distributions: (a) the lattice, (b) one particle at the centroid of each triangle of a seeded quality mesh (volume = area, h = the diameter of the circle of that area); wall particles as squares. The paper's Fig. 2 shows the same two, its mesh with 1040 triangles.".into(),
@@ -771,7 +899,7 @@ pub fn write_fig2(configs: &[RunConfig], out: &Path) -> anyhow::Result<Fig2> {
         )
         .as_bytes(),
     )?;
-    Ok(fig)
+    Ok(())
 }
 
 /// Fig. 2's answer: each layout's particle count, closest spacing and spread of volumes.
@@ -956,9 +1084,10 @@ pub fn index_html(
         (super::page::finding(asks(Which::All), index_answer(reports, closest.as_ref())))
         @if let Some(r) = reports.first() {
             p {
-                "Generated by sphx " (r.provenance.crate_version) " at commit "
-                code { (r.provenance.git_commit) }
-                ". Every figure links to the JSON it was drawn from."
+                "Run by sphx " (r.provenance.crate_version) " at commit "
+                code { (r.provenance.git_commit) } ". "
+                (drawn_by(&r.provenance).replace("its record", "the records"))
+                "Every figure links to the JSON it was drawn from."
             }
         }
         h2 { "Runs" }

@@ -66,8 +66,8 @@ pub struct Case {
     pub layout: LayoutStats,
 }
 
-/// Speed of a run.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+/// Speed of a run, and the machine it ran on.
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Perf {
     pub wall_s: f64,
     pub steps: u64,
@@ -77,6 +77,51 @@ pub struct Perf {
     pub pair_evals_per_s: f64,
     pub neighbour_builds: u64,
     pub threads: usize,
+    /// `None` in records written before it was recorded.
+    #[serde(default)]
+    pub machine: Option<Machine>,
+}
+
+/// The machine a run or a bench ran on.
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct Machine {
+    pub cpu_model: String,
+    /// Logical CPUs the process may use.
+    pub cores: usize,
+    /// The widest vector instruction set the pair pass found.
+    pub simd: Text,
+}
+
+impl Machine {
+    pub fn current() -> Machine {
+        let cpu_model = std::fs::read_to_string("/proc/cpuinfo")
+            .ok()
+            .and_then(|s| {
+                s.lines()
+                    .find(|l| l.starts_with("model name"))
+                    .and_then(|l| l.split(':').nth(1))
+                    .map(|m| m.trim().to_string())
+            })
+            .unwrap_or_else(|| "unknown".to_string());
+        Machine {
+            cpu_model,
+            cores: std::thread::available_parallelism().map_or(1, |n| n.get()),
+            simd: simd_level().into(),
+        }
+    }
+}
+
+fn simd_level() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return "avx512f";
+        }
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return "avx2";
+        }
+    }
+    "portable"
 }
 
 /// One run, as written to `<name>.json`.

@@ -4,7 +4,7 @@
 //! ensemble keeps its finished work.
 
 use super::progress::Progress;
-use crate::records::{Case, Outcome, Perf, Provenance, RunReport, SCHEMA_VERSION};
+use crate::records::{Case, Machine, Outcome, Perf, Provenance, RunReport, SCHEMA_VERSION};
 use rayon::prelude::*;
 use sph_core::diagnostics::{
     self, assess, Divergence, DriftCriterion, DriftStatus, Profile, Sample, Snapshot, Watch,
@@ -290,6 +290,7 @@ pub fn run_case_with(
         pair_evals_per_s: sys.counters.pair_evals as f64 / wall_s.max(1e-12),
         neighbour_builds: sys.counters.neighbour_builds,
         threads: 1,
+        machine: Some(Machine::current()),
     };
     Ok(RunReport {
         schema_version: SCHEMA_VERSION,
