@@ -129,3 +129,50 @@ fn the_heat_scale_spreads_onsets_on_a_log_axis() {
     assert_eq!(fraction.fraction(0.25), 0.25);
     assert_eq!(fraction.value_at(0.5), 0.5);
 }
+
+/// The Pareto page's finding, on the committed study: its counts are the rows' own, each
+/// layout has its item, and every run on a front is named in its layout's item.
+#[test]
+fn the_pareto_finding_counts_what_its_rows_hold() {
+    use sph_experiments::analysis::finding::pareto_answer;
+    use sph_experiments::analysis::pareto::ParetoReport;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let r: ParetoReport =
+        sph_experiments::records::read_json(&root.join("reports/pareto/pareto.json")).unwrap();
+    let (head, items) = pareto_answer(&r);
+    let reached = r.rows.iter().filter(|x| x.linf_rel_end.is_some()).count();
+    assert!(
+        head.starts_with(&format!("{reached} of {} runs reach", r.rows.len())),
+        "{head}"
+    );
+    let mut layouts = Vec::new();
+    for x in &r.rows {
+        if !layouts.contains(&x.layout) {
+            layouts.push(x.layout);
+        }
+    }
+    for layout in layouts {
+        let intro = match layout.name() {
+            "jittered" => "from the jittered lattice: ".to_string(),
+            name => format!("from the {name}: "),
+        };
+        let item = items
+            .iter()
+            .find(|i| i.starts_with(&intro))
+            .unwrap_or_else(|| panic!("no item for the {}: {items:?}", layout.name()));
+        let rows: Vec<_> = r.rows.iter().filter(|x| x.layout == layout).collect();
+        let lost = rows.iter().filter(|x| x.linf_rel_end.is_none()).count();
+        if lost == 0 {
+            assert!(item.contains("no run lost"), "{item}");
+        } else {
+            assert!(
+                item.contains(&format!("{lost} of {} lost before", rows.len())),
+                "{item}"
+            );
+        }
+        for x in rows.iter().filter(|x| x.non_dominated) {
+            let name = format!("{} {} x {} (", x.scheme.name().to_uppercase(), x.nx, x.ny);
+            assert!(item.contains(&name), "{name} missing from {item}");
+        }
+    }
+}

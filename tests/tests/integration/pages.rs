@@ -14,6 +14,9 @@ use std::process::ExitCode;
 /// A 10 x 10 red square: an image with an intrinsic size.
 const SVG: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rect width="10" height="10" fill="red"/></svg>"#;
 
+/// A 600 px wide figure whose text is 12 px.
+const TEXT_SVG: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="600" height="100"><text x="10" y="50" font-size="12">label</text></svg>"#;
+
 /// The finding every page leads with.
 const FINDING: &str = r#"<section class="finding"><p>Asked: x?</p><p>Found: y.</p></section>"#;
 
@@ -95,6 +98,16 @@ fn tree(root: &Path) {
         &root.join("too-wide.html"),
         &page(r#"<div style="width:2400px">a wide table</div>"#),
     );
+    // A figure with 12 px text drawn 600 px wide: readable at its size, not shown at half.
+    write(&root.join("fig/text.svg"), TEXT_SVG);
+    write(
+        &root.join("small-text.html"),
+        &page(r#"<img src="fig/text.svg" style="width:300px" alt="small">"#),
+    );
+    write(
+        &root.join("text-ok.html"),
+        &page(r#"<img src="fig/text.svg" alt="at its size">"#),
+    );
     for skipped in ["members", "vtk"] {
         write(
             &root.join(skipped).join("bad.html"),
@@ -121,6 +134,8 @@ fn statically_good(r: &PageReport) {
         "no-finding.html",
         "late-finding.html",
         "too-wide.html",
+        "small-text.html",
+        "text-ok.html",
     ] {
         assert_eq!(failures(r, ok), "", "{ok} should pass:\n{r}");
     }
@@ -161,7 +176,7 @@ fn static_checks_pass_the_good_page_and_name_each_broken_reference() {
     let r = check_pages_static(tmp.path()).unwrap();
     assert!(r.browser.is_none());
     let checked: Vec<PathBuf> = r.pages.iter().map(|p| p.path.clone()).collect();
-    assert_eq!(checked.len(), 11, "{checked:?}");
+    assert_eq!(checked.len(), 13, "{checked:?}");
     assert!(
         !checked
             .iter()
@@ -175,7 +190,7 @@ fn static_checks_pass_the_good_page_and_name_each_broken_reference() {
     // Five links and the CSS url().
     assert_eq!(good.links, 6, "{r}");
     assert!(!r.passed());
-    assert!(r.to_string().contains("11 pages under"), "{r}");
+    assert!(r.to_string().contains("13 pages under"), "{r}");
 }
 
 #[test]
@@ -214,6 +229,12 @@ fn headless_chromium_renders_the_good_page_and_catches_an_unrendered_image_and_a
     let f = failures(&r, "too-wide.html");
     // 2400 px of content and the body's margins.
     assert!(f.contains("horizontal overflow: the page is 24"), "{f}");
+    let f = failures(&r, "small-text.html");
+    assert!(
+        f.contains(r#"<img src="fig/text.svg">: its smallest text, 12.0 px, is shown at 50 % and reads at 6.00 px"#),
+        "{f}"
+    );
+    assert_eq!(failures(&r, "text-ok.html"), "", "{r}");
     let f = failures(&r, "throws.html");
     assert!(
         // The page's own line: the probe is inserted on the line of <head>.

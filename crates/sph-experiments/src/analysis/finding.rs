@@ -212,8 +212,8 @@ pub fn cell_words(cell: &str) -> String {
     parts.join(", ")
 }
 
-/// A time to three significant digits without a unit: 19.2, 0.06, 10.
-fn sig3(t: f64) -> String {
+/// A number to three significant digits without a unit: 19.2, 0.0597, 10.
+pub fn sig3(t: f64) -> String {
     if t == 0.0 || !t.is_finite() {
         return format!("{t}");
     }
@@ -384,10 +384,42 @@ fn fmt_s(t: f64) -> String {
     secs(t).trim_end_matches(" s").to_string()
 }
 
-/// The speed-against-error study's answer: per layout, the runs on the front (none cheaper and
-/// more accurate) and how many were lost before the horizon; then the fitted orders.
-pub fn pareto_answer(r: &ParetoReport) -> String {
-    let mut out = Vec::new();
+/// The Pareto study's answer: a headline (how many runs reach the horizon, the most accurate
+/// one), then one item per layout (its front, and its lost runs by scheme with when they were
+/// lost) and one for the convergence orders.
+pub fn pareto_answer(r: &ParetoReport) -> (String, Vec<String>) {
+    let run = |x: &ParetoRow| format!("{} {} x {}", x.scheme.name().to_uppercase(), x.nx, x.ny);
+    let cost = |x: &ParetoRow| format!("{} wall s per simulated s", sig3(x.wall_s_per_sim_s));
+    // The layouts in a reader's words.
+    let layout_words = |l: LayoutKind| match l {
+        LayoutKind::Jittered => "the jittered lattice",
+        LayoutKind::Mesh => "the mesh",
+        _ => "the lattice",
+    };
+    let reached: Vec<&ParetoRow> = r.rows.iter().filter(|x| x.linf_rel_end.is_some()).collect();
+    let best = reached.iter().min_by(|a, b| {
+        a.linf_rel_end
+            .unwrap_or(f64::INFINITY)
+            .total_cmp(&b.linf_rel_end.unwrap_or(f64::INFINITY))
+    });
+    let head = match best {
+        Some(b) => format!(
+            "{} of {} runs reach {}; the most accurate there is {} from {} ({} L-inf error, {}).",
+            reached.len(),
+            r.rows.len(),
+            secs(r.t_end),
+            run(b),
+            layout_words(b.layout),
+            b.linf_rel_end.map_or("—".to_string(), pct),
+            cost(b)
+        ),
+        None => format!(
+            "None of the {} runs reaches {}.",
+            r.rows.len(),
+            secs(r.t_end)
+        ),
+    };
+    let mut items = Vec::new();
     let mut layouts: Vec<LayoutKind> = Vec::new();
     for row in &r.rows {
         if !layouts.contains(&row.layout) {
@@ -396,50 +428,83 @@ pub fn pareto_answer(r: &ParetoReport) -> String {
     }
     for layout in layouts {
         let rows: Vec<&ParetoRow> = r.rows.iter().filter(|x| x.layout == layout).collect();
-        let lost = rows.iter().filter(|x| x.linf_rel_end.is_none()).count();
         let front: Vec<String> = rows
             .iter()
             .filter(|x| x.non_dominated)
             .map(|x| {
                 format!(
-                    "{} {} x {} ({} at {:.3} wall s per simulated s)",
-                    x.scheme.name().to_uppercase(),
-                    x.nx,
-                    x.ny,
+                    "{} ({}, {})",
+                    run(x),
                     x.linf_rel_end.map_or("—".to_string(), pct),
-                    x.wall_s_per_sim_s
+                    cost(x)
                 )
             })
             .collect();
         let front = if front.is_empty() {
-            "no run reached the horizon".to_string()
+            format!("no run reaches {}", secs(r.t_end))
         } else {
-            format!("front {}", front.join(", "))
+            format!("the front is {}", front.join(", "))
         };
-        out.push(format!(
-            "from the {}: {front}; {lost} of {} runs lost before {}",
-            layout.name(),
-            rows.len(),
-            secs(r.t_end)
-        ));
-    }
-    for f in &r.fits {
-        out.push(format!(
-            "{}'s {} error falls as dx^{:.2} (R² {:.3}, {} resolutions)",
-            f.scheme.name().to_uppercase(),
-            if f.measure == "rms_rel" {
-                "RMS"
+        // The lost runs by scheme, with the range of times they were lost at.
+        let mut lost: Vec<String> = Vec::new();
+        let mut schemes: Vec<sph_core::Scheme> = Vec::new();
+        for x in rows.iter().filter(|x| x.linf_rel_end.is_none()) {
+            if !schemes.contains(&x.scheme) {
+                schemes.push(x.scheme);
+            }
+        }
+        let n_lost = rows.iter().filter(|x| x.linf_rel_end.is_none()).count();
+        for scheme in schemes {
+            let times: Vec<f64> = rows
+                .iter()
+                .filter(|x| x.scheme == scheme && x.linf_rel_end.is_none())
+                .map(|x| x.t_reached)
+                .collect();
+            let lo = times.iter().cloned().fold(f64::INFINITY, f64::min);
+            let hi = times.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+            let when = if times.len() == 1 || lo == hi {
+                format!("{} s", sig3(lo))
             } else {
-                "L-inf"
-            },
-            f.order,
-            f.r2,
-            f.points
+                format!("{}-{} s", sig3(lo), sig3(hi))
+            };
+            lost.push(format!(
+                "{} {} of {} at {when}",
+                scheme.name().to_uppercase(),
+                times.len(),
+                rows.iter().filter(|x| x.scheme == scheme).count()
+            ));
+        }
+        let lost = if lost.is_empty() {
+            format!("no run lost before {}", secs(r.t_end))
+        } else {
+            format!(
+                "{n_lost} of {} lost before {}: {}",
+                rows.len(),
+                secs(r.t_end),
+                lost.join(", ")
+            )
+        };
+        items.push(format!("from {}: {front}; {lost}", layout_words(layout)));
+    }
+    let fits: Vec<String> = r
+        .fits
+        .iter()
+        .filter(|f| f.measure != "rms_rel")
+        .map(|f| {
+            format!(
+                "{} dx^{:.2} (R² {:.3})",
+                f.scheme.name().to_uppercase(),
+                f.order,
+                f.r2
+            )
+        })
+        .collect();
+    if !fits.is_empty() {
+        items.push(format!(
+            "convergence on the lattice, to {}: the L-inf error falls as {}; an R² far below 1 is no convergence",
+            secs(r.fine_t_end),
+            fits.join(", ")
         ));
     }
-    let mut text = out.join("; ");
-    if let Some(c) = text.get_mut(0..1) {
-        c.make_ascii_uppercase();
-    }
-    format!("{text}.")
+    (head, items)
 }

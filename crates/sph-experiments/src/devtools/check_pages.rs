@@ -37,7 +37,9 @@
 //! `naturalWidth` 0, an error was recorded, a network resource was fetched, the result is
 //! missing from the dumped DOM (the page never finished loading, or the browser failed), the
 //! page has no `<section class="finding">` or it does not end within the first 900 px (a
-//! reader's first screen), or the page is wider than the window (horizontal overflow).
+//! reader's first screen), the page is wider than the window (horizontal overflow), or an SVG
+//! figure is shown so much smaller than it was drawn that its smallest text reads under 10 px
+//! (the text's `font-size` in the file times the width shown over the width drawn).
 
 use anyhow::{anyhow, Context};
 use sph_core::ConfigError;
@@ -57,6 +59,8 @@ const BROWSERS: [&str; 3] = ["chromium", "chromium-browser", "google-chrome"];
 const BROWSER_TIMEOUT: Duration = Duration::from_secs(60);
 /// The browser window (px): a reader's first screen, as wide as the page must fit.
 const WINDOW: (u32, u32) = (1400, 900);
+/// The smallest text (px) a figure may show: its smallest `font-size` times its display scale.
+pub const MIN_TEXT_PX: f64 = 10.0;
 /// The id of the element the instrumentation writes its result into.
 const RESULT_ID: &str = "__sphx_check";
 
@@ -743,7 +747,7 @@ console.error=function(){
   return ce.apply(console,arguments);
 };
 function report(){
-  var images=Array.prototype.map.call(document.images,function(i){return {src:i.getAttribute('src'),complete:i.complete,naturalWidth:i.naturalWidth};});
+  var images=Array.prototype.map.call(document.images,function(i){return {src:i.getAttribute('src'),complete:i.complete,naturalWidth:i.naturalWidth,displayWidth:i.getBoundingClientRect().width};});
   var network=performance.getEntriesByType('resource').map(function(r){return r.name;}).filter(function(n){return !/^(file|data|blob|about):/i.test(n);});
   var f=document.querySelector('section.finding');
   var finding=f?{top:f.getBoundingClientRect().top+window.scrollY,bottom:f.getBoundingClientRect().bottom+window.scrollY}:null;
@@ -826,6 +830,25 @@ struct ProbeImage {
     src: Option<String>,
     complete: bool,
     natural_width: f64,
+    /// The width the page shows it at (px).
+    display_width: f64,
+}
+
+/// The smallest `font-size` (px) in an SVG's text, as an attribute or in a style.
+pub fn smallest_font_px(svg: &str) -> Option<f64> {
+    let mut smallest: Option<f64> = None;
+    for pat in ["font-size=\"", "font-size:"] {
+        for (i, _) in svg.match_indices(pat) {
+            let rest = svg[i + pat.len()..].trim_start();
+            let end = rest
+                .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+                .unwrap_or(rest.len());
+            if let Ok(v) = rest[..end].parse::<f64>() {
+                smallest = Some(smallest.map_or(v, |m: f64| m.min(v)));
+            }
+        }
+    }
+    smallest
 }
 
 #[derive(serde::Deserialize)]
@@ -934,6 +957,33 @@ fn in_browser(file: &Path, browser: &Path) -> anyhow::Result<Vec<String>> {
                 "<img src=\"{}\">: not rendered in the browser (naturalWidth 0, complete {})",
                 img.src.as_deref().unwrap_or(""),
                 img.complete
+            ));
+        }
+    }
+    // Each SVG figure's smallest text at the size the page shows it.
+    for img in probe.images.iter().filter(|i| i.natural_width > 0.0) {
+        let Some(src) = img.src.as_deref() else {
+            continue;
+        };
+        let path = src.split(['#', '?']).next().unwrap_or(src);
+        if !path.ends_with(".svg") || scheme_of(path).is_some() {
+            continue;
+        }
+        let Some(font) = file
+            .parent()
+            .and_then(|d| std::fs::read_to_string(d.join(percent_decode(path))).ok())
+            .as_deref()
+            .and_then(smallest_font_px)
+        else {
+            continue;
+        };
+        let scale = img.display_width / img.natural_width;
+        if font * scale < MIN_TEXT_PX {
+            failures.push(format!(
+                "<img src=\"{src}\">: its smallest text, {font:.1} px, is shown at {:.0} % and reads at {:.2} px, under {MIN_TEXT_PX} px (draw it at the {:.0} px the page shows it at, or with larger text)",
+                100.0 * scale,
+                font * scale,
+                img.display_width
             ));
         }
     }

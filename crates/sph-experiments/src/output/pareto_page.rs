@@ -1,5 +1,6 @@
 //! The Pareto study's files: `pareto.json`, `pareto.svg` (cost against error per layout),
-//! `convergence.svg` and `index.html`.
+//! `pareto-lost.svg` (the runs lost before the horizon, at their loss time), `convergence.svg`
+//! and `index.html`.
 
 use super::plot::{self, LogLogPanel, LogLogSeries, Marker};
 use crate::analysis::pareto::{ParetoReport, Row, JITTER, LAYOUTS, RESOLUTIONS, SCHEMES};
@@ -21,6 +22,29 @@ fn marker(s: Scheme) -> Marker {
 
 fn scheme_index(s: Scheme) -> usize {
     SCHEMES.iter().position(|&x| x == s).unwrap_or(0)
+}
+
+/// The figure of the runs lost before the horizon.
+const LOST_SVG: &str = "pareto-lost.svg";
+
+/// A layout's panel caption.
+fn layout_caption(layout: LayoutKind) -> String {
+    match layout {
+        LayoutKind::Jittered => format!("from the lattice jittered by up to {} dx", JITTER.0),
+        _ => format!("from the {}", layout.name()),
+    }
+}
+
+/// Key entries for the schemes' shapes (series without points of their own).
+fn scheme_keys() -> impl Iterator<Item = LogLogSeries> {
+    SCHEMES.into_iter().map(|s| LogLogSeries {
+        name: Some(s.name().to_uppercase()),
+        points: Vec::new(),
+        colour: None,
+        marker: Some(marker(s)),
+        line: false,
+        dashed: false,
+    })
 }
 
 /// The figures, the JSON and the page.
@@ -65,24 +89,9 @@ pub fn draw(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
                     });
                 }
             }
-            for s in SCHEMES {
-                // Legend entries for the shapes (no points of their own).
-                series.push(LogLogSeries {
-                    name: Some(s.name().to_uppercase()),
-                    points: Vec::new(),
-                    colour: None,
-                    marker: Some(marker(s)),
-                    line: false,
-                    dashed: false,
-                });
-            }
+            series.extend(scheme_keys());
             LogLogPanel {
-                caption: match layout {
-                    LayoutKind::Jittered => {
-                        format!("from the lattice jittered by up to {} dx", JITTER.0)
-                    }
-                    _ => format!("from the {}", layout.name()),
-                },
+                caption: layout_caption(layout),
                 series,
                 ringed: rows
                     .iter()
@@ -103,6 +112,55 @@ pub fn draw(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
             "L-inf error of v_x / v0",
         ),
         &panels,
+    )?;
+    // The runs lost before the horizon, at the time they were lost: where the top figure has
+    // no point for them.
+    let lost_panels: Vec<LogLogPanel> = LAYOUTS
+        .iter()
+        .map(|&layout| {
+            let all = r.rows.iter().filter(|x| x.layout == layout).count();
+            let lost: Vec<&Row> = r
+                .rows
+                .iter()
+                .filter(|x| x.layout == layout && x.linf_rel_end.is_none())
+                .collect();
+            let mut series = Vec::new();
+            for (k, res) in RESOLUTIONS.iter().enumerate() {
+                series.push(LogLogSeries {
+                    name: Some(format!("{} x {}", res.0, res.1)),
+                    points: Vec::new(),
+                    colour: Some(k),
+                    marker: None,
+                    line: true,
+                    dashed: false,
+                });
+                for x in lost.iter().filter(|x| (x.nx, x.ny) == *res) {
+                    series.push(LogLogSeries {
+                        name: None,
+                        points: vec![(x.wall_s_per_sim_s, x.t_reached)],
+                        colour: Some(k),
+                        marker: Some(marker(x.scheme)),
+                        line: false,
+                        dashed: false,
+                    });
+                }
+            }
+            series.extend(scheme_keys());
+            LogLogPanel {
+                caption: format!("{}: {} of {all} lost", layout_caption(layout), lost.len()),
+                series,
+                ringed: Vec::new(),
+            }
+        })
+        .collect();
+    plot::loglog_panels_svg(
+        &out.join(LOST_SVG),
+        &format!(
+            "The runs lost before t = {} s, at the time they were lost",
+            plot::fmt_sig(r.t_end)
+        ),
+        ("wall time per simulated second (s)", "time lost (s)"),
+        &lost_panels,
     )?;
     let mut series = Vec::new();
     // Every (dx, error) drawn, for the guides.
@@ -193,7 +251,10 @@ fn page(r: &ParetoReport) -> String {
         h1 { "Speed against error: SPH, CSPM, KGC and FPM on the paper's Poiseuille flow" }
         (super::page::finding(
             "What does each scheme's accuracy cost, from each layout and at each resolution, and which runs no other beats in both?",
-            html! { (crate::analysis::finding::pareto_answer(r)) },
+            {
+                let (head, items) = crate::analysis::finding::pareto_answer(r);
+                html! { (head) ul { @for i in &items { li { (i) "." } } } }
+            },
         ))
         p {
             "sphx " (r.provenance.crate_version) " at commit " code { (r.provenance.git_commit) }
@@ -215,6 +276,15 @@ fn page(r: &ParetoReport) -> String {
                 "scheme (circle SPH, square CSPM, triangle KGC, cross FPM); ringed: no other run "
                 "of the layout is both cheaper and more accurate. The paper has no such figure: "
                 "it compares SPH and FPM at one resolution (Figs. 3-7)."
+            }
+        }
+        figure {
+            a href=(LOST_SVG) { img src=(LOST_SVG) alt="lost runs"; }
+            figcaption {
+                "The runs that ended before the horizon, which the figure above cannot place: "
+                "the time each was lost (its last sample) against its cost, per layout, in the "
+                "same colours and shapes. A run lost within the first second never developed; "
+                "one lost late drifted first (the table below has each run's drift verdict)."
             }
         }
         h2 { "The runs" }

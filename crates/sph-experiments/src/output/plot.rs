@@ -1809,8 +1809,24 @@ pub fn loglog_panels_svg(
     let (x0, x1) = log_range(&xs);
     let (y0, y1) = log_range(&ys);
     let n = panels.len().max(1) as u32;
-    let root = canvas(path, (n * 560, 600))?;
-    let body = root.titled(title, (FONT, TITLE_SIZE))?;
+    // One panel carries its own legend; several share one key above them, and fit the width
+    // a page shows a figure at (PAGE_FIGURE_WIDTH), so that their text is read at its size.
+    let shared = n > 1;
+    let (root, body) = if shared {
+        let root = canvas(path, (PAGE_FIGURE_WIDTH, 540))?;
+        let (head, body) = root.split_vertically(70);
+        head.draw(&Text::new(
+            title.to_string(),
+            (10, 8),
+            (FONT, TITLE_SIZE).into_font(),
+        ))?;
+        draw_key(&head, &panels[0].series, 50)?;
+        (root, body)
+    } else {
+        let root = canvas(path, (560, 600))?;
+        let body = root.titled(title, (FONT, TITLE_SIZE))?;
+        (root, body)
+    };
     for (panel, area) in panels.iter().zip(body.split_evenly((1, n as usize))) {
         let missing: Vec<String> = panel
             .series
@@ -1884,15 +1900,59 @@ pub fn loglog_panels_svg(
                 .filter(|p| ok(p))
                 .map(|&p| Circle::new(p, 9, BLACK.stroke_width(1))),
         )?;
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::LowerRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font((FONT, LABEL_SIZE))
-            .draw()?;
+        if !shared {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::LowerRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.3))
+                .label_font((FONT, LABEL_SIZE))
+                .draw()?;
+        }
     }
     finish(root, path)
+}
+
+/// The width (px) a page shows a figure at, at most: the page's text column, less the
+/// figure's margins. A figure drawn wider is scaled down, and its text with it.
+pub const PAGE_FIGURE_WIDTH: u32 = 1170;
+
+/// The key of [`loglog_panels_svg`]'s panels, in one row at height `y` of `head`: each named
+/// series as its line or its marker, and its name.
+fn draw_key(head: &Svg<'_>, series: &[LogLogSeries], y: i32) -> Result<()> {
+    let mut x = 10;
+    for s in series {
+        let Some(name) = &s.name else { continue };
+        let c = s.colour.map_or(NEUTRAL, colour);
+        match s.marker {
+            None if s.dashed => {
+                head.draw(&DashedPathElement::new(
+                    vec![(x, y), (x + 24, y)],
+                    6,
+                    4,
+                    c.stroke_width(2),
+                ))?;
+            }
+            None => {
+                head.draw(&PathElement::new(
+                    vec![(x, y), (x + 24, y)],
+                    c.stroke_width(2),
+                ))?;
+            }
+            Some(Marker::Circle) => head.draw(&Circle::new((x + 12, y), 4, c.filled()))?,
+            Some(Marker::Square) => head.draw(&Rectangle::new(
+                [(x + 8, y - 4), (x + 16, y + 4)],
+                c.filled(),
+            ))?,
+            Some(Marker::Triangle) => {
+                head.draw(&TriangleMarker::new((x + 12, y), 6, c.filled()))?
+            }
+            Some(Marker::Cross) => head.draw(&Cross::new((x + 12, y), 5, c.stroke_width(2)))?,
+        }
+        head.draw(&Text::new(name.to_string(), (x + 30, y), legend_text()))?;
+        x += 50 + 8 * name.chars().count() as i32;
+    }
+    Ok(())
 }
 
 /// The lowest value on the axes of [`runs_panels_svg`] (relative to v0).
