@@ -294,7 +294,6 @@ fn provenances<'a>(value: &'a Value, path: String, out: &mut Vec<(String, &'a Va
 /// fingerprint.
 const AWAITING_REGENERATION: &[&str] = &[
     "reports/bench.json",
-    "reports/fig2/fig2.json",
     "reports/fig3-morris-linear/fig3.json",
     "reports/fig3-morris-offset-morrisvisc/fig3.json",
     "reports/fig3-morris-offset-summation/fig3.json",
@@ -318,7 +317,6 @@ const AWAITING_REGENERATION: &[&str] = &[
     "reports/fig7-density-diffusion/fig7.json",
     "reports/fig7-shifting/fig7.json",
     "reports/fig7/fig7.json",
-    "reports/fig8/fig8.json",
     "reports/pareto/pareto.json",
     "reports/studies/fig3-calibration-ensemble/sessions.json",
     "reports/studies/fig3-calibration-ensemble/study.json",

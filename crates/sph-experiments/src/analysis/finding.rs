@@ -66,6 +66,17 @@ pub fn ending(r: &RunReport) -> String {
     }
 }
 
+/// How the run ended, as the predicate of a sentence about it ("the run {}"): "completed to
+/// 30 s", "was lost at 17.94 s (a particle through the wall)".
+pub fn ended(r: &RunReport) -> String {
+    let e = ending(r);
+    if e.starts_with("lost") {
+        format!("was {e}")
+    } else {
+        e
+    }
+}
+
 /// The verdict against the analytic solution in words, with the numbers it rests on.
 pub fn verdict_words(r: &RunReport) -> String {
     let d = &r.drift;

@@ -428,10 +428,9 @@ pub fn profiles_svg(
     if profiles.is_empty() {
         missing.push("no profiles".to_owned());
     }
-    let mut title = caption(title, &missing);
-    if beyond > 0 {
-        title += &format!(" ({beyond} values beyond the axis, at its edge)");
-    }
+    // The count of values beyond the axis is the page's caption's (a title that long is
+    // cut off at the figure's edges); the key names the triangles.
+    let title = caption(title, &missing);
 
     const LEGEND_W: u32 = 150;
     let root = canvas(path, (900, 620))?;

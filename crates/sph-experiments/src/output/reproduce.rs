@@ -261,6 +261,21 @@ pub fn asks(which: Which) -> &'static str {
     }
 }
 
+/// The question a run's page answers: its reproduction's, and for a variant (a case other
+/// than the paper's) the case it is asked of.
+fn asked(which: Which, r: &RunReport) -> String {
+    let literal = which.runs().first().map(|run| run.config());
+    if literal == Some(r.case.config) {
+        asks(which).to_string()
+    } else {
+        format!(
+            "{} Asked here of a variant of the paper's case: {}.",
+            asks(which),
+            crate::setup::describe(&r.case.config)
+        )
+    }
+}
+
 fn profile_caption(which: Which, r: &RunReport) -> String {
     let (times, edge) = if r.profiles.is_empty() {
         // A slim record leaves the profiles out: their times are the planned ones the run
@@ -333,7 +348,7 @@ fn positions_caption(which: Which, r: &RunReport) -> String {
     if times.is_empty() {
         return format!(
             "No snapshot: the run {} before the first snapshot time. {paper}",
-            finding::ending(r)
+            finding::ended(r)
         );
     }
     format!(
@@ -478,7 +493,7 @@ fn run_page(
     let body = html! {
         (back())
         h1 { (title) ": " (crate::setup::describe(&r.case.config)) }
-        (super::page::finding(asks(which), run_answer(r, beside)))
+        (super::page::finding(&asked(which, r), run_answer(r, beside)))
         @if !beside.is_empty() { (beside_section(r, beside)) }
         h2 { "The paper and this run" }
         table {
@@ -488,7 +503,7 @@ fn run_page(
                 td { "this run" }
                 td.l {
                     "L-inf error of v" sub { "x" } " over v0: " (at.join(", "))
-                    ". Drift: " (r.drift.summary) ". The run " (finding::ending(r)) "."
+                    ". Drift: " (r.drift.summary) ". The run " (finding::ended(r)) "."
                 }
             }
         }
@@ -731,13 +746,13 @@ pub struct Fig8 {
 /// velocities are from parallel to the walls (the largest |v_y| against the largest |v_x|).
 fn fig8_answer(r: &RunReport, f: &Fig8) -> String {
     let (Some(t), Some(vx), Some(vy)) = (f.snapshot_t, f.vx_max, f.vy_max) else {
-        return format!("no snapshot: the run {}.", finding::ending(r));
+        return format!("no snapshot: the run {}.", finding::ended(r));
     };
     let when = if (t - FIG8_TIME).abs() > 1e-6 {
         format!(
             "the last snapshot before 15 s is at {} s, because the run {}",
             plot::fmt_sig(t),
-            finding::ending(r)
+            finding::ended(r)
         )
     } else {
         "the snapshot at 15 s".to_string()

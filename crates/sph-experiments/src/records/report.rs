@@ -210,6 +210,12 @@ impl RunReport {
         let step = if (t - self.case.t_end).abs() <= 0.5 * dt {
             (t / dt).round()
         } else {
+            // Only a time on the sampling grid has a sample: 0.01 s is none of a grid of
+            // 0.1 s (whose nearest sample, at 0 s, is not the state at 0.01 s).
+            let k = t / self.case.sample_interval;
+            if (k - k.round()).abs() > 1e-6 * k.abs().max(1.0) {
+                return None;
+            }
             (t / (every * dt)).round() * every
         };
         self.samples.iter().find(|s| (s.t / dt).round() == step)
