@@ -16,6 +16,8 @@ fn numbers_are_written_as_a_reader_compares_them() {
     assert_eq!(secs(17.94), "17.94 s");
     assert_eq!(secs(30.0), "30 s");
     assert_eq!(secs(0.03), "0.03 s");
+    assert_eq!(secs(0.025), "0.025 s");
+    assert_eq!(secs(0.1), "0.1 s");
     assert_eq!(secs(4.5), "4.5 s");
     assert_eq!(
         cell_words("sound_speed_factor=1.0 shifting=0.1"),

@@ -59,6 +59,14 @@ fn render_draws_again_what_the_runs_drew() {
     assert_eq!(sphx(&all), ExitCode::SUCCESS);
     let drawn = files(&out);
     assert!(drawn.contains_key("fig3/fig4.svg") && drawn.contains_key("fig8/index.html"));
+    // Fig. 5 (SPH from the mesh) is lost in its first steps, before its planned snapshots: its
+    // positions figure shows the state it was lost in, and the render finds that time again.
+    let text = |f: &str| String::from_utf8_lossy(&drawn[f]).into_owned();
+    assert!(
+        text("fig5/fig5-positions.svg").contains(" s: lost"),
+        "no panel of the lost state"
+    );
+    assert!(text("fig5/index.html").contains("is the state the run was lost in"));
     // Drawing over a page that differs must restore it, not leave it.
     std::fs::write(out.join("fig6/index.html"), "stale").unwrap();
     std::fs::write(variant.join("error.svg"), "stale").unwrap();

@@ -27,8 +27,13 @@ pub fn pct(x: f64) -> String {
     format!("{p:.digits$} %")
 }
 
-/// A time in seconds, as the records round it ("17.94 s", "0.03 s", "30 s").
+/// A time in seconds, as the records round it ("17.94 s", "0.03 s", "30 s"); under 0.1 s it
+/// keeps three figures ("0.025 s"), as the figures label it, so a loss in the first steps
+/// reads the same in a sentence and on its panel.
 pub fn secs(t: f64) -> String {
+    if t != 0.0 && t.abs() < 0.1 {
+        return format!("{} s", sig3(t));
+    }
     let s = format!("{t:.2}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     format!("{s} s")

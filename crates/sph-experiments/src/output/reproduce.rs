@@ -185,7 +185,18 @@ pub fn draw_figure(
         return Ok(());
     }
     if let Some(run) = run {
-        plot::positions_svg(
+        let lost_at = lost_at(r);
+        let captions: Vec<String> = run
+            .snapshots
+            .iter()
+            .map(|s| match lost_at {
+                Some(l) if (s.t - l).abs() <= 0.5 * r.case.config.dt => {
+                    format!("t = {} s: lost", plot::fmt_sig(s.t))
+                }
+                _ => format!("t = {} s", plot::fmt_sig(s.t)),
+            })
+            .collect();
+        plot::positions_panels_svg(
             &out.join(&pos),
             // Short: one panel (a short run) is narrow.
             &format!(
@@ -194,6 +205,7 @@ pub fn draw_figure(
                 r.case.config.scheme.name().to_uppercase()
             ),
             &run.snapshots,
+            &captions,
             scene.width,
             scene.gap,
             false,
@@ -326,21 +338,42 @@ fn planned(
     times
 }
 
-/// The times of a run's snapshots: its own, or for a record read back (which leaves them out)
-/// the planned ones the run reached.
-fn snapshot_times(which: Which, r: &RunReport) -> Vec<f64> {
-    if r.snapshots.is_empty() {
-        planned(which, r, |s| s.snapshot_times)
-    } else {
-        r.snapshots.iter().map(|p| p.t).collect()
+/// When a run that ended in an unhealthy state was lost (s): the time of the state the
+/// recorder keeps beside the planned snapshots.
+fn lost_at(r: &RunReport) -> Option<f64> {
+    match r.outcome {
+        crate::records::Outcome::Diverged(_) => r.drift.divergence.as_ref().map(|d| d.t),
+        _ => None,
     }
 }
 
+/// The times of a run's snapshots: its own, or for a record read back (which leaves them out)
+/// the planned ones the run reached, and the time it was lost at (the recorder keeps the state
+/// a run is lost in when it plans snapshots).
+fn snapshot_times(which: Which, r: &RunReport) -> Vec<f64> {
+    if !r.snapshots.is_empty() {
+        return r.snapshots.iter().map(|p| p.t).collect();
+    }
+    let planned_at = |s: crate::run::CaseSpec| {
+        let mut t = s.snapshot_times.clone();
+        if let (Some(l), false) = (lost_at(r), s.snapshot_times.is_empty()) {
+            t.push(l);
+        }
+        t
+    };
+    let mut times = planned(which, r, planned_at);
+    // One snapshot per step: the loss at a planned time is that snapshot.
+    times.dedup_by(|a, b| (*a - *b).abs() <= 0.5 * r.case.config.dt);
+    times
+}
+
 fn positions_caption(which: Which, r: &RunReport) -> String {
-    let times: Vec<String> = snapshot_times(which, r)
-        .iter()
-        .map(|&t| plot::fmt_sig(t))
-        .collect();
+    let all = snapshot_times(which, r);
+    let lost = lost_at(r).filter(|l| {
+        all.last()
+            .is_some_and(|t| (t - l).abs() <= 0.5 * r.case.config.dt)
+    });
+    let times: Vec<String> = all.iter().map(|&t| plot::fmt_sig(t)).collect();
     let paper = match which {
         Which::Fig3 => "The paper's Fig. 4: the lattice at 1 s, disordered at 10 and 11.5 s, when the profile leaves the analytic one.",
         _ => "The paper shows no positions for this run (compare its Fig. 4 for SPH on the lattice).",
@@ -351,8 +384,18 @@ fn positions_caption(which: Which, r: &RunReport) -> String {
             finding::ended(r)
         );
     }
+    let lost = lost.map_or(String::new(), |l| {
+        format!(
+            "; the panel at {} s is the state the run was lost in ({})",
+            plot::fmt_sig(l),
+            r.drift
+                .divergence
+                .as_ref()
+                .map_or("", |d| finding::loss_words(&d.kind))
+        )
+    });
     format!(
-        "Fluid (dots) and wall (squares) particles at t = {} s. {paper}",
+        "Fluid (dots) and wall (squares) particles at t = {} s{lost}. {paper}",
         times.join(", ")
     )
 }

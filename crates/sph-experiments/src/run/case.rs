@@ -147,7 +147,10 @@ impl Observer for Recorder<'_> {
         if at(&self.spec.profile_times, sys.step, dt) {
             self.profiles.push(diagnostics::profile(sys));
         }
-        if at(&self.spec.snapshot_times, sys.step, dt) {
+        // Beside the planned snapshots, the state a run is lost in: what its positions figure
+        // shows of a run that ended before them.
+        let lost = sys.health != Health::Ok && !self.spec.snapshot_times.is_empty();
+        if lost || at(&self.spec.snapshot_times, sys.step, dt) {
             self.snapshots.push(diagnostics::snapshot(sys));
         }
         Control::Continue
