@@ -327,3 +327,42 @@ fn a_quick_study_page_passes() {
     let r = check_pages(out, &browser).unwrap();
     assert!(r.passed(), "{r}");
 }
+
+/// A study page whose heat map lost a cell (or drew one too many) fails the static check,
+/// naming the counts; the quick study's own (2 schemes x 2 time steps) passes.
+#[test]
+fn a_heat_map_must_draw_a_cell_per_pair_of_axis_values() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("quick");
+    copy_dir(crate::study::quick_study(), &dir);
+    let svg = std::fs::read_to_string(dir.join("heatmap.svg")).unwrap();
+    let outline = first_outline(&svg);
+    std::fs::write(dir.join("heatmap.svg"), svg.replacen(&outline, "", 1)).unwrap();
+    let r = check_pages_static(&dir).unwrap();
+    let f = failures(&r, "index.html");
+    assert!(
+        f.contains("draws 3 cells") && f.contains("has 4"),
+        "a heat map without a cell passed: {f}"
+    );
+}
+
+/// The first cell outline (`<rect ... fill="none" stroke="#FFFFFF"/>`) of a heat map.
+fn first_outline(svg: &str) -> String {
+    svg.split('<')
+        .find(|t| t.starts_with("rect ") && t.contains("fill=\"none\" stroke=\"#FFFFFF\""))
+        .map(|t| format!("<{t}"))
+        .expect("the quick study's heat map draws cell outlines")
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let target = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_dir(&e.path(), &target);
+        } else {
+            std::fs::copy(e.path(), target).unwrap();
+        }
+    }
+}

@@ -2,6 +2,7 @@
 //! the run's definition and drift assessment exact, and the sample lookups the pages use.
 
 use serde_json::{json, Value};
+use sph_core::diagnostics::Sample;
 use sph_core::{RunConfig, Scheme};
 use sph_experiments::records::{from_json_text, json_text, round_sig, RunReport, SERIES_DIGITS};
 use sph_experiments::run::Progress;
@@ -88,6 +89,27 @@ fn a_run_report_reads_back_within_its_rounding_and_exact_where_it_must() {
     let near = read.sample_near(0.03, 1e-9).unwrap().linf_rel;
     assert!((near - r.samples[k].linf_rel).abs() <= tol * r.samples[k].linf_rel);
     assert!(read.sample_near(7.0, 0.5).is_none());
+    // A run lost at 0.035 s has no sample at 0.04 s, though its last one (the state it was
+    // lost in) lies within 0.01 s of it; before the loss, the nearest sample is its own.
+    let mut lost = read.clone();
+    lost.samples.retain(|s| s.t < 0.035);
+    lost.samples.push(Sample {
+        t: 0.035,
+        ..read.samples[k]
+    });
+    lost.drift.divergence = Some(sph_core::diagnostics::drift::Divergence {
+        t: 0.035,
+        step: None,
+        kind: "escaped".into(),
+        reason: "a test".into(),
+        particle: None,
+    });
+    assert!(lost.sample_near(0.04, 0.0051).is_some());
+    assert!(lost.sample_reached(0.04, 0.0051).is_none());
+    assert_eq!(
+        lost.sample_reached(0.03, 1e-9).map(|s| s.t),
+        Some(read.samples[k].t)
+    );
 }
 
 #[test]

@@ -352,6 +352,17 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         )),
         "{finding}"
     );
+    // The captions are this study's: its survival axis with its curves and members, its heat
+    // map's two axes and cell count, its band cells; the tables of cells and members sort.
+    for said in [
+        "one curve per scheme (2 curves, 8 members, each pooled over the seeds and dt factor)",
+        "for each scheme and dt factor, pooled over the seeds: 4 of 4 cells hold records",
+        "for each of the 4 cells",
+    ] {
+        assert!(page.contains(said), "{said:?} is not on the page");
+    }
+    assert_eq!(page.matches("<table class=\"sortable\">").count(), 2);
+    assert!(page.contains("table.sortable"), "the page sorts its tables");
     // Shards of another study definition are refused.
     let other = tmp.path().join("other.toml");
     std::fs::write(

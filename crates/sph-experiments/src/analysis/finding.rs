@@ -53,6 +53,27 @@ pub fn loss_words(kind: &str) -> &'static str {
     }
 }
 
+/// The drift detector's verdict for a table cell: its own summary, or for a run that diverged
+/// the time as [`secs`] gives it ("diverged at 0.025 s", with the drift onset if one came first).
+pub fn drift_words(r: &RunReport) -> String {
+    match r.drift.divergence.as_ref().map(|d| d.t) {
+        Some(t) => match r.drift.onset_s.filter(|o| *o < t) {
+            Some(o) => format!(
+                "diverged at {}, after drifting from {}{}",
+                secs(t),
+                secs(o),
+                if r.drift.onset_confirmed == Some(false) {
+                    ", unconfirmed"
+                } else {
+                    ""
+                }
+            ),
+            None => format!("diverged at {}", secs(t)),
+        },
+        None => r.drift.summary.clone(),
+    }
+}
+
 /// "lost at 17.94 s (a particle through the wall)", if the run was lost.
 pub fn lost(r: &RunReport) -> Option<String> {
     let d = r.drift.divergence.as_ref()?;

@@ -380,7 +380,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             .map(|&t| {
                 let v: Vec<f64> = reports
                     .iter()
-                    .filter_map(|r| r.sample_near(t, tol).map(|s| s.linf_rel))
+                    .filter_map(|r| r.sample_reached(t, tol).map(|s| s.linf_rel))
                     .collect();
                 ErrorQuantiles {
                     t,
@@ -418,8 +418,9 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                 let r = records.get(&m.id)?;
                 let rep = r.report.as_ref();
                 let drift = rep.map(|x| &x.drift);
-                let at =
-                    |f: fn(&Sample) -> f64, t: f64| rep.and_then(|x| x.sample_near(t, tol)).map(f);
+                let at = |f: fn(&Sample) -> f64, t: f64| {
+                    rep.and_then(|x| x.sample_reached(t, tol)).map(f)
+                };
                 Some(MemberRow {
                     id: m.id.clone(),
                     seed: Some(m.seed),
@@ -558,7 +559,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
 /// The values an axis takes, in the study file's order: a product axis's or a one-at-a-time
 /// axis's values, or for `variant` the base and each one-at-a-time change ("base",
 /// "shifting=0.1", ...), as members name theirs.
-fn axis_values(study: &Study, axis: &str) -> Vec<Value> {
+pub fn axis_values(study: &Study, axis: &str) -> Vec<Value> {
     if axis == "variant" {
         let mut v = vec![Value::String("base".into())];
         for (k, values) in &study.one_at_a_time {

@@ -39,7 +39,8 @@
 //! page has no `<section class="finding">` or it does not end within the first 900 px (a
 //! reader's first screen), the page is wider than the window (horizontal overflow), or an SVG
 //! figure is shown so much smaller than it was drawn that its smallest text reads under 10 px
-//! (the text's `font-size` in the file times the width shown over the width drawn).
+//! (the text's `font-size` in the file times the width shown over the width drawn). A study
+//! page's heat map must draw one cell per pair of values of its two axes (`study.json`).
 
 use anyhow::{anyhow, Context};
 use sph_core::ConfigError;
@@ -491,6 +492,66 @@ impl Lines {
     }
 }
 
+/// A study page's heat map must draw one cell per pair of its two axes' values: the cells
+/// of `heatmap.svg` (its white cell outlines, on a grid) counted against the product of the
+/// axes' values in the `study.json` beside the page. `None` where the page shows no heat map
+/// of a study, or the counts agree.
+fn heatmap_cells(dir: &Path, markup: &Markup) -> anyhow::Result<Option<String>> {
+    let shown = markup.tags.iter().any(|t| {
+        t.name == "img"
+            && t.attrs
+                .iter()
+                .any(|(k, v)| k == "src" && v == "heatmap.svg")
+    });
+    let (svg, study) = (dir.join("heatmap.svg"), dir.join("study.json"));
+    if !shown || !svg.is_file() || !study.is_file() {
+        return Ok(None);
+    }
+    let header: crate::study::StudyHeader = crate::records::read_json(&study)?;
+    let Some((xa, ya)) = &header.study.plots.heatmap else {
+        return Ok(None);
+    };
+    let values = |a: &str| crate::analysis::summary::axis_values(&header.study, a).len();
+    let (nx, ny) = (values(xa), values(ya));
+    let text = std::fs::read_to_string(&svg).with_context(|| format!("{}", svg.display()))?;
+    let attr = |t: &Tag, k: &str| {
+        t.attrs
+            .iter()
+            .find(|(key, _)| key == k)
+            .map(|(_, v)| v.clone())
+    };
+    let cells: Vec<(String, String)> = scan(&text)
+        .tags
+        .iter()
+        .filter(|t| {
+            t.name == "rect"
+                && attr(t, "fill").as_deref() == Some("none")
+                && attr(t, "stroke").is_some_and(|s| s.eq_ignore_ascii_case("#ffffff"))
+        })
+        .map(|t| {
+            (
+                attr(t, "x").unwrap_or_default(),
+                attr(t, "y").unwrap_or_default(),
+            )
+        })
+        .collect();
+    let distinct = |f: fn(&(String, String)) -> &String| {
+        let mut v: Vec<&String> = cells.iter().map(f).collect();
+        v.sort();
+        v.dedup();
+        v.len()
+    };
+    let (cx, cy) = (distinct(|c| &c.0), distinct(|c| &c.1));
+    if cells.len() == nx * ny && cx == nx && cy == ny {
+        return Ok(None);
+    }
+    Ok(Some(format!(
+        "<img src=\"heatmap.svg\">: it draws {} cells ({cx} columns, {cy} rows); the study's heat map over {xa} ({nx} values) and {ya} ({ny} values) has {}",
+        cells.len(),
+        nx * ny
+    )))
+}
+
 /// The static checker, with what it has read of other files (ids of pages, findings of SVGs).
 struct Static {
     root: PathBuf,
@@ -558,6 +619,9 @@ impl Static {
                     Ok(_) => {}
                 }
             }
+        }
+        if let Some(why) = heatmap_cells(&dir, &markup)? {
+            page.failures.push(why);
         }
         for (at, css) in &markup.css {
             for (off, what, url) in css_refs(css) {

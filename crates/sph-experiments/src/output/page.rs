@@ -34,8 +34,26 @@ pub fn finding_as(label: &str, asked: &str, found: Markup) -> Markup {
     }
 }
 
-/// A whole page: the shell (doctype, language, charset, title, the stylesheet) around `body`.
+/// Sorting for `table.sortable`: a click on a column's header orders the rows by it (numbers
+/// by value, leading "> " or "~ " ignored; text alphabetically), a second click reverses.
+pub const SORT_SCRIPT: &str = "document.querySelectorAll('table.sortable').forEach(function(t){\
+var head=t.querySelector('tr');if(!head)return;\
+head.querySelectorAll('th').forEach(function(th,i){\
+th.style.cursor='pointer';th.title='Sort by this column';\
+th.addEventListener('click',function(){\
+var asc=th.getAttribute('data-asc')!=='1';th.setAttribute('data-asc',asc?'1':'0');\
+var key=function(r){var c=r.children[i];var s=c?c.textContent.trim():'';\
+var n=parseFloat(s.replace(/^[>~ ]+/,''));return isNaN(n)?s.toLowerCase():n;};\
+var rows=Array.prototype.slice.call(t.querySelectorAll('tr')).filter(function(r){return r!==head;});\
+rows.sort(function(a,b){var x=key(a),y=key(b);\
+if(typeof x!==typeof y)return typeof x==='number'?-1:1;\
+return (x<y?-1:x>y?1:0)*(asc?1:-1);});\
+rows.forEach(function(r){r.parentNode.appendChild(r);});});});});";
+
+/// A whole page: the shell (doctype, language, charset, title, the stylesheet) around `body`,
+/// with [`SORT_SCRIPT`] where the page has a sortable table.
 pub fn shell(title: &str, body: Markup) -> String {
+    let sortable = body.0.contains("<table class=\"sortable\"");
     html! {
         (DOCTYPE)
         html lang="en" {
@@ -44,7 +62,10 @@ pub fn shell(title: &str, body: Markup) -> String {
                 title { (title) }
                 style { (PreEscaped(STYLE)) }
             }
-            body { (body) }
+            body {
+                (body)
+                @if sortable { script { (PreEscaped(SORT_SCRIPT)) } }
+            }
         }
     }
     .into_string()

@@ -57,6 +57,8 @@ pub fn write_outputs(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
 
 /// The figures and the page (not the JSON).
 pub fn draw(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
+    // Every run's cost: the completed runs' figure and the lost runs' share their x axis.
+    let costs: Vec<f64> = r.rows.iter().map(|x| x.wall_s_per_sim_s).collect();
     let panels: Vec<LogLogPanel> = LAYOUTS
         .iter()
         .map(|&layout| {
@@ -112,6 +114,7 @@ pub fn draw(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
             "L-inf error of v_x / v0",
         ),
         &panels,
+        &costs,
     )?;
     // The runs lost before the horizon, at the time they were lost: where the top figure has
     // no point for them.
@@ -161,6 +164,7 @@ pub fn draw(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
         ),
         ("wall time per simulated second (s)", "time lost (s)"),
         &lost_panels,
+        &costs,
     )?;
     let mut series = Vec::new();
     // Every (dx, error) drawn, for the guides.
@@ -235,6 +239,7 @@ pub fn draw(r: &ParetoReport, out: &Path) -> anyhow::Result<()> {
             series,
             ringed: Vec::new(),
         }],
+        &[],
     )?;
     write_atomic(&out.join("index.html"), page(r).as_bytes())?;
     Ok(())
@@ -260,7 +265,7 @@ fn page(r: &ParetoReport) -> String {
             "sphx " (r.provenance.crate_version) " at commit " code { (r.provenance.git_commit) }
             ", on " (r.machine.cpu_model) " (" (r.machine.cores) " threads, " (r.machine.simd)
             "); " (r.rows.len() + r.convergence.len() + r.budget.len()) " runs in "
-            (format!("{:.0}", r.wall_s)) " s. " (super::reproduce::drawn_by(&r.provenance)) "The scene of Liu & Chang (2010), Sec. 4 (l = 1 mm, "
+            (format!("{:.0}", r.wall_s)) " s. " (super::reproduce::drawn_by(&r.provenance, "its records")) "The scene of Liu & Chang (2010), Sec. 4 (l = 1 mm, "
             "nu = 1e-6 m" sup { "2" } "/s, F = 2e-4 m/s" sup { "2" } ", Re = 0.025), h = 1.1 dx, "
             "the cubic spline, repulsive wall rows; dt = " (r.dt_fraction)
             " of the explicit limits (viscous at every resolution, so dt / dx" sup { "2" }

@@ -111,6 +111,32 @@ fn caption(title: &str, missing: &[String]) -> String {
     }
 }
 
+/// A title that fits `width` px: `text` at `size`, or smaller (down to [`LABEL_SIZE`]) where
+/// it would run past the figure's edges, and cut with an ellipsis where even that is too wide.
+/// The width is estimated at 0.6 em per character, generous for sans-serif.
+fn fit_title(text: &str, size: u32, width: u32) -> (String, u32) {
+    const GLYPH_W: f64 = 0.6;
+    let room = width.saturating_sub(20) as f64;
+    let n = text.chars().count() as f64;
+    let fits = |s: u32| n * GLYPH_W * s as f64 <= room;
+    let mut s = size;
+    while s > LABEL_SIZE.min(size) && !fits(s) {
+        s -= 1;
+    }
+    if fits(s) {
+        return (text.to_owned(), s);
+    }
+    let keep = (room / (GLYPH_W * s as f64)).floor() as usize;
+    let cut: String = text.chars().take(keep.saturating_sub(1)).collect();
+    (format!("{}…", cut.trim_end()), s)
+}
+
+/// `area` with `text` as its title, fitted to its width ([`fit_title`]); the area below it.
+fn titled<'a>(area: &Svg<'a>, text: &str, size: u32) -> Result<Svg<'a>> {
+    let (text, size) = fit_title(text, size, area.dim_in_pixel().0);
+    Ok(area.titled(&text, (FONT, size))?)
+}
+
 /// Drops trailing zeros (and a trailing point) from a decimal mantissa.
 fn trim_decimal(s: &str) -> &str {
     if s.contains('.') {
@@ -434,7 +460,7 @@ pub fn profiles_svg(
 
     const LEGEND_W: u32 = 150;
     let root = canvas(path, (900, 620))?;
-    let root = root.titled(&title, (FONT, TITLE_SIZE))?;
+    let root = titled(&root, &title, TITLE_SIZE)?;
     let (plot_area, legend_area) = root.split_horizontally(900 - LEGEND_W);
     let mut chart = ChartBuilder::on(&plot_area)
         .margin(15)
@@ -637,7 +663,7 @@ pub fn positions_panels_svg(
     let size = ((n as u32 * panel_w).max(420), TITLE_H + panel_h + LEGEND_H);
 
     let root = canvas(path, size)?;
-    let body = root.titled(&caption(title, &missing), (FONT, TITLE_SIZE))?;
+    let body = titled(&root, &caption(title, &missing), TITLE_SIZE)?;
     let (body, strip) = body.split_vertically(body.dim_in_pixel().1.saturating_sub(LEGEND_H));
     let fluid_colour = colour(0);
     let wall_colour = colour(1);
@@ -983,7 +1009,8 @@ fn log_chart<'c, 'b>(
         .x_label_area_size(45)
         .y_label_area_size(70);
     if let Some(c) = caption {
-        builder.caption(c, (FONT, TITLE_SIZE));
+        let (c, size) = fit_title(c, TITLE_SIZE, area.dim_in_pixel().0);
+        builder.caption(c, (FONT, size));
     }
     let mut chart = builder.build_cartesian_2d(t0..t1, (lo..hi).log_scale())?;
     let tf = tick_labels(t0, t1);
@@ -1089,7 +1116,7 @@ pub fn runs_svg(
         });
     let legend_h = TITLE_H + 2 * MARGIN + drawn.len() as u32 * ROW_H;
     let root = canvas(path, (PLOT_W + legend_w, PLOT_H.max(legend_h)))?;
-    let body = root.titled(&caption(title, &missing), (FONT, TITLE_SIZE))?;
+    let body = titled(&root, &caption(title, &missing), TITLE_SIZE)?;
     let (plot, legend) = body.split_horizontally(PLOT_W);
     let mut chart = log_chart(&plot, None, (t0, t1), (lo, hi), y_desc)?;
 
@@ -1134,7 +1161,7 @@ pub fn survival_svg(
         .collect();
     let legend_w = legend_width(labels.iter().map(String::as_str));
     let root = canvas(path, (760 + legend_w, 560))?;
-    let body = root.titled(title, (FONT, TITLE_SIZE))?;
+    let body = titled(&root, title, TITLE_SIZE)?;
     let (plot, legend) = body.split_horizontally(760);
     let mut chart = ChartBuilder::on(&plot)
         .margin(15)
@@ -1234,7 +1261,7 @@ pub fn bands_svg(path: &Path, title: &str, bands: &[(String, Band)]) -> Result<(
     } else {
         Vec::new()
     };
-    let body = root.titled(&caption(title, &missing), (FONT, TITLE_SIZE))?;
+    let body = titled(&root, &caption(title, &missing), TITLE_SIZE)?;
     let clamp = |v: f64| if v > 0.0 { v.max(lo) } else { v };
     for (i, ((name, b), area)) in bands
         .iter()
@@ -1344,6 +1371,7 @@ pub fn heatmap_svg(
                 [(x, y), (x + 1.0, y + 1.0)],
                 fill.filled(),
             )))?;
+            // The cell's white outline: `sphx check-pages` counts these as the drawn cells.
             chart.draw_series(std::iter::once(Rectangle::new(
                 [(x, y), (x + 1.0, y + 1.0)],
                 WHITE.stroke_width(1),
@@ -1790,15 +1818,20 @@ pub struct LogLogPanel {
 
 /// Panels side by side on log-log axes shared by all of them (a Pareto plot of cost against
 /// error, or a convergence plot of error against dx). Points that are not positive and finite
-/// are left out; a series left without points is named in its panel's caption.
+/// are left out; a series left without points is named in its panel's caption. The x axis
+/// spans `x_also` too (positive values), so that two figures of one set of runs share it.
 pub fn loglog_panels_svg(
     path: &Path,
     title: &str,
     (x_desc, y_desc): (&str, &str),
     panels: &[LogLogPanel],
+    x_also: &[f64],
 ) -> Result<()> {
     let ok = |&(x, y): &Pt| x.is_finite() && y.is_finite() && x > 0.0 && y > 0.0;
     let (mut xs, mut ys) = (Extent::EMPTY, Extent::EMPTY);
+    for &x in x_also.iter().filter(|x| x.is_finite() && **x > 0.0) {
+        xs.add(x);
+    }
     for p in panels {
         for &(x, y) in p.series.iter().flat_map(|s| &s.points).filter(|p| ok(p)) {
             xs.add(x);
@@ -1823,7 +1856,7 @@ pub fn loglog_panels_svg(
         (root, body)
     } else {
         let root = canvas(path, (560, 600))?;
-        let body = root.titled(title, (FONT, TITLE_SIZE))?;
+        let body = titled(&root, title, TITLE_SIZE)?;
         (root, body)
     };
     for (panel, area) in panels.iter().zip(body.split_evenly((1, n as usize))) {

@@ -546,7 +546,17 @@ fn run_page(
                 td { "this run" }
                 td.l {
                     "L-inf error of v" sub { "x" } " over v0: " (at.join(", "))
-                    ". Drift: " (r.drift.summary) ". The run " (finding::ended(r)) "."
+                    // A lost run's ending says when; the detector's summary would say it
+                    // again, rounded to 0.01 s.
+                    @match r.drift.divergence.as_ref().map(|d| d.t) {
+                        Some(t) => {
+                            @if let Some(o) = r.drift.onset_s.filter(|o| *o < t) {
+                                ". It drifted from " (finding::secs(o))
+                            }
+                        }
+                        None => { ". Drift: " (r.drift.summary) }
+                    }
+                    ". The run " (finding::ended(r)) "."
                 }
             }
         }
@@ -581,7 +591,7 @@ fn run_page(
             (format!("{:.3e}", r.perf.pair_evals_per_s)) " pair evaluations/s, "
             (r.perf.threads) " thread(s), " (r.perf.neighbour_builds)
             " neighbour-list builds) on " (machine) "; sphx " (r.provenance.crate_version)
-            " at commit " code { (r.provenance.git_commit) } ". " (drawn_by(&r.provenance))
+            " at commit " code { (r.provenance.git_commit) } ". " (drawn_by(&r.provenance, "its record"))
             "Every number: " a href=(json) { (json) } "."
         }
     };
@@ -590,15 +600,13 @@ fn run_page(
 
 /// "This page was drawn by commit X. ", when the build drawing a page is not the one that
 /// wrote the record it shows (`sphx render`); nothing otherwise.
-pub fn drawn_by(record: &Provenance) -> String {
+pub fn drawn_by(record: &Provenance, from: &str) -> Markup {
     let now = Provenance::current();
-    if now.git_commit == record.git_commit {
-        String::new()
-    } else {
-        format!(
-            "This page was drawn from its record by sphx {} at commit {}. ",
-            now.crate_version, now.git_commit
-        )
+    html! {
+        @if now.git_commit != record.git_commit {
+            "This page was drawn from " (from) " by sphx " (now.crate_version) " at commit "
+            code { (now.git_commit) } ". "
+        }
     }
 }
 
@@ -741,7 +749,12 @@ fn pareto_section(out: &Path) -> Markup {
             a href="pareto/index.html" { "page" }
             " has every run, the convergence orders and FPM's error budget."
         }
-        a href="pareto/index.html" { img src="pareto/pareto.svg" alt="Pareto plot"; }
+        figure {
+            a href="pareto/index.html" { img src="pareto/pareto.svg" alt="Pareto plot"; }
+            figcaption {
+                "Wall time per simulated second against the L-inf error at the horizon, one panel per layout, a line per resolution and a shape per scheme; ringed: on the layout's front. A lost run has no point here: the page draws it at its loss time."
+            }
+        }
         table {
             tr {
                 th { "layout" } th { "scheme" } th { "nx x ny" } th { "wall s per simulated s" }
@@ -1144,7 +1157,7 @@ pub fn index_html(
             p {
                 "Run by sphx " (r.provenance.crate_version) " at commit "
                 code { (r.provenance.git_commit) } ". "
-                (drawn_by(&r.provenance).replace("its record", "the records"))
+                (drawn_by(&r.provenance, "the records"))
                 "Every figure links to the JSON it was drawn from."
             }
         }
@@ -1160,7 +1173,7 @@ pub fn index_html(
                     td { (r.name) }
                     td.l { (crate::setup::describe(&r.case.config)) }
                     td.l { (finding::ending(r)) }
-                    td { (r.drift.summary) }
+                    td { (finding::drift_words(r)) }
                     td { (pct(error_at(r, 0.1))) }
                     td { (pct(error_at(r, 1.0))) }
                     td { (pct(r.samples.last().map(|s| s.linf_rel))) }
@@ -1204,8 +1217,7 @@ pub fn index_html(
             }
             @if dir == "fig3" { (fig3_sides(reports, out)) }
             @for f in files {
-                @let src = format!("{dir}/{f}");
-                a href=(src) { img src=(src) alt=(format!("{dir} {f}")); }
+                (figure(&format!("{dir}/{f}"), &index_caption(dir, f)))
             }
         }
         (choices_table(out))
@@ -1218,13 +1230,36 @@ pub fn index_html(
             }
             ul { @for f in &studies { li { a href=(f) { (f) } } } }
             @for f in studies.iter().filter(|f| f.ends_with(".svg")) {
-                a href=(f) { img src=(f) alt=(f); }
+                (figure(f, &index_caption("", f)))
             }
         }
         (study_table(out))
         (pareto_section(out))
     };
     super::page::shell("Liu & Chang (2010) reproduction", body)
+}
+
+/// The caption of a figure on the index, in a line: what it shows, the run's page has more.
+fn index_caption(dir: &str, f: &str) -> String {
+    let fig = |d: &str| match d {
+        "fig3" => "SPH from the lattice (Fig. 3)",
+        "fig5" => "SPH from the mesh (Fig. 5)",
+        "fig6" => "FPM from the lattice (Fig. 6)",
+        "fig7" => "FPM from the mesh (Fig. 7)",
+        _ => "the run",
+    };
+    match f {
+        "fig2.svg" => "The paper's Fig. 2: the initial lattice and mesh-centroid layouts, wall particles as squares.".into(),
+        "fig4.svg" => "The paper's Fig. 4: the particles of SPH from the lattice at the snapshot times.".into(),
+        "fig8.svg" => "The paper's Fig. 8: the velocity vectors of FPM from the mesh.".into(),
+        "error.svg" => format!("{}: the L-inf and RMS errors, the departure from the developed state, RMS v_y and the disorder against time.", fig(dir)),
+        "consistency.svg" => format!("{}: the moment residuals of the plain SPH sums and the disorder against time, beside the L-inf error.", fig(dir)),
+        "search/search.svg" => "The search over the paper's open choices, SPH from the lattice with eq. 14: each setup's L-inf error against time (capped at 10 v0).".into(),
+        "search/search-morrisvisc.svg" => "The same setups with Morris's Laplacian viscosity in place of eq. 14's viscous stress.".into(),
+        f if f.ends_with("-positions.svg") => format!("{}: the particles at the snapshot times (and at the loss, for a lost run).", fig(dir)),
+        f if f.ends_with(".svg") && !dir.is_empty() => format!("{}: v_x across the channel at the paper's times, the particles (dots) against the analytic series (circles).", fig(dir)),
+        f => f.to_string(),
+    }
 }
 
 /// The index's answer: the four runs of the paper's setup taken literally, each in a clause,
@@ -1370,7 +1405,7 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> Markup {
                     td.l { (crate::setup::describe(&r.case.config)) }
                     td { (pct(error_at(r, 1.0))) }
                     td { (r.drift.onset_s.map_or("none".to_string(), |t| format!("{t:.1} s"))) }
-                    td { (r.drift.summary) }
+                    td { (finding::drift_words(r)) }
                 }
             }
             @for (name, v) in &summaries {

@@ -2,7 +2,9 @@
 //! `bands.svg`) beside it, drawn from the summary [`crate::analysis::summary`] computed.
 
 use super::plot;
+use crate::analysis::finding::{cell_words, sig3};
 use crate::analysis::stats::{Interval, KaplanMeier, MedianTime};
+use crate::analysis::summary::Heatmap;
 use crate::analysis::summary::{Cell, Summary, BAND_CELLS, CHECKPOINTS_S, PAPER_ONSET_S};
 use crate::records::write_atomic;
 use maud::html;
@@ -21,10 +23,19 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
     let name = s.study.as_str();
     let horizon = s.horizon_s;
     if let Some((axis, kms)) = &s.page.survival {
-        let curves: Vec<(String, &KaplanMeier)> = kms.iter().map(|(n, k)| (n.clone(), k)).collect();
+        let curves: Vec<(String, &KaplanMeier)> = kms
+            .iter()
+            .map(|(n, k)| {
+                let value = n.split_once(" = ").map_or(n.as_str(), |(_, v)| v);
+                (value_words(axis, value), k)
+            })
+            .collect();
         plot::survival_svg(
             &dir.join("survival.svg"),
-            &format!("{name}: drift onset by {axis} (Kaplan-Meier, 95 % band)"),
+            &format!(
+                "{name}: drift onset by {} (Kaplan-Meier, 95 % band)",
+                axis_words(axis)
+            ),
             &curves,
             horizon,
         )?;
@@ -39,14 +50,10 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
                     if v.is_infinite() {
                         format!("> {} s", plot::fmt_sig(horizon))
                     } else {
-                        format!("{} s", plot::fmt_sig(v))
+                        format!("{} s", sig3(v))
                     }
                 }),
-                plot::HeatScale {
-                    lo: 0.1,
-                    hi: horizon.max(0.2),
-                    log: true,
-                },
+                onset_scale(h, horizon),
             )
         } else {
             (
@@ -59,11 +66,14 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
                 },
             )
         };
+        let words = |axis: &str, labels: &[String]| -> Vec<String> {
+            labels.iter().map(|l| value_words(axis, l)).collect()
+        };
         plot::heatmap_svg(
             &dir.join("heatmap.svg"),
             &format!("{name}: {what}"),
-            (&h.x_axis, &h.x_labels),
-            (&h.y_axis, &h.y_labels),
+            (&axis_words(&h.x_axis), &words(&h.x_axis, &h.x_labels)),
+            (&axis_words(&h.y_axis), &words(&h.y_axis, &h.y_labels)),
             &h.values,
             &*fmt,
             scale,
@@ -218,7 +228,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                         td { (median(&c.median_onset[0])) }
                         td { (median(&c.median_onset[1])) }
                         td { (format!("{:.2}", c.test.chi2)) }
-                        td { (format!("{:.2e}", c.test.p_value)) }
+                        td { (crate::analysis::finding::p_words(c.test.p_value)) }
                     }
                 }
             }
@@ -237,7 +247,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                 }
                 @for n in &s.nearest_fig3 {
                     tr {
-                        td style=(left) { (n.cell) }
+                        td style=(left) { (cell_words(&n.cell)) }
                         td { (format!("{:.0} %", 100.0 * n.paper_like)) }
                         td { (pct(n.linf_1s)) }
                         td { (time(n.median_onset)) }
@@ -247,7 +257,7 @@ fn page(s: &Summary, dir: &Path) -> String {
             }
         }
         h2 { "Plots" }
-        @for (f, what) in FIGURES {
+        @for (f, what) in captions(s) {
             @if dir.join(f).is_file() {
                 figure {
                     a href=(f) { img src=(f) alt=(f) style="max-width:100%"; }
@@ -273,7 +283,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         }
         details {
         summary { (s.cells.len()) " cells: the full table" }
-        table {
+        table.sortable {
             tr {
                 th { "cell" } th { "members" } th { "stable" } th { "stable, wrong state" }
                 th { "drifting" } th { "diverged" } th { "undetermined / error" } th { "accurate" }
@@ -282,7 +292,7 @@ fn page(s: &Summary, dir: &Path) -> String {
             }
             @for c in &s.cells {
                 tr {
-                    td style=(left) { (c.cell) }
+                    td style=(left) { (cell_words(&c.cell)) }
                     td { (c.recorded) " / " (c.members) }
                     td { (interval(&c.fractions["stable"])) }
                     td { (interval(&c.fractions["stable-wrong-state"])) }
@@ -313,7 +323,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                 code { "sphx study experiments/" (s.study) ".toml --only ID" }
                 " (its page goes to " code { "out/studies/" (s.study) "/members/ID/" } ")."
             }
-            table {
+            table.sortable {
                 tr {
                     th.l { "cell" } th.l { "id" } th { "seed" } th.l { "verdict" }
                     th { "onset (s)" }
@@ -323,7 +333,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                 @for c in &s.cells {
                     @for m in &c.member_rows {
                         tr {
-                            td.l { (c.cell) }
+                            td.l { (cell_words(&c.cell)) }
                             td.l { code { (m.id) } }
                             td { (m.seed.map_or("—".to_string(), |x| x.to_string())) }
                             td.l { (m.status) }
@@ -377,9 +387,142 @@ fn median(x: &MedianTime) -> String {
     format!("{} [{}, {}]", time(x.estimate), time(x.low), time(x.high))
 }
 
-/// The plots of a study page, with what each shows.
-const FIGURES: [(&str, &str); 3] = [
-    ("survival.svg", "Kaplan-Meier survival of the onset (the drift's, or the divergence's when no drift came first) per value of one axis, pooled over the others, with 95 % bands: the fraction of members not yet drifting against time. The paper's Fig. 3 corresponds to one member of conventional SPH from the lattice, leaving the analytic profile between 1 and 10 s."),
-    ("heatmap.svg", "The chosen statistic over two axes, pooled over the rest."),
-    ("bands.svg", "Per cell, the L-inf error of v_x over v0 against time: the median (line) and the 10-90 % quantiles (band) of its members."),
-];
+/// The colour scale of a heat map of median onsets: log, from half the earliest onset shown
+/// (at least 0.1 s) to the horizon, so that the cells' colours spread over the bar.
+fn onset_scale(h: &Heatmap, horizon: f64) -> plot::HeatScale {
+    let earliest = h
+        .values
+        .iter()
+        .flatten()
+        .flatten()
+        .copied()
+        .filter(|v| v.is_finite() && *v > 0.0)
+        .fold(f64::INFINITY, f64::min);
+    let hi = horizon.max(0.2);
+    let lo = if earliest.is_finite() {
+        (0.5 * earliest).clamp(0.1, 0.5 * hi)
+    } else {
+        0.1
+    };
+    plot::HeatScale { lo, hi, log: true }
+}
+
+/// A value of an axis in words: a variant as [`cell_words`] puts it ("shifting 0.1", "the
+/// base setup"), another axis's value as it is.
+fn value_words(axis: &str, value: &str) -> String {
+    if axis == "variant" {
+        cell_words(value)
+    } else {
+        value.to_string()
+    }
+}
+
+/// An axis of a study file in words ("sound_speed_factor" -> "sound speed factor"; the
+/// one-at-a-time variants -> "variant").
+fn axis_words(axis: &str) -> String {
+    axis.replace('_', " ")
+}
+
+/// The paper's setup a study's members start from, in words.
+fn setup_words(reproduction: &str) -> &'static str {
+    match reproduction {
+        "fig3" => "the paper's Fig. 3 setup (conventional SPH from the lattice)",
+        "fig5" => "the paper's Fig. 5 setup (conventional SPH from the mesh)",
+        "fig6" => "the paper's Fig. 6 setup (FPM from the lattice)",
+        "fig7" => "the paper's Fig. 7 setup (FPM from the mesh)",
+        _ => "the paper's channel",
+    }
+}
+
+/// The plots of a study page, each with a caption written for this study: what its members
+/// start from, which axis the curves split by and what they pool over, which statistic the
+/// heat map shows over which axes, which cells the bands show.
+fn captions(s: &Summary) -> Vec<(&'static str, String)> {
+    let study = s.page.head.as_ref().map(|h| &h.study);
+    let reproduction = study.map_or("", |st| st.reproduction.as_str());
+    let mut axes: Vec<String> = study
+        .map(|st| st.axes.iter().map(|(a, _)| a.clone()).collect())
+        .unwrap_or_default();
+    if study.is_some_and(|st| !st.one_at_a_time.is_empty()) {
+        axes.push("variant".into());
+    }
+    let others = |shown: &[&str]| -> String {
+        let rest: Vec<String> = axes
+            .iter()
+            .filter(|a| !shown.contains(&a.as_str()))
+            .map(|a| axis_words(a))
+            .collect();
+        if rest.is_empty() {
+            "the seeds".into()
+        } else {
+            format!("the seeds and {}", rest.join(", "))
+        }
+    };
+    let mut out = Vec::new();
+    if let Some((axis, kms)) = &s.page.survival {
+        let members: usize = kms.iter().map(|(_, k)| k.n).sum();
+        let paper = if reproduction == "fig3" {
+            " The paper's Fig. 3 is one such member: its profile leaves the analytic one between 1 and 10 s."
+        } else {
+            ""
+        };
+        out.push((
+            "survival.svg",
+            format!(
+                "The fraction of members not yet drifting or lost against time (Kaplan-Meier, with 95 % bands; a member still stable at the {} s horizon is censored there): one curve per {} ({} curves, {members} members, each pooled over {}). Members start from {}.{paper}",
+                plot::fmt_sig(s.horizon_s),
+                axis_words(axis),
+                kms.len(),
+                others(&[axis.as_str()]),
+                setup_words(reproduction),
+            ),
+        ));
+    }
+    if let Some(h) = &s.page.heatmap {
+        let what = if h.onset {
+            format!(
+                "the median onset of drift or loss (s, on a log scale from {} s to the {} s horizon; \"> {} s\" where more than half the members never drifted)",
+                sig3(onset_scale(h, s.horizon_s).lo),
+                plot::fmt_sig(s.horizon_s),
+                plot::fmt_sig(s.horizon_s)
+            )
+        } else {
+            "the fraction of members without drift or divergence (0-100 %)".to_string()
+        };
+        let drawn = h.values.iter().flatten().filter(|v| v.is_some()).count();
+        out.push((
+            "heatmap.svg",
+            format!(
+                "{} for each {} and {}, pooled over {}: {drawn} of {} cells hold records, each printed with its value; the bar beside it is the colour scale.",
+                capitalised(&what),
+                axis_words(&h.x_axis),
+                axis_words(&h.y_axis),
+                others(&[h.x_axis.as_str(), h.y_axis.as_str()]),
+                h.x_labels.len() * h.y_labels.len(),
+            ),
+        ));
+    }
+    let shown = s.cells.len().min(BAND_CELLS);
+    let which = if s.cells.len() > BAND_CELLS {
+        format!(
+            "the {shown} of {} cells with the lowest median at 1 s",
+            s.cells.len()
+        )
+    } else {
+        format!("each of the {shown} cells")
+    };
+    out.push((
+        "bands.svg",
+        format!(
+            "The L-inf error of v_x over v0 against time for {which}: the median of its members (line) and their 10-90 % quantiles (shaded band)."
+        ),
+    ));
+    out
+}
+
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next().map_or(String::new(), |f| {
+        f.to_uppercase().collect::<String>() + c.as_str()
+    })
+}

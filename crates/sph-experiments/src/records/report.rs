@@ -221,6 +221,15 @@ impl RunReport {
         self.samples.iter().find(|s| (s.t / dt).round() == step)
     }
 
+    /// [`Self::sample_near`] for a time the run reached: none for a time after the run was
+    /// lost (the state it was lost in, within `tol` of a checkpoint, is not the flow at it).
+    pub fn sample_reached(&self, t: f64, tol: f64) -> Option<&Sample> {
+        match &self.drift.divergence {
+            Some(d) if t > d.t + 1e-9 => None,
+            _ => self.sample_near(t, tol),
+        }
+    }
+
     /// The sample nearest t within `tol` (s), if any: for records whose sampling grid is not
     /// known (a thinned member record keeps a sample a second and the last).
     pub fn sample_near(&self, t: f64, tol: f64) -> Option<&Sample> {
