@@ -123,6 +123,9 @@ fn shapes_are_grouped_by_tag_and_style_and_nothing_else_changes() {
         <polyline fill=\"none\" stroke=\"#000000\" points=\"1,2 3,4 \"/>\n\
         <polyline fill=\"none\" stroke=\"#000000\" points=\"5,6 7,8 \"/>\n\
         <rect x=\"1\" y=\"2\" width=\"3\" height=\"4\" fill=\"none\" stroke=\"#000000\"/>\n\
+        <line opacity=\"0.04\" stroke=\"#000000\" stroke-width=\"1\" x1=\"85\" y1=\"499\" x2=\"85\" y2=\"42\"/>\n\
+        <line opacity=\"0.04\" stroke=\"#000000\" stroke-width=\"1\" x1=\"98\" y1=\"499\" x2=\"98\" y2=\"42\"/>\n\
+        <line opacity=\"0.1\" stroke=\"#000000\" stroke-width=\"1\" x1=\"1\" y1=\"2\" x2=\"3\" y2=\"4\"/>\n\
         <circle cx=\"7\" cy=\"8\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n</svg>\n";
     let out = group_shapes(svg);
     assert_eq!(
@@ -133,6 +136,8 @@ fn shapes_are_grouped_by_tag_and_style_and_nothing_else_changes() {
         <text x=\"1\">t = 1 s</text>\n\
         <path fill=\"none\" stroke=\"#000000\" d=\"M1 2L3 4M5 6L7 8\"/>\n\
         <rect x=\"1\" y=\"2\" width=\"3\" height=\"4\" fill=\"none\" stroke=\"#000000\"/>\n\
+        <path opacity=\"0.04\" stroke=\"#000000\" stroke-width=\"1\" fill=\"none\" d=\"M85 499L85 42M98 499L98 42\"/>\n\
+        <line opacity=\"0.1\" stroke=\"#000000\" stroke-width=\"1\" x1=\"1\" y1=\"2\" x2=\"3\" y2=\"4\"/>\n\
         <circle cx=\"7\" cy=\"8\" r=\"4\" opacity=\"1\" fill=\"#1F77B4\" stroke=\"none\"/>\n</svg>\n"
     );
     // Open circles, or filled ones of different radii, are grouped under their style.

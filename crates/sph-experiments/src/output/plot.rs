@@ -206,10 +206,10 @@ fn finish(root: Svg<'_>, path: &Path) -> Result<()> {
 }
 
 /// The SVG text with each run of two or more consecutive shape lines (`<circle>`, `<rect>`,
-/// `<polyline>`) of one tag and one style (every attribute but the geometry) written more
-/// briefly, the same picture: filled dots of one radius and unfilled polylines as one `<path>`,
-/// other runs as one `<g>` carrying the style, the shapes keeping only their geometry. A
-/// particle costs about 11 bytes instead of 85.
+/// `<polyline>`, `<line>`) of one tag and one style (every attribute but the geometry) written
+/// more briefly, the same picture: filled dots of one radius, unfilled polylines and lines (a
+/// grid's) as one `<path>`, other runs as one `<g>` carrying the style, the shapes keeping only
+/// their geometry. A particle costs about 11 bytes instead of 85, a grid line 14 instead of 90.
 pub fn group_shapes(svg: &str) -> String {
     // The geometry attributes of each tag grouped.
     fn geometry(tag: &str) -> Option<&'static [&'static str]> {
@@ -217,6 +217,7 @@ pub fn group_shapes(svg: &str) -> String {
             "circle" => Some(&["cx", "cy", "r"]),
             "rect" => Some(&["x", "y", "width", "height"]),
             "polyline" => Some(&["points"]),
+            "line" => Some(&["x1", "y1", "x2", "y2"]),
             _ => None,
         }
     }
@@ -299,6 +300,21 @@ pub fn group_shapes(svg: &str) -> String {
                     }
                 }
                 Some(format!("<path {style} d=\"{d}\"/>\n"))
+            }
+            "line" => {
+                if attr(style, "fill").is_some() {
+                    return None;
+                }
+                for (_, geo) in run {
+                    d += &format!(
+                        "M{} {}L{} {}",
+                        attr(geo, "x1")?,
+                        attr(geo, "y1")?,
+                        attr(geo, "x2")?,
+                        attr(geo, "y2")?
+                    );
+                }
+                Some(format!("<path {style} fill=\"none\" d=\"{d}\"/>\n"))
             }
             _ => None,
         }
