@@ -319,9 +319,7 @@ fn provenances<'a>(value: &'a Value, path: String, out: &mut Vec<(String, &'a Va
 /// regeneration (`just regenerate`, run step by step over sessions) has not reached yet. The
 /// list only shrinks: a file regenerated must leave it, and no other file may lack the
 /// fingerprint.
-const AWAITING_REGENERATION: &[&str] = &[
-    "reports/pareto/pareto.json",
-];
+const AWAITING_REGENERATION: &[&str] = &["reports/pareto/pareto.json"];
 
 /// A committed result is rerun only when the physics changes: every record under `reports/`
 /// carries the physics fingerprint of the build that wrote it (the golden state hashes), which

@@ -332,7 +332,7 @@ fn judged(c: &Cell) -> usize {
 }
 
 /// A study's answer: how many members stayed stable (the headline), then the longest- and
-/// shortest-lived cells by their stable fraction and median drift onset, the cell nearest the
+/// shortest-lived cells by their median drift onset and stable fraction, the cell nearest the
 /// paper's Fig. 3 and each comparison's log-rank test (the items).
 pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
     let mut out = Vec::new();
@@ -348,11 +348,12 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         s.members,
         fmt_s(s.horizon_s)
     ));
-    // Longest-lived first: the stable fraction, then the median onset (not reached is longest).
+    // Longest-lived first: the median onset (not reached is longest), then the stable
+    // fraction; a cell with one stable member among early drifts is not the longest-lived.
     let key = |c: &Cell| {
         (
-            c.fractions.get("stable").map_or(0.0, |i| i.estimate),
             c.median_onset.estimate.unwrap_or(f64::INFINITY),
+            c.fractions.get("stable").map_or(0.0, |i| i.estimate),
         )
     };
     let mut cells: Vec<&Cell> = s.cells.iter().filter(|c| judged(c) > 0).collect();
