@@ -18,6 +18,9 @@ const FONT: &str = "sans-serif";
 const TITLE_SIZE: u32 = 22;
 const CAPTION_SIZE: u32 = 18;
 const LABEL_SIZE: u32 = 15;
+/// A generous estimate of the sans-serif font's mean glyph width, relative to its size: what
+/// a title or a legend column is sized by.
+const GLYPH_W: f64 = 0.6;
 
 /// Colour-blind-safe categorical colours (Okabe & Ito 2008, "Color universal design"), their
 /// yellow last: it is the faintest on white.
@@ -113,9 +116,8 @@ fn caption(title: &str, missing: &[String]) -> String {
 
 /// A title that fits `width` px: `text` at `size`, or smaller (down to [`LABEL_SIZE`]) where
 /// it would run past the figure's edges, and cut with an ellipsis where even that is too wide.
-/// The width is estimated at 0.6 em per character, generous for sans-serif.
+/// The width is estimated at [`GLYPH_W`] per character.
 fn fit_title(text: &str, size: u32, width: u32) -> (String, u32) {
-    const GLYPH_W: f64 = 0.6;
     let room = width.saturating_sub(20) as f64;
     let n = text.chars().count() as f64;
     let fits = |s: u32| n * GLYPH_W * s as f64 <= room;
@@ -1097,8 +1099,6 @@ pub fn runs_svg(
     const ROW_H: u32 = 20;
     const SAMPLE_W: i32 = 30;
     const TEXT_GAP: i32 = 8;
-    // A generous estimate of the label font's mean glyph width, relative to its size.
-    const GLYPH_W: f64 = 0.6;
 
     let (mut ts, mut vs) = (Extent::EMPTY, Extent::EMPTY);
     for &(t, v) in series.iter().flat_map(|(_, pts)| pts) {
