@@ -315,11 +315,11 @@ fn provenances<'a>(value: &'a Value, path: String, out: &mut Vec<(String, &'a Va
     }
 }
 
-/// The committed records written before records carried a physics fingerprint, which the
-/// regeneration (`just regenerate`, run step by step over sessions) has not reached yet. The
-/// list only shrinks: a file regenerated must leave it, and no other file may lack the
-/// fingerprint.
-const AWAITING_REGENERATION: &[&str] = &["reports/pareto/pareto.json"];
+/// The committed records written before records carried a physics fingerprint, which a
+/// regeneration (`just regenerate`, run step by step over sessions) has not reached yet: none
+/// now. The list only shrinks: a file regenerated must leave it, and no other file may lack
+/// the fingerprint.
+const AWAITING_REGENERATION: &[&str] = &[];
 
 /// A committed result is rerun only when the physics changes: every record under `reports/`
 /// carries the physics fingerprint of the build that wrote it (the golden state hashes), which
