@@ -128,6 +128,7 @@ long-horizon:
 million:
     cargo test --release -p sph-tests --test integration long::a_million -- --ignored --nocapture
 
-# Rewrite tests/golden/state-hashes.txt, only after a change meant to move the physics
+# Rewrite tests/golden/state-hashes.txt and wall-free-hashes.txt, only after a change meant to move the physics
 golden:
     cargo test --release -p sph-tests --test integration determinism::print_state_hashes -- --ignored --nocapture --test-threads=1 | sed -n 's/.*\(state .*\)/\1/p' > tests/golden/state-hashes.txt
+    cargo test --release -p sph-tests --test integration scenes::print_wall_free_hashes -- --ignored --nocapture --test-threads=1 | sed -n 's/.*\(wall-free .*\)/\1/p' > tests/golden/wall-free-hashes.txt

@@ -53,3 +53,45 @@ pub fn bits(v: &[f64]) -> Vec<u64> {
 pub fn near_wall(y: f64, reach: f64, gap: f64) -> bool {
     y < reach || y > gap - reach
 }
+
+/// FNV-1a (64 bits) over the bits of every position, velocity and density: a run's state as the
+/// golden hash files hold it.
+pub fn state_hash(p: &sph_core::particles::Particles) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325_u64;
+    for v in
+        p.x.iter()
+            .chain(&p.y)
+            .chain(&p.vx)
+            .chain(&p.vy)
+            .chain(&p.rho)
+    {
+        h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// Run the ignored test `exact` of this test binary in a child process with `SPH_SIMD=simd`
+/// and return the lines it printed from `prefix` on (the harness may print its own text before
+/// a line).
+pub fn child_lines(exact: &str, simd: &str, prefix: &str) -> Vec<String> {
+    let exe = std::env::current_exe().unwrap();
+    let out = std::process::Command::new(&exe)
+        .args([
+            "--ignored",
+            "--exact",
+            exact,
+            "--nocapture",
+            "--test-threads=1",
+        ])
+        .env("SPH_SIMD", simd)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{exact} with SPH_SIMD={simd}: child failed"
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    text.lines()
+        .filter_map(|l| l.find(prefix).map(|k| l[k..].to_string()))
+        .collect()
+}

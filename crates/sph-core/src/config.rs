@@ -6,7 +6,7 @@ use crate::health::Limits;
 use crate::integrate::StepLimits;
 use crate::kernel::KernelKind;
 use crate::physics::eos::{morris_sound_speed, Eos};
-use crate::scene::{Layout, Poiseuille};
+use crate::scene::{Layout, Scene};
 pub use crate::terms::Viscosity;
 use crate::terms::{self, DensityDiffusion, Optional, Shifting, Xsph};
 use crate::wall::WallConfig;
@@ -29,7 +29,8 @@ crate::choice! {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct RunConfig {
-    pub scene: Poiseuille,
+    /// The flow, its box, fluid and forcing (`scene.kind`: the paper's channel by default).
+    pub scene: Scene,
     pub layout: Layout,
     pub scheme: Scheme,
     pub kernel: KernelKind,
@@ -73,7 +74,7 @@ pub struct RunConfig {
 impl Default for RunConfig {
     fn default() -> Self {
         RunConfig {
-            scene: Poiseuille::default(),
+            scene: Scene::default(),
             layout: Layout::Lattice,
             scheme: Scheme::Sph,
             kernel: KernelKind::CubicSpline,
@@ -160,6 +161,22 @@ impl RunConfig {
             s.nx,
             "width / nx equal to gap / ny (a square lattice)",
         )?;
+        if !s.has_walls() {
+            // A doubly periodic scene: the mesh is cut to a bounded rectangle, and walls
+            // have nowhere to stand.
+            check(
+                !matches!(self.layout, Layout::Mesh(_)),
+                "layout",
+                self.layout.name(),
+                "lattice or jittered: a scene periodic in y (kolmogorov) has no boundary for the mesh",
+            )?;
+            check(
+                self.wall == WallConfig::default(),
+                "wall",
+                self.wall.treatment.name(),
+                "the default (unset): a scene periodic in y (kolmogorov) has no walls",
+            )?;
+        }
         if let Layout::Jittered { amplitude, .. } = self.layout {
             check(
                 amplitude.is_finite() && (0.0..=0.5).contains(&amplitude),

@@ -2,8 +2,9 @@
 //!
 //! A two-dimensional SPH solver for the periodic Poiseuille flow of Liu & Chang (2010),
 //! "Particle distribution and numerical stability in smoothed particle hydrodynamics method",
-//! Acta Physica Sinica 59(6), with the consistency corrections a user chooses between
-//! (conventional SPH, CSPM, KGC and the paper's FPM), five kernels and three wall treatments.
+//! Acta Physica Sinica 59(6), and for its wall-free twin, Kolmogorov flow ([`scene`]), with the
+//! consistency corrections a user chooses between (conventional SPH, CSPM, KGC and the paper's
+//! FPM), five kernels and three wall treatments.
 //! Deterministic (every pass is a gather in a fixed order, so splitting rows across threads
 //! changes no bit), f64, SI units, and free of I/O: the experiments crate writes files.
 //!

@@ -1,7 +1,8 @@
 //! Per-entry kernel data of the neighbour list, refreshed once per step by one pass over every
 //! entry (i, j) of every row:
 //!
-//! - (dx, dy) = x_i - x_j, the minimum image in x (m);
+//! - (dx, dy) = x_i - x_j, the minimum image in x (and in y where the domain is periodic in y)
+//!   (m);
 //! - w = W(r_ij, h_ij) and f = (1/r) dW/dr at r_ij, with h_ij = (h_i + h_j) / 2, so that
 //!   grad_i W_ij = (dx, dy) f.
 //!
@@ -262,6 +263,8 @@ struct Computing<'a, L: Lanes, K: Kernel> {
     half: L::V,
     neg_width: L::V,
     neg_half: L::V,
+    /// The y period as lanes, when the domain is periodic in y.
+    y_period: Option<[L::V; 4]>,
     k: K,
 }
 
@@ -281,6 +284,14 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
             half: L::splat(0.5 * domain.width),
             neg_width: L::splat(-domain.width),
             neg_half: L::splat(-0.5 * domain.width),
+            y_period: domain.periodic_y.then(|| {
+                [
+                    L::splat(domain.gap),
+                    L::splat(0.5 * domain.gap),
+                    L::splat(-domain.gap),
+                    L::splat(-0.5 * domain.gap),
+                ]
+            }),
             k: K::default(),
         }
     }
@@ -331,7 +342,18 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
                     ]))
                 }
             };
-            (dx, L::sub(row.yi, yj), inv)
+            let mut dy = L::sub(row.yi, yj);
+            if let Some([period, half, neg_period, neg_half]) = self.y_period {
+                // The same image in y, to the bit the value of Domain::wrap_dy.
+                let t = L::select_gt(
+                    dy,
+                    half,
+                    period,
+                    L::select_gt(neg_half, dy, neg_period, zero),
+                );
+                dy = L::sub(dy, t);
+            }
+            (dx, dy, inv)
         }
     }
 

@@ -569,7 +569,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
                     L::transpose4(c.j.map(|j| pack1.as_ptr().add(j) as *const f64));
                 // The neighbours' velocities as each row sees them (a padding entry points at
                 // a row of the group and has zero weights).
-                let (vx, vy) = if k < fluid_k {
+                let (vx, vy) = if !W::present() || k < fluid_k {
                     (vx, vy)
                 } else {
                     let (mut ax, mut ay) = (L::to_array(vx), L::to_array(vy));
@@ -673,7 +673,7 @@ fn sph_continuity<W: WallModel>(
     let mut cont = 0.0;
     for e in nl.row(i) {
         let j = nl.j()[e] as usize;
-        let vj = if j < p.n_fluid {
+        let vj = if !W::present() || j < p.n_fluid {
             (p.vx[j], p.vy[j])
         } else {
             wall.velocity(p, i, j, vi)
@@ -730,7 +730,7 @@ fn pass2_row<C: Correction, W: WallModel>(
     let (mut ax, mut ay) = (0.0, 0.0);
     for e in nl.row(i) {
         let j = nl.j()[e] as usize;
-        let sj = if j < p.n_fluid {
+        let sj = if !W::present() || j < p.n_fluid {
             field[j]
         } else if sph {
             wall.s_rho2(p, i, j, sf)
@@ -819,7 +819,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
                 // The packed [s, a] of the neighbours, where a = m (eq. 14) or V (corrected).
                 let [xx, xy, yy, a] =
                     L::transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
-                if k < fluid_k {
+                if !W::present() || k < fluid_k {
                     (c, [xx, xy, yy], a)
                 } else {
                     // Walls show the stress of their treatment, with their own mass or volume

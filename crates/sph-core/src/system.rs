@@ -2,7 +2,8 @@
 //!
 //! The run's choices become code once, in [`System::new`]: the kernel ([`KernelKind::visit`])
 //! picks the monomorphised pair pass; the scheme and the wall ([`Scheme::visit`],
-//! [`crate::wall::WallTreatment::visit`]) pick one [`Solver`] of the [`crate::pipeline`]; the
+//! [`crate::wall::WallTreatment::visit`], or [`NoWalls`] for a scene without walls) pick one
+//! [`Solver`] of the [`crate::pipeline`]; the
 //! optional physics ([`crate::terms`]) installs its rate terms, its velocity correction and its
 //! post-steps. One step ([`System::advance`]):
 //!
@@ -10,7 +11,8 @@
 //! 2. the pair pass: W and grad W at every entry ([`crate::pairs`]);
 //! 3. the pipeline: density summation (if chosen), the wall's state, pass 1 (velocity gradient,
 //!    density rate), stress (eq. 12-13), pass 2 (div sigma / rho);
-//! 4. the body force and the rate terms (repulsive wall force, Laplacian viscosity, delta-SPH);
+//! 4. the scene's body force and the rate terms (repulsive wall force, Laplacian viscosity,
+//!    delta-SPH);
 //! 5. the velocity correction of the position update (XSPH), if any; leap-frog update of
 //!    densities, velocities and positions, then the health check;
 //! 6. post-steps (particle shifting), each followed by the health check again.
@@ -27,9 +29,9 @@ use crate::pairs::Pairs;
 use crate::particles::Particles;
 use crate::physics::stress::VelocityGradient;
 use crate::pipeline::{Buffers, Ctx, Imposed, Params, Rates, Solver};
-use crate::scene::poiseuille::fluid_layout;
+use crate::scene::{fluid_layout, Scene};
 use crate::terms::{Plan, PositionVelocity, PostCtx, PostStep, RateTerm, TermCtx, TermRates};
-use crate::wall::{WallModel, WallSetup, WallTreatment, WallVisitor};
+use crate::wall::{NoWalls, WallModel, WallSetup, WallTreatment, WallVisitor};
 use std::marker::PhantomData;
 
 /// Running totals of the work done, for the performance report.
@@ -86,8 +88,8 @@ impl KernelVisitor for MakeKernel {
 }
 
 struct MakeRates<'a> {
-    wall: &'a WallTreatment,
-    setup: WallSetup,
+    /// The scene's walls: a treatment and what it needs to know, or none.
+    wall: Option<(&'a WallTreatment, WallSetup)>,
     n_rows: usize,
 }
 
@@ -106,13 +108,14 @@ impl<C: Correction> WallVisitor for WithCorrection<C> {
 impl CorrectionVisitor for MakeRates<'_> {
     type Output = Box<dyn Rates>;
     fn visit<C: Correction>(self) -> Box<dyn Rates> {
-        self.wall.visit(
-            &self.setup,
-            WithCorrection::<C> {
-                n_rows: self.n_rows,
-                c: PhantomData,
-            },
-        )
+        let with = WithCorrection::<C> {
+            n_rows: self.n_rows,
+            c: PhantomData,
+        };
+        match self.wall {
+            Some((treatment, setup)) => treatment.visit(&setup, with),
+            None => with.visit(NoWalls),
+        }
     }
 }
 
@@ -155,6 +158,8 @@ pub struct System {
     /// The velocity correction of the position update of the last step (XSPH).
     xsph_dv: (Vec<f64>, Vec<f64>),
     summed: bool,
+    /// The scene as built (its body force acts every step).
+    scene: Scene,
 }
 
 impl System {
@@ -176,11 +181,11 @@ impl System {
         }
         // Wall rows cover the widest fluid support (the mesh's h varies).
         let h_fluid_max = sites.iter().fold(h, |m, s| m.max(s.h));
-        cfg.wall.build(&scene, &mut p, h, kappa * h_fluid_max);
-        let domain = Domain {
-            width: scene.width,
-            gap: scene.gap,
-        };
+        let walls = scene.has_walls();
+        if walls {
+            cfg.wall.build(&scene, &mut p, h, kappa * h_fluid_max);
+        }
+        let domain = Domain::of(&scene);
         let (nf, n) = (p.n_fluid, p.len());
         let treatment = &cfg.wall.treatment;
         let n_rows = if treatment.walls_are_rows() { n } else { nf };
@@ -208,13 +213,16 @@ impl System {
             fluid_wall_distance: fluid_wall,
         };
         let rates = cfg.scheme.visit(MakeRates {
-            wall: treatment,
-            setup,
+            wall: walls.then_some((treatment, setup)),
             n_rows,
         });
         let mut terms = rates.wall().terms();
         terms.append(&mut plan.rate_terms);
-        let repulsion_r0 = treatment.repulsion_r0(fluid_wall);
+        let repulsion_r0 = if walls {
+            treatment.repulsion_r0(fluid_wall)
+        } else {
+            None
+        };
         // The force acts over the listed pairs only: a cut-off beyond the smallest fluid-wall
         // listing radius would be cut short silently.
         let h_fluid_min = sites.iter().fold(h, |m, s| m.min(s.h));
@@ -268,6 +276,7 @@ impl System {
             post_steps: plan.post_steps,
             xsph_dv: (Vec::new(), Vec::new()),
             summed: cfg.density == DensityModel::Summation,
+            scene,
             p,
         };
         sys.rebuild_neighbours();
@@ -429,14 +438,24 @@ impl System {
         };
         self.rates.evaluate(cx, imposed);
         let nf = self.p.n_fluid;
-        let f = self.cfg.scene.body_force;
+        let scene = self.scene;
         let (ax, ay, div) = (&mut self.ax, &mut self.ay, &self.bufs.div);
-        crate::simd::wide(|| {
-            for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
-                *x = d[0] + f; // body force F along x, eq. 11
+        if scene.uniform_force() {
+            let f = scene.body_force;
+            crate::simd::wide(|| {
+                for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
+                    *x = d[0] + f; // body force F along x, eq. 11
+                    *y = d[1];
+                }
+            });
+        } else {
+            // The body force at each particle's height (Kolmogorov flow: F sin(2 pi y / L)).
+            let ys = &self.p.y[..nf];
+            for (((x, y), d), &yi) in ax.iter_mut().zip(ay.iter_mut()).zip(div).zip(ys) {
+                *x = d[0] + scene.force_at(yi);
                 *y = d[1];
             }
-        });
+        }
         self.drho.copy_from_slice(&self.bufs.drho[..nf]);
         let ctx = TermCtx {
             p: &self.p,

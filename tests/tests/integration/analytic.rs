@@ -2,7 +2,7 @@
 //! `scene::analytic_vx` and `Poiseuille::vx`: its limits, its symmetry, and the momentum
 //! equation it solves.
 
-use sph_core::scene::{analytic_vx, Poiseuille};
+use sph_core::scene::{analytic_vx, Scene};
 use std::f64::consts::PI;
 
 const L: f64 = 1e-3;
@@ -64,7 +64,7 @@ fn steady_parabola_at_large_time() {
 
 #[test]
 fn scene_defaults_and_wrapper() {
-    let s = Poiseuille::default();
+    let s = Scene::default();
     assert_eq!((s.gap, s.nu, s.body_force), (L, NU, F));
     assert!((s.v0() - V0).abs() <= 1e-15 * V0, "v0 = {}", s.v0());
     assert!(

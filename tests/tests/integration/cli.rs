@@ -221,7 +221,7 @@ fn fig6_run_to_0_1_s_writes_its_report() {
 }
 
 #[test]
-fn bench_writes_every_scheme_with_the_machine() {
+fn bench_writes_every_scheme_in_every_scene_with_the_machine() {
     let tmp = tempfile::tempdir().unwrap();
     let path = tmp.path().join("b.json");
     assert_eq!(
@@ -237,11 +237,31 @@ fn bench_writes_every_scheme_with_the_machine() {
         ExitCode::SUCCESS
     );
     let b = read_json(&path);
-    let rows = b["schemes"].as_array().expect("an entry per scheme");
-    let names: Vec<&str> = rows.iter().map(|r| r["scheme"].as_str().unwrap()).collect();
-    assert_eq!(names, ["sph", "cspm", "kgc", "fpm"]);
+    let rows = b["schemes"]
+        .as_array()
+        .expect("an entry per scheme and scene");
+    let names: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            let (scheme, scene) = (r["scheme"].as_str(), r["scene"].as_str());
+            format!("{} {}", scheme.unwrap(), scene.unwrap())
+        })
+        .collect();
+    assert_eq!(
+        names,
+        [
+            "sph poiseuille",
+            "cspm poiseuille",
+            "kgc poiseuille",
+            "fpm poiseuille",
+            "sph kolmogorov",
+            "cspm kolmogorov",
+            "kgc kolmogorov",
+            "fpm kolmogorov"
+        ]
+    );
     for r in rows {
-        let scheme = r["scheme"].as_str().unwrap();
+        let scheme = format!("{} {}", r["scheme"].as_str().unwrap(), r["scene"]);
         let ps = finite_positive(
             &r["particle_steps_per_s"],
             &format!("{scheme}.particle_steps_per_s"),

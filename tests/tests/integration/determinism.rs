@@ -234,17 +234,7 @@ fn state_hashes() -> Vec<(String, u64)> {
                 for _ in 0..60 {
                     sys.advance();
                 }
-                let p = &sys.p;
-                let mut h = 0xcbf2_9ce4_8422_2325_u64;
-                for v in
-                    p.x.iter()
-                        .chain(&p.y)
-                        .chain(&p.vx)
-                        .chain(&p.vy)
-                        .chain(&p.rho)
-                {
-                    h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3);
-                }
+                let h = sph_tests::state_hash(&sys.p);
                 out.push((format!("{scheme} {} {kind}", layout.name()), h));
             }
         }
@@ -286,27 +276,9 @@ fn every_simd_backend_gives_the_same_bits() {
     // The passes run on AVX-512, AVX2 or plain arrays, chosen once per process from the CPU
     // (or the SPH_SIMD variable); the lanes are the same and nothing is fused, so a run must
     // not depend on the choice. Each backend runs in a child process of this test binary.
-    let exe = std::env::current_exe().unwrap();
     let hashes = |simd: &str| {
-        let out = std::process::Command::new(&exe)
-            .args([
-                "--ignored",
-                "--exact",
-                "determinism::print_state_hashes",
-                "--nocapture",
-                "--test-threads=1",
-            ])
-            .env("SPH_SIMD", simd)
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{simd}: child failed");
-        let text = String::from_utf8(out.stdout).unwrap();
-        // The harness may print its own "test ... " before the first line.
-        let lines: Vec<String> = text
-            .lines()
-            .filter_map(|l| l.find("state ").map(|k| l[k..].to_string()))
-            .collect();
-        assert_eq!(lines.len(), 24, "{simd}: {text}");
+        let lines = sph_tests::child_lines("determinism::print_state_hashes", simd, "state ");
+        assert_eq!(lines.len(), 24, "{simd}: {lines:?}");
         lines
     };
     let best = hashes("best");
@@ -332,7 +304,7 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
     // 40 x 80 fluid particles: above the size from which a run splits its rows across the
     // threads it has (in several tasks); every pass is a gather in a fixed order, so the split
     // changes nothing.
-    use sph_core::scene::Poiseuille;
+    use sph_core::scene::Scene;
     use sph_core::wall::WallKind;
     // Walls that are rows (repulsive, Adami: groups mixing fluid and wall rows) and walls that
     // are not (Morris).
@@ -343,10 +315,10 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
         (Scheme::Kgc, WallKind::Morris),
     ] {
         let mut cfg = RunConfig {
-            scene: Poiseuille {
+            scene: Scene {
                 nx: 40,
                 ny: 80,
-                ..Poiseuille::default()
+                ..Scene::default()
             },
             scheme,
             ..jittered(0.2, 3)

@@ -4,11 +4,11 @@
 
 use sph_core::physics::eos::Eos;
 use sph_core::scene::mesh::{triangulate, MeshParams};
-use sph_core::scene::{fluid_layout, layout_stats, Layout, Poiseuille, Site};
+use sph_core::scene::{fluid_layout, layout_stats, Layout, Scene, Site};
 use sph_core::{RunConfig, Scheme, System};
 
 fn sites(layout: Layout) -> Vec<Site> {
-    let scene = Poiseuille::default();
+    let scene = Scene::default();
     fluid_layout(&scene, layout, 1.1 * scene.dx()).expect("layout")
 }
 
@@ -49,7 +49,7 @@ fn the_same_seed_gives_the_same_layout_and_another_seed_another() {
 
 #[test]
 fn meshes_of_every_seed_have_the_papers_size_and_quality() {
-    let scene = Poiseuille::default();
+    let scene = Scene::default();
     let dx = scene.dx();
     for seed in 0..6 {
         let params = MeshParams {
@@ -93,7 +93,7 @@ fn meshes_of_every_seed_have_the_papers_size_and_quality() {
 
 #[test]
 fn every_fluid_particle_is_strictly_inside_the_walls() {
-    let scene = Poiseuille::default();
+    let scene = Scene::default();
     let mut layouts = vec![Layout::Lattice, Layout::mesh(0), Layout::mesh(3)];
     for seed in 0..4 {
         layouts.push(Layout::Jittered {
@@ -115,7 +115,7 @@ fn every_fluid_particle_is_strictly_inside_the_walls() {
         // The jitter is clamped a quarter dx from the walls; the mesh's centroids sit a third
         // of a triangle height from them, and no two closer than half dx.
         assert!(
-            stats.min_wall_distance_rel >= 0.25 - 1e-9,
+            stats.min_wall_distance_rel.unwrap() >= 0.25 - 1e-9,
             "{layout:?}: {stats:?}"
         );
         if let Layout::Mesh(_) = layout {

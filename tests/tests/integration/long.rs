@@ -3,7 +3,7 @@
 //! run of 10^6 fluid particles takes a few steps and reports its memory per particle.
 
 use sph_core::diagnostics::sample;
-use sph_core::scene::Poiseuille;
+use sph_core::scene::Scene;
 use sph_core::system::Health;
 use sph_core::{RunConfig, Scheme, System};
 use sph_experiments::analysis::bench::rss;
@@ -87,7 +87,7 @@ fn fpm_runs_300_s_on_the_lattice_with_memory_that_does_not_grow() {
 fn a_million_fluid_particles_take_a_few_steps() {
     let base = RunConfig::default();
     let (nx, ny) = (708, 1416);
-    let scene = Poiseuille {
+    let scene = Scene {
         nx,
         ny,
         width: base.scene.gap * nx as f64 / ny as f64,

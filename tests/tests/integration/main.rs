@@ -24,6 +24,7 @@ mod pareto;
 mod readme;
 mod render;
 mod report;
+mod scenes;
 mod spectrum;
 mod stats;
 mod study;

@@ -5,16 +5,16 @@
 use faer::Mat;
 use rand::{Rng, SeedableRng};
 use sph_core::diagnostics::spectrum::jacobian;
-use sph_core::scene::Poiseuille;
+use sph_core::scene::Scene;
 use sph_core::{RunConfig, Scheme, System};
 
 fn small(scheme: Scheme) -> System {
-    let scene = Poiseuille {
+    let scene = Scene {
         width: 10.0 * 2.5e-5,
         gap: 10.0 * 2.5e-5,
         nx: 10,
         ny: 10,
-        ..Poiseuille::default()
+        ..Scene::default()
     };
     let mut sys = System::new(RunConfig {
         scene,

@@ -34,7 +34,7 @@ pub fn moments(sys: &System) -> Moments {
         for &j in sys.nl.neighbours(i) {
             let j = j as usize;
             let dx = sys.domain.wrap_dx(p.x[j] - p.x[i]);
-            let dy = p.y[j] - p.y[i];
+            let dy = sys.domain.wrap_dy(p.y[j] - p.y[i]);
             let wv = sys.kernel_w((dx * dx + dy * dy).sqrt(), 0.5 * (p.h[i] + p.h[j])) * p.mass[j]
                 / p.rho[j];
             s0 += wv;
@@ -119,7 +119,7 @@ pub fn per_particle(sys: &System) -> ParticleConsistency {
                 let j = j as usize;
                 // d = x_i - x_j, as the pair data hold it: grad_i W_ij = d f.
                 let dx = sys.domain.wrap_dx(p.x[i] - p.x[j]);
-                let dy = p.y[i] - p.y[j];
+                let dy = sys.domain.wrap_dy(p.y[i] - p.y[j]);
                 let (w, f) = sys.kernel_pair((dx * dx + dy * dy).sqrt(), 0.5 * (p.h[i] + p.h[j]));
                 let v = p.mass[j] / p.rho[j];
                 let (om, gx, gy) = (v * w, v * f * dx, v * f * dy);

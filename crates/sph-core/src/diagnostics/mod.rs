@@ -154,7 +154,7 @@ pub fn nearest_neighbour_distances(sys: &System) -> Vec<f64> {
                 .map(|e| {
                     let j = sys.nl.j[e] as usize;
                     let dx = sys.domain.wrap_dx(p.x[i] - p.x[j]);
-                    let dy = p.y[i] - p.y[j];
+                    let dy = sys.domain.wrap_dy(p.y[i] - p.y[j]);
                     (dx * dx + dy * dy).sqrt()
                 })
                 .fold(f64::INFINITY, f64::min)

@@ -128,4 +128,14 @@ fn update<const FIRST: bool, const SUMMED: bool>(
             }
         }
     }
+    if domain.periodic_y {
+        // Periodic in y: back into [0, gap), whole periods for a blow-up as in x.
+        let g = domain.gap;
+        for y in &mut p.y[..nf] {
+            *y = domain.wrap_y(*y);
+            if y.is_finite() && !(0.0..=g).contains(y) {
+                *y = y.rem_euclid(g);
+            }
+        }
+    }
 }

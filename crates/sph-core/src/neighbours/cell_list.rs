@@ -1,5 +1,5 @@
 //! Cell-list build of the CSR neighbour list (Hockney & Eastwood 1988, linked cells), with the
-//! cells periodic in x. Cells are at least as wide as the largest listing radius, so the 3 x 3
+//! cells periodic in x (and in y for a domain periodic in y). Cells are at least as wide as the largest listing radius, so the 3 x 3
 //! block of cells around a particle holds all its neighbours.
 
 use super::{within, NeighbourList};
@@ -22,23 +22,30 @@ pub fn build_cell_list(
     let rc = kappa * h_max + skin;
     let ncx = ((domain.width / rc).floor() as usize).max(1);
     let cell_w = domain.width / ncx as f64;
-    let (mut y_min, mut y_max) = (f64::INFINITY, f64::NEG_INFINITY);
-    for &y in &p.y {
-        if y.is_finite() {
-            y_min = y_min.min(y);
-            y_max = y_max.max(y);
+    // Rows of cells: over the particles' extent between walls (wall rows included), over the
+    // period when periodic in y, as wide as the columns are.
+    let (y_min, cell_h, ncy) = if domain.periodic_y {
+        let ncy = ((domain.gap / rc).floor() as usize).max(1);
+        (0.0, domain.gap / ncy as f64, ncy)
+    } else {
+        let (mut y_min, mut y_max) = (f64::INFINITY, f64::NEG_INFINITY);
+        for &y in &p.y {
+            if y.is_finite() {
+                y_min = y_min.min(y);
+                y_max = y_max.max(y);
+            }
         }
-    }
-    if !y_min.is_finite() {
-        y_min = 0.0;
-        y_max = 0.0;
-    }
-    let ncy = (((y_max - y_min) / rc).floor() as usize) + 1;
+        if !y_min.is_finite() {
+            y_min = 0.0;
+            y_max = 0.0;
+        }
+        (y_min, rc, (((y_max - y_min) / rc).floor() as usize) + 1)
+    };
     let cell_of = |i: usize| -> (usize, usize) {
         // Saturating float-to-int casts: NaN and out-of-range coordinates land in an edge cell
         // instead of panicking; the run's own checks report them.
         let cx = ((domain.wrap_x(p.x[i]) / cell_w) as usize).min(ncx - 1);
-        let cy = (((p.y[i] - y_min) / rc) as usize).min(ncy - 1);
+        let cy = (((domain.wrap_y(p.y[i]) - y_min) / cell_h) as usize).min(ncy - 1);
         (cx, cy)
     };
     // Counting sort of particles into cells.
@@ -68,13 +75,29 @@ pub fn build_cell_list(
             ([0, 1, 2], ncx)
         }
     };
+    // Rows of cells to visit: the neighbours in range between walls; three around the period
+    // (or all when it is narrow) when periodic in y.
+    let y_rows = |cy: usize| -> ([usize; 3], usize) {
+        if domain.periodic_y {
+            if ncy >= 3 {
+                ([(cy + ncy - 1) % ncy, cy, (cy + 1) % ncy], 3)
+            } else {
+                ([0, 1, 2], ncy)
+            }
+        } else {
+            let lo = cy.saturating_sub(1);
+            let hi = (cy + 1).min(ncy - 1);
+            ([lo, lo + 1, lo + 2], hi - lo + 1)
+        }
+    };
     list.csr_off.clear();
     list.csr_j.clear();
     list.csr_off.push(0);
     for i in 0..n_rows {
         let row_start = list.csr_j.len();
         let (cx, cy) = cell_of(i);
-        for cyy in cy.saturating_sub(1)..=(cy + 1).min(ncy - 1) {
+        let (rows, nrows) = y_rows(cy);
+        for &cyy in &rows[..nrows] {
             let (cols, ncols) = x_cols(cx);
             for &cxx in &cols[..ncols] {
                 let c = cyy * ncx + cxx;

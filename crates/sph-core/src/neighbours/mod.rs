@@ -232,7 +232,7 @@ impl NeighbourList {
             .zip(self.x0[..nf].iter().zip(&self.y0[..nf]))
             .fold(false, |m, ((&x, &y), (&x0, &y0))| {
                 let dx = domain.wrap_dx(x - x0);
-                let dy = y - y0;
+                let dy = domain.wrap_dy(y - y0);
                 let d2 = dx * dx + dy * dy;
                 m | d2.is_nan() | (d2 > lim2)
             })
@@ -320,7 +320,7 @@ pub(crate) fn within(
     skin: f64,
 ) -> bool {
     let dx = domain.wrap_dx(p.x[i] - p.x[j]);
-    let dy = p.y[i] - p.y[j];
+    let dy = domain.wrap_dy(p.y[i] - p.y[j]);
     let rc = kappa * 0.5 * (p.h[i] + p.h[j]) + skin;
     dx * dx + dy * dy < rc * rc
 }

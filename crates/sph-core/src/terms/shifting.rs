@@ -88,7 +88,7 @@ fn shift(
         for e in nl.row(i) {
             let j = nl.j[e] as usize;
             let dx = domain.wrap_dx(xi - pp.x[j]);
-            let dy = yi - pp.y[j];
+            let dy = domain.wrap_dy(yi - pp.y[j]);
             let r = (dx * dx + dy * dy).sqrt();
             if r > 0.0 && r < kappa * 0.5 * (hi + pp.h[j]) {
                 near.push((dx, dy, r));
@@ -115,6 +115,6 @@ fn shift(
         half.vx[i] += cx;
         half.vy[i] += cy;
         p.x[i] = domain.wrap_x(p.x[i] + sx);
-        p.y[i] += sy;
+        p.y[i] = domain.wrap_y(p.y[i] + sy);
     }
 }

@@ -10,7 +10,8 @@
 //!   wall that take a pressure and a no-slip velocity from the fluid around them every step.
 //!
 //! A new treatment is a file here with its parameters (a [`Treatment`]) and its [`WallModel`],
-//! a line in the table of `walls!` and its name in [`WallKind`].
+//! a line in the table of `walls!` and its name in [`WallKind`]. A scene without walls runs
+//! [`NoWalls`], whatever the configuration's `wall` says (which must then be the default).
 
 pub mod adami;
 pub mod morris;
@@ -22,7 +23,7 @@ use crate::pairs::Pairs;
 use crate::particles::{Particles, Side};
 use crate::physics::eos::Eos;
 use crate::physics::stress::Stress;
-use crate::scene::Poiseuille;
+use crate::scene::Scene;
 use crate::terms::{RateTerm, WallVelocity};
 use serde::{Deserialize, Serialize};
 
@@ -192,7 +193,7 @@ impl WallConfig {
 
     /// Append the wall particles of both plates to `p`, with smoothing length `h`, for a
     /// kernel reach `reach` (m).
-    pub fn build(&self, scene: &Poiseuille, p: &mut Particles, h: f64, reach: f64) {
+    pub fn build(&self, scene: &Scene, p: &mut Particles, h: f64, reach: f64) {
         let dx = scene.dx();
         let n_along = (scene.width / (self.spacing * dx)).round().max(1.0) as usize;
         let spacing = scene.width / n_along as f64;
@@ -259,6 +260,15 @@ pub struct WallPrep<'a> {
 /// A wall treatment as the solver sees it. Monomorphised in the pass loops; the optional rate
 /// terms see it as `dyn WallModel`.
 pub trait WallModel: WallVelocity + Send + Sync + 'static {
+    /// Are there wall particles at all? `false` for [`NoWalls`] only: a constant of the type,
+    /// so the passes monomorphised over it compile without their wall branches.
+    #[inline(always)]
+    fn present() -> bool
+    where
+        Self: Sized,
+    {
+        true
+    }
     /// Before pass 1: set the wall particles' density and pressure (and any state of the
     /// model's own) from the fluid.
     fn prepare(&mut self, prep: &mut WallPrep);
@@ -280,4 +290,36 @@ pub trait WallModel: WallVelocity + Send + Sync + 'static {
 pub trait WallVisitor {
     type Output;
     fn visit<W: WallModel>(self, wall: W) -> Self::Output;
+}
+
+/// The wall model of a scene without walls (periodic in y): no particles, no state, no terms.
+/// Its passes are compiled with [`WallModel::present`] false, so no wall code runs in them.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct NoWalls;
+
+impl WallVelocity for NoWalls {
+    fn velocity(&self, _: &Particles, i: usize, j: usize, _: (f64, f64)) -> (f64, f64) {
+        unreachable!("row {i} lists particle {j} as a wall in a scene without walls")
+    }
+}
+
+impl WallModel for NoWalls {
+    #[inline(always)]
+    fn present() -> bool {
+        false
+    }
+
+    fn prepare(&mut self, _: &mut WallPrep) {}
+
+    fn own_velocity(&self, i: usize) -> (f64, f64) {
+        unreachable!("row {i} is a wall row in a scene without walls")
+    }
+
+    fn stress(&self, _: &Particles, i: usize, j: usize, _: &StressFields) -> Stress {
+        unreachable!("row {i} lists particle {j} as a wall in a scene without walls")
+    }
+
+    fn s_rho2(&self, _: &Particles, i: usize, j: usize, _: &StressFields) -> Stress {
+        unreachable!("row {i} lists particle {j} as a wall in a scene without walls")
+    }
 }

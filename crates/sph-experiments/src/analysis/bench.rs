@@ -1,4 +1,5 @@
-//! `sphx bench`: solver speed on the fig3 case, one thread, for every scheme; and with
+//! `sphx bench`: solver speed on the fig3 case, one thread, for every scheme, in the paper's
+//! channel and in its wall-free twin (Kolmogorov flow: the same particles without walls); and with
 //! `--scale`, a few steps of the same scene refined up to 819 200 fluid particles, with one
 //! thread and with all.
 //!
@@ -10,7 +11,7 @@
 
 use crate::records::Provenance;
 use serde::Serialize;
-use sph_core::scene::Poiseuille;
+use sph_core::scene::{Scene, SceneKind};
 use sph_core::{RunConfig, Scheme, System};
 use std::time::Instant;
 
@@ -18,13 +19,17 @@ use std::time::Instant;
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Speed {
     pub scheme: Scheme,
+    /// The scene timed (records from before scenes were timed apart: the channel).
+    #[serde(default)]
+    pub scene: SceneKind,
     pub particle_steps_per_s: f64,
     pub pair_evals_per_s: f64,
     pub steps: u64,
     pub n_fluid: usize,
     pub pairs_per_step: f64,
     pub wall_s: f64,
-    /// Time per step over SPH's, in the same sitting (1 for SPH; NaN if SPH was not timed).
+    /// Time per step over SPH's in the same scene, in the same sitting (1 for SPH; NaN if SPH
+    /// was not timed).
     pub cost_vs_sph: f64,
 }
 
@@ -81,6 +86,7 @@ pub fn measure(cfg: RunConfig, steps: u64, repeats: usize) -> anyhow::Result<Spe
         let wall = t0.elapsed().as_secs_f64().max(1e-12);
         let s = Speed {
             scheme: cfg.scheme,
+            scene: cfg.scene.kind,
             particle_steps_per_s: (sys.step as f64 * sys.p.n_fluid as f64) / wall,
             pair_evals_per_s: sys.counters.pair_evals as f64 / wall,
             steps: sys.step,
@@ -99,25 +105,38 @@ pub fn measure(cfg: RunConfig, steps: u64, repeats: usize) -> anyhow::Result<Spe
     Ok(best.expect("at least one repeat"))
 }
 
-/// The schemes on the fig3 case (`base` with the scheme swapped), one thread.
+/// The schemes on the fig3 case (`base` with the scheme swapped) in each scene (its default
+/// box, fluid and forcing: the same particle count and dx in both), one thread.
 pub fn bench(
     base: RunConfig,
+    scenes: &[SceneKind],
     schemes: &[Scheme],
     steps: u64,
     repeats: usize,
 ) -> anyhow::Result<BenchReport> {
     let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
     let mut out = Vec::new();
-    for &scheme in schemes {
-        let cfg = RunConfig { scheme, ..base };
-        out.push(pool.install(|| measure(cfg, steps, repeats))?);
+    for &kind in scenes {
+        for &scheme in schemes {
+            let cfg = RunConfig {
+                scheme,
+                scene: Scene::of(kind),
+                ..base
+            };
+            out.push(pool.install(|| measure(cfg, steps, repeats))?);
+        }
     }
-    let sph = out
+    let sph = |kind: SceneKind| {
+        out.iter()
+            .find(|s| s.scheme == Scheme::Sph && s.scene == kind)
+            .map(|s| s.particle_steps_per_s)
+    };
+    let costs: Vec<f64> = out
         .iter()
-        .find(|s| s.scheme == Scheme::Sph)
-        .map(|s| s.particle_steps_per_s);
-    for s in &mut out {
-        s.cost_vs_sph = sph.map_or(f64::NAN, |v| v / s.particle_steps_per_s);
+        .map(|s| sph(s.scene).map_or(f64::NAN, |v| v / s.particle_steps_per_s))
+        .collect();
+    for (s, c) in out.iter_mut().zip(costs) {
+        s.cost_vs_sph = c;
     }
     Ok(BenchReport {
         provenance: Provenance::current(),
@@ -149,7 +168,7 @@ fn reset_peak() {
 /// paper's 1e-4 s if smaller).
 pub fn refined(base: RunConfig, k: u32, scheme: Scheme) -> RunConfig {
     let s = base.scene;
-    let scene = Poiseuille {
+    let scene = Scene {
         nx: s.nx << k,
         ny: s.ny << k,
         ..s

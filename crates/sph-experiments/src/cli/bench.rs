@@ -1,9 +1,10 @@
-//! `sphx bench`: solver speed on the fig3 case, one thread, every scheme; with `--scale`, the
+//! `sphx bench`: solver speed on the fig3 case, one thread, every scheme, in each scene; with `--scale`, the
 //! same scene refined up to 819 200 fluid particles on one thread and on all.
 
 use crate::analysis::bench::{bench, scale, BenchReport};
 use crate::records::write_json;
 use clap::Args;
+use sph_core::scene::SceneKind;
 use sph_core::{ConfigError, RunConfig, Scheme};
 use std::path::PathBuf;
 
@@ -26,6 +27,15 @@ pub struct BenchArgs {
         default_value = "sph,cspm,kgc,fpm"
     )]
     pub schemes: Vec<Scheme>,
+    /// Scenes to time, each from its defaults: the paper's channel and the same particles
+    /// without walls (Kolmogorov flow).
+    #[arg(
+        long,
+        value_enum,
+        value_delimiter = ',',
+        default_value = "poiseuille,kolmogorov"
+    )]
+    pub scenes: Vec<SceneKind>,
     /// Also time the refined scenes (N = 800 to 819 200 fluid particles, h/dx fixed):
     /// seconds per step, particle-steps/s and peak memory per particle, with one thread and
     /// with all, for SPH and FPM.
@@ -42,6 +52,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         steps,
         repeats,
         schemes,
+        scenes,
         scale: with_scale,
         scale_max,
     } = a;
@@ -69,11 +80,11 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         }
         .into());
     }
-    let mut r: BenchReport = bench(RunConfig::default(), &schemes, steps, repeats)?;
+    let mut r: BenchReport = bench(RunConfig::default(), &scenes, &schemes, steps, repeats)?;
     for s in &r.schemes {
         println!(
-            "{}: {:.3e} particle-steps/s, {:.3e} pair evaluations/s ({} fluid particles, {:.0} pairs/step, {} steps in {:.2} s, 1 thread; {:.2} x SPH's time per step)",
-            s.scheme, s.particle_steps_per_s, s.pair_evals_per_s, s.n_fluid, s.pairs_per_step, s.steps, s.wall_s, s.cost_vs_sph
+            "{} ({}): {:.3e} particle-steps/s, {:.3e} pair evaluations/s ({} fluid particles, {:.0} pairs/step, {} steps in {:.2} s, 1 thread; {:.2} x SPH's time per step)",
+            s.scheme, s.scene, s.particle_steps_per_s, s.pair_evals_per_s, s.n_fluid, s.pairs_per_step, s.steps, s.wall_s, s.cost_vs_sph
         );
     }
     if with_scale {

@@ -10,7 +10,7 @@ use clap::{Arg, ArgMatches, Args, FromArgMatches};
 use serde_json::Value;
 use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
-use sph_core::scene::LayoutKind;
+use sph_core::scene::{LayoutKind, SceneKind};
 use sph_core::wall::WallKind;
 use sph_core::{DensityModel, RunConfig, Scheme};
 
@@ -21,6 +21,9 @@ pub struct CaseOpts {
     /// A named setup, applied before the other options [default: literal].
     #[arg(long, value_enum)]
     pub variant: Option<Variant>,
+    /// The flow, with its default box, fluid and forcing [default: poiseuille, the paper's].
+    #[arg(long, value_enum)]
+    pub scene: Option<SceneKind>,
     /// The particle approximation (consistency correction).
     #[arg(long, value_enum)]
     pub scheme: Option<Scheme>,
@@ -60,7 +63,7 @@ pub struct CaseOpts {
     #[arg(long)]
     pub jitter: Option<f64>,
     /// Any field of the run configuration by its JSON path, or a study file's shorthand
-    /// (layout, jitter, seed, wall, wall_d, sound_speed_factor, dt_factor), e.g.
+    /// (scene, layout, jitter, seed, wall, wall_d, sound_speed_factor, dt_factor), e.g.
     /// `--set wall.x_offset=0.5 --set kernel=wendland-c4`; repeatable, applied after the
     /// options above in the order given.
     #[arg(long = "set", value_name = "FIELD=VALUE", value_parser = parse_set)]
@@ -172,6 +175,7 @@ impl CaseOpts {
                 v.push(Override::new(key, x));
             }
         };
+        push("scene", self.scene.map(name));
         push("scheme", self.scheme.map(name));
         push("layout", self.layout.map(name));
         push("seed", self.seed.map(Value::from));
@@ -205,6 +209,7 @@ impl CaseOpts {
                 parts.push(format!("{key}-{v}"));
             }
         };
+        named("scene", self.scene.map(|v| v.to_string()));
         named("scheme", self.scheme.map(|v| v.to_string()));
         named("wall", self.wall.map(|v| v.to_string()));
         named("eos", self.eos.map(|v| v.to_string()));

@@ -157,15 +157,19 @@ pub fn reproduce(
     for s in &specs {
         s.validate()?;
     }
-    let fig2_configs = [
-        adjust(Run::SphLattice.config())?,
-        adjust(Run::SphMesh.config())?,
-    ];
-    if matches!(which, Which::Fig2 | Which::All) {
-        for c in &fig2_configs {
+    // Fig. 2's two layouts, only where they are drawn (a scene without walls has no mesh).
+    let fig2_configs = if matches!(which, Which::Fig2 | Which::All) {
+        let c = [
+            adjust(Run::SphLattice.config())?,
+            adjust(Run::SphMesh.config())?,
+        ];
+        for c in &c {
             c.validate()?;
         }
-    }
+        c.to_vec()
+    } else {
+        Vec::new()
+    };
     std::fs::create_dir_all(out)
         .with_context(|| format!("creating output directory {}", out.display()))?;
     let reports = run_ensemble_with(&specs, progress, sink.as_ref().map(|s| s as &dyn Sink))?;

@@ -655,7 +655,7 @@ fn layout_table(f: &Fig2) -> Markup {
                     td { (l.config.layout.name()) }
                     td { (s.n_fluid) }
                     td { (format!("{:.3}", s.min_spacing_rel)) }
-                    td { (format!("{:.3}", s.min_wall_distance_rel)) }
+                    td { (s.min_wall_distance_rel.map_or("no walls".to_string(), |d| format!("{d:.3}"))) }
                     td { (format!("{:.3}-{:.3}", s.volume_min / dx.powi(2), s.volume_max / dx.powi(2))) }
                     td { (format!("{:.3}-{:.3}", s.h_min / dx, s.h_max / dx)) }
                     td { (s.mesh_min_angle_deg.map_or("—".to_string(), |a| format!("{a:.1}°"))) }
@@ -1205,7 +1205,7 @@ pub fn index_html(
                         p {
                             (l.config.layout.name()) ": " (s.n_fluid) " particles, min spacing "
                             (format!("{:.3}", s.min_spacing_rel)) " dx, nearest wall "
-                            (format!("{:.3}", s.min_wall_distance_rel)) " dx, volumes "
+                            (s.min_wall_distance_rel.map_or("none".to_string(), |d| format!("{d:.3} dx"))) ", volumes "
                             (format!("{:.3}-{:.3}", s.volume_min / dx.powi(2), s.volume_max / dx.powi(2)))
                             " dx², h " (format!("{:.3}-{:.3}", s.h_min / dx, s.h_max / dx)) " dx"
                             @if let Some(a) = s.mesh_min_angle_deg {

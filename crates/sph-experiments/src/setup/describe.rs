@@ -1,18 +1,31 @@
-//! A configuration in words, the one place it is written: the scheme, the layout, the walls
-//! and the equation of state always, then every choice that differs from the paper's.
+//! A configuration in words, the one place it is written: the scene where it is not the paper's,
+//! the scheme, the layout, the walls and the equation of state always, then every choice that
+//! differs from the paper's.
 
-use sph_core::scene::Layout;
+use sph_core::scene::{Layout, SceneKind};
 use sph_core::{DensityModel, RunConfig};
 
 /// The choices that set a run apart, in words; the paper's defaults are left unsaid.
 pub fn describe(c: &RunConfig) -> String {
-    let mut s = format!(
-        "{} from the {}, {} wall, {} EOS",
-        c.scheme.name().to_uppercase(),
-        c.layout.name(),
-        c.wall.treatment.name(),
-        c.eos.name()
-    );
+    let mut s = if c.scene.has_walls() {
+        format!(
+            "{} from the {}, {} wall, {} EOS",
+            c.scheme.name().to_uppercase(),
+            c.layout.name(),
+            c.wall.treatment.name(),
+            c.eos.name()
+        )
+    } else {
+        format!(
+            "{} from the {}, no walls, {} EOS",
+            c.scheme.name().to_uppercase(),
+            c.layout.name(),
+            c.eos.name()
+        )
+    };
+    if c.scene.kind != SceneKind::default() {
+        s = format!("{} flow: {s}", c.scene.kind.name());
+    }
     if let Layout::Mesh(m) = c.layout {
         s += &format!(" (seed {})", m.seed);
     }

@@ -10,6 +10,7 @@
 //!
 //! | key | meaning |
 //! |---|---|
+//! | `scene` | a scene by name (`poiseuille`, `kolmogorov`) with its default box, fluid and forcing; applied before every other key, so that `scene.*` paths refine it |
 //! | `wall` | a wall treatment by name, with its default parameters (keeps the wall geometry) |
 //! | `wall_d` | D of the repulsive walls (m^2/s^2, Monaghan 1994); repulsive walls only |
 //! | `layout` | `lattice`, `mesh` (seed 0) or `jittered` (0.1 dx, seed 0) |
@@ -18,17 +19,18 @@
 //! | `sound_speed_factor` | c as a multiple of Morris's estimate (paper eq. 17) |
 //! | `dt_factor` | dt as a multiple of the smallest of the step limits (acoustic, viscous, force) |
 //!
-//! The paths are applied first (in order; a later value of a key wins), then the shorthands in
-//! the order of the table, so that `dt_factor` sees every other change.
+//! `scene` is applied first; then the paths (in order; a later value of a key wins), then the
+//! other shorthands in the order of the table, so that `dt_factor` sees every other change.
 
 use serde_json::Value;
-use sph_core::scene::{Layout, LayoutKind};
+use sph_core::scene::{Layout, LayoutKind, Scene, SceneKind};
 use sph_core::wall::{WallKind, WallTreatment};
 use sph_core::RunConfig;
 use std::str::FromStr;
 
 /// Keys that are not configuration paths, in the order they are applied.
-pub const SHORTHANDS: [&str; 7] = [
+pub const SHORTHANDS: [&str; 8] = [
+    "scene",
     "layout",
     "jitter",
     "seed",
@@ -164,7 +166,7 @@ fn number(k: &str, v: &Value) -> Result<f64, SetupError> {
 }
 
 const UNKNOWN: &str = "a field of the run configuration (its JSON path, e.g. scheme, h_ratio, \
-     scene.body_force, wall.x_offset) or one of layout, jitter, seed, wall, wall_d, \
+     scene.body_force, wall.x_offset) or one of scene, layout, jitter, seed, wall, wall_d, \
      sound_speed_factor, dt_factor";
 
 /// Set the configuration paths of `keys` in the JSON form `doc` of a configuration.
@@ -184,6 +186,21 @@ fn set_paths(doc: &mut Value, keys: &[&Override]) -> Result<(), SetupError> {
 
 /// Apply `overrides` to `base` and validate the result; see the module's table for the keys.
 pub fn resolve(base: RunConfig, overrides: &[Override]) -> Result<Resolved, SetupError> {
+    let mut base = base;
+    if let Some(o) = overrides.iter().rev().find(|o| o.key == "scene") {
+        let kind = o
+            .value
+            .as_str()
+            .and_then(|s| SceneKind::from_str(s).ok())
+            .ok_or_else(|| {
+                err(
+                    "scene",
+                    &o.value,
+                    &names(SceneKind::ALL.iter().map(|k| k.name())),
+                )
+            })?;
+        base.scene = Scene::of(kind);
+    }
     let paths: Vec<&Override> = overrides
         .iter()
         .filter(|o| !SHORTHANDS.contains(&o.key.as_str()))
