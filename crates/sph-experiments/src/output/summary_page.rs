@@ -248,7 +248,8 @@ fn page(s: &Summary, dir: &Path) -> String {
                 @for n in &s.nearest_fig3 {
                     tr {
                         td style=(left) { (cell_words(&n.cell)) }
-                        td { (format!("{:.0} %", 100.0 * n.paper_like)) }
+                        // No judged member (every one lost before it developed): no fraction.
+                        td { (if n.paper_like.is_finite() { format!("{:.0} %", 100.0 * n.paper_like) } else { "—".to_string() }) }
                         td { (pct(n.linf_1s)) }
                         td { (time(n.median_onset)) }
                         td { (format!("{:.2}", n.distance)) }
@@ -461,15 +462,37 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
     let mut out = Vec::new();
     if let Some((axis, kms)) = &s.page.survival {
         let members: usize = kms.iter().map(|(_, k)| k.n).sum();
-        let paper = if reproduction == "fig3" {
+        // The paper's Fig. 3 is a member only where the study keeps its scheme and layout.
+        let keeps_fig3 = study.is_some_and(|st| {
+            let changed = |k: &str| {
+                st.base.contains_key(k)
+                    || st.axes.iter().chain(&st.one_at_a_time).any(|(a, _)| a == k)
+            };
+            !["scheme", "layout", "jitter", "scene"]
+                .iter()
+                .any(|k| changed(k))
+        });
+        let paper = if reproduction == "fig3" && keeps_fig3 {
             " The paper's Fig. 3 is one such member: its profile leaves the analytic one between 1 and 10 s."
         } else {
             ""
         };
+        let base = study.map_or(String::new(), |st| {
+            if st.base.is_empty() {
+                String::new()
+            } else {
+                let set: Vec<String> = st
+                    .base
+                    .iter()
+                    .map(|(k, v)| format!("{k} = {}", crate::setup::resolve::label(v)))
+                    .collect();
+                format!(", with {}", set.join(", "))
+            }
+        });
         out.push((
             "survival.svg",
             format!(
-                "The fraction of members not yet drifting or lost against time (Kaplan-Meier, with 95 % bands; a member still stable at the {} s horizon is censored there): one curve per {} ({} curves, {members} members, each pooled over {}). Members start from {}.{paper}",
+                "The fraction of members not yet drifting or lost against time (Kaplan-Meier, with 95 % bands; a member still stable at the {} s horizon is censored there): one curve per {} ({} curves, {members} members, each pooled over {}). Members start from {}{base}.{paper}",
                 plot::fmt_sig(s.horizon_s),
                 axis_words(axis),
                 kms.len(),
