@@ -97,6 +97,12 @@ pub struct MemberRow {
     pub status: String,
     /// The drift onset, or the divergence's time when no drift came first.
     pub onset_s: Option<f64>,
+    /// When the run was lost (s) and how (the divergence's `kind`: `escaped`, `density`, ...),
+    /// if it was (summaries from before this was kept: none).
+    #[serde(default)]
+    pub lost_s: Option<f64>,
+    #[serde(default)]
+    pub lost_kind: Option<String>,
     /// v0 of its scene (m/s), the scale of `vmax`.
     pub v0: Option<f64>,
     pub wall_s: Option<f64>,
@@ -430,6 +436,9 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                         _ => "error".to_string(),
                     },
                     onset_s: drift.and_then(|d| d.onset_s.or(d.divergence.as_ref().map(|x| x.t))),
+                    lost_s: drift.and_then(|d| d.divergence.as_ref().map(|x| x.t)),
+                    lost_kind: drift
+                        .and_then(|d| d.divergence.as_ref().map(|x| x.kind.to_string())),
                     v0: rep.map(|x| x.case.v0),
                     wall_s: rep.map(|x| x.perf.wall_s),
                     at: times

@@ -317,7 +317,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         details {
             summary {
                 (s.cells.iter().map(|c| c.member_rows.len()).sum::<usize>())
-                " members: each with its verdict, onset and errors, and how to rerun one"
+                " members: each with its verdict, onset, loss and errors, and how to rerun one"
             }
             p {
                 "Rerun one member, with its record and its figures: "
@@ -327,7 +327,7 @@ fn page(s: &Summary, dir: &Path) -> String {
             table.sortable {
                 tr {
                     th.l { "cell" } th.l { "id" } th { "seed" } th.l { "verdict" }
-                    th { "onset (s)" }
+                    th { "onset (s)" } th { "lost at (s)" }
                     @for t in CHECKPOINTS_S { th { "L-inf at " (t) " s" } }
                     th { "wall time" }
                 }
@@ -339,6 +339,12 @@ fn page(s: &Summary, dir: &Path) -> String {
                             td { (m.seed.map_or("—".to_string(), |x| x.to_string())) }
                             td.l { (m.status) }
                             td { (time(m.onset_s)) }
+                            td {
+                                (time(m.lost_s))
+                                @if let Some(k) = &m.lost_kind {
+                                    " (" (crate::analysis::finding::loss_words(k)) ")"
+                                }
+                            }
                             @for t in CHECKPOINTS_S {
                                 td {
                                     (pct(m.at.iter().find(|a| (a.t - t).abs() < 1e-9).and_then(|a| a.linf_rel)))
