@@ -148,8 +148,16 @@ fn interval(i: &Interval) -> String {
     }
 }
 
+/// A time in seconds for a table: one decimal, or three significant figures under 0.1 s (an
+/// early loss at 0.024 s is not "0.0").
 fn time(t: Option<f64>) -> String {
-    t.map_or("—".into(), |t| format!("{t:.1}"))
+    t.map_or("—".into(), |t| {
+        if t != 0.0 && t.abs() < 0.1 {
+            sig3(t)
+        } else {
+            format!("{t:.1}")
+        }
+    })
 }
 
 /// The study's page: the definition, the cells, the comparisons, the throughput and the plots
