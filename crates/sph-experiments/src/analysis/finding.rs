@@ -397,8 +397,26 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         } else {
             "no difference shown"
         };
+        // Where a side lost members, when: the answer a stability question asks first.
+        let lost = match &c.lost {
+            Some(l) if l.iter().any(|x| x.lost > 0) => {
+                let side = |x: &crate::analysis::summary::Losses| match (x.median_s, x.range_s) {
+                    (Some(m), Some((lo, hi))) => format!(
+                        "{} of {} (median {}, {}-{})",
+                        x.lost,
+                        x.finished,
+                        secs(m),
+                        sig3(lo),
+                        secs(hi)
+                    ),
+                    _ => format!("{} of {}", x.lost, x.finished),
+                };
+                format!("; lost {} against {}", side(&l[0]), side(&l[1]))
+            }
+            _ => String::new(),
+        };
         out.push(format!(
-            "{}: median onset {} against {}, log-rank p = {}, {verdict}",
+            "{}: median onset {} against {}, log-rank p = {}, {verdict}{lost}",
             c.name,
             median_words(&c.median_onset[0]),
             median_words(&c.median_onset[1]),

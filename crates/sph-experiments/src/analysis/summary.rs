@@ -134,6 +134,38 @@ pub struct Comparison {
     pub n: [usize; 2],
     pub median_onset: [MedianTime; 2],
     pub test: LogRank,
+    /// How many of each side's finished members were lost, and when (summaries from before
+    /// this was kept: none).
+    #[serde(default)]
+    pub lost: Option<[Losses; 2]>,
+}
+
+/// The lost members of a selection: how many of its finished members, and the median and
+/// range of their loss times (s).
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct Losses {
+    pub lost: usize,
+    pub finished: usize,
+    pub median_s: Option<f64>,
+    pub range_s: Option<(f64, f64)>,
+}
+
+impl Losses {
+    fn of(times: &[Option<f64>]) -> Losses {
+        let mut t: Vec<f64> = times.iter().flatten().copied().collect();
+        t.sort_by(f64::total_cmp);
+        let median_s = match t.len() {
+            0 => None,
+            n if n % 2 == 1 => Some(t[n / 2]),
+            n => Some(0.5 * (t[n / 2 - 1] + t[n / 2])),
+        };
+        Losses {
+            lost: t.len(),
+            finished: times.len(),
+            median_s,
+            range_s: t.first().zip(t.last()).map(|(a, b)| (*a, *b)),
+        }
+    }
 }
 
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
@@ -486,6 +518,17 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             .filter_map(observation)
             .collect()
     };
+    // The loss time (or none) of each finished member a selection picks.
+    let lost = |sel: &BTreeMap<String, Value>| -> Losses {
+        let times: Vec<Option<f64>> = members
+            .iter()
+            .filter(|m| selects(m, sel))
+            .filter_map(|m| records.get(&m.id))
+            .filter_map(finished)
+            .map(|r| r.drift.divergence.as_ref().map(|d| d.t))
+            .collect();
+        Losses::of(&times)
+    };
     let comparisons = study
         .compare
         .iter()
@@ -501,6 +544,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
                     kaplan_meier(&b, CONFIDENCE).median(),
                 ],
                 test: log_rank(&a, &b),
+                lost: Some([lost(&c.a), lost(&c.b)]),
             })
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
@@ -654,5 +698,26 @@ fn page_data(
         head: Some(head.clone()),
         survival,
         heatmap,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Losses;
+
+    #[test]
+    fn losses_count_the_lost_and_take_the_median_and_range_of_their_times() {
+        let l = Losses::of(&[Some(3.0), None, Some(1.0), Some(2.0), None]);
+        assert_eq!((l.lost, l.finished), (3, 5));
+        assert_eq!(l.median_s, Some(2.0));
+        assert_eq!(l.range_s, Some((1.0, 3.0)));
+        // An even count: the middle two's mean.
+        let l = Losses::of(&[Some(4.0), Some(1.0), Some(2.0), Some(10.0)]);
+        assert_eq!(l.median_s, Some(3.0));
+        let none = Losses::of(&[None, None]);
+        assert_eq!(
+            (none.lost, none.finished, none.median_s, none.range_s),
+            (0, 2, None, None)
+        );
     }
 }

@@ -222,6 +222,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                     th { "comparison" } th { "a" } th { "b" } th { "members" }
                     th { "drifted: observed / expected" } th { "median onset a (s)" }
                     th { "median onset b (s)" } th { "chi-square" } th { "p" }
+                    th { "lost: a / b (median s)" }
                 }
                 @for c in &s.comparisons {
                     tr {
@@ -237,6 +238,15 @@ fn page(s: &Summary, dir: &Path) -> String {
                         td { (median(&c.median_onset[1])) }
                         td { (format!("{:.2}", c.test.chi2)) }
                         td { (crate::analysis::finding::p_words(c.test.p_value)) }
+                        td {
+                            @if let Some(l) = &c.lost {
+                                @for (k, x) in l.iter().enumerate() {
+                                    @if k == 1 { " / " }
+                                    (x.lost) " of " (x.finished)
+                                    @if let Some(m) = x.median_s { " (" (time(Some(m))) ")" }
+                                }
+                            } @else { "—" }
+                        }
                     }
                 }
             }
