@@ -372,6 +372,31 @@ fn bad_command_lines_name_the_option_and_the_range() {
             "",
         ),
         (vec!["spectrum", "--times=-1", "--out", o], "times", ""),
+        // A scene without walls takes no wall and no mesh.
+        (
+            vec![
+                "reproduce",
+                "fig6",
+                "--scene",
+                "kolmogorov",
+                "--wall",
+                "morris",
+                "--out",
+                o,
+            ],
+            "wall",
+            "no walls",
+        ),
+        (
+            vec!["reproduce", "fig7", "--scene", "kolmogorov", "--out", o],
+            "layout",
+            "lattice or jittered",
+        ),
+        (
+            vec!["reproduce", "fig6", "--set", "scene=couette", "--out", o],
+            "scene",
+            "poiseuille or kolmogorov",
+        ),
         (vec!["frobnicate"], "frobnicate", ""),
     ];
     assert!(cases.len() >= 30);

@@ -473,3 +473,34 @@ fn a_wall_free_run_split_across_threads_gives_the_same_bits() {
         assert_eq!(one, state(2), "{scheme}: 1 thread vs 2");
     }
 }
+
+#[test]
+fn the_scene_shorthand_comes_first_and_its_paths_refine_it() {
+    use sph_experiments::setup::resolve::{resolve, Override};
+    // Given after a path, `scene` still applies first: the path refines the scene's defaults
+    // instead of being reset by them.
+    let r = resolve(
+        RunConfig::default(),
+        &[
+            Override::new("scene.nx", 10),
+            Override::new("scene.ny", 20),
+            Override::new("scene.width", 5e-4),
+            Override::new("scene", "kolmogorov"),
+        ],
+    )
+    .unwrap();
+    let k = Scene::of(SceneKind::Kolmogorov);
+    assert_eq!(r.config.scene.kind, SceneKind::Kolmogorov);
+    assert_eq!((r.config.scene.nx, r.config.scene.ny), (10, 20));
+    assert_eq!(r.config.scene.body_force, k.body_force);
+    // The channel's configuration writes no scene kind, so its records and study ids read as
+    // they always have; Kolmogorov flow's names itself.
+    let paper = serde_json::to_value(RunConfig::default()).unwrap();
+    assert!(paper["scene"].get("kind").is_none(), "{}", paper["scene"]);
+    let wall_free = serde_json::to_value(r.config).unwrap();
+    assert_eq!(wall_free["scene"]["kind"], "kolmogorov");
+    let back: RunConfig = serde_json::from_value(wall_free).unwrap();
+    assert_eq!(back, r.config);
+    let e = resolve(RunConfig::default(), &[Override::new("scene", "couette")]).unwrap_err();
+    assert_eq!(e.field, "scene");
+}
