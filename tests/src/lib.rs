@@ -95,3 +95,28 @@ pub fn child_lines(exact: &str, simd: &str, prefix: &str) -> Vec<String> {
         .filter_map(|l| l.find(prefix).map(|k| l[k..].to_string()))
         .collect()
 }
+
+/// The state (positions, velocities, densities as raw bits) of `cfg` after `steps` steps on a
+/// pool of `threads` threads; the run must be large enough to split its rows across them.
+pub fn state_on_threads(cfg: RunConfig, threads: usize, steps: u64) -> Vec<u64> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
+    pool.install(|| {
+        let mut sys = sph_core::System::new(cfg).unwrap();
+        assert!(sys.n_rows() >= sph_core::system::parallel_min_rows());
+        for _ in 0..steps {
+            sys.advance();
+        }
+        let p = &sys.p;
+        [
+            bits(&p.x),
+            bits(&p.y),
+            bits(&p.vx),
+            bits(&p.vy),
+            bits(&p.rho),
+        ]
+        .concat()
+    })
+}

@@ -325,28 +325,7 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
         };
         cfg.wall = cfg.wall.with_kind(kind);
         cfg.dt = 0.9 * cfg.step_limits().min();
-        let state = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            pool.install(|| {
-                let mut sys = System::new(cfg).unwrap();
-                assert!(sys.n_rows() >= sph_core::system::parallel_min_rows());
-                for _ in 0..5 {
-                    sys.advance();
-                }
-                let p = &sys.p;
-                [
-                    bits(&p.x),
-                    bits(&p.y),
-                    bits(&p.vx),
-                    bits(&p.vy),
-                    bits(&p.rho),
-                ]
-                .concat()
-            })
-        };
+        let state = |threads: usize| sph_tests::state_on_threads(cfg, threads, 5);
         let one = state(1);
         assert_eq!(one, state(2), "{scheme}, {kind}: 1 thread vs 2");
         assert_eq!(one, state(3), "{scheme}, {kind}: 1 thread vs 3");

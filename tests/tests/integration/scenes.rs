@@ -451,24 +451,7 @@ fn a_wall_free_run_split_across_threads_gives_the_same_bits() {
         cfg.scene.nx = 40;
         cfg.scene.ny = 80;
         cfg.dt = 0.9 * cfg.step_limits().min();
-        let state = |threads: usize| {
-            let pool = rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .unwrap();
-            pool.install(|| {
-                let mut sys = System::new(cfg).unwrap();
-                assert!(sys.n_rows() >= sph_core::system::parallel_min_rows());
-                for _ in 0..5 {
-                    sys.advance();
-                }
-                let p = &sys.p;
-                [&p.x, &p.y, &p.vx, &p.vy, &p.rho]
-                    .iter()
-                    .flat_map(|v| v.iter().map(|x| x.to_bits()))
-                    .collect::<Vec<u64>>()
-            })
-        };
+        let state = |threads: usize| sph_tests::state_on_threads(cfg, threads, 5);
         let one = state(1);
         assert_eq!(one, state(2), "{scheme}: 1 thread vs 2");
     }
