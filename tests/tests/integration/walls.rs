@@ -469,3 +469,35 @@ fn fpm_with_adami_walls_tracks_the_start_up_of_the_flow() {
     assert!(pairs < 1e-2, "row-pair error {pairs:.3e} v0");
     assert!(centre.abs() < 5e-3, "centreline off by {centre:+.3e}");
 }
+
+#[test]
+fn a_path_into_a_treatments_parameters_refines_the_treatment_named() {
+    use sph_experiments::setup::resolve::{resolve, Override};
+    // `wall` names the treatment before the paths apply, in whichever order they are given, so
+    // that `--wall morris --set wall.treatment.beta_max=3` reaches Morris's cap.
+    for order in [[0, 1], [1, 0]] {
+        let o = [
+            Override::new("wall", "morris"),
+            Override::new("wall.treatment.beta_max", 3.0),
+        ];
+        let r = resolve(
+            RunConfig::default(),
+            &[o[order[0]].clone(), o[order[1]].clone()],
+        )
+        .unwrap();
+        match r.config.wall.treatment {
+            WallTreatment::Morris(m) => assert_eq!(m.beta_max, 3.0),
+            other => panic!("{order:?}: {other:?}"),
+        }
+    }
+    // A parameter the named treatment does not have is refused by its path.
+    let e = resolve(
+        RunConfig::default(),
+        &[
+            Override::new("wall.treatment.beta_max", 3.0),
+            Override::new("wall", "adami"),
+        ],
+    )
+    .unwrap_err();
+    assert_eq!(e.field, "wall.treatment.beta_max");
+}

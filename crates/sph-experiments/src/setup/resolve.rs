@@ -11,7 +11,7 @@
 //! | key | meaning |
 //! |---|---|
 //! | `scene` | a scene by name (`poiseuille`, `kolmogorov`, `taylor-green`) with its default box, fluid and forcing (and its own time step and neighbour skin, where it has them); applied before every other key, so that `scene.*` paths, `dt` and `skin_ratio` refine it |
-//! | `wall` | a wall treatment by name, with its default parameters (keeps the wall geometry) |
+//! | `wall` | a wall treatment by name, with its default parameters (keeps the wall geometry); applied after `scene` and before the paths, so that `wall.treatment.*` paths refine it |
 //! | `wall_d` | D of the repulsive walls (m^2/s^2, Monaghan 1994); repulsive walls only |
 //! | `shifting_wall_band` | `shifting.wall_band`: within this many dx of a plate the shift moves a particle along the plate only (Lind et al. 2012, at a free surface); with shifting on, on a scene with walls |
 //! | `layout` | `lattice`, `mesh` (seed 0) or `jittered` (0.1 dx, seed 0) |
@@ -20,7 +20,7 @@
 //! | `sound_speed_factor` | c as a multiple of Morris's estimate (paper eq. 17) |
 //! | `dt_factor` | dt as a multiple of the smallest of the step limits (acoustic, viscous, force) |
 //!
-//! `scene` is applied first; then the paths (in order; a later value of a key wins), then the
+//! `scene` is applied first, then `wall`; then the paths (in order; a later value of a key wins), then the
 //! other shorthands in the order of the table, so that `dt_factor` sees every other change.
 
 use serde_json::Value;
@@ -203,6 +203,16 @@ pub fn resolve(base: RunConfig, overrides: &[Override]) -> Result<Resolved, Setu
             })?;
         base = base.with_scene(kind);
     }
+    // The wall treatment by name comes before the paths too, so that a path into its
+    // parameters (`wall.treatment.beta_max`) sets the treatment named.
+    if let Some(o) = overrides.iter().rev().find(|o| o.key == "wall") {
+        let v = &o.value;
+        let kind = v
+            .as_str()
+            .and_then(|s| WallKind::from_str(s).ok())
+            .ok_or_else(|| err("wall", v, &names(WallKind::ALL.iter().map(|k| k.name()))))?;
+        base.wall = base.wall.with_kind(kind);
+    }
     let paths: Vec<&Override> = overrides
         .iter()
         .filter(|o| !SHORTHANDS.contains(&o.key.as_str()))
@@ -278,13 +288,6 @@ pub fn resolve(base: RunConfig, overrides: &[Override]) -> Result<Resolved, Setu
             Layout::Jittered { seed: s, .. } => *s = seed,
             Layout::Lattice => unused.push("seed"),
         }
-    }
-    if let Some(v) = get("wall") {
-        let kind = v
-            .as_str()
-            .and_then(|s| WallKind::from_str(s).ok())
-            .ok_or_else(|| err("wall", v, &names(WallKind::ALL.iter().map(|k| k.name()))))?;
-        cfg.wall = cfg.wall.with_kind(kind);
     }
     if let Some(v) = get("wall_d") {
         let d = number("wall_d", v)?;
