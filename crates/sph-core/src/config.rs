@@ -8,7 +8,7 @@ use crate::kernel::KernelKind;
 use crate::physics::eos::{morris_sound_speed, Eos};
 use crate::scene::{Layout, Scene, SceneKind};
 pub use crate::terms::Viscosity;
-use crate::terms::{self, DensityDiffusion, Optional, Shifting, Xsph};
+use crate::terms::{self, DensityDiffusion, Optional, PressureGradient, Shifting, Xsph};
 use crate::wall::WallConfig;
 use serde::{Deserialize, Serialize};
 
@@ -41,6 +41,11 @@ pub struct RunConfig {
     pub density: DensityModel,
     /// The viscous term: eq. 14's stress form or Morris's Laplacian.
     pub viscosity: Viscosity,
+    /// The corrected schemes' pressure gradient: their own operator (the paper's) or the
+    /// conservative form of SPH (Monaghan 1992). Left out of a written configuration at the
+    /// paper's.
+    #[serde(skip_serializing_if = "PressureGradient::is_scheme")]
+    pub pressure_gradient: PressureGradient,
     /// delta of delta-SPH density diffusion (Molteni & Colagrossi 2009; they use 0.1); 0, the
     /// paper's, is off. With the continuity equation only.
     pub density_diffusion: DensityDiffusion,
@@ -82,6 +87,7 @@ impl Default for RunConfig {
             eos: Eos::Linear,
             density: DensityModel::Continuity,
             viscosity: Viscosity::Stress,
+            pressure_gradient: PressureGradient::Scheme,
             density_diffusion: DensityDiffusion::default(),
             shifting: Shifting::default(),
             xsph: Xsph::default(),
@@ -323,9 +329,10 @@ impl RunConfig {
     /// The optional physics, one entry per field that holds a piece of it ([`crate::terms`]),
     /// in the order the step applies them: validation, the step, the command line's options
     /// and the descriptions all read this list.
-    pub fn optional(&self) -> [&dyn Optional; 4] {
+    pub fn optional(&self) -> [&dyn Optional; 5] {
         [
             &self.viscosity,
+            &self.pressure_gradient,
             &self.density_diffusion,
             &self.shifting,
             &self.xsph,
@@ -340,6 +347,7 @@ impl RunConfig {
             c: self.sound_speed(),
             dx: self.scene.dx(),
             walls: self.scene.has_walls(),
+            corrected: self.scheme != Scheme::Sph,
         }
     }
 

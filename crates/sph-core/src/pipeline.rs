@@ -115,6 +115,9 @@ pub struct Params {
     pub mu: f64,
     pub cond_limit: f64,
     pub summation: bool,
+    /// The corrected schemes' pressure gradient in the conservative form of SPH
+    /// ([`crate::terms::pressure_gradient`]).
+    pub conservative_pressure: bool,
     /// Split rows across threads.
     pub parallel: bool,
 }
@@ -916,7 +919,75 @@ fn pass2<C: Correction, W: WallModel>(
     let (vol, fb, pack2) = (&bufs.vol[..], &bufs.fell_back[..], &bufs.pack2[..]);
     check_lengths(nl, pairs, p, vol);
     assert!(pack2.len() == p.len() && sf.stress.len() == p.len() && sf.s_rho2.len() == p.len());
+    if params.conservative_pressure && !C::SPH_FORMS {
+        over_groups!(params.parallel, (bufs.div), |g0, (out)| {
+            let first_row = LANES * g0;
+            for (k, o) in out.iter_mut().enumerate() {
+                let i = first_row + k;
+                *o = if fb[i] {
+                    pass2_row::<C, W>(wall, p, nl, pairs, vol, &sf, &ops[i], true, i)
+                } else {
+                    pass2_row_conservative::<C, W>(wall, p, nl, pairs, vol, &sf, &ops[i], i)
+                };
+            }
+        });
+        return;
+    }
     over_groups!(params.parallel, (bufs.div), |g0, (out)| {
         pass2_any::<C, W>(wall, p, nl, pairs, vol, pack2, &sf, ops, fb, g0, out)
     });
+}
+
+/// Pass 2 of one fluid row with the pressure in the conservative form
+/// ([`crate::terms::pressure_gradient`]): -sum_j m_j (p_i / rho_i^2 + p_j / rho_j^2) grad_i W_ij
+/// (Monaghan 1992, eq. 3.3), plus div tau / rho from the corrected gradients of the viscous
+/// stress tau = sigma + p I (eq. 12-13). Entry by entry, in the row's order.
+#[allow(clippy::too_many_arguments)]
+fn pass2_row_conservative<C: Correction, W: WallModel>(
+    wall: &W,
+    p: &Particles,
+    nl: &NeighbourList,
+    pairs: &Pairs,
+    vol: &[f64],
+    sf: &StressFields,
+    op: &C::Op,
+    i: usize,
+) -> [f64; 2] {
+    let viscous = |s: Stress, pr: f64| [s.xx + pr, s.xy, s.yy + pr];
+    let rho_i = p.rho[i];
+    let pi = sf.pres[i] / (rho_i * rho_i);
+    let ti = viscous(sf.stress[i], sf.pres[i]);
+    let (mut s, mut t) = ([[0.0; 2]; 3], [0.0; 3]);
+    let (mut px, mut py) = (0.0, 0.0);
+    for e in nl.row(i) {
+        let j = nl.j()[e] as usize;
+        let (sj, pj, rho_j) = if !W::present() || j < p.n_fluid {
+            (sf.stress[j], sf.pres[j], p.rho[j])
+        } else {
+            let (pj, rho_j) = wall.pressure(p, i, j, sf);
+            (wall.stress(p, i, j, sf), pj, rho_j)
+        };
+        let (dx, dy, f) = (pairs.dx[e], pairs.dy[e], pairs.f[e]);
+        let tp = p.mass[j] * f * (pi + pj / (rho_j * rho_j));
+        px += tp * dx;
+        py += tp * dy;
+        let tj = viscous(sj, pj);
+        let vf = vol[j] * f;
+        let (gx, gy) = (vf * dx, vf * dy);
+        let om = vol[j] * pairs.w[e];
+        for c in 0..3 {
+            let d = tj[c] - ti[c];
+            s[c][0] += d * gx;
+            s[c][1] += d * gy;
+            t[c] += d * om;
+        }
+    }
+    let tv = |c: usize| if C::VALUE { t[c] } else { 0.0 };
+    let gxx = C::gradient(op, tv(0), s[0]);
+    let gxy = C::gradient(op, tv(1), s[1]);
+    let gyy = C::gradient(op, tv(2), s[2]);
+    [
+        (gxx[0] + gxy[1]) / rho_i - px,
+        (gxy[0] + gyy[1]) / rho_i - py,
+    ]
 }

@@ -257,6 +257,7 @@ impl System {
             mu: stress_mu,
             cond_limit: cfg.cond_limit,
             summation: cfg.density == DensityModel::Summation,
+            conservative_pressure: plan.conservative_pressure,
             parallel: false,
         };
         let mut sys = System {

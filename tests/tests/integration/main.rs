@@ -22,6 +22,7 @@ mod long;
 mod neighbours;
 mod pages;
 mod pareto;
+mod pressure_gradient;
 mod readme;
 mod render;
 mod report;

@@ -11,6 +11,8 @@
 //!   [`density_diffusion`], delta-SPH density diffusion (Molteni & Colagrossi 2009);
 //! - a **velocity correction of the position update** (`PositionVelocity`): [`xsph`], Monaghan's
 //!   (1989) XSPH;
+//! - a **form of a pass** (a flag of `Plan`): [`pressure_gradient`], the corrected schemes'
+//!   pressure gradient in Monaghan's (1992) conservative form;
 //! - a **post-step** (`PostStep`), after the time update and its health check: [`shifting`], Xu
 //!   et al. (2009) particle shifting.
 //!
@@ -20,6 +22,7 @@
 
 pub mod density_diffusion;
 pub mod morris_viscosity;
+pub mod pressure_gradient;
 pub mod shifting;
 pub mod xsph;
 
@@ -34,6 +37,7 @@ use crate::physics::stress::VelocityGradient;
 
 pub use density_diffusion::{DensityDiffusion, DensityDiffusionTerm};
 pub use morris_viscosity::{MorrisViscosity, Viscosity};
+pub use pressure_gradient::PressureGradient;
 pub use shifting::Shifting;
 pub use xsph::Xsph;
 
@@ -115,6 +119,8 @@ pub struct Context {
     pub dx: f64,
     /// Does the scene have walls?
     pub walls: bool,
+    /// Is the scheme a corrected one (CSPM, KGC, FPM)?
+    pub corrected: bool,
 }
 
 /// What the optional physics adds to a run, collected by [`Optional::install`].
@@ -125,6 +131,9 @@ pub struct Plan {
     pub post_steps: Vec<Box<dyn PostStep>>,
     /// Does the stress of eq. 12-13 carry the viscous part (false when a rate term replaces it)?
     pub viscous_stress: bool,
+    /// Do the corrected schemes take the pressure's gradient in the conservative form of SPH
+    /// (pass 2)?
+    pub conservative_pressure: bool,
 }
 
 impl Default for Plan {
@@ -134,6 +143,7 @@ impl Default for Plan {
             position_velocity: None,
             post_steps: Vec::new(),
             viscous_stress: true,
+            conservative_pressure: false,
         }
     }
 }

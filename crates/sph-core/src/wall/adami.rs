@@ -134,6 +134,12 @@ impl WallModel for AdamiModel {
     fn s_rho2(&self, _: &Particles, _: usize, j: usize, f: &StressFields) -> Stress {
         f.s_rho2[j]
     }
+
+    /// The extrapolated pressure and density (eq. 27-28).
+    #[inline(always)]
+    fn pressure(&self, p: &Particles, _: usize, j: usize, f: &StressFields) -> (f64, f64) {
+        (f.pres[j], p.rho[j])
+    }
 }
 
 impl WallVelocity for AdamiModel {

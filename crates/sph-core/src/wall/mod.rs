@@ -283,6 +283,9 @@ pub trait WallModel: WallVelocity + Send + Sync + 'static {
     fn stress(&self, p: &Particles, i: usize, j: usize, f: &StressFields) -> Stress;
     /// sigma_j / rho_j^2 of wall particle j as fluid row i sees it (eq. 14's form).
     fn s_rho2(&self, p: &Particles, i: usize, j: usize, f: &StressFields) -> Stress;
+    /// (p_j, rho_j) of wall particle j as fluid row i sees it: the pressure within
+    /// [`WallModel::stress`] and the density within [`WallModel::s_rho2`].
+    fn pressure(&self, p: &Particles, i: usize, j: usize, f: &StressFields) -> (f64, f64);
     /// Extra rate terms the treatment brings (the repulsive force).
     fn terms(&self) -> Vec<Box<dyn RateTerm>> {
         Vec::new()
@@ -323,6 +326,10 @@ impl WallModel for NoWalls {
     }
 
     fn s_rho2(&self, _: &Particles, i: usize, j: usize, _: &StressFields) -> Stress {
+        unreachable!("row {i} lists particle {j} as a wall in a scene without walls")
+    }
+
+    fn pressure(&self, _: &Particles, i: usize, j: usize, _: &StressFields) -> (f64, f64) {
         unreachable!("row {i} lists particle {j} as a wall in a scene without walls")
     }
 }

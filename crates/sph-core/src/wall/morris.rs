@@ -182,6 +182,12 @@ impl WallModel for MorrisModel {
         let r = p.rho[i];
         self.ghost(p, i, j, f).scaled(1.0 / (r * r))
     }
+
+    /// Ghosts take particle i's pressure and density, in either stress.
+    #[inline(always)]
+    fn pressure(&self, p: &Particles, i: usize, _: usize, f: &StressFields) -> (f64, f64) {
+        (f.pres[i], p.rho[i])
+    }
 }
 
 impl WallVelocity for MorrisModel {

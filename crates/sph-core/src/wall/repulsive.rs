@@ -175,6 +175,12 @@ impl WallModel for RepulsiveModel {
         }
     }
 
+    #[inline(always)]
+    fn pressure(&self, p: &Particles, i: usize, j: usize, f: &StressFields) -> (f64, f64) {
+        let k = if self.own { j } else { i };
+        (f.pres[k], p.rho[k])
+    }
+
     fn terms(&self) -> Vec<Box<dyn RateTerm>> {
         vec![Box::new(RepulsiveForce {
             repulsion: self.repulsion,
