@@ -120,3 +120,23 @@ fn conventional_sph_refuses_the_option_it_already_is() {
     assert_eq!(v["pressure_gradient"], "conservative");
     assert_eq!(serde_json::from_value::<RunConfig>(v).unwrap(), fpm);
 }
+
+#[test]
+fn the_option_is_reached_by_its_path_though_its_default_is_not_written() {
+    use sph_experiments::setup::resolve::{resolve, Override};
+    let r = resolve(
+        RunConfig::default(),
+        &[
+            Override::new("scheme", "fpm"),
+            Override::new("pressure_gradient", "conservative"),
+        ],
+    )
+    .unwrap();
+    assert_eq!(r.config.pressure_gradient, PressureGradient::Conservative);
+    let e = resolve(
+        RunConfig::default(),
+        &[Override::new("pressure_gradient", "conservative")],
+    )
+    .unwrap_err();
+    assert_eq!(e.field, "pressure_gradient");
+}

@@ -4,8 +4,11 @@
 
 use super::classify::{classify, error_at, Verdict, PAPER_ONSET};
 use super::pareto::{ParetoReport, Row as ParetoRow};
+use super::stats::wilson;
 use super::stats::{Interval, MedianTime};
-use super::summary::{Cell, Summary, VortexCell, CONFIDENCE};
+use super::summary::{
+    Cell, Claim, Summary, VortexCell, CLAIM_FROM_S, CLAIM_LINF, CLAIM_VMAX, CONFIDENCE,
+};
 use crate::records::{Outcome, RunReport};
 use sph_core::scene::LayoutKind;
 
@@ -350,12 +353,58 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         .map(|c| c.counts.get("stable").copied().unwrap_or(0))
         .sum();
     let n: usize = s.cells.iter().map(judged).sum();
-    out.push(format!(
-        "{} of {} members recorded; {stable} of the {n} judged stayed stable (accurate, no drift) to {} s",
-        s.recorded,
-        s.members,
-        fmt_s(s.horizon_s)
-    ));
+    let claims: Vec<(&Cell, &Claim)> = s
+        .cells
+        .iter()
+        .filter_map(|c| Some((c, c.claim.as_ref()?)))
+        .collect();
+    if claims.is_empty() {
+        out.push(format!(
+            "{} of {} members recorded; {stable} of the {n} judged stayed stable (accurate, no drift) to {} s",
+            s.recorded,
+            s.members,
+            fmt_s(s.horizon_s)
+        ));
+    } else {
+        // The paper's own measure first: Table 1's claim, member by member; then the
+        // detector's stricter one, which also counts a profile that moves within the claim.
+        let (held, of) = claims
+            .iter()
+            .fold((0, 0), |(h, n), (_, c)| (h + c.held, n + c.n));
+        out.push(format!(
+            "{} of {} members recorded; Table 1's claim (v_max within {:.0} % of v0 at 10, 20 \
+             and 30 s, the L-inf error within {:.0} % from {} s to {} s) held on {}; {stable} of \
+             the {n} judged stayed stable by the drift detector, which also counts a profile \
+             that moves from its own developed state by more than {} % of v0",
+            s.recorded,
+            s.members,
+            100.0 * CLAIM_VMAX,
+            100.0 * CLAIM_LINF,
+            fmt_s(CLAIM_FROM_S),
+            fmt_s(s.horizon_s),
+            fraction_words(held, of, &wilson(held, of, CONFIDENCE)),
+            end_pct(claims[0].1.departure_tol),
+        ));
+        let worst = |x: Option<f64>| x.map_or("—".to_string(), pct);
+        for (c, cl) in &claims {
+            let bounds = format!(
+                "v_max at most {} off v0 at 10-30 s, L-inf at most {} from {} s (over the members \
+                 kept to the end)",
+                worst(cl.worst_vmax),
+                worst(cl.worst_linf),
+                fmt_s(CLAIM_FROM_S),
+            );
+            out.push(if claims.len() == 1 {
+                bounds
+            } else {
+                format!(
+                    "{}: the claim held on {}; {bounds}",
+                    cell_words(&c.cell),
+                    fraction_words(cl.held, cl.n, &cl.interval),
+                )
+            });
+        }
+    }
     // The vortex's own measures first, where the study is of it.
     out.extend(vortex_items(s));
     // Longest-lived first: the median onset (not reached is longest), then the stable

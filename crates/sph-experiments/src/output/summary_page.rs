@@ -185,6 +185,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         .unwrap_or_default()
     });
     let left = "text-align:left";
+    let has_claim = s.cells.iter().any(|c| c.claim.is_some());
     let tp = &s.throughput;
     // The member table's times: those the rows were kept at (the vortex's differ from the
     // channel's).
@@ -308,6 +309,9 @@ fn page(s: &Summary, dir: &Path) -> String {
         }
         h2 { "Cells" }
         p {
+            @if has_claim {
+                "Table 1's claim: v_max within 1 % of v0 at 10, 20 and 30 s and the L-inf error within 2 % at every recorded second from 1 s to the end, the run not lost. "
+            }
             "Member records are " code { "members/<id>.json" }
             " beside this page where the study was run (the committed reference results keep this page, "
             a href="summary.json" { "summary.json" }
@@ -321,6 +325,7 @@ fn page(s: &Summary, dir: &Path) -> String {
             tr {
                 th { "cell" } th { "members" } th { "stable" } th { "stable, wrong state" }
                 th { "drifting" } th { "diverged" } th { "undetermined / error" } th { "accurate" }
+                @if has_claim { th { "Table 1's claim held" } }
                 th { "median onset (s)" } th { "L-inf median at 1 s" } th { "at the end" }
                 th { "mean wall time" } th { "records" }
             }
@@ -334,6 +339,13 @@ fn page(s: &Summary, dir: &Path) -> String {
                     td { (interval(&c.fractions["diverged"])) }
                     td { (c.counts["undetermined"]) " / " (c.errors) }
                     td { (interval(&c.accurate)) }
+                    @if has_claim {
+                        td {
+                            @if let Some(cl) = &c.claim {
+                                (cl.held) " of " (cl.n) " " (interval(&cl.interval))
+                            } @else { "—" }
+                        }
+                    }
                     td {
                         (time(c.median_onset.estimate)) " [" (time(c.median_onset.low)) ", "
                         (time(c.median_onset.high)) "]"

@@ -173,7 +173,16 @@ const UNKNOWN: &str = "a field of the run configuration (its JSON path, e.g. sch
 
 /// Set the configuration paths of `keys` in the JSON form `doc` of a configuration.
 fn set_paths(doc: &mut Value, keys: &[&Override]) -> Result<(), SetupError> {
+    // An optional piece at its default may be left out of the written form (so that the
+    // configurations and ids written before it existed stay as they were); its field is still
+    // a path.
+    let optional = RunConfig::default().optional().map(|t| t.field());
     for o in keys {
+        if optional.contains(&o.key.as_str()) {
+            if let Some(m) = doc.as_object_mut() {
+                m.entry(o.key.clone()).or_insert(Value::Null);
+            }
+        }
         let mut at = &mut *doc;
         for part in o.key.split('.') {
             at = at

@@ -17,6 +17,11 @@ pub enum Variant {
     /// at the paper's 1.1 dx).
     #[value(name = "wendland-c4-h1")]
     WendlandC4H1,
+    /// What holds FPM on disordered particles: Morris's multi-row walls extrapolating without
+    /// their cap (beta_max 10: Morris et al.'s 1.5 bends the extrapolation on the lattice's own
+    /// first rows) and particle shifting C = 0.1 (Xu et al. 2009) along the plates only within
+    /// 1 dx of them (Lind et al. 2012); for FPM (reports/studies/disorder-survival-meshes).
+    IrregularStable,
 }
 
 impl Variant {
@@ -33,6 +38,12 @@ impl Variant {
             Variant::WendlandC4H1 => vec![
                 Override::new("kernel", "wendland-c4"),
                 Override::new("h_ratio", 1.0),
+            ],
+            Variant::IrregularStable => vec![
+                Override::new("wall", "morris"),
+                Override::new("wall.treatment.beta_max", 10.0),
+                Override::new("shifting", 0.1),
+                Override::new("shifting_wall_band", 1.0),
             ],
         }
     }
