@@ -501,3 +501,37 @@ fn a_path_into_a_treatments_parameters_refines_the_treatment_named() {
     .unwrap_err();
     assert_eq!(e.field, "wall.treatment.beta_max");
 }
+
+#[test]
+fn morris_rows_without_the_cap_on_beta_lose_their_bias_with_fpm() {
+    // FPM on the lattice to 1 s. Morris et al.'s cap beta <= 1.5 bends the extrapolation for
+    // the first row (at dx/2: 1 + d_j / d_i is 2 and 4 for the rows within reach), which
+    // slows the near-wall shear: L-inf 1.96 % of v0 at 1 s (v_max +1.8 % once steady). With the
+    // cap at 10 the extrapolation is the straight line through v_i for every row the lattice
+    // has: 0.19 %. The variant irregular-stable takes the uncapped rows.
+    let linf = |beta_max: f64| {
+        let mut cfg = config(Layout::Lattice, WallKind::Morris);
+        cfg.scheme = Scheme::Fpm;
+        if let WallTreatment::Morris(m) = &mut cfg.wall.treatment {
+            m.beta_max = beta_max;
+        }
+        let mut sys = System::new(cfg).unwrap();
+        let end = run(&mut sys, &Schedule::new(cfg.dt, 1.0, 1.0, &[]), &mut []);
+        assert_eq!(end.health, Health::Ok, "beta_max {beta_max}: {end:?}");
+        sample(&sys).linf_rel
+    };
+    let (capped, straight) = (linf(1.5), linf(10.0));
+    assert!(capped > 1.5e-2, "capped: {capped:.3e}");
+    assert!(straight < 3e-3, "uncapped: {straight:.3e}");
+    let v = sph_experiments::setup::variant::Variant::IrregularStable
+        .config(RunConfig {
+            scheme: Scheme::Fpm,
+            ..RunConfig::default()
+        })
+        .unwrap();
+    match v.wall.treatment {
+        WallTreatment::Morris(m) => assert_eq!(m.beta_max, 10.0),
+        other => panic!("irregular-stable: {other:?}"),
+    }
+    assert_eq!((v.shifting.c, v.shifting.wall_band), (0.1, 1.0));
+}

@@ -1281,28 +1281,39 @@ fn index_answer(reports: &[RunReport], closest: Option<&RunReport>) -> Markup {
     }
 }
 
-/// Table 1's irregular rows with stabilisers, from the member rows of the summary of the study
-/// `out/studies/fpm-mesh-survival/`: per cell, v_max at 10, 20 and 30 s on mesh seed 0, and in
+/// The studies whose cells give Table 1's irregular rows with stabilisers, each with the name
+/// its cells go by when it is not theirs: the screen of stabilisers, and the variant that holds.
+const TABLE1_STUDIES: [(&str, Option<&str>); 2] = [
+    ("fpm-mesh-survival", None),
+    (
+        "disorder-survival-meshes",
+        Some("--variant irregular-stable"),
+    ),
+];
+
+/// Table 1's irregular rows with stabilisers, from the member rows of the summaries of
+/// [`TABLE1_STUDIES`] in `out/studies/`: per cell, v_max at 10, 20 and 30 s on mesh seed 0, and in
 /// how many of the cell's meshes |v_max - v0| / v0 stays within 1 % at all three times (the
 /// paper's claim for FPM on the irregular layout), with its 95 % Wilson interval.
 fn table1_stabilisers(out: &Path) -> Markup {
-    let dir = out.join("studies").join("fpm-mesh-survival");
-    let Ok(summary) = read_json::<Summary>(&dir.join("summary.json")) else {
-        return html! {};
-    };
-    struct Row<'a> {
-        cell: &'a str,
+    struct Row {
+        study: &'static str,
+        cell: String,
         seed0: Vec<String>,
         held: usize,
         judged: usize,
         wall_s: f64,
     }
-    let rows: Vec<Row> = summary
-        .cells
-        .iter()
-        .map(|c| {
+    let mut rows: Vec<Row> = Vec::new();
+    for (study, name) in TABLE1_STUDIES {
+        let dir = out.join("studies").join(study);
+        let Ok(summary) = read_json::<Summary>(&dir.join("summary.json")) else {
+            continue;
+        };
+        for c in &summary.cells {
             let mut row = Row {
-                cell: &c.cell,
+                study,
+                cell: name.map_or(c.cell.clone(), str::to_string),
                 seed0: Vec::new(),
                 held: 0,
                 judged: 0,
@@ -1334,13 +1345,20 @@ fn table1_stabilisers(out: &Path) -> Markup {
                         .collect();
                 }
             }
-            row
-        })
-        .collect();
+            rows.push(row);
+        }
+    }
+    if rows.is_empty() {
+        return html! {};
+    }
     html! {
         h3 {
-            "Table 1, irregular layout, with stabilisers (study "
-            a href="studies/fpm-mesh-survival/index.html" { "fpm-mesh-survival" } ")"
+            "Table 1, irregular layout, with stabilisers (studies "
+            @for (k, (study, _)) in TABLE1_STUDIES.iter().enumerate() {
+                @if k > 0 { " and " }
+                a href=(format!("studies/{study}/index.html")) { (study) }
+            }
+            ")"
         }
         p {
             "v" sub { "max" } " (1e-5 m/s) and its error on mesh seed 0 (the paper's row is the "
@@ -1349,12 +1367,13 @@ fn table1_stabilisers(out: &Path) -> Markup {
         }
         table {
             tr {
-                th { "cell" } th { "10 s" } th { "20 s" } th { "30 s" }
+                th { "study" } th { "cell" } th { "10 s" } th { "20 s" } th { "30 s" }
                 th { "within 1 % at all three" } th { "mean wall time" }
             }
             @for r in &rows {
                 @let w = crate::analysis::stats::wilson(r.held, r.judged, 0.95);
                 tr {
+                    td.l { (r.study) }
                     td.l { (r.cell) }
                     @for v in &r.seed0 { td { (v) } }
                     td {
