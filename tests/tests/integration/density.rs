@@ -81,3 +81,65 @@ fn density_diffusion_smooths_a_bump_and_conserves_the_volume_weighted_density() 
     let gross: f64 = on.iter().zip(&vol).map(|(d, v)| (d * v).abs()).sum();
     assert!(net.abs() < 1e-12 * gross, "net {net:e} of {gross:e}");
 }
+
+#[test]
+fn delta_plus_sph_conserves_the_volume_weighted_density_on_shifted_disordered_particles() {
+    // Delta-SPH with shifting (the delta-plus-SPH of Sun et al. 2017), FPM in Kolmogorov
+    // flow (no walls) from a 0.3 dx jitter, 200 steps on: the particles have moved and their
+    // volumes differ (by up to 1e-5 here), yet the diffusion's pair terms
+    // V_i V_j (rho_j - rho_i) f_ij are antisymmetric, so sum_i V_i drho_i of the term vanishes
+    // to rounding.
+    use sph_core::scene::{Layout, SceneKind};
+    use sph_core::terms::{
+        DensityDiffusion, DensityDiffusionTerm, RateTerm, Shifting, TermCtx, TermRates,
+    };
+    let cfg = RunConfig {
+        scheme: sph_core::Scheme::Fpm,
+        layout: Layout::Jittered {
+            amplitude: 0.3,
+            seed: 5,
+        },
+        density_diffusion: DensityDiffusion { delta: 0.1 },
+        shifting: Shifting {
+            c: 0.1,
+            wall_band: 0.0,
+        },
+        ..RunConfig::default().with_scene(SceneKind::Kolmogorov)
+    };
+    let mut sys = System::new(cfg).unwrap();
+    for _ in 0..200 {
+        sys.advance();
+    }
+    sys.evaluate();
+    let nf = sys.p.n_fluid;
+    let vol: Vec<f64> = (0..sys.p.len())
+        .map(|k| sys.p.mass[k] / sys.p.rho[k])
+        .collect();
+    let spread = vol[..nf]
+        .iter()
+        .fold(0.0f64, |m, v| m.max((v / vol[0] - 1.0).abs()));
+    assert!(spread > 1e-6, "the volumes should differ: {spread:e}");
+    let (mut drho, mut ax, mut ay) = (vec![0.0; nf], vec![0.0; nf], vec![0.0; nf]);
+    let term = DensityDiffusionTerm {
+        delta: 0.1,
+        c: cfg.sound_speed(),
+    };
+    term.add(
+        &TermCtx {
+            p: &sys.p,
+            nl: &sys.nl,
+            pairs: &sys.pairs,
+            vol: &vol,
+            wall: &sph_core::wall::NoWalls,
+        },
+        &mut TermRates {
+            drho: &mut drho,
+            ax: &mut ax,
+            ay: &mut ay,
+        },
+    );
+    let net: f64 = drho.iter().zip(&vol).map(|(d, v)| d * v).sum();
+    let gross: f64 = drho.iter().zip(&vol).map(|(d, v)| (d * v).abs()).sum();
+    assert!(gross > 0.0);
+    assert!(net.abs() < 1e-12 * gross, "net {net:e} of {gross:e}");
+}
