@@ -434,7 +434,18 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         )
     };
     if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
-        if cells.len() > 1 {
+        let alike = cells.iter().all(|c| {
+            let (k, f) = (key(c), key(first));
+            k.0.total_cmp(&f.0).is_eq() && k.1.total_cmp(&f.1).is_eq()
+        });
+        if cells.len() > 1 && alike {
+            // No cell outlives another: name none as the longest-lived.
+            out.push(format!(
+                "all {} cells alike, {}",
+                cells.len(),
+                describe(first)
+            ));
+        } else if cells.len() > 1 {
             out.push(format!("longest-lived cell, {}", describe(first)));
             out.push(format!("shortest-lived cell, {}", describe(last)));
         } else {
