@@ -389,10 +389,11 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         for (c, cl) in &claims {
             let bounds = format!(
                 "v_max at most {} off v0 at 10-30 s, L-inf at most {} from {} s (over the members \
-                 kept to the end)",
+                 kept to the end); a member's mean wall time {:.0} s",
                 worst(cl.worst_vmax),
                 worst(cl.worst_linf),
                 fmt_s(CLAIM_FROM_S),
+                c.mean_wall_s,
             );
             out.push(if claims.len() == 1 {
                 bounds

@@ -1140,7 +1140,7 @@ pub fn index_html(
     let closest = read_json::<RunReport>(&out.join("fig3-morris-offset-summation/fig3.json")).ok();
     let body = html! {
         h1 { "Particle distribution and numerical stability in SPH: reproduction" }
-        (super::page::finding(asks(Which::All), index_answer(reports, closest.as_ref())))
+        (super::page::finding(asks(Which::All), index_answer(reports, closest.as_ref(), &holding(out))))
         @if let Some(r) = reports.first() {
             p {
                 "Run by sphx " (r.provenance.crate_version) " at commit "
@@ -1253,7 +1253,7 @@ fn index_caption(dir: &str, f: &str) -> String {
 
 /// The index's answer: the four runs of the paper's setup taken literally, each in a clause,
 /// then the closest setup to Fig. 3 within the paper's open choices, if it was run.
-fn index_answer(reports: &[RunReport], closest: Option<&RunReport>) -> Markup {
+fn index_answer(reports: &[RunReport], closest: Option<&RunReport>, holding: &Markup) -> Markup {
     fn name(r: &RunReport) -> &str {
         match r.name.as_str() {
             "sph-lattice" => "conventional SPH from the lattice (Fig. 3)",
@@ -1277,6 +1277,33 @@ fn index_answer(reports: &[RunReport], closest: Option<&RunReport>) -> Markup {
                     ": " (finding::run_brief(c)) "."
                 }
             }
+            (holding)
+        }
+    }
+}
+
+/// The index's clause on what holds FPM on disordered particles: the claim of Table 1 over the
+/// meshes of the variant's confirmation study, if it was run into `out/studies/`.
+fn holding(out: &Path) -> Markup {
+    let (study, _) = TABLE1_STUDIES[1];
+    let Ok(summary) = read_json::<Summary>(&out.join("studies").join(study).join("summary.json"))
+    else {
+        return html! {};
+    };
+    let Some(claim) = summary.cells.first().and_then(|c| c.claim.as_ref()) else {
+        return html! {};
+    };
+    let worst = |x: Option<f64>| x.map_or("—".to_string(), finding::pct);
+    html! {
+        li {
+            strong { "what holds FPM from the mesh" } ", "
+            a href=(format!("studies/{study}/index.html")) { code { "--variant irregular-stable" } }
+            " (particle shifting kept off the plates, Morris's wall rows uncapped): Table 1's claim, "
+            "v" sub { "max" } " within 1 % of v0 at 10, 20 and 30 s with the L-inf error within 2 % "
+            "from 1 s, held on "
+            (finding::fraction_words(claim.held, claim.n, &claim.interval))
+            " meshes (v" sub { "max" } " within " (worst(claim.worst_vmax)) ", L-inf within "
+            (worst(claim.worst_linf)) ")."
         }
     }
 }
