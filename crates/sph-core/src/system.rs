@@ -339,6 +339,9 @@ impl System {
     /// correction of the position update, the post-steps.
     pub fn optional_names(&self) -> Vec<&'static str> {
         let mut v = self.term_names();
+        if self.params.conservative_pressure {
+            v.push("conservative pressure gradient (Monaghan 1992, eq. 3.3)");
+        }
         v.extend(self.position_velocity.iter().map(|t| t.name()));
         v.extend(self.post_steps.iter().map(|t| t.name()));
         v

@@ -324,10 +324,13 @@ fn every_piece_of_optional_physics_is_one_field_off_by_default() {
     let json = serde_json::to_value(d).unwrap();
     let on = [
         ("viscosity", "morris"),
+        ("pressure_gradient", "conservative"),
         ("density_diffusion", "0.1"),
         ("shifting", "0.1"),
         ("xsph", "0.3"),
     ];
+    // The pieces that need a corrected scheme are tried with FPM.
+    let needs_fpm = |field: &str| field == "pressure_gradient";
     assert_eq!(d.optional().len(), on.len(), "a piece without a case here");
     let base = System::new(d).unwrap().optional_names();
     let tmp = tempfile::tempdir().unwrap();
@@ -348,26 +351,43 @@ fn every_piece_of_optional_physics_is_one_field_off_by_default() {
     };
     for (t, (field, value)) in d.optional().into_iter().zip(on) {
         assert_eq!(t.field(), field);
-        assert!(
-            json.get(field).is_some(),
-            "{field} is not a configuration field"
-        );
         assert_eq!(t.describe(), None, "{field} is on by default");
         let v: serde_json::Value = value.parse().unwrap_or_else(|_| value.into());
         let mut j = json.clone();
         j[field] = v.clone();
+        if needs_fpm(field) {
+            j["scheme"] = "fpm".into();
+        }
         let cfg: RunConfig = serde_json::from_value(j).unwrap();
+        // A field of the configuration: written when on (a piece may be left out at its
+        // default, so that configurations written before it read the same).
+        assert_eq!(
+            serde_json::to_value(cfg).unwrap()[field],
+            v,
+            "{field} is not a configuration field"
+        );
         let words: Vec<String> = cfg.optional().iter().filter_map(|t| t.describe()).collect();
         assert_eq!(words.len(), 1, "{field}: {words:?}");
         let names = System::new(cfg).unwrap().optional_names();
         assert_eq!(names.len(), base.len() + 1, "{field}: {names:?}");
         let flag = format!("--{}", t.flag().0);
         let set = format!("{field}={value}");
-        let named = config_of(&[&flag, value], &format!("{field}-named"));
+        let scheme: &[&str] = if needs_fpm(field) {
+            &["--scheme", "fpm"]
+        } else {
+            &[]
+        };
+        let named = config_of(
+            &[scheme, &[&flag, value]].concat(),
+            &format!("{field}-named"),
+        );
         assert_eq!(named[field], v, "{flag} {value}");
         assert_eq!(
             named,
-            config_of(&["--set", &set], &format!("{field}-set")),
+            config_of(
+                &[scheme, &["--set", &set]].concat(),
+                &format!("{field}-set")
+            ),
             "{flag}"
         );
     }
