@@ -233,3 +233,47 @@ fn the_taylor_green_study_table_is_read_from_its_summary() {
         assert_eq!(c["counts"][&row[7]], c["members"], "{what}: {}", row[7]);
     }
 }
+
+#[test]
+fn the_disorder_survival_confirmation_table_is_read_from_its_summaries() {
+    let doc = results();
+    let rows = table(&doc, "| study | cell | Table 1's claim held");
+    assert!(!rows.is_empty());
+    for row in &rows {
+        let sum = read_json(&root().join(format!("reports/studies/{}/summary.json", row[0])));
+        let cells = sum["cells"].as_array().unwrap();
+        // A one-cell study's cell is its base; the others are named by their axis value.
+        let c = if cells.len() == 1 {
+            &cells[0]
+        } else {
+            let want = row[1].replace(' ', "=");
+            cells
+                .iter()
+                .find(|c| c["cell"] == want.as_str())
+                .unwrap_or_else(|| panic!("{row:?}: no cell {want}"))
+        };
+        let cl = &c["claim"];
+        let what = format!("{} {}", row[0], row[1]);
+        let held = format!("{} of {}", cl["held"], cl["n"]);
+        assert!(
+            row[2].starts_with(&held),
+            "{what}: {:?} against {held}",
+            row[2]
+        );
+        agrees(&row[3], cl["worst_vmax"].as_f64(), 100.0, &what);
+        agrees(&row[4], cl["worst_linf"].as_f64(), 100.0, &what);
+        agrees(&row[6], c["mean_wall_s"].as_f64(), 1.0, &what);
+        let stable = c["counts"]["stable"].as_u64().unwrap();
+        let drifting = c["counts"]["drifting"].as_u64().unwrap();
+        let said = if stable == c["members"].as_u64().unwrap() {
+            format!("{stable} stable")
+        } else {
+            format!("{drifting} drifting")
+        };
+        assert!(
+            row[5].starts_with(&said),
+            "{what}: {:?} against {said}",
+            row[5]
+        );
+    }
+}
