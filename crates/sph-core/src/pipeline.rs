@@ -713,6 +713,45 @@ fn pass1<C: Correction, W: WallModel>(
     );
 }
 
+/// The corrected form's sums of one row, entry by entry: for each stress component c
+/// (xx, xy, yy) and its difference d_c = sigma_j - sigma_i, s_c = sum_j d_c V_j grad_i W_ij and
+/// t_c = sum_j d_c V_j W_ij (the latter read by the schemes with a value row, FPM).
+#[derive(Default)]
+struct CorrectedSums {
+    s: [[f64; 2]; 3],
+    t: [f64; 3],
+}
+
+impl CorrectedSums {
+    /// Add entry j: the differences d, V_j grad_i W_ij = (gx, gy) and V_j W_ij = om.
+    #[inline(always)]
+    fn add(&mut self, d: [f64; 3], gx: f64, gy: f64, om: f64) {
+        for (c, d) in d.into_iter().enumerate() {
+            self.s[c][0] += d * gx;
+            self.s[c][1] += d * gy;
+            self.t[c] += d * om;
+        }
+    }
+
+    /// div sigma / rho from the corrected gradients of the three components.
+    #[inline(always)]
+    fn div<C: Correction>(&self, op: &C::Op, rho: f64) -> [f64; 2] {
+        corrected_div::<C>(op, self.t, self.s, rho)
+    }
+}
+
+/// div sigma / rho from the sums of the three stress components (xx, xy, yy): each one's
+/// corrected gradient from its value sum t (ignored by schemes without a value row) and its
+/// gradient sum s.
+#[inline(always)]
+fn corrected_div<C: Correction>(op: &C::Op, t: [f64; 3], s: [[f64; 2]; 3], rho: f64) -> [f64; 2] {
+    let tv = |c: usize| if C::VALUE { t[c] } else { 0.0 };
+    let gxx = C::gradient(op, tv(0), s[0]);
+    let gxy = C::gradient(op, tv(1), s[1]);
+    let gyy = C::gradient(op, tv(2), s[2]);
+    [(gxx[0] + gxy[1]) / rho, (gxy[0] + gyy[1]) / rho]
+}
+
 /// Pass 2 of one fluid row, entry by entry: eq. 14's form when `sph`, the corrected one
 /// otherwise (a group with a row that fell back).
 #[allow(clippy::too_many_arguments)]
@@ -729,7 +768,7 @@ fn pass2_row<C: Correction, W: WallModel>(
 ) -> [f64; 2] {
     let field = if sph { sf.s_rho2 } else { sf.stress };
     let si = field[i];
-    let (mut s, mut t) = ([[0.0; 2]; 3], [0.0; 3]);
+    let mut sums = CorrectedSums::default();
     let (mut ax, mut ay) = (0.0, 0.0);
     for e in nl.row(i) {
         let j = nl.j()[e] as usize;
@@ -750,25 +789,13 @@ fn pass2_row<C: Correction, W: WallModel>(
             let vf = vol[j] * f;
             let (gx, gy) = (vf * dx, vf * dy);
             let om = vol[j] * pairs.w[e];
-            for (c, d) in [sj.xx - si.xx, sj.xy - si.xy, sj.yy - si.yy]
-                .into_iter()
-                .enumerate()
-            {
-                s[c][0] += d * gx;
-                s[c][1] += d * gy;
-                t[c] += d * om;
-            }
+            sums.add([sj.xx - si.xx, sj.xy - si.xy, sj.yy - si.yy], gx, gy, om);
         }
     }
     if sph {
         return [ax, ay];
     }
-    let tv = |c: usize| if C::VALUE { t[c] } else { 0.0 };
-    let gxx = C::gradient(op, tv(0), s[0]);
-    let gxy = C::gradient(op, tv(1), s[1]);
-    let gyy = C::gradient(op, tv(2), s[2]);
-    let rho = p.rho[i];
-    [(gxx[0] + gxy[1]) / rho, (gxy[0] + gyy[1]) / rho]
+    sums.div::<C>(op, p.rho[i])
 }
 
 /// Pass 2 of the fluid groups from g0 on, one output slot per row: div sigma / rho, a lane per
@@ -891,12 +918,12 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
             } else {
                 // Corrected: div sigma from the corrected gradients of sigma_xx, sigma_xy,
                 // sigma_yy.
-                let op = &ops[i];
-                let gxx = C::gradient(op, txx[l], [a0[l], a1[l]]);
-                let gxy = C::gradient(op, txy[l], [a2[l], a3[l]]);
-                let gyy = C::gradient(op, tyy[l], [a4[l], a5[l]]);
-                let rho = p.rho[i];
-                [(gxx[0] + gxy[1]) / rho, (gxy[0] + gyy[1]) / rho]
+                corrected_div::<C>(
+                    &ops[i],
+                    [txx[l], txy[l], tyy[l]],
+                    [[a0[l], a1[l]], [a2[l], a3[l]], [a4[l], a5[l]]],
+                    p.rho[i],
+                )
             };
         }
     }
@@ -957,7 +984,7 @@ fn pass2_row_conservative<C: Correction, W: WallModel>(
     let rho_i = p.rho[i];
     let pi = sf.pres[i] / (rho_i * rho_i);
     let ti = viscous(sf.stress[i], sf.pres[i]);
-    let (mut s, mut t) = ([[0.0; 2]; 3], [0.0; 3]);
+    let mut sums = CorrectedSums::default();
     let (mut px, mut py) = (0.0, 0.0);
     for e in nl.row(i) {
         let j = nl.j()[e] as usize;
@@ -975,19 +1002,8 @@ fn pass2_row_conservative<C: Correction, W: WallModel>(
         let vf = vol[j] * f;
         let (gx, gy) = (vf * dx, vf * dy);
         let om = vol[j] * pairs.w[e];
-        for c in 0..3 {
-            let d = tj[c] - ti[c];
-            s[c][0] += d * gx;
-            s[c][1] += d * gy;
-            t[c] += d * om;
-        }
+        sums.add([tj[0] - ti[0], tj[1] - ti[1], tj[2] - ti[2]], gx, gy, om);
     }
-    let tv = |c: usize| if C::VALUE { t[c] } else { 0.0 };
-    let gxx = C::gradient(op, tv(0), s[0]);
-    let gxy = C::gradient(op, tv(1), s[1]);
-    let gyy = C::gradient(op, tv(2), s[2]);
-    [
-        (gxx[0] + gxy[1]) / rho_i - px,
-        (gxy[0] + gyy[1]) / rho_i - py,
-    ]
+    let [ax, ay] = sums.div::<C>(op, rho_i);
+    [ax - px, ay - py]
 }
