@@ -8,7 +8,9 @@ use crate::kernel::KernelKind;
 use crate::physics::eos::{morris_sound_speed, Eos};
 use crate::scene::{Layout, Scene, SceneKind};
 pub use crate::terms::Viscosity;
-use crate::terms::{self, DensityDiffusion, Optional, PressureGradient, Shifting, Xsph};
+use crate::terms::{
+    self, DensityDiffusion, Optional, PressureGradient, Shifting, TransportVelocity, Xsph,
+};
 use crate::wall::WallConfig;
 use serde::{Deserialize, Serialize};
 
@@ -54,6 +56,10 @@ pub struct RunConfig {
     /// eps of XSPH velocity averaging in the position update (Monaghan 1989; Liu & Liu's code
     /// uses 0.3); 0, the paper's, is off.
     pub xsph: Xsph,
+    /// Background pressure of the transport-velocity formulation (Adami, Hu & Adams 2013), in
+    /// units of rho0 c^2; 0, the paper's, is off. Left out of a written configuration when off.
+    #[serde(skip_serializing_if = "TransportVelocity::is_off")]
+    pub transport_velocity: TransportVelocity,
     /// Sound speed c (m/s). `None`: Morris's estimate, paper eq. 17, with `delta`.
     pub sound_speed: Option<f64>,
     /// Relative density variation delta for eq. 17 (Morris: 0.01).
@@ -91,6 +97,7 @@ impl Default for RunConfig {
             density_diffusion: DensityDiffusion::default(),
             shifting: Shifting::default(),
             xsph: Xsph::default(),
+            transport_velocity: TransportVelocity::default(),
             sound_speed: None,
             delta: 0.01,
             wall: WallConfig::default(),
@@ -322,6 +329,13 @@ impl RunConfig {
             "0.1..=4 (in units of dx)",
         )?;
         w.treatment.validate()?;
+        // Both set the velocity of the position update; one run takes one of them.
+        check(
+            self.transport_velocity.is_off() || self.xsph.eps == 0.0,
+            "transport_velocity",
+            self.transport_velocity.pb,
+            "0 with xsph > 0 (both set the position update's velocity)",
+        )?;
         self.limits.validate()?;
         Ok(())
     }
@@ -329,13 +343,14 @@ impl RunConfig {
     /// The optional physics, one entry per field that holds a piece of it ([`crate::terms`]),
     /// in the order the step applies them: validation, the step, the command line's options
     /// and the descriptions all read this list.
-    pub fn optional(&self) -> [&dyn Optional; 5] {
+    pub fn optional(&self) -> [&dyn Optional; 6] {
         [
             &self.viscosity,
             &self.pressure_gradient,
             &self.density_diffusion,
             &self.shifting,
             &self.xsph,
+            &self.transport_velocity,
         ]
     }
 
@@ -348,6 +363,14 @@ impl RunConfig {
             dx: self.scene.dx(),
             walls: self.scene.has_walls(),
             corrected: self.scheme != Scheme::Sph,
+            rho0: self.scene.rho0,
+            dt: self.dt,
+            walls_fill_support: !self.scene.has_walls() || {
+                let (dx, reach) = (self.scene.dx(), self.kappa() * self.h());
+                let depths = self.wall.treatment.depths(dx, reach);
+                depths.len() > 1
+                    && depths.iter().fold(0.0, |m: f64, &d| m.max(d)) + 0.5 * dx >= reach
+            },
         }
     }
 

@@ -155,7 +155,8 @@ pub struct System {
     dt: f64,
     position_velocity: Option<Box<dyn PositionVelocity>>,
     post_steps: Vec<Box<dyn PostStep>>,
-    /// The velocity correction of the position update of the last step (XSPH).
+    /// The velocity correction of the position update of the last step (XSPH, transport
+    /// velocity).
     xsph_dv: (Vec<f64>, Vec<f64>),
     summed: bool,
     /// The scene as built (its body force acts every step).
@@ -393,13 +394,14 @@ impl System {
             let nf = self.p.n_fluid;
             self.xsph_dv.0.resize(nf, 0.0);
             self.xsph_dv.1.resize(nf, 0.0);
-            pv.correction(
-                &self.p,
-                &self.nl,
-                &self.pairs,
-                &mut self.xsph_dv.0,
-                &mut self.xsph_dv.1,
-            );
+            let ctx = TermCtx {
+                p: &self.p,
+                nl: &self.nl,
+                pairs: &self.pairs,
+                vol: &self.bufs.vol,
+                wall: self.rates.wall(),
+            };
+            pv.correction(&ctx, self.dt, &mut self.xsph_dv.0, &mut self.xsph_dv.1);
         }
         let rates = StepRates {
             drho: &self.drho,
@@ -551,6 +553,25 @@ impl System {
     pub fn evaluate_imposed(&mut self, imposed: &Imposed) {
         self.refresh_pairs();
         self.rates(imposed);
+    }
+
+    /// The velocity a step would add to each fluid particle's own in the position update
+    /// (XSPH's correction, or dt b of the transport velocity), at the current state: the rates
+    /// are evaluated first, as a step evaluates them. `None` for a run without one.
+    pub fn position_velocity(&mut self) -> Option<(Vec<f64>, Vec<f64>)> {
+        self.evaluate();
+        let pv = self.position_velocity.as_ref()?;
+        let nf = self.p.n_fluid;
+        let (mut dvx, mut dvy) = (vec![0.0; nf], vec![0.0; nf]);
+        let ctx = TermCtx {
+            p: &self.p,
+            nl: &self.nl,
+            pairs: &self.pairs,
+            vol: &self.bufs.vol,
+            wall: self.rates.wall(),
+        };
+        pv.correction(&ctx, self.dt, &mut dvx, &mut dvy);
+        Some((dvx, dvy))
     }
 
     /// Evaluate the rates of the current state without stepping, for linearisation probes

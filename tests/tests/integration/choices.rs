@@ -328,11 +328,16 @@ fn every_piece_of_optional_physics_is_one_field_off_by_default() {
         ("density_diffusion", "0.1"),
         ("shifting", "0.1"),
         ("xsph", "0.3"),
+        ("transport_velocity", "1.0"),
     ];
-    // The pieces that need a corrected scheme are tried with FPM.
+    // The pieces that need a corrected scheme are tried with FPM, the transport velocity with
+    // walls that fill the support.
     let needs_fpm = |field: &str| field == "pressure_gradient";
+    let needs_rows = |field: &str| field == "transport_velocity";
+    // What each installs into the step: the transport velocity is a position velocity and
+    // the rate term of its extra stress.
+    let installs = |field: &str| if field == "transport_velocity" { 2 } else { 1 };
     assert_eq!(d.optional().len(), on.len(), "a piece without a case here");
-    let base = System::new(d).unwrap().optional_names();
     let tmp = tempfile::tempdir().unwrap();
     let config_of = |args: &[&str], dir: &str| {
         let out = tmp.path().join(dir);
@@ -354,10 +359,16 @@ fn every_piece_of_optional_physics_is_one_field_off_by_default() {
         assert_eq!(t.describe(), None, "{field} is on by default");
         let v: serde_json::Value = value.parse().unwrap_or_else(|_| value.into());
         let mut j = json.clone();
-        j[field] = v.clone();
         if needs_fpm(field) {
             j["scheme"] = "fpm".into();
         }
+        if needs_rows(field) {
+            j["wall"]["treatment"] = serde_json::json!({"kind": "morris"});
+        }
+        // What the same configuration installs without the piece.
+        let off: RunConfig = serde_json::from_value(j.clone()).unwrap();
+        let base = System::new(off).unwrap().optional_names();
+        j[field] = v.clone();
         let cfg: RunConfig = serde_json::from_value(j).unwrap();
         // A field of the configuration: written when on (a piece may be left out at its
         // default, so that configurations written before it read the same).
@@ -369,11 +380,17 @@ fn every_piece_of_optional_physics_is_one_field_off_by_default() {
         let words: Vec<String> = cfg.optional().iter().filter_map(|t| t.describe()).collect();
         assert_eq!(words.len(), 1, "{field}: {words:?}");
         let names = System::new(cfg).unwrap().optional_names();
-        assert_eq!(names.len(), base.len() + 1, "{field}: {names:?}");
+        assert_eq!(
+            names.len(),
+            base.len() + installs(field),
+            "{field}: {names:?}"
+        );
         let flag = format!("--{}", t.flag().0);
         let set = format!("{field}={value}");
         let scheme: &[&str] = if needs_fpm(field) {
             &["--scheme", "fpm"]
+        } else if needs_rows(field) {
+            &["--wall", "morris"]
         } else {
             &[]
         };

@@ -33,6 +33,7 @@ mod stats;
 mod study;
 mod taylor_green;
 mod transient;
+mod transport_velocity;
 mod vtk;
 mod walls;
 mod xsph;

@@ -10,7 +10,8 @@
 //!   Laplacian viscous term (which replaces eq. 14's viscous stress when chosen);
 //!   [`density_diffusion`], delta-SPH density diffusion (Molteni & Colagrossi 2009);
 //! - a **velocity correction of the position update** (`PositionVelocity`): [`xsph`], Monaghan's
-//!   (1989) XSPH;
+//!   (1989) XSPH; [`transport_velocity`], Adami, Hu & Adams's (2013) transport velocity (with
+//!   its extra stress, a rate term);
 //! - a **form of a pass** (a flag of `Plan`): [`pressure_gradient`], the corrected schemes'
 //!   pressure gradient in Monaghan's (1992) conservative form;
 //! - a **post-step** (`PostStep`), after the time update and its health check: [`shifting`], Xu
@@ -24,6 +25,7 @@ pub mod density_diffusion;
 pub mod morris_viscosity;
 pub mod pressure_gradient;
 pub mod shifting;
+pub mod transport_velocity;
 pub mod xsph;
 
 use crate::neighbours::NeighbourList;
@@ -39,6 +41,7 @@ pub use density_diffusion::{DensityDiffusion, DensityDiffusionTerm};
 pub use morris_viscosity::{MorrisViscosity, Viscosity};
 pub use pressure_gradient::PressureGradient;
 pub use shifting::Shifting;
+pub use transport_velocity::TransportVelocity;
 pub use xsph::Xsph;
 
 /// What a term reads.
@@ -74,17 +77,11 @@ pub trait RateTerm: Send + Sync {
 }
 
 /// The velocity a particle moves with in the position update, beyond its own: written into
-/// `(dvx, dvy)` for every fluid particle from the state and the step's pair data.
+/// `(dvx, dvy)` for every fluid particle from the state and the step's pair data, for a step
+/// of `dt`.
 pub trait PositionVelocity: Send + Sync {
     fn name(&self) -> &'static str;
-    fn correction(
-        &self,
-        p: &Particles,
-        nl: &NeighbourList,
-        pairs: &Pairs,
-        dvx: &mut [f64],
-        dvy: &mut [f64],
-    );
+    fn correction(&self, ctx: &TermCtx, dt: f64, dvx: &mut [f64], dvy: &mut [f64]);
 }
 
 /// What a post-step reads and moves.
@@ -121,6 +118,13 @@ pub struct Context {
     pub walls: bool,
     /// Is the scheme a corrected one (CSPM, KGC, FPM)?
     pub corrected: bool,
+    /// Rest density rho0 (kg/m^3).
+    pub rho0: f64,
+    /// Time step dt (s).
+    pub dt: f64,
+    /// Do the wall rows fill the kernel's support beyond the plates (Morris's and Adami's
+    /// rows; not the single repulsive row)? True without walls.
+    pub walls_fill_support: bool,
 }
 
 /// What the optional physics adds to a run, collected by [`Optional::install`].

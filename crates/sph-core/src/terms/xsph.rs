@@ -7,7 +7,7 @@
 //! the pair sum is antisymmetric, so sum_i m_i dx_i/dt keeps the fluid's momentum. Liu & Liu's
 //! textbook code (2003) uses eps = 0.3. Not in the paper; eps = 0 is off.
 
-use super::{Context, Optional, Plan, PositionVelocity};
+use super::{Context, Optional, Plan, PositionVelocity, TermCtx};
 use crate::error::ConfigError;
 use crate::neighbours::NeighbourList;
 use crate::pairs::Pairs;
@@ -55,15 +55,8 @@ impl PositionVelocity for Xsph {
     fn name(&self) -> &'static str {
         "XSPH velocity averaging (Monaghan 1989, eq. 2.4)"
     }
-    fn correction(
-        &self,
-        p: &Particles,
-        nl: &NeighbourList,
-        pairs: &Pairs,
-        dvx: &mut [f64],
-        dvy: &mut [f64],
-    ) {
-        correction(p, nl, pairs, self.eps, dvx, dvy);
+    fn correction(&self, ctx: &TermCtx, _dt: f64, dvx: &mut [f64], dvy: &mut [f64]) {
+        correction(ctx.p, ctx.nl, ctx.pairs, self.eps, dvx, dvy);
     }
 }
 
