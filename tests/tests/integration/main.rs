@@ -18,6 +18,7 @@ mod fpm_matrix;
 mod health;
 mod kernel;
 mod layout;
+mod lock;
 mod long;
 mod neighbours;
 mod pages;

@@ -37,6 +37,10 @@ pub struct StudyArgs {
     /// record into DIR/members/ID.json, its figures and page into DIR/members/ID/.
     #[arg(long, value_name = "ID", conflicts_with_all = ["shard", "resume", "dry_run"])]
     pub only: Option<String>,
+    /// If another process is writing to the output directory, wait for it to finish instead
+    /// of stopping at once.
+    #[arg(long)]
+    pub wait: bool,
 }
 
 #[derive(Args, Debug)]
@@ -53,6 +57,24 @@ pub struct MergeArgs {
     pub dirs: Vec<PathBuf>,
     #[arg(long)]
     pub out: PathBuf,
+    /// If another process is writing to OUT, wait for it to finish instead of stopping.
+    #[arg(long)]
+    pub wait: bool,
+}
+
+/// Take `dir` for this process (one writer per study directory), saying whom it waits for
+/// and which stale lock it replaced.
+fn lock(dir: &std::path::Path, wait: bool) -> anyhow::Result<crate::study::DirLock> {
+    let lock = crate::study::acquire(dir, wait, &|m| eprintln!("sphx: {m}"))?;
+    if let Some(h) = &lock.took_over {
+        eprintln!(
+            "sphx: {}: took over the lock of pid {} on {}, which is no longer running",
+            dir.display(),
+            h.pid,
+            h.host
+        );
+    }
+    Ok(lock)
 }
 
 /// `DIR/summary.json` (the analysis) and `DIR/index.html` with its plots (the page).
@@ -119,6 +141,7 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
             Some((spec.profile_times, spec.snapshot_times))
         }
     };
+    let _lock = lock(&out, a.wait)?;
     let start = std::time::Instant::now();
     let ran = crate::study::run(
         &study,
@@ -180,7 +203,19 @@ pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
 }
 
 pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
-    let n = crate::study::merge(&a.dirs, &a.out)?;
+    let existed = a.out.exists();
+    let held = lock(&a.out, a.wait)?;
+    let n = match crate::study::merge(&a.dirs, &a.out) {
+        Ok(n) => n,
+        Err(e) => {
+            // A refused merge leaves no directory it created (remove_dir takes only an empty one).
+            drop(held);
+            if !existed {
+                let _ = std::fs::remove_dir(&a.out);
+            }
+            return Err(e);
+        }
+    };
     summarize_dir(&a.out)?;
     println!("merged {n} member records into {}", a.out.display());
     Ok(())

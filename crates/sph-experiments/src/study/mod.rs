@@ -58,6 +58,7 @@
 
 pub mod dir;
 pub mod file;
+pub mod lock;
 pub mod run;
 
 pub use dir::{
@@ -65,4 +66,5 @@ pub use dir::{
     MEMBER_SCHEMA,
 };
 pub use file::{Compare, Member, MemberEntry, Plots, Study, StudyError, MAX_MEMBERS};
+pub use lock::{acquire, DirLock, Holder, InUse, LOCK_FILE};
 pub use run::{estimate, run, verify_record, RunOpts};
