@@ -1282,40 +1282,69 @@ fn index_answer(reports: &[RunReport], closest: Option<&RunReport>, holding: &Ma
     }
 }
 
+/// The named setups that hold FPM on disordered particles, each with the study and cell of its
+/// confirmation on ten meshes, and what it does in words.
+const HOLDING: [(&str, &str, &str, &str); 2] = [
+    (
+        "irregular-stable",
+        "disorder-survival-meshes",
+        "base",
+        "particle shifting kept off the plates, Morris's wall rows uncapped",
+    ),
+    (
+        "irregular-tvf",
+        "disorder-survival-tvf",
+        "transport_velocity=0.1",
+        "Adami et al.'s transport velocity at p_b = 0.1 rho0 c^2, the same walls",
+    ),
+];
+
 /// The index's clause on what holds FPM on disordered particles: the claim of Table 1 over the
-/// meshes of the variant's confirmation study, if it was run into `out/studies/`.
+/// meshes of each holding variant's confirmation study, for those run into `out/studies/`.
 fn holding(out: &Path) -> Markup {
-    let (study, _) = TABLE1_STUDIES[1];
-    let Ok(summary) = read_json::<Summary>(&out.join("studies").join(study).join("summary.json"))
-    else {
-        return html! {};
-    };
-    let Some(claim) = summary.cells.first().and_then(|c| c.claim.as_ref()) else {
-        return html! {};
-    };
     let worst = |x: Option<f64>| x.map_or("—".to_string(), finding::pct);
+    let mut held = Vec::new();
+    for (variant, study, cell, words) in HOLDING {
+        let path = out.join("studies").join(study).join("summary.json");
+        let Ok(summary) = read_json::<Summary>(&path) else {
+            continue;
+        };
+        let found = summary.cells.iter().find(|c| c.cell == cell);
+        if let Some((c, claim)) = found.and_then(|c| c.claim.as_ref().map(|k| (c, k))) {
+            held.push((variant, study, words, claim.clone(), c.mean_wall_s));
+        }
+    }
+    if held.is_empty() {
+        return html! {};
+    }
     html! {
         li {
-            strong { "what holds FPM from the mesh" } ", "
-            a href=(format!("studies/{study}/index.html")) { code { "--variant irregular-stable" } }
-            " (particle shifting kept off the plates, Morris's wall rows uncapped): Table 1's claim, "
+            strong { "what holds FPM from the mesh" } ": Table 1's claim, "
             "v" sub { "max" } " within 1 % of v0 at 10, 20 and 30 s with the L-inf error within 2 % "
-            "from 1 s, held on "
-            (finding::fraction_words(claim.held, claim.n, &claim.interval))
-            " meshes (v" sub { "max" } " within " (worst(claim.worst_vmax)) ", L-inf within "
-            (worst(claim.worst_linf)) ")."
+            "from 1 s, held "
+            @for (k, (variant, study, words, claim, wall_s)) in held.iter().enumerate() {
+                @if k > 0 { "; " }
+                "with "
+                a href=(format!("studies/{study}/index.html")) { code { "--variant " (variant) } }
+                " (" (words) ") on "
+                (finding::fraction_words(claim.held, claim.n, &claim.interval))
+                " meshes (v" sub { "max" } " within " (worst(claim.worst_vmax)) ", L-inf within "
+                (worst(claim.worst_linf)) ", " (format!("{wall_s:.0} s")) " a member)"
+            }
+            "."
         }
     }
 }
 
 /// The studies whose cells give Table 1's irregular rows with stabilisers, each with the name
 /// its cells go by when it is not theirs: the screen of stabilisers, and the variant that holds.
-const TABLE1_STUDIES: [(&str, Option<&str>); 2] = [
+const TABLE1_STUDIES: [(&str, Option<&str>); 3] = [
     ("fpm-mesh-survival", None),
     (
         "disorder-survival-meshes",
         Some("--variant irregular-stable"),
     ),
+    ("disorder-survival-tvf", None),
 ];
 
 /// Table 1's irregular rows with stabilisers, from the member rows of the summaries of
