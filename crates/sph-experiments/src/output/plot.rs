@@ -16,6 +16,9 @@ use sph_core::diagnostics::{Profile, Sample, Snapshot};
 use std::path::Path;
 
 const FONT: &str = "sans-serif";
+/// Faint grid lines between two labelled ones: one, a guide for the eye (plotters draws up to ten,
+/// a third of a figure's file, hardly seen at 4 % black).
+const LIGHT_LINES: usize = 1;
 const TITLE_SIZE: u32 = 22;
 const CAPTION_SIZE: u32 = 18;
 const LABEL_SIZE: u32 = 15;
@@ -554,6 +557,7 @@ pub fn profiles_svg(
         .y_label_formatter(&yf)
         .label_style((FONT, LABEL_SIZE))
         .light_line_style(BLACK.mix(0.04))
+        .max_light_lines(LIGHT_LINES)
         .draw()?;
 
     for i in 0..profiles.len() {
@@ -1108,6 +1112,7 @@ fn log_chart<'c, 'b>(
         .y_label_formatter(&vf)
         .label_style((FONT, LABEL_SIZE))
         .light_line_style(BLACK.mix(0.04))
+        .max_light_lines(LIGHT_LINES)
         .draw()?;
     Ok(chart)
 }
@@ -1259,6 +1264,7 @@ pub fn survival_svg(
         .x_label_formatter(&tf)
         .label_style((FONT, LABEL_SIZE))
         .light_line_style(BLACK.mix(0.04))
+        .max_light_lines(LIGHT_LINES)
         .draw()?;
     // A right-continuous step function through (t, value) changes, from (0, 1).
     let steps = |vals: &[(f64, f64)]| {
@@ -1373,6 +1379,7 @@ pub fn bands_svg(path: &Path, title: &str, bands: &[(String, Band)]) -> Result<(
             .y_label_formatter(&vf)
             .label_style((FONT, LABEL_SIZE))
             .light_line_style(BLACK.mix(0.04))
+            .max_light_lines(LIGHT_LINES)
             .draw()?;
         let c = colour(0);
         // The band over each unbroken stretch of finite quantiles.
@@ -1985,6 +1992,7 @@ pub fn loglog_panels_svg(
             .y_label_formatter(&f)
             .label_style((FONT, LABEL_SIZE))
             .light_line_style(BLACK.mix(0.04))
+            .max_light_lines(LIGHT_LINES)
             .draw()?;
         for s in &panel.series {
             let c = s.colour.map_or(NEUTRAL, colour);
