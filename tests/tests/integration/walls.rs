@@ -534,16 +534,4 @@ fn morris_rows_without_the_cap_on_beta_lose_their_bias_with_fpm() {
         other => panic!("irregular-stable: {other:?}"),
     }
     assert_eq!((v.shifting.c, v.shifting.wall_band), (0.1, 1.0));
-    // Its twin with the transport velocity in place of shifting: the same uncapped rows.
-    let t = sph_experiments::setup::variant::Variant::IrregularTvf
-        .config(RunConfig {
-            scheme: Scheme::Fpm,
-            ..RunConfig::default()
-        })
-        .unwrap();
-    match t.wall.treatment {
-        WallTreatment::Morris(m) => assert_eq!(m.beta_max, 10.0),
-        other => panic!("irregular-tvf: {other:?}"),
-    }
-    assert_eq!((t.transport_velocity.pb, t.shifting.c), (0.1, 0.0));
 }

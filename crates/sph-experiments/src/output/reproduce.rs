@@ -1284,20 +1284,12 @@ fn index_answer(reports: &[RunReport], closest: Option<&RunReport>, holding: &Ma
 
 /// The named setups that hold FPM on disordered particles, each with the study and cell of its
 /// confirmation on ten meshes, and what it does in words.
-const HOLDING: [(&str, &str, &str, &str); 2] = [
-    (
-        "irregular-stable",
-        "disorder-survival-meshes",
-        "base",
-        "particle shifting kept off the plates, Morris's wall rows uncapped",
-    ),
-    (
-        "irregular-tvf",
-        "disorder-survival-tvf",
-        "transport_velocity=0.1",
-        "Adami et al.'s transport velocity at p_b = 0.1 rho0 c^2, the same walls",
-    ),
-];
+const HOLDING: [(&str, &str, &str, &str); 1] = [(
+    "irregular-stable",
+    "disorder-survival-meshes",
+    "base",
+    "particle shifting kept off the plates, Morris's wall rows uncapped",
+)];
 
 /// The index's clause on what holds FPM on disordered particles: the claim of Table 1 over the
 /// meshes of each holding variant's confirmation study, for those run into `out/studies/`.

@@ -22,10 +22,6 @@ pub enum Variant {
     /// first rows) and particle shifting C = 0.1 (Xu et al. 2009) along the plates only within
     /// 1 dx of them (Lind et al. 2012); for FPM (reports/studies/disorder-survival-meshes).
     IrregularStable,
-    /// The same walls with the transport-velocity formulation (Adami, Hu & Adams 2013) in place
-    /// of shifting, at a background pressure of 0.1 rho0 c^2: holds FPM on disordered particles
-    /// at less cost (reports/studies/disorder-survival-tvf).
-    IrregularTvf,
 }
 
 impl Variant {
@@ -48,11 +44,6 @@ impl Variant {
                 Override::new("wall.treatment.beta_max", 10.0),
                 Override::new("shifting", 0.1),
                 Override::new("shifting_wall_band", 1.0),
-            ],
-            Variant::IrregularTvf => vec![
-                Override::new("wall", "morris"),
-                Override::new("wall.treatment.beta_max", 10.0),
-                Override::new("transport_velocity", 0.1),
             ],
         }
     }
