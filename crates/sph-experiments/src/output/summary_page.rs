@@ -316,7 +316,11 @@ fn page(s: &Summary, dir: &Path) -> String {
             " beside this page where the study was run (the committed reference results keep this page, "
             a href="summary.json" { "summary.json" }
             " with every member at 1, 10, 20 and 30 s, " a href="study.json" { "study.json" }
-            " and " a href="sessions.json" { "sessions.json" }
+            @if dir.join("sessions.json").exists() {
+                " and " a href="sessions.json" { "sessions.json" }
+            } @else {
+                "; no sessions.json: the study was stopped before it could record its session"
+            }
             "). Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached)."
         }
         details {
