@@ -11,33 +11,37 @@
 //! scatter: it runs on four lanes ([`crate::simd`]) and splits across threads by rows with
 //! identical results. A padding entry (i, i) gets a separation beyond every kernel's support,
 //! so its W and f are exact zeros.
+//!
+//! A run that reads no W (conventional SPH and the schemes without a value row, with the
+//! continuity equation, without Adami's walls or XSPH) skips it: `w` then holds NaN, so that a
+//! reader that should have asked for it makes the run non-finite at once instead of reading
+//! stale values.
 
 use crate::domain::Domain;
 use crate::kernel::Kernel;
-use crate::neighbours::{NeighbourList, LANES};
+use crate::neighbours::{NeighbourList, LANES, PAIR_TASK_GROUPS};
 use crate::particles::Particles;
-use crate::simd::{dispatched, Lane, Lanes, Real};
+use crate::simd::{dispatched, AlignedVec, Lane, Lanes, Quad, Real};
 use rayon::prelude::*;
 
 /// Kernel data per neighbour-list entry (structure of arrays), padding included.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Pairs {
-    pub dx: Vec<f64>,
-    pub dy: Vec<f64>,
+    pub dx: AlignedVec,
+    pub dy: AlignedVec,
     /// W_ij (1/m^2).
-    pub w: Vec<f64>,
+    pub w: AlignedVec,
     /// (1/r) dW/dr at r_ij (1/m^4): grad_i W_ij = (dx, dy) f.
-    pub f: Vec<f64>,
+    pub f: AlignedVec,
     /// [x, y, h, 0] of every particle, packed for the pass.
-    pos: Vec<[f64; 4]>,
+    pos: Vec<Quad>,
+    /// Compute W (else `w` holds NaN).
+    values: bool,
 }
 
 /// The separation given to padding entries (m): beyond any support, so W = f = 0, and small
 /// enough that its square is finite.
 pub const PADDING_DX: f64 = 1e30;
-
-/// Groups of rows per parallel task.
-const GROUPS_PER_TASK: usize = 256;
 
 /// One task's groups and their slice of the outputs.
 struct Out<'a> {
@@ -48,7 +52,31 @@ struct Out<'a> {
     f: &'a mut [f64],
 }
 
+impl Default for Pairs {
+    /// Empty pair data that computes W.
+    fn default() -> Self {
+        Pairs::new(true)
+    }
+}
+
 impl Pairs {
+    /// Empty pair data; W is computed when `values`.
+    pub fn new(values: bool) -> Self {
+        Pairs {
+            dx: AlignedVec::default(),
+            dy: AlignedVec::default(),
+            w: AlignedVec::default(),
+            f: AlignedVec::default(),
+            pos: Vec::new(),
+            values,
+        }
+    }
+
+    /// Is W computed?
+    pub fn has_values(&self) -> bool {
+        self.values
+    }
+
     /// Heap memory of the pair data (bytes).
     pub fn heap_bytes(&self) -> usize {
         (self.dx.capacity() + self.dy.capacity() + self.w.capacity() + self.f.capacity()) * 8
@@ -69,21 +97,19 @@ impl Pairs {
             nl.n_particles() == p.len() && p.y.len() == p.len() && p.h.len() == p.len(),
             "neighbour list built for another particle set"
         );
-        for v in [&mut self.dx, &mut self.dy, &mut self.w, &mut self.f] {
+        for v in [&mut self.dx, &mut self.dy, &mut self.f] {
             v.resize(m, 0.0);
         }
+        self.w.resize(m, if self.values { 0.0 } else { f64::NAN });
         self.pos.clear();
         self.pos
-            .extend((0..p.len()).map(|i| [p.x[i], p.y[i], p.h[i], 0.0]));
+            .extend((0..p.len()).map(|i| Quad([p.x[i], p.y[i], p.h[i], 0.0])));
         let uniform = p.uniform_inv_h();
         let pos = &self.pos[..];
         let n_groups = nl.n_groups();
-        let per = if parallel {
-            GROUPS_PER_TASK
-        } else {
-            n_groups.max(1)
-        };
-        // Split the outputs at group boundaries, one piece per task.
+        // Split the outputs at the tasks' group boundaries (the same serial or in parallel:
+        // they decide which chunks are copied).
+        let per = PAIR_TASK_GROUPS;
         let mut outs = Vec::with_capacity(n_groups.div_ceil(per));
         let (mut dx, mut dy, mut w, mut f) = (
             &mut self.dx[..],
@@ -109,7 +135,8 @@ impl Pairs {
             (dx, dy, w, f) = (b, d, q, k);
             g = end;
         }
-        let run = |o: Out| groups_any::<K>(nl, pos, domain, uniform, o);
+        let values = self.values;
+        let run = |o: Out| groups_any::<K>(nl, pos, domain, uniform, values, o);
         if parallel {
             outs.into_par_iter().for_each(run);
         } else {
@@ -121,22 +148,41 @@ impl Pairs {
 dispatched! {
     fn groups_any<K: Kernel>(
         nl: &NeighbourList,
-        pos: &[[f64; 4]],
+        pos: &[Quad],
         domain: &Domain,
         uniform_inv_h: Option<f64>,
+        values: bool,
         o: Out,
     ) => groups
+}
+
+/// [`groups_with`], with W or without.
+#[inline(always)]
+fn groups<L: Lanes, K: Kernel>(
+    nl: &NeighbourList,
+    pos: &[Quad],
+    domain: &Domain,
+    uniform_inv_h: Option<f64>,
+    values: bool,
+    o: Out,
+) {
+    if values {
+        groups_with::<L, K, true>(nl, pos, domain, uniform_inv_h, o)
+    } else {
+        groups_with::<L, K, false>(nl, pos, domain, uniform_inv_h, o)
+    }
 }
 
 /// The entries of groups o.groups into o, a lane per row. A chunk (the k-th entries of a
 /// group's rows) whose mirrors (j, i) all lie in this task takes their values (dx and dy
 /// negated: the same bits as computing them); those mirrors are upper entries (i > j), whose
 /// chunks are computed. So the computed chunks of each group go first, two at a time (two
-/// independent chains of square root, kernel and division in flight), then the copies.
+/// independent chains of square root, kernel and division in flight), then the copies. W is
+/// computed and stored when `V`.
 #[inline(always)]
-fn groups<L: Lanes, K: Kernel>(
+fn groups_with<L: Lanes, K: Kernel, const V: bool>(
     nl: &NeighbourList,
-    pos: &[[f64; 4]],
+    pos: &[Quad],
     domain: &Domain,
     uniform_inv_h: Option<f64>,
     mut o: Out,
@@ -151,20 +197,13 @@ fn groups<L: Lanes, K: Kernel>(
             && pos.len() == nl.n_particles()
             && nl.n_rows() <= pos.len()
     );
-    let (mirror, mirrored) = (nl.mirror(), nl.chunk_mirrored());
-    // A chunk is copied when its four mirrors lie in this task's slots (before base another
-    // task writes).
-    let copied = |e: usize| {
-        mirrored[e / LANES] && {
-            // SAFETY: e + 4 <= end <= mirror.len().
-            let m = unsafe { [0, 1, 2, 3].map(|l| *mirror.get_unchecked(e + l)) };
-            let (lo, hi) = (
-                m[0].min(m[1]).min(m[2]).min(m[3]),
-                m[0].max(m[1]).max(m[2]).max(m[3]),
-            );
-            lo as usize >= base && (hi as usize) < end
-        }
-    };
+    let mirror = nl.mirror();
+    let (copied_chunks, copied) = nl.copied_chunks();
+    assert!(copied.len() * LANES == nl.n_slots());
+    // This task's copied chunks (each with its four mirrors in base..end, as the list was
+    // built for this split).
+    let first = copied_chunks.partition_point(|&c| (c as usize) < base / LANES);
+    let last = copied_chunks.partition_point(|&c| (c as usize) < end / LANES);
     let c = Computing::<L, K>::new(nl, pos, domain, uniform_inv_h);
     for g in o.groups.clone() {
         let (gs, glen) = nl.group(g);
@@ -203,44 +242,45 @@ fn groups<L: Lanes, K: Kernel>(
         };
         let mut pending: Option<usize> = None;
         for k in 0..glen {
-            if copied(gs + LANES * k) {
+            // SAFETY: the chunk lies below n_slots / LANES = copied.len().
+            if unsafe { *copied.get_unchecked(gs / LANES + k) } {
                 continue;
             }
             match pending.take() {
                 None => pending = Some(k),
                 // SAFETY: both chunks lie in this task's slots.
-                Some(k0) => unsafe { c.two(&row, gs, k0, k, base, &mut o) },
+                Some(k0) => unsafe { c.two::<V>(&row, gs, k0, k, base, &mut o) },
             }
         }
         if let Some(k0) = pending {
             // SAFETY: as above.
-            unsafe { c.two(&row, gs, k0, k0, base, &mut o) };
+            unsafe { c.two::<V>(&row, gs, k0, k0, base, &mut o) };
         }
     }
     let zero = L::zero();
-    for e in (base..end).step_by(LANES) {
-        if copied(e) {
-            // SAFETY: the mirrors lie in base..end (checked by `copied`), the chunk too. Each
-            // mirror is an upper entry (i > j) with no mirror of its own, so its chunk was
-            // computed in the loop above (possibly in a later chunk of the same group).
-            unsafe {
-                let mp = mirror.as_ptr().add(e);
-                let mc = [
-                    *mp as usize - base,
-                    *mp.add(1) as usize - base,
-                    *mp.add(2) as usize - base,
-                    *mp.add(3) as usize - base,
-                ];
-                let c = e - base;
-                let dx = L::sub(zero, L::gather(o.dx.as_ptr(), mc));
-                let dy = L::sub(zero, L::gather(o.dy.as_ptr(), mc));
-                let w = L::gather(o.w.as_ptr(), mc);
-                let f = L::gather(o.f.as_ptr(), mc);
-                L::store(o.dx.as_mut_ptr().add(c), dx);
-                L::store(o.dy.as_mut_ptr().add(c), dy);
-                L::store(o.w.as_mut_ptr().add(c), w);
-                L::store(o.f.as_mut_ptr().add(c), f);
+    for &ch in &copied_chunks[first..last] {
+        let e = LANES * ch as usize;
+        // SAFETY: the chunk and its mirrors lie in base..end (as the list's copied chunks were
+        // chosen). Each mirror is an upper entry (i > j) with no mirror of its own, so its
+        // chunk was computed in the loop above (possibly in a later chunk of the same group).
+        unsafe {
+            let mp = mirror.as_ptr().add(e);
+            let mc = [
+                *mp as usize - base,
+                *mp.add(1) as usize - base,
+                *mp.add(2) as usize - base,
+                *mp.add(3) as usize - base,
+            ];
+            let c = e - base;
+            let dx = L::sub(zero, L::gather(o.dx.as_ptr(), mc));
+            let dy = L::sub(zero, L::gather(o.dy.as_ptr(), mc));
+            let f = L::gather(o.f.as_ptr(), mc);
+            L::store(o.dx.as_mut_ptr().add(c), dx);
+            L::store(o.dy.as_mut_ptr().add(c), dy);
+            if V {
+                L::store(o.w.as_mut_ptr().add(c), L::gather(o.w.as_ptr(), mc));
             }
+            L::store(o.f.as_mut_ptr().add(c), f);
         }
     }
 }
@@ -257,7 +297,7 @@ struct RowVectors<L: Lanes> {
 /// What computing a chunk needs.
 struct Computing<'a, L: Lanes, K: Kernel> {
     nl: &'a NeighbourList,
-    pos: &'a [[f64; 4]],
+    pos: &'a [Quad],
     uniform_inv_h: Option<f64>,
     width: L::V,
     half: L::V,
@@ -272,7 +312,7 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
     #[inline(always)]
     fn new(
         nl: &'a NeighbourList,
-        pos: &'a [[f64; 4]],
+        pos: &'a [Quad],
         domain: &Domain,
         uniform_inv_h: Option<f64>,
     ) -> Self {
@@ -357,12 +397,13 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
         }
     }
 
-    /// Compute chunks ka and kb (possibly the same) of the group starting at slot gs into o.
+    /// Compute chunks ka and kb (possibly the same) of the group starting at slot gs into o
+    /// (W only when `V`).
     ///
     /// # Safety
     /// The group lies in the task whose slots start at `base` and whose outputs are `o`.
     #[inline(always)]
-    unsafe fn two(
+    unsafe fn two<const V: bool>(
         &self,
         row: &RowVectors<L>,
         gs: usize,
@@ -381,12 +422,14 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
             let (ca, cb) = (gs + LANES * ka - base, gs + LANES * kb - base);
             L::store(o.dx.as_mut_ptr().add(ca), dxa);
             L::store(o.dy.as_mut_ptr().add(ca), dya);
-            L::store(o.w.as_mut_ptr().add(ca), wa.0);
             L::store(o.f.as_mut_ptr().add(ca), fa.0);
             L::store(o.dx.as_mut_ptr().add(cb), dxb);
             L::store(o.dy.as_mut_ptr().add(cb), dyb);
-            L::store(o.w.as_mut_ptr().add(cb), wb.0);
             L::store(o.f.as_mut_ptr().add(cb), fb.0);
+            if V {
+                L::store(o.w.as_mut_ptr().add(ca), wa.0);
+                L::store(o.w.as_mut_ptr().add(cb), wb.0);
+            }
         }
     }
 }

@@ -22,7 +22,7 @@ use crate::pairs::Pairs;
 use crate::particles::Particles;
 use crate::physics::eos::Eos;
 use crate::physics::stress::{newtonian, Stress, VelocityGradient};
-use crate::simd::{self, dispatched, Lanes};
+use crate::simd::{self, dispatched, Lanes, Quad};
 use crate::wall::{StressFields, WallModel, WallPrep};
 use rayon::prelude::*;
 
@@ -58,10 +58,10 @@ pub struct Buffers {
     /// Scratch for density summation.
     pub rho_new: Vec<f64>,
     /// Per particle, packed for pass 1: [v_x, v_y, V, m].
-    pub pack1: Vec<[f64; 4]>,
+    pub pack1: Vec<Quad>,
     /// Per particle, packed for pass 2: [s_xx, s_xy, s_yy, a] with s = sigma / rho^2 and a = m
     /// (eq. 14's form), or s = sigma and a = V (the corrected form).
-    pub pack2: Vec<[f64; 4]>,
+    pub pack2: Vec<Quad>,
 }
 
 impl Buffers {
@@ -99,8 +99,8 @@ impl Buffers {
             div: vec![[0.0; 2]; n_fluid],
             wall_rho: vec![0.0; n - n_fluid],
             rho_new: vec![0.0; n_fluid],
-            pack1: vec![[0.0; 4]; n],
-            pack2: vec![[0.0; 4]; n],
+            pack1: vec![Quad::default(); n],
+            pack2: vec![Quad::default(); n],
         }
     }
 }
@@ -142,6 +142,9 @@ pub trait Rates: Send {
     fn wall(&self) -> &dyn WallModel;
     /// Heap memory of the per-row operators (bytes).
     fn heap_bytes(&self) -> usize;
+    /// Do the stages read W (the value row, or the wall's `prepare`), beyond density
+    /// summation's?
+    fn reads_kernel_values(&self) -> bool;
 }
 
 /// The rates for correction `C` and wall `W`.
@@ -272,6 +275,10 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
         self.ops.capacity() * std::mem::size_of::<C::Op>()
     }
 
+    fn reads_kernel_values(&self) -> bool {
+        C::VALUE || self.wall.reads_kernel_values()
+    }
+
     fn evaluate(&mut self, cx: Ctx, imposed: &Imposed) {
         let Ctx {
             p,
@@ -318,7 +325,7 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
                 |i, v, k| {
                     let m = pp.mass[i];
                     *v = m / pp.rho[i];
-                    *k = [pp.vx[i], pp.vy[i], *v, m];
+                    *k = Quad([pp.vx[i], pp.vy[i], *v, m]);
                 },
             );
         }
@@ -352,7 +359,7 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
                 } else {
                     (stress[i], vol[i])
                 };
-                *k = [t.xx, t.xy, t.yy, a];
+                *k = Quad([t.xx, t.xy, t.yy, a]);
             });
         }
         // Stage 6: pass 2.
@@ -409,7 +416,7 @@ dispatched! {
         nl: &NeighbourList,
         pairs: &Pairs,
         vol: &[f64],
-        pack1: &[[f64; 4]],
+        pack1: &[Quad],
         w0: &[f64],
         cond_limit: f64,
         g0: usize,
@@ -428,7 +435,7 @@ dispatched! {
         nl: &NeighbourList,
         pairs: &Pairs,
         vol: &[f64],
-        pack2: &[[f64; 4]],
+        pack2: &[Quad],
         sf: &StressFields,
         ops: &[C::Op],
         fell_back: &[bool],
@@ -532,7 +539,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
     nl: &NeighbourList,
     pairs: &Pairs,
     vol: &[f64],
-    pack1: &[[f64; 4]],
+    pack1: &[Quad],
     w0: &[f64],
     cond_limit: f64,
     g0: usize,
@@ -808,7 +815,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
     nl: &NeighbourList,
     pairs: &Pairs,
     vol: &[f64],
-    pack2: &[[f64; 4]],
+    pack2: &[Quad],
     sf: &StressFields,
     ops: &[C::Op],
     fell_back: &[bool],

@@ -441,3 +441,53 @@ macro_rules! dispatched {
     };
 }
 pub(crate) use dispatched;
+
+/// Four f64 on a 32-byte boundary: one chunk of four lanes.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[repr(C, align(32))]
+pub struct Quad(pub [f64; 4]);
+
+/// A vector of f64 whose start, and so every chunk of four at an index divisible by four, lies
+/// on a 32-byte boundary, so that no load of four lanes straddles two cache lines. The
+/// allocator alone gives 16 bytes (glibc's large blocks start 16 bytes past a page), which
+/// splits every other chunk's load across two lines; the speed of a step then depended on
+/// where its buffers happened to land.
+#[derive(Clone, Debug, Default)]
+pub struct AlignedVec {
+    quads: Vec<Quad>,
+    len: usize,
+}
+
+impl AlignedVec {
+    /// Set the length to `n`, new elements `value`.
+    pub fn resize(&mut self, n: usize, value: f64) {
+        let old = self.len;
+        self.quads.resize(n.div_ceil(4), Quad([value; 4]));
+        self.len = n;
+        if n > old {
+            self[old..].fill(value);
+        }
+    }
+
+    /// Heap capacity in elements.
+    pub fn capacity(&self) -> usize {
+        4 * self.quads.capacity()
+    }
+}
+
+impl std::ops::Deref for AlignedVec {
+    type Target = [f64];
+    #[inline(always)]
+    fn deref(&self) -> &[f64] {
+        // SAFETY: `quads` holds at least `len` f64, contiguous (Quad is repr(C) of [f64; 4]).
+        unsafe { std::slice::from_raw_parts(self.quads.as_ptr() as *const f64, self.len) }
+    }
+}
+
+impl std::ops::DerefMut for AlignedVec {
+    #[inline(always)]
+    fn deref_mut(&mut self) -> &mut [f64] {
+        // SAFETY: as in `deref`, and the borrow is unique.
+        unsafe { std::slice::from_raw_parts_mut(self.quads.as_mut_ptr() as *mut f64, self.len) }
+    }
+}

@@ -261,11 +261,19 @@ impl System {
             conservative_pressure: plan.conservative_pressure,
             parallel: false,
         };
+        // W is computed only where something reads it; see `Pairs`.
+        let values = params.summation
+            || rates.reads_kernel_values()
+            || terms.iter().any(|t| t.reads_kernel_values())
+            || plan
+                .position_velocity
+                .as_ref()
+                .is_some_and(|v| v.reads_kernel_values());
         let mut sys = System {
             cfg,
             domain,
             nl: NeighbourList::default(),
-            pairs: Pairs::default(),
+            pairs: Pairs::new(values),
             step: 0,
             health: Health::Ok,
             limits: cfg.limits,

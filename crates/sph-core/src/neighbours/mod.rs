@@ -29,6 +29,10 @@ use crate::particles::Particles;
 /// Rows per group, and lanes of the passes.
 pub const LANES: usize = 4;
 
+/// Groups of rows per task of the pair pass, serial or split across threads: a chunk is copied
+/// from its mirrors only when they lie in its own task, so the split is fixed with the list.
+pub const PAIR_TASK_GROUPS: usize = 256;
+
 /// Marker of an entry without an earlier mirror.
 pub const NO_MIRROR: u32 = u32::MAX;
 
@@ -61,6 +65,11 @@ pub struct NeighbourList {
     pub(crate) mirror: Vec<u32>,
     /// Per chunk (slot / LANES): do all four of its slots have a mirror?
     pub(crate) chunk_mirrored: Vec<bool>,
+    /// The chunks the pair pass copies from their mirrors: mirrored, with all four mirrors
+    /// in the chunk's own task of [`PAIR_TASK_GROUPS`] groups. Ascending.
+    pub(crate) copied_chunks: Vec<u32>,
+    /// Per chunk: is it in `copied_chunks`?
+    pub(crate) chunk_copied: Vec<bool>,
     /// The fluid rows that list a wall particle.
     pub(crate) wall_rows: Vec<u32>,
     /// Skin (m) the list was built with.
@@ -172,6 +181,12 @@ impl NeighbourList {
         &self.chunk_mirrored
     }
 
+    /// The chunks the pair pass copies from their mirrors (ascending), and per chunk whether
+    /// it is one of them.
+    pub fn copied_chunks(&self) -> (&[u32], &[bool]) {
+        (&self.copied_chunks, &self.chunk_copied)
+    }
+
     /// The fluid rows that list at least one wall particle.
     pub fn wall_rows(&self) -> &[u32] {
         &self.wall_rows
@@ -214,6 +229,8 @@ impl NeighbourList {
         .map(|v| v.capacity() * 4)
         .sum::<usize>()
             + self.chunk_mirrored.capacity()
+            + self.copied_chunks.capacity() * 4
+            + self.chunk_copied.capacity()
             + (self.x0.capacity() + self.y0.capacity()) * 8
     }
 
@@ -302,6 +319,23 @@ impl NeighbourList {
                 .chunks_exact(LANES)
                 .map(|c| c.iter().all(|&m| m != NO_MIRROR)),
         );
+        self.chunk_copied.clear();
+        self.copied_chunks.clear();
+        for t in (0..n_groups).step_by(PAIR_TASK_GROUPS) {
+            let (lo, hi) = (
+                self.group_off[t] as usize,
+                self.group_off[(t + PAIR_TASK_GROUPS).min(n_groups)] as usize,
+            );
+            for c in lo / LANES..hi / LANES {
+                let m = &self.mirror[LANES * c..LANES * c + LANES];
+                let copied =
+                    self.chunk_mirrored[c] && m.iter().all(|&s| (lo..hi).contains(&(s as usize)));
+                self.chunk_copied.push(copied);
+                if copied {
+                    self.copied_chunks.push(c as u32);
+                }
+            }
+        }
         self.x0.clone_from(&p.x);
         self.y0.clone_from(&p.y);
         self.n_particles = p.len();

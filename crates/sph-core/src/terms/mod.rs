@@ -74,6 +74,10 @@ pub trait RateTerm: Send + Sync {
     fn name(&self) -> &'static str;
     /// Add the term to `out` for every fluid particle.
     fn add(&self, ctx: &TermCtx, out: &mut TermRates);
+    /// Does it read the kernel values W of the pair data (not only their gradients)?
+    fn reads_kernel_values(&self) -> bool {
+        false
+    }
 }
 
 /// The velocity a particle moves with in the position update, beyond its own: written into
@@ -82,6 +86,10 @@ pub trait RateTerm: Send + Sync {
 pub trait PositionVelocity: Send + Sync {
     fn name(&self) -> &'static str;
     fn correction(&self, ctx: &TermCtx, dt: f64, dvx: &mut [f64], dvy: &mut [f64]);
+    /// Does it read the kernel values W of the pair data (not only their gradients)?
+    fn reads_kernel_values(&self) -> bool {
+        false
+    }
 }
 
 /// What a post-step reads and moves.

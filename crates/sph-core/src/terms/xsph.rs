@@ -58,6 +58,9 @@ impl PositionVelocity for Xsph {
     fn correction(&self, ctx: &TermCtx, _dt: f64, dvx: &mut [f64], dvy: &mut [f64]) {
         correction(ctx.p, ctx.nl, ctx.pairs, self.eps, dvx, dvy);
     }
+    fn reads_kernel_values(&self) -> bool {
+        true // the average is weighted by W_ij
+    }
 }
 
 /// The correction eps sum_j (m_j / rho_ij) (v_j - v_i) W_ij of every fluid particle, into

@@ -87,6 +87,9 @@ pub struct AdamiModel {
 }
 
 impl WallModel for AdamiModel {
+    fn reads_kernel_values(&self) -> bool {
+        true // eq. 27-28 weight the fluid neighbours by W
+    }
     fn prepare(&mut self, prep: &mut WallPrep) {
         let (p, nl, pairs) = (prep.p, prep.nl, prep.pairs);
         let nf = self.n_fluid;

@@ -275,6 +275,11 @@ pub trait WallModel: WallVelocity + Send + Sync + 'static {
     /// Before pass 1: set the wall particles' density and pressure (and any state of the
     /// model's own) from the fluid.
     fn prepare(&mut self, prep: &mut WallPrep);
+    /// Does `prepare` read the kernel values W of the pair data? (Without them the pair pass
+    /// skips W.)
+    fn reads_kernel_values(&self) -> bool {
+        false
+    }
     // The velocity of wall particle j as row i sees it: the supertrait [`WallVelocity`], which
     // the rate terms read.
     /// Velocity of wall particle i when it is a row itself.
