@@ -200,12 +200,12 @@ pub fn check(p: &Particles, gap: f64) -> Health {
             && r.is_finite()
             && (0.0..=gap).contains(&y)
     };
-    let all_ok = crate::simd::wide(|| {
-        p.x[..nf]
+    let all_ok = crate::simd::all_ranges(nf, |r| {
+        p.x[r.clone()]
             .iter()
-            .zip(&p.y[..nf])
-            .zip(p.vx[..nf].iter().zip(&p.vy[..nf]))
-            .zip(&p.rho[..nf])
+            .zip(&p.y[r.clone()])
+            .zip(p.vx[r.clone()].iter().zip(&p.vy[r.clone()]))
+            .zip(&p.rho[r])
             .fold(true, |a, (((&x, &y), (&vx, &vy)), &r)| {
                 a & ok(x, y, vx, vy, r)
             })
@@ -234,8 +234,8 @@ pub fn check(p: &Particles, gap: f64) -> Health {
 pub fn density(p: &Particles, rho0: f64, band: (f64, f64)) -> Health {
     let (lo, hi) = (band.0 * rho0, band.1 * rho0);
     let nf = p.n_fluid;
-    let inside = crate::simd::wide(|| {
-        p.rho[..nf]
+    let inside = crate::simd::all_ranges(nf, |r| {
+        p.rho[r]
             .iter()
             .fold(true, |a, &r| a & (r >= lo) & (r <= hi))
     });
@@ -269,8 +269,8 @@ pub fn step(p: &Particles, ax: &[f64], ay: &[f64], c: f64, dt: f64, floor: f64) 
     // Squared forms for the scan (no roots): 0.25 sqrt(h / a) < s  <=>  a > h / (16 s^2), and
     // 0.25 h / (c + v) < s  <=>  (c + v) > h / (4 s), compared as squares of v + c.
     let s = floor * dt;
-    let fine = crate::simd::wide(|| {
-        (0..nf).fold(true, |ok, i| {
+    let fine = crate::simd::all_ranges(nf, |r| {
+        r.fold(true, |ok, i| {
             let a2 = ax[i] * ax[i] + ay[i] * ay[i];
             let bound_a = p.h[i] / (16.0 * s * s);
             let v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];

@@ -101,9 +101,13 @@ impl Pairs {
             v.resize(m, 0.0);
         }
         self.w.resize(m, if self.values { 0.0 } else { f64::NAN });
-        self.pos.clear();
-        self.pos
-            .extend((0..p.len()).map(|i| Quad([p.x[i], p.y[i], p.h[i], 0.0])));
+        self.pos.resize(p.len(), Quad::default());
+        crate::simd::for_chunks(&mut self.pos, |s, pos| {
+            for (k, q) in pos.iter_mut().enumerate() {
+                let i = s + k;
+                *q = Quad([p.x[i], p.y[i], p.h[i], 0.0]);
+            }
+        });
         let uniform = p.uniform_inv_h();
         let pos = &self.pos[..];
         let n_groups = nl.n_groups();

@@ -294,8 +294,9 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
         }
         // Stage 2: the fluid's pressure.
         let (eos, c2, rho0) = (params.eos, params.c2, params.rho0);
-        simd::wide(|| {
-            for (pr, &r) in bufs.pres[..nf].iter_mut().zip(&p.rho[..nf]) {
+        let rho = &p.rho[..nf];
+        simd::for_chunks(&mut bufs.pres[..nf], |s, pres| {
+            for (pr, &r) in pres.iter_mut().zip(&rho[s..]) {
                 *pr = eos.pressure(r, c2, rho0);
             }
         });

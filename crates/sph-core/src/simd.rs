@@ -491,3 +491,70 @@ impl std::ops::DerefMut for AlignedVec {
         unsafe { std::slice::from_raw_parts_mut(self.quads.as_mut_ptr() as *mut f64, self.len) }
     }
 }
+
+/// Elements from which a per-particle loop splits across threads (when the pool has more than
+/// one). Such a loop costs a few nanoseconds per element and a fork and join of the threads
+/// some 10-20 us on a virtual machine, whose idle threads wake slowly; a large run's passes are
+/// split from far fewer rows, but its per-particle loops would otherwise stay on one thread,
+/// about a sixth of a step at 204 800 particles.
+pub const PARALLEL_MIN_ELEMENTS: usize = 65_536;
+
+/// Elements per task of a split per-particle loop.
+const ELEMENT_CHUNK: usize = 8_192;
+
+/// Is a per-particle loop over `n` elements split across threads?
+pub fn split_elements(n: usize) -> bool {
+    n >= PARALLEL_MIN_ELEMENTS && rayon::current_num_threads() > 1
+}
+
+/// `ok` over 0..n in ranges, all true? In parallel for a large `n` ([`split_elements`]); each
+/// range compiled for the widest instruction set. A conjunction of booleans: the same answer
+/// however it is split.
+pub fn all_ranges(n: usize, ok: impl Fn(std::ops::Range<usize>) -> bool + Sync) -> bool {
+    use rayon::prelude::*;
+    if split_elements(n) {
+        (0..n.div_ceil(ELEMENT_CHUNK)).into_par_iter().all(|c| {
+            let r = c * ELEMENT_CHUNK..((c + 1) * ELEMENT_CHUNK).min(n);
+            wide(|| ok(r))
+        })
+    } else {
+        wide(|| ok(0..n))
+    }
+}
+
+/// Split `n` elements into the chunks a parallel per-particle loop takes (their length).
+pub fn element_chunk() -> usize {
+    ELEMENT_CHUNK
+}
+
+/// `f(start, chunk)` over `a` in chunks (one chunk, the whole, unless [`split_elements`]),
+/// each compiled for the widest instruction set. For element-wise loops: the same bits
+/// however it is split.
+pub fn for_chunks<A: Send>(a: &mut [A], f: impl Fn(usize, &mut [A]) + Sync) {
+    use rayon::prelude::*;
+    if split_elements(a.len()) {
+        a.par_chunks_mut(ELEMENT_CHUNK)
+            .enumerate()
+            .for_each(|(c, x)| wide(|| f(c * ELEMENT_CHUNK, x)));
+    } else {
+        wide(|| f(0, a));
+    }
+}
+
+/// [`for_chunks`] over two slices of one length, cut alike.
+pub fn for_chunks2<A: Send, B: Send>(
+    a: &mut [A],
+    b: &mut [B],
+    f: impl Fn(usize, &mut [A], &mut [B]) + Sync,
+) {
+    use rayon::prelude::*;
+    assert_eq!(a.len(), b.len());
+    if split_elements(a.len()) {
+        a.par_chunks_mut(ELEMENT_CHUNK)
+            .zip(b.par_chunks_mut(ELEMENT_CHUNK))
+            .enumerate()
+            .for_each(|(c, (x, y))| wide(|| f(c * ELEMENT_CHUNK, x, y)));
+    } else {
+        wide(|| f(0, a, b));
+    }
+}

@@ -24,7 +24,7 @@ use crate::health::check;
 pub use crate::health::{Health, Limits};
 use crate::integrate::leapfrog::{self, HalfStep, StepRates};
 use crate::kernel::{Kernel, KernelKind, KernelVisitor};
-use crate::neighbours::{build_cell_list, NeighbourList};
+use crate::neighbours::{build_cell_list, NeighbourList, LANES};
 use crate::pairs::Pairs;
 use crate::particles::Particles;
 use crate::physics::stress::VelocityGradient;
@@ -61,6 +61,26 @@ pub fn parallel_min_rows() -> usize {
             .and_then(|v| v.parse().ok())
             .unwrap_or(PARALLEL_MIN_ROWS)
     })
+}
+
+/// The bytes a step reads and writes, per part ([`System::traffic_per_step`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Traffic {
+    /// The pair pass: the list's indices, the pair data written, the packed positions.
+    pub pairs: usize,
+    /// Pass 1: the pair data, the packed velocities, volumes and masses, its outputs.
+    pub pass1: usize,
+    /// Pass 2: the pair data, the packed stresses, its output.
+    pub pass2: usize,
+    /// The per-particle loops: equation of state, packing, stress, body force, leap-frog and
+    /// the checks.
+    pub particles: usize,
+}
+
+impl Traffic {
+    pub fn total(&self) -> usize {
+        self.pairs + self.pass1 + self.pass2 + self.particles
+    }
 }
 
 /// The kernel as the step uses it, monomorphised once.
@@ -469,29 +489,29 @@ impl System {
         let nf = self.p.n_fluid;
         let scene = self.scene;
         let (ax, ay, div) = (&mut self.ax, &mut self.ay, &self.bufs.div);
-        if !scene.forced() {
-            crate::simd::wide(|| {
+        let ys = &self.p.y[..nf];
+        crate::simd::for_chunks2(ax, ay, |s, ax, ay| {
+            let div = &div[s..s + ax.len()];
+            if !scene.forced() {
                 for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
                     *x = d[0];
                     *y = d[1];
                 }
-            });
-        } else if scene.uniform_force() {
-            let f = scene.body_force;
-            crate::simd::wide(|| {
+            } else if scene.uniform_force() {
+                let f = scene.body_force;
                 for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
                     *x = d[0] + f; // body force F along x, eq. 11
                     *y = d[1];
                 }
-            });
-        } else {
-            // The body force at each particle's height (Kolmogorov flow: F sin(2 pi y / L)).
-            let ys = &self.p.y[..nf];
-            for (((x, y), d), &yi) in ax.iter_mut().zip(ay.iter_mut()).zip(div).zip(ys) {
-                *x = d[0] + scene.force_at(yi);
-                *y = d[1];
+            } else {
+                // The body force at each particle's height (Kolmogorov flow: F sin(2 pi y / L)).
+                let ys = &ys[s..s + ax.len()];
+                for (((x, y), d), &yi) in ax.iter_mut().zip(ay.iter_mut()).zip(div).zip(ys) {
+                    *x = d[0] + scene.force_at(yi);
+                    *y = d[1];
+                }
             }
-        }
+        });
         self.drho.copy_from_slice(&self.bufs.drho[..nf]);
         let ctx = TermCtx {
             p: &self.p,
@@ -654,6 +674,42 @@ impl System {
             .iter()
             .map(|v| v.capacity() * 8)
             .sum::<usize>()
+    }
+
+    /// The bytes one step of the core pipeline reads and writes, by the arrays each pass
+    /// touches, each counted once per pass (a gathered per-particle array once, as if every
+    /// gather hit the cache after its first touch; stores without the write-allocate read).
+    /// Not counted: the rate terms, post-steps and neighbour rebuilds. A model, for the
+    /// bandwidth argument of a run split across cores: with no hardware counters in a virtual
+    /// machine, the streamed bytes cannot be read off.
+    pub fn traffic_per_step(&self) -> Traffic {
+        let slots = self.nl.n_slots();
+        let rows = self.n_rows;
+        let n = self.p.len();
+        let nf = self.p.n_fluid;
+        let value = self.pairs.has_values();
+        let corrected = self.rates.scheme().corrects();
+        let copied = self.nl.copied_chunks().0.len() * LANES;
+        // j (4), dx, dy, f (24) and W (8) when computed.
+        let per_slot = 4 + 24 + if value { 8 } else { 0 };
+        let pairs = slots * per_slot + copied * 4 + n * (24 + 32);
+        // The corrected schemes' operators are written in pass 1 and read in pass 2.
+        let op = self.rates.heap_bytes() / rows.max(1);
+        let pass1 = slots * per_slot + n * 32 + rows * (32 + 8 + 8 + 1 + op);
+        let pass2 = slots * per_slot + n * 32 + nf * 16 + if corrected { rows * op } else { 0 };
+        // Pressure, volumes and pack1, stress and pack2 (per particle and row); then the body
+        // force, leap-frog (13 arrays), the health scans (10) and the rebuild check (4).
+        let particles = n * (8 + 8)
+            + n * (32 + 8 + 32)
+            + rows * (32 + 8 + 24)
+            + rows * (24 + 24 + 32)
+            + nf * 8 * (4 + 13 + 10 + 4);
+        Traffic {
+            pairs,
+            pass1,
+            pass2,
+            particles,
+        }
     }
 
     /// Velocity of wall particle j (j >= n_fluid) as row i sees it, at the last evaluation.

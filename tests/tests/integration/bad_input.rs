@@ -367,6 +367,11 @@ fn bad_command_lines_name_the_option_and_the_range() {
         (vec!["bench", "--steps", "0", "--json", o], "steps", ""),
         (vec!["bench", "--repeats", "0", "--json", o], "repeats", ""),
         (
+            vec!["bench", "--member-horizon=-1", "--json", o],
+            "member-horizon",
+            "",
+        ),
+        (
             vec!["spectrum", "--times", "1,nan", "--out", o],
             "times",
             "",

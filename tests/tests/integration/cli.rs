@@ -231,12 +231,29 @@ fn bench_writes_every_scheme_in_every_scene_with_the_machine() {
             "200",
             "--repeats",
             "1",
+            "--member-horizon",
+            "0.05",
             "--json",
             s(&path)
         ]),
         ExitCode::SUCCESS
     );
     let b = read_json(&path);
+    // Members per hour: SPH and FPM, each one run per thread to the horizon (500 steps).
+    let members = b["members"].as_array().expect("members per hour");
+    assert_eq!(members.len(), 2);
+    for m in members {
+        assert_eq!(m["steps"].as_u64(), Some(500));
+        let (wall, mph) = (
+            m["wall_s"].as_f64().unwrap(),
+            m["members_per_hour"].as_f64().unwrap(),
+        );
+        let threads = m["threads"].as_f64().unwrap();
+        assert!(
+            wall > 0.0 && (mph * wall / 3600.0 - threads).abs() < 1e-5 * threads, // 7 digits kept
+            "{m}"
+        );
+    }
     let rows = b["schemes"]
         .as_array()
         .expect("an entry per scheme and scene");

@@ -331,3 +331,29 @@ fn a_run_split_across_threads_gives_the_same_bits_as_on_one() {
         assert_eq!(one, state(3), "{scheme}, {kind}: 1 thread vs 3");
     }
 }
+
+#[test]
+fn a_run_large_enough_to_split_its_particle_loops_gives_the_same_bits_on_two_threads() {
+    // 200 x 400 fluid particles: above the count from which the per-particle loops (leap-frog,
+    // the equation of state, the body force, the health scans, the rebuild check) split across
+    // threads as well as the passes.
+    use sph_core::scene::Scene;
+    let mut cfg = RunConfig {
+        scene: Scene {
+            nx: 200,
+            ny: 400,
+            ..Scene::default()
+        },
+        ..jittered(0.2, 5)
+    };
+    cfg.dt = 0.9 * cfg.step_limits().min();
+    let nf = cfg.scene.nx * cfg.scene.ny;
+    assert!(nf >= sph_core::simd::PARALLEL_MIN_ELEMENTS);
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    assert!(pool.install(|| sph_core::simd::split_elements(nf)));
+    let one = sph_tests::state_on_threads(cfg, 1, 3);
+    assert_eq!(one, sph_tests::state_on_threads(cfg, 2, 3));
+}

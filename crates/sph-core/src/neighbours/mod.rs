@@ -243,16 +243,18 @@ impl NeighbourList {
         // Only fluid particles move. No early exit, so that the loop vectorises; a NaN
         // counts as moved.
         let nf = p.n_fluid;
-        p.x[..nf]
-            .iter()
-            .zip(&p.y[..nf])
-            .zip(self.x0[..nf].iter().zip(&self.y0[..nf]))
-            .fold(false, |m, ((&x, &y), (&x0, &y0))| {
-                let dx = domain.wrap_dx(x - x0);
-                let dy = domain.wrap_dy(y - y0);
-                let d2 = dx * dx + dy * dy;
-                m | d2.is_nan() | (d2 > lim2)
-            })
+        !crate::simd::all_ranges(nf, |r| {
+            !p.x[r.clone()]
+                .iter()
+                .zip(&p.y[r.clone()])
+                .zip(self.x0[r.clone()].iter().zip(&self.y0[r]))
+                .fold(false, |m, ((&x, &y), (&x0, &y0))| {
+                    let dx = domain.wrap_dx(x - x0);
+                    let dy = domain.wrap_dy(y - y0);
+                    let d2 = dx * dx + dy * dy;
+                    m | d2.is_nan() | (d2 > lim2)
+                })
+        })
     }
 
     /// Lay the rows built in `csr_off` and `csr_j` (sorted by j) out in groups, with their

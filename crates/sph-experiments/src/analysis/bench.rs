@@ -57,6 +57,33 @@ pub struct ScaleRow {
     /// fluid particles (bytes): the operating system's view, an upper bound on the above plus
     /// the allocator's slack.
     pub peak_rss_bytes_per_particle: f64,
+    /// The bytes a step reads and writes over its fluid particles, by the arrays each pass
+    /// touches ([`sph_core::system::System::traffic_per_step`], a model: NaN in records from
+    /// before it).
+    #[serde(default = "nan")]
+    pub bytes_per_particle_step: f64,
+    /// That traffic at the measured speed, one thread and all (GB/s).
+    #[serde(default = "nan")]
+    pub gb_per_s: f64,
+    #[serde(default = "nan")]
+    pub gb_per_s_all: f64,
+}
+
+fn nan() -> f64 {
+    f64::NAN
+}
+
+/// Members per hour: `threads` runs of the case at once, one per thread, each to the
+/// horizon, as a study runs its members.
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
+pub struct MembersRow {
+    pub scheme: Scheme,
+    pub horizon_s: f64,
+    pub steps: u64,
+    pub threads: usize,
+    /// The slowest of the runs (s).
+    pub wall_s: f64,
+    pub members_per_hour: f64,
 }
 
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
@@ -66,6 +93,48 @@ pub struct BenchReport {
     pub machine: Machine,
     pub schemes: Vec<Speed>,
     pub scale: Vec<ScaleRow>,
+    /// Members per hour of the paper's 30 s case (absent in records from before it).
+    #[serde(default)]
+    pub members: Vec<MembersRow>,
+}
+
+/// Run `threads` copies of `cfg` at once, one per thread, for `horizon` seconds of simulated
+/// time each (a copy that is lost stops there): the rate at which a study on this machine
+/// finishes members of this case. A study's member also samples its diagnostics every 0.1 s,
+/// which costs 1-3 % beside the solver.
+pub fn members_per_hour(
+    cfg: RunConfig,
+    threads: usize,
+    horizon: f64,
+) -> anyhow::Result<MembersRow> {
+    let steps = (horizon / cfg.dt).round() as u64;
+    System::new(cfg)?;
+    let walls: Vec<f64> = std::thread::scope(|s| {
+        let runs: Vec<_> = (0..threads.max(1))
+            .map(|_| {
+                s.spawn(move || {
+                    let mut sys = System::new(cfg).expect("validated above");
+                    let t0 = Instant::now();
+                    for _ in 0..steps {
+                        sys.advance();
+                    }
+                    t0.elapsed().as_secs_f64()
+                })
+            })
+            .collect();
+        runs.into_iter()
+            .map(|r| r.join().expect("a member run panicked"))
+            .collect()
+    });
+    let wall = walls.iter().copied().fold(0.0, f64::max).max(1e-12);
+    Ok(MembersRow {
+        scheme: cfg.scheme,
+        horizon_s: horizon,
+        steps,
+        threads: threads.max(1),
+        wall_s: wall,
+        members_per_hour: threads.max(1) as f64 * 3600.0 / wall,
+    })
 }
 
 /// Time `steps` steps of `cfg` from rest, best of `repeats`.
@@ -143,6 +212,7 @@ pub fn bench(
         machine: Machine::current(),
         schemes: out,
         scale: Vec::new(),
+        members: Vec::new(),
     })
 }
 
@@ -164,8 +234,9 @@ fn reset_peak() {
     let _ = std::fs::write("/proc/self/clear_refs", "5");
 }
 
-/// The fig3 scene refined k times (nx, ny doubled each time), dt at 0.9 of its limits (or the
-/// paper's 1e-4 s if smaller).
+/// The fig3 scene refined k times (nx, ny doubled each time), dt scaled with its limits (the
+/// viscous one, as dx^2): the paper's 1e-4 s at k = 0, so that the first row is the case the
+/// plain bench times, and the same fraction of the limit at every refinement.
 pub fn refined(base: RunConfig, k: u32, scheme: Scheme) -> RunConfig {
     let s = base.scene;
     let scene = Scene {
@@ -178,7 +249,8 @@ pub fn refined(base: RunConfig, k: u32, scheme: Scheme) -> RunConfig {
         scheme,
         ..base
     };
-    c.dt = base.dt.min(0.9 * c.step_limits().min());
+    let base = RunConfig { scheme, ..base };
+    c.dt = base.dt * (c.step_limits().min() / base.step_limits().min());
     c
 }
 
@@ -199,7 +271,7 @@ pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<
             }
             // About 2 s of work per timing at ~1e7 particle-steps/s.
             let steps = (20_000_000 / n).clamp(3, 5000) as u64;
-            let time = |pool: &rayon::ThreadPool| -> anyhow::Result<(f64, f64, f64)> {
+            let time = |pool: &rayon::ThreadPool| -> anyhow::Result<(f64, f64, f64, f64)> {
                 pool.install(|| {
                     let (before, _) = rss();
                     reset_peak();
@@ -212,11 +284,12 @@ pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<
                     let el = t0.elapsed().as_secs_f64() / steps as f64;
                     let (_, peak) = rss();
                     let heap = sys.heap_bytes() as f64 / n as f64;
-                    Ok((el, heap, (peak - before).max(0.0) / n as f64))
+                    let traffic = sys.traffic_per_step().total() as f64 / n as f64;
+                    Ok((el, heap, (peak - before).max(0.0) / n as f64, traffic))
                 })
             };
-            let (s1, heap, rss_pp) = time(&one)?;
-            let (sa, _, _) = time(&all)?;
+            let (s1, heap, rss_pp, traffic) = time(&one)?;
+            let (sa, _, _, _) = time(&all)?;
             let row = ScaleRow {
                 scheme,
                 nx: cfg.scene.nx,
@@ -231,10 +304,13 @@ pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<
                 speedup: s1 / sa,
                 heap_bytes_per_particle: heap,
                 peak_rss_bytes_per_particle: rss_pp,
+                bytes_per_particle_step: traffic,
+                gb_per_s: traffic * n as f64 / s1 / 1e9,
+                gb_per_s_all: traffic * n as f64 / sa / 1e9,
             };
             log(&format!(
-                "scale {}: N = {:>7} ({} x {}): {:.3e} s/step, {:.3e} particle-steps/s, {} threads {:.3e} s/step ({:.2} x), heap {:.0} bytes/particle (peak resident {:.0})",
-                row.scheme, row.n_fluid, row.nx, row.ny, row.s_per_step, row.particle_steps_per_s, row.threads, row.s_per_step_all, row.speedup, row.heap_bytes_per_particle, row.peak_rss_bytes_per_particle
+                "scale {}: N = {:>7} ({} x {}): {:.3e} s/step, {:.3e} particle-steps/s, {} threads {:.3e} s/step ({:.2} x), heap {:.0} bytes/particle (peak resident {:.0}), {:.0} bytes/particle-step streamed: {:.1} GB/s, {:.1} GB/s on {} threads",
+                row.scheme, row.n_fluid, row.nx, row.ny, row.s_per_step, row.particle_steps_per_s, row.threads, row.s_per_step_all, row.speedup, row.heap_bytes_per_particle, row.peak_rss_bytes_per_particle, row.bytes_per_particle_step, row.gb_per_s, row.gb_per_s_all, row.threads
             ));
             rows.push(row);
         }

@@ -1,7 +1,7 @@
 //! `sphx bench`: solver speed on the fig3 case, one thread, every scheme, in each scene; with `--scale`, the
 //! same scene refined up to 819 200 fluid particles on one thread and on all.
 
-use crate::analysis::bench::{bench, scale, BenchReport};
+use crate::analysis::bench::{bench, members_per_hour, scale, BenchReport};
 use crate::records::write_json;
 use clap::Args;
 use sph_core::scene::SceneKind;
@@ -47,6 +47,10 @@ pub struct BenchArgs {
     /// The largest refinement of --scale, as fluid particles.
     #[arg(long, default_value_t = 819_200)]
     pub scale_max: usize,
+    /// Members per hour: the paper's case with SPH (Fig. 3) and with FPM (Fig. 6), one run per
+    /// thread on every thread at once, each to this simulated time (s); 0 skips it.
+    #[arg(long, default_value_t = 30.0)]
+    pub member_horizon: f64,
 }
 
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
@@ -58,7 +62,16 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         scenes,
         scale: with_scale,
         scale_max,
+        member_horizon,
     } = a;
+    if !(0.0..=1000.0).contains(&member_horizon) {
+        return Err(ConfigError {
+            field: "member-horizon",
+            value: member_horizon.to_string(),
+            allowed: "0..=1000 s of simulated time (0 skips members per hour)",
+        }
+        .into());
+    }
     if steps == 0 || steps > 10_000_000 {
         return Err(ConfigError {
             field: "steps",
@@ -89,6 +102,21 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             "{} ({}): {:.3e} particle-steps/s, {:.3e} pair evaluations/s ({} fluid particles, {:.0} pairs/step, {} steps in {:.2} s, 1 thread; {:.2} x SPH's time per step)",
             s.scheme, s.scene, s.particle_steps_per_s, s.pair_evals_per_s, s.n_fluid, s.pairs_per_step, s.steps, s.wall_s, s.cost_vs_sph
         );
+    }
+    if member_horizon > 0.0 {
+        let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+        for scheme in [Scheme::Sph, Scheme::Fpm] {
+            let cfg = RunConfig {
+                scheme,
+                ..RunConfig::default()
+            };
+            let m = members_per_hour(cfg, threads, member_horizon)?;
+            println!(
+                "members per hour, the paper's case with {} to {} s: {:.0} ({} at once, one per thread; the slowest took {:.1} s)",
+                m.scheme, m.horizon_s, m.members_per_hour, m.threads, m.wall_s
+            );
+            r.members.push(m);
+        }
     }
     if with_scale {
         r.scale = scale(RunConfig::default(), scale_max, &|line| println!("{line}"))?;
