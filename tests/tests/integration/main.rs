@@ -21,6 +21,7 @@ mod layout;
 mod lock;
 mod long;
 mod neighbours;
+mod pack;
 mod pages;
 mod pareto;
 mod pressure_gradient;

@@ -6,12 +6,15 @@ use rand_chacha::ChaCha8Rng;
 use sph_core::scene::Layout;
 use sph_core::{RunConfig, System};
 
+/// A run with XSPH on, so that its pair data carry the W the correction weighs by (a run
+/// without a reader of W leaves it NaN).
 fn jittered() -> System {
     let mut sys = System::new(RunConfig {
         layout: Layout::Jittered {
             amplitude: 0.3,
             seed: 3,
         },
+        xsph: sph_core::terms::Xsph { eps: 0.3 },
         ..RunConfig::default()
     })
     .unwrap();

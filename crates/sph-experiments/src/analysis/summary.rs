@@ -12,7 +12,7 @@ use super::stats::{
 };
 use crate::records::{read_json, write_json, Provenance, RunReport};
 use crate::setup::resolve::label;
-use crate::study::{member_files, MemberEntry, MemberRecord, Study, StudyHeader};
+use crate::study::{read_records, MemberEntry, MemberRecord, Session, Study, StudyHeader};
 use serde::Serialize;
 use serde_json::Value;
 use sph_core::diagnostics::{DriftStatus, Sample};
@@ -449,34 +449,42 @@ fn selects(member: &MemberEntry, sel: &BTreeMap<String, Value>) -> bool {
     })
 }
 
-/// Read `dir/study.json` and the member records of its definition; write `summary.json`. The
-/// page and its plots are [`crate::output::summary_page`]'s.
+/// Read `dir/study.json` and the member records of its definition (from `members/` and
+/// `members.jsonl`); write `summary.json`. The page and its plots are
+/// [`crate::output::summary_page`]'s.
 pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
     let head: StudyHeader = read_json(&dir.join("study.json"))?;
+    let records: BTreeMap<String, MemberRecord> = read_records(dir, &head.study.definition_hash)?
+        .into_iter()
+        .map(|(id, f)| (id, f.record))
+        .collect();
+    let summary = summary_of(&head, &records, crate::study::sessions(dir))?;
+    write_json(&dir.join("summary.json"), &summary)?;
+    Ok(summary)
+}
+
+/// The summary of a study from its definition, its member records by id (those of its
+/// definition) and its sessions.
+pub fn summary_of(
+    head: &StudyHeader,
+    records: &BTreeMap<String, MemberRecord>,
+    sessions: Vec<Session>,
+) -> anyhow::Result<Summary> {
     let study = &head.study;
     let hash = study.definition_hash.clone();
     let horizon = study.horizon_s;
     // The records keep a sample every record_interval_s.
     let interval = study.record_interval_s;
-    let mut records: BTreeMap<String, MemberRecord> = BTreeMap::new();
     let mut builds: BTreeMap<(String, String), usize> = BTreeMap::new();
-    for p in member_files(dir) {
-        // A record that does not read (cut short by a kill) is not the member's: it is left
-        // for `--resume`.
-        let Ok(r) = read_json::<MemberRecord>(&p) else {
-            continue;
+    for r in records.values() {
+        let physics = if r.provenance.physics.is_empty() {
+            "none".to_string()
+        } else {
+            r.provenance.physics.to_string()
         };
-        if r.definition_hash == hash {
-            let physics = if r.provenance.physics.is_empty() {
-                "none".to_string()
-            } else {
-                r.provenance.physics.to_string()
-            };
-            *builds
-                .entry((r.provenance.git_commit.to_string(), physics))
-                .or_insert(0) += 1;
-            records.insert(r.member.id.clone(), r);
-        }
+        *builds
+            .entry((r.provenance.git_commit.to_string(), physics))
+            .or_insert(0) += 1;
     }
     let members = &study.members;
     let mut order: Vec<&str> = Vec::new();
@@ -690,7 +698,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             })
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let page = page_data(&head, &pick);
+    let page = page_data(head, &pick);
     let mut nearest_fig3: Vec<Nearest> = if study.reproduction == "fig3" {
         cells
             .iter()
@@ -735,7 +743,7 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
         } else {
             f64::NAN
         },
-        throughput: Throughput::of(crate::study::sessions(dir)),
+        throughput: Throughput::of(sessions),
         nearest_fig3,
         record_builds: builds
             .into_iter()
@@ -747,7 +755,6 @@ pub fn summarize(dir: &Path) -> anyhow::Result<Summary> {
             .collect(),
         page,
     };
-    write_json(&dir.join("summary.json"), &summary)?;
     Ok(summary)
 }
 

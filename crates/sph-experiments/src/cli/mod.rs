@@ -76,9 +76,14 @@ pub enum Command {
     /// Write DIR/summary.json and DIR/index.html from a study directory's member records (a
     /// partial or merged study too).
     Summarize(study::SummarizeArgs),
-    /// Combine the member records of shard directories of one study into --out; refuses
-    /// directories of different study definitions.
+    /// Combine the member records of shard directories of one study (members/*.json or
+    /// members.jsonl) into --out, with its members.jsonl; refuses directories of different
+    /// study definitions or records of different physics.
     Merge(study::MergeArgs),
+    /// Write DIR/members.jsonl: a study directory's member records in compact form, one line
+    /// each, small enough to commit; every reader of the directory takes them as it takes
+    /// members/*.json (which take precedence for the same member).
+    Pack(study::PackArgs),
     /// Speed against error: every scheme at 10 x 20, 20 x 40 and 40 x 80 from the lattice, a
     /// jittered lattice and the mesh, timed alone; the convergence with dx on the lattice (with
     /// 80 x 160, short runs); FPM's error budget. Writes pareto.json, pareto.svg,
@@ -164,6 +169,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Study(a) => study::run(a),
         Command::Summarize(a) => study::summarize(a),
         Command::Merge(a) => study::merge(a),
+        Command::Pack(a) => study::pack(a),
         Command::Pareto(a) => pareto::run(a),
         Command::Bench(a) => bench::run(a),
         Command::CheckPages(a) => crate::devtools::check_pages::command(&a),

@@ -191,7 +191,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
     if studies.is_dir() {
         for d in folders(&studies)? {
             let name = format!("studies/{}", name_of(&d));
-            if d.join("members").is_dir() {
+            if crate::study::has_records(&d) {
                 t.attempt(&name, super::study::summarize_dir(&d).map(|_| ()));
             } else if d.join("summary.json").is_file() {
                 t.left.push(format!(

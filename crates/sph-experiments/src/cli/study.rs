@@ -1,5 +1,5 @@
-//! `sphx study`, `sphx summarize` and `sphx merge`: run a study file, summarize a study
-//! directory, merge shard directories.
+//! `sphx study`, `sphx summarize`, `sphx merge` and `sphx pack`: run a study file, summarize
+//! a study directory, merge shard directories, keep a directory's records in compact form.
 
 use crate::analysis::summary::Summary;
 use crate::study::{estimate, Study};
@@ -58,6 +58,14 @@ pub struct MergeArgs {
     #[arg(long)]
     pub out: PathBuf,
     /// If another process is writing to OUT, wait for it to finish instead of stopping.
+    #[arg(long)]
+    pub wait: bool,
+}
+
+#[derive(Args, Debug)]
+pub struct PackArgs {
+    pub dir: PathBuf,
+    /// If another process is writing to DIR, wait for it to finish instead of stopping.
     #[arg(long)]
     pub wait: bool,
 }
@@ -218,5 +226,63 @@ pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
     };
     summarize_dir(&a.out)?;
     println!("merged {n} member records into {}", a.out.display());
+    Ok(())
+}
+
+/// `sphx pack DIR`: every member record of the directory's definition (from `members/` and an
+/// earlier `members.jsonl`) into `DIR/members.jsonl`, once the summary computed from the
+/// packed records is found the same as the one from the records themselves.
+pub fn pack(a: PackArgs) -> anyhow::Result<()> {
+    use crate::analysis::summary::summary_of;
+    use crate::study::{read_records, MemberRecord, StudyHeader, PACKED_FILE};
+    use std::collections::BTreeMap;
+    let head: StudyHeader = crate::records::read_json(&a.dir.join("study.json"))?;
+    let _lock = lock(&a.dir, a.wait)?;
+    let records: BTreeMap<String, MemberRecord> =
+        read_records(&a.dir, &head.study.definition_hash)?
+            .into_iter()
+            .map(|(id, f)| (id, f.record))
+            .collect();
+    let text = crate::study::pack::packed_text(&records)?;
+    let unpacked: BTreeMap<String, MemberRecord> =
+        crate::study::pack::parse_packed(&text, &a.dir.join(PACKED_FILE))?
+            .into_iter()
+            .map(|(_, r)| (r.member.id.clone(), r))
+            .collect();
+    let sessions = crate::study::sessions(&a.dir);
+    let (full, packed) = (
+        format!("{:?}", summary_of(&head, &records, sessions.clone())?),
+        format!("{:?}", summary_of(&head, &unpacked, sessions)?),
+    );
+    if full != packed {
+        let at = full
+            .bytes()
+            .zip(packed.bytes())
+            .position(|(x, y)| x != y)
+            .unwrap_or(full.len().min(packed.len()));
+        let near = |s: &str| {
+            let (mut lo, mut hi) = (at.saturating_sub(80), (at + 80).min(s.len()));
+            while !s.is_char_boundary(lo) {
+                lo -= 1;
+            }
+            while !s.is_char_boundary(hi) {
+                hi += 1;
+            }
+            s[lo..hi].to_string()
+        };
+        anyhow::bail!(
+            "{}: the packed records would change the summary (a field it reads is not kept); nothing written. From the records: ...{}...; packed: ...{}...",
+            a.dir.display(),
+            near(&full),
+            near(&packed)
+        );
+    }
+    let bytes = crate::study::write_packed(&a.dir, &records)?;
+    println!(
+        "packed {} member records into {} ({bytes} bytes, {} per member)",
+        records.len(),
+        a.dir.join(PACKED_FILE).display(),
+        bytes / records.len().max(1)
+    );
     Ok(())
 }

@@ -321,7 +321,13 @@ fn page(s: &Summary, dir: &Path) -> String {
             } @else {
                 "; no sessions.json: the study was stopped before it could record its session"
             }
-            "). Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached)."
+            ")"
+            @if dir.join(crate::study::PACKED_FILE).is_file() {
+                "; in compact form, one line each with what this page reads of it, in "
+                a href=(crate::study::PACKED_FILE) { (crate::study::PACKED_FILE) }
+                " (" code { "sphx pack" } ")"
+            }
+            ". Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached)."
         }
         details {
         summary { (s.cells.len()) " cells: the full table" }

@@ -1,19 +1,23 @@
 //! A study directory on disk: `study.json` (the definition and its members),
-//! `members/<id>.json` (one record per finished member), `sessions.json` (one entry per
-//! invocation of the runner), and the merge of shard directories.
+//! `members/<id>.json` (one record per finished member), `members.jsonl` (the records in
+//! compact form, one line each: [`super::pack`]), `sessions.json` (one entry per invocation
+//! of the runner), and the merge of shard directories.
 
 use super::file::{Member, MemberEntry, Study};
+use super::pack::{read_packed, write_packed};
 use crate::records::{from_json_text, write_atomic, Provenance, RunReport};
 use anyhow::{bail, Context};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The record format of a member.
 pub const MEMBER_SCHEMA: u32 = 1;
 
-/// A member's record, as written to `DIR/members/<id>.json`.
+/// A member's record, as written to `DIR/members/<id>.json`; a line of `members.jsonl` is
+/// one with a [`super::pack::PackedReport`].
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct MemberRecord {
+pub struct MemberRecord<R = RunReport> {
     pub schema_version: u32,
     /// The build that ran the member (its report carries the same).
     #[serde(flatten)]
@@ -25,7 +29,7 @@ pub struct MemberRecord {
     /// "finished" or "error".
     pub status: String,
     pub error: Option<String>,
-    pub report: Option<RunReport>,
+    pub report: Option<R>,
 }
 
 /// One invocation of a study's runner, appended to `DIR/sessions.json`: how long it took and
@@ -198,10 +202,89 @@ pub fn member_files(dir: &Path) -> Vec<PathBuf> {
     paths
 }
 
-/// Copy the member records of shard directories of one study into `out`, with its
-/// `study.json`; refuses directories whose study definitions differ, or whose records come from
-/// builds of different physics (fingerprints), before anything is written. Returns
-/// the number of records.
+/// Where a member's record was read from: its file, or a line (from 1) of `members.jsonl`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    File(PathBuf),
+    Line(PathBuf, usize),
+}
+
+impl std::fmt::Display for Source {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Source::File(p) => write!(f, "{}", p.display()),
+            Source::Line(p, n) => write!(f, "{}:{n}", p.display()),
+        }
+    }
+}
+
+/// A member's record and where it was read from.
+#[derive(Clone, Debug)]
+pub struct Found {
+    pub record: MemberRecord,
+    pub from: Source,
+}
+
+/// Does `dir` hold member records in either form (`members/` or `members.jsonl`)?
+pub fn has_records(dir: &Path) -> bool {
+    dir.join("members").is_dir() || dir.join(super::pack::PACKED_FILE).is_file()
+}
+
+/// The member records of definition `hash` in `dir`, by member id: each `members/<id>.json`
+/// that reads, and for the other ids their line of `members.jsonl`, so that a full record
+/// takes precedence over the packed one of the same member. A record file that does not read
+/// (cut short by a kill) is passed over, left to `--resume`; a line of `members.jsonl` that
+/// does not read is an error naming the file and the line ([`read_packed`]). Records of
+/// another definition are left out.
+pub fn read_records(dir: &Path, hash: &str) -> anyhow::Result<BTreeMap<String, Found>> {
+    let mut found = BTreeMap::new();
+    for p in member_files(dir) {
+        let Ok(text) = std::fs::read_to_string(&p) else {
+            continue;
+        };
+        let Ok(record) = from_json_text::<MemberRecord>(&text) else {
+            continue;
+        };
+        if record.definition_hash == hash {
+            found.insert(
+                record.member.id.clone(),
+                Found {
+                    record,
+                    from: Source::File(p),
+                },
+            );
+        }
+    }
+    let path = dir.join(super::pack::PACKED_FILE);
+    for (line, record) in read_packed(dir)? {
+        if record.definition_hash == hash && !found.contains_key(&record.member.id) {
+            found.insert(
+                record.member.id.clone(),
+                Found {
+                    record,
+                    from: Source::Line(path.clone(), line),
+                },
+            );
+        }
+    }
+    Ok(found)
+}
+
+/// A record's physics fingerprint, "none" for records written before it was recorded.
+fn fingerprint(r: &MemberRecord) -> String {
+    match r.provenance.physics.as_ref() {
+        "" => "none".to_string(),
+        p => p.to_string(),
+    }
+}
+
+/// Merge the member records of shard directories of one study into `out`, with its
+/// `study.json`: each full record copied into `out/members/`, and every record of `out`
+/// afterwards packed into `out/members.jsonl` (a shard may hold its records in either form).
+/// A record `out` holds already stays, as does the first directory's of a member several
+/// hold. Refuses directories whose study definitions differ, or whose records come from
+/// builds of different physics (fingerprints), before anything is written. Returns the number
+/// of records new to `out`.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
     if dirs.is_empty() {
         bail!("merge: no directories given");
@@ -226,48 +309,58 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
     let (hash, text) = head.expect("one directory at least");
     // The records to copy, all of one physics: shards run by builds whose trajectories differ
     // are not one study.
-    let mut picked: Vec<(PathBuf, String)> = Vec::new();
-    let mut physics: Option<(String, PathBuf)> = None;
+    let mut picked: BTreeMap<String, Found> = BTreeMap::new();
+    let mut physics: Option<(String, Source)> = None;
     for d in dirs {
-        for p in member_files(d) {
-            let Ok(rec) = std::fs::read_to_string(&p) else {
-                continue;
-            };
-            // A record that does not read (cut short by a kill) is left to `--resume`.
-            let Ok(r) = from_json_text::<MemberRecord>(&rec) else {
-                continue;
-            };
-            if r.definition_hash != hash {
-                continue;
-            }
-            let f = match r.provenance.physics.as_ref() {
-                "" => "none".to_string(),
-                p => p.to_string(),
-            };
+        for (id, f) in read_records(d, &hash)? {
+            let fp = fingerprint(&f.record);
             match &physics {
-                None => physics = Some((f, p.clone())),
-                Some((first, at)) if *first != f => bail!(
-                    "{}: written by a build of other physics (fingerprint {f}) than {} ({first}); rerun the shard with this build, or merge shards of one physics",
-                    p.display(),
-                    at.display()
+                None => physics = Some((fp, f.from.clone())),
+                Some((first, at)) if *first != fp => bail!(
+                    "{}: written by a build of other physics (fingerprint {fp}) than {at} ({first}); rerun the shard with this build, or merge shards of one physics",
+                    f.from
                 ),
                 Some(_) => {}
             }
-            picked.push((p, rec));
+            picked.entry(id).or_insert(f);
         }
     }
-    let members = out.join("members");
-    std::fs::create_dir_all(&members).with_context(|| format!("creating {}", members.display()))?;
+    let held = read_records(out, &hash)?;
+    // The full records' text as written, to copy byte for byte.
+    let mut copies: Vec<(PathBuf, String)> = Vec::new();
+    let mut n = 0;
+    for (id, f) in &picked {
+        if held.contains_key(id) {
+            continue;
+        }
+        match &f.from {
+            Source::File(p) => {
+                let target = out.join("members").join(p.file_name().expect("a file"));
+                if !target.exists() {
+                    let rec = std::fs::read_to_string(p)
+                        .with_context(|| format!("reading {}", p.display()))?;
+                    copies.push((target, rec));
+                    n += 1;
+                }
+            }
+            Source::Line(..) => n += 1,
+        }
+    }
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
     write_atomic(&out.join("study.json"), text.as_bytes())?;
     let runs: Vec<Session> = dirs.iter().flat_map(|d| sessions(d)).collect();
     write_sessions(out, &runs)?;
-    let mut n = 0;
-    for (p, rec) in picked {
-        let target = members.join(p.file_name().expect("a file"));
-        if !target.exists() {
-            write_atomic(&target, rec.as_bytes())?;
-            n += 1;
-        }
+    if !copies.is_empty() {
+        let members = out.join("members");
+        std::fs::create_dir_all(&members)
+            .with_context(|| format!("creating {}", members.display()))?;
     }
+    for (target, rec) in copies {
+        write_atomic(&target, rec.as_bytes())?;
+    }
+    let mut all: BTreeMap<String, MemberRecord> =
+        picked.into_iter().map(|(id, f)| (id, f.record)).collect();
+    all.extend(held.into_iter().map(|(id, f)| (id, f.record)));
+    write_packed(out, &all)?;
     Ok(n)
 }

@@ -2,7 +2,9 @@
 //! per cell, the horizon, the sample interval and the drift criterion. Every member gets a
 //! stable id from its resolved case; members run in parallel, one per thread, and each
 //! finished member's record is written atomically into `DIR/members/<id>.json`, so a killed
-//! study loses only the members in flight and `--resume` completes it.
+//! study loses only the members in flight and `--resume` completes it. `sphx pack DIR` keeps
+//! the records in compact form, one line each, in `DIR/members.jsonl` ([`pack`]), which can be
+//! committed: a study run over several sessions keeps its finished members there.
 //!
 //! A study file:
 //!
@@ -59,12 +61,14 @@
 pub mod dir;
 pub mod file;
 pub mod lock;
+pub mod pack;
 pub mod run;
 
 pub use dir::{
-    member_files, merge, restyle, sessions, thin, MemberRecord, Session, SessionsFile, StudyHeader,
-    MEMBER_SCHEMA,
+    has_records, member_files, merge, read_records, restyle, sessions, thin, Found, MemberRecord,
+    Session, SessionsFile, Source, StudyHeader, MEMBER_SCHEMA,
 };
 pub use file::{Compare, Member, MemberEntry, Plots, Study, StudyError, MAX_MEMBERS};
 pub use lock::{acquire, DirLock, Holder, InUse, LOCK_FILE};
-pub use run::{estimate, run, verify_record, RunOpts};
+pub use pack::{read_packed, write_packed, PackedRecord, PackedReport, PACKED_FILE};
+pub use run::{estimate, run, verify, verify_record, RunOpts};

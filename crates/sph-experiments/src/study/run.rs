@@ -1,7 +1,9 @@
 //! Running a study's members: in parallel, one per thread, each finished member's record
 //! written atomically, `--resume` taking the verified records and rerunning the rest.
 
-use super::dir::{record_session, thin, MemberRecord, Session, StudyHeader, MEMBER_SCHEMA};
+use super::dir::{
+    read_records, record_session, thin, MemberRecord, Session, StudyHeader, MEMBER_SCHEMA,
+};
 use super::file::{Member, Study};
 use crate::records::{json_text, read_json, write_atomic, write_json, Provenance};
 use crate::run::{run_case, Progress};
@@ -40,6 +42,18 @@ pub fn verify_record(
     stop_on_drift: bool,
 ) -> Result<(), String> {
     let r: MemberRecord = read_json(path).map_err(|e| format!("does not read ({e:#})"))?;
+    verify(&r, study, m, stop_on_drift)
+}
+
+/// Is `r` a complete record of this member, written by a build of this build's physics?
+/// [`verify_record`] for a record read already (from its file or its line of
+/// `members.jsonl`).
+pub fn verify(
+    r: &MemberRecord,
+    study: &Study,
+    m: &Member,
+    stop_on_drift: bool,
+) -> Result<(), String> {
     let ok = r.schema_version == MEMBER_SCHEMA
         && r.definition_hash == study.definition_hash
         && r.member.id == m.id
@@ -146,17 +160,33 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<Vec<crate::records::
     std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
     write_json(&opts.out.join("study.json"), &StudyHeader::of(study))?;
     let progress = Progress::new(opts.quiet);
+    // The records held already, from `members/` or `members.jsonl` (a file over a line).
+    let held = if opts.resume {
+        read_records(&opts.out, &study.definition_hash)?
+    } else {
+        BTreeMap::new()
+    };
     let mut pending = Vec::new();
     for m in &members {
         let path = dir.join(format!("{}.json", m.id));
-        if opts.resume && path.exists() {
-            match verify_record(&path, study, m, opts.stop_on_drift || study.stop_on_drift) {
-                Ok(()) => continue,
-                Err(why) => progress.println(&format!(
-                    "{}: record {} {why}; running it again",
-                    study.name,
-                    path.display()
+        if opts.resume {
+            let stop = opts.stop_on_drift || study.stop_on_drift;
+            let checked = match held.get(&m.id) {
+                Some(f) => Some((f.from.to_string(), verify(&f.record, study, m, stop))),
+                // A file that does not read, or of another definition, says why it is rerun.
+                None if path.exists() => Some((
+                    path.display().to_string(),
+                    verify_record(&path, study, m, stop),
                 )),
+                None => None,
+            };
+            match checked {
+                Some((_, Ok(()))) => continue,
+                Some((from, Err(why))) => progress.println(&format!(
+                    "{}: record {from} {why}; running it again",
+                    study.name
+                )),
+                None => {}
             }
         }
         pending.push(*m);
