@@ -623,6 +623,19 @@ fn the_shipped_studies_parse_to_the_designs_they_state() {
             .count(),
         20
     );
+    // overnight: scheme x wall x stabiliser x jitter x kernel x h/dx, one seed; the shift
+    // comes with its wall band, one stabiliser at a time, no transport velocity at the single
+    // repulsive row.
+    let ov = load("overnight");
+    assert_eq!(ov.members.len(), 4 * (3 + 3 + 2) * 3 * 2 * 2);
+    assert!(ov.members.iter().all(|m| {
+        let c = &m.config;
+        let tvf = c.transport_velocity.pb > 0.0;
+        (c.shifting.c > 0.0) == (c.shifting.wall_band == 1.0)
+            && !(tvf && c.shifting.c > 0.0)
+            && !(tvf && c.wall.treatment.kind() == sph_core::wall::WallKind::Repulsive)
+            && c.scene.kind == sph_core::scene::SceneKind::Poiseuille
+    }));
     // Every member id is distinct, and the same file gives the same ids.
     for name in [
         "quick",
@@ -925,4 +938,90 @@ fn one_member_reruns_alone_with_its_record_and_figures() {
         .expect_err("an unknown id");
     assert_eq!(f.code, 2, "{}", f.message);
     assert!(f.message.contains("only"), "{}", f.message);
+}
+
+#[test]
+fn a_heat_map_side_joins_axes_into_the_combinations_the_members_have() {
+    // Rows over scheme + wall with one combination excluded: three rows, not four; both maps
+    // drawn, and the page names the cells every member held.
+    let tmp = tempfile::tempdir().unwrap();
+    let file = tmp.path().join("joined.toml");
+    std::fs::write(
+        &file,
+        r#"[study]
+name = "joined"
+description = "t"
+stage = "t"
+reproduction = "fig3"
+horizon_s = 5.0
+sample_interval_s = 0.1
+seeds = 1
+
+[drift]
+departure_tol = 0.01
+
+[base]
+"scene.nx" = 10
+"scene.ny" = 20
+layout = "jittered"
+
+[axes]
+scheme = ["sph", "fpm"]
+wall = ["repulsive", "adami"]
+jitter = [0.05, 0.1]
+
+[[exclude]]
+scheme = "sph"
+wall = "adami"
+
+[plots]
+heatmap = ["jitter", "scheme+wall"]
+heatmap_value = "both"
+"#,
+    )
+    .unwrap();
+    let out = tmp.path().join("out");
+    run(&[
+        "study",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+    ]);
+    let summary = sph_experiments::analysis::summary::summarize(&out).unwrap();
+    let h = summary.page.heatmap.as_ref().expect("the stable fractions");
+    let o = summary
+        .page
+        .onset_heatmap
+        .as_ref()
+        .expect("the median onsets");
+    assert_eq!(h.x_labels, ["0.05", "0.1"]);
+    assert_eq!(
+        h.y_labels,
+        ["sph, repulsive", "fpm, repulsive", "fpm, adami"]
+    );
+    assert_eq!(
+        (o.x_labels.clone(), o.y_labels.clone()),
+        (h.x_labels.clone(), h.y_labels.clone())
+    );
+    assert!(!h.onset && o.onset);
+    assert!(h
+        .values
+        .iter()
+        .flatten()
+        .all(|v| v.is_some_and(|v| (0.0..=1.0).contains(&v))));
+    for f in ["heatmap.svg", "heatmap-onset.svg"] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    let page = std::fs::read_to_string(out.join("index.html")).unwrap();
+    assert!(page.contains("Atlas") && page.contains("Held to 5 s by every member"));
+    // A side naming an axis the study does not have is refused with the field.
+    let bad = tmp.path().join("bad.toml");
+    let text = std::fs::read_to_string(&file).unwrap();
+    std::fs::write(&bad, text.replace("scheme+wall", "scheme+kernel")).unwrap();
+    let err = sph_experiments::cli::try_main_with(
+        ["sphx", "study", bad.to_str().unwrap(), "--dry-run"].map(std::ffi::OsString::from),
+    )
+    .expect_err("refused");
+    assert!(err.message.contains("plots.heatmap"), "{}", err.message);
 }

@@ -338,6 +338,9 @@ pub struct PageData {
     /// (`axis = value`, its curve) per value of the axis, pooled over the others.
     pub survival: Option<(String, Vec<(String, KaplanMeier)>)>,
     pub heatmap: Option<Heatmap>,
+    /// With `heatmap_value = "both"`: the median onsets over the same sides (`heatmap` then
+    /// holds the stable fractions).
+    pub onset_heatmap: Option<Heatmap>,
 }
 
 /// A heat map over two axes of the stable fraction or of the median drift onset.
@@ -840,6 +843,66 @@ pub fn axis_values<M>(study: &Study<M>, axis: &str) -> Vec<Value> {
         .map_or_else(Vec::new, |(_, v)| v.clone())
 }
 
+/// The rows (or columns) of a heat map's side: for one axis, its values; for axes joined by
+/// '+', the combinations of their values that some member of the study has, in the file's
+/// order. Each as the (axis, value) pairs that select its members.
+pub fn heat_side(study: &Study<MemberEntry>, side: &str) -> Vec<Vec<(String, Value)>> {
+    let axes: Vec<&str> = side.split('+').collect();
+    let mut combos: Vec<Vec<(String, Value)>> = vec![Vec::new()];
+    for a in &axes {
+        combos = combos
+            .into_iter()
+            .flat_map(|c| {
+                axis_values(study, a).into_iter().map(move |v| {
+                    let mut c = c.clone();
+                    c.push((a.to_string(), v));
+                    c
+                })
+            })
+            .collect();
+    }
+    if axes.len() > 1 {
+        combos.retain(|c| {
+            study.members.iter().any(|m| {
+                c.iter()
+                    .all(|(a, v)| m.values.get(a).is_some_and(|x| x == v))
+            })
+        });
+    }
+    combos
+}
+
+/// A heat map side's entry in words: one axis's value as it is; joined axes' values by
+/// commas, a number as "axis value" and left out where it is 0 (an optional term off), "none"
+/// if nothing is left.
+pub fn heat_label(combo: &[(String, Value)]) -> String {
+    if let [(_, v)] = combo {
+        return label(v);
+    }
+    let parts: Vec<String> = combo
+        .iter()
+        .filter_map(|(a, v)| match v {
+            Value::Number(n) if n.as_f64() == Some(0.0) => None,
+            Value::Number(_) => Some(format!("{} {}", short_axis(a), label(v))),
+            _ => Some(label(v)),
+        })
+        .collect();
+    if parts.is_empty() {
+        "none".into()
+    } else {
+        parts.join(", ")
+    }
+}
+
+/// An axis's name as a heat map's combined label has it: the transport velocity as the
+/// field's own abbreviation, TVF (Adami, Hu & Adams 2013); others in words.
+fn short_axis(a: &str) -> String {
+    match a {
+        "transport_velocity" => "TVF".into(),
+        _ => a.replace('_', " "),
+    }
+}
+
 /// The survival curves and the heat map the study file asks for.
 fn page_data(
     head: &StudyHeader,
@@ -865,16 +928,16 @@ fn page_data(
             .collect();
         (axis.to_string(), kms)
     });
-    let heatmap = p.heatmap.as_ref().map(|(xa, ya)| {
-        let (xs, ys) = (axis_values(study, xa), axis_values(study, ya));
-        let (xs, ys) = (xs.as_slice(), ys.as_slice());
-        let onset = p.heatmap_value == "median_onset";
+    let map = |xa: &str, ya: &str, onset: bool| {
+        let (xs, ys) = (heat_side(study, xa), heat_side(study, ya));
         let values = ys
             .iter()
             .map(|y| {
                 xs.iter()
                     .map(|x| {
-                        let obs = pick(&sel(&[(xa, x), (ya, y)]));
+                        let pairs: Vec<(&str, &Value)> =
+                            x.iter().chain(y).map(|(a, v)| (a.as_str(), v)).collect();
+                        let obs = pick(&sel(&pairs));
                         if obs.is_empty() {
                             None
                         } else if onset {
@@ -894,18 +957,28 @@ fn page_data(
             })
             .collect();
         Heatmap {
-            x_axis: xa.clone(),
-            x_labels: xs.iter().map(label).collect(),
-            y_axis: ya.clone(),
-            y_labels: ys.iter().map(label).collect(),
+            x_axis: xa.to_string(),
+            x_labels: xs.iter().map(|c| heat_label(c)).collect(),
+            y_axis: ya.to_string(),
+            y_labels: ys.iter().map(|c| heat_label(c)).collect(),
             values,
             onset,
         }
-    });
+    };
+    let heatmap = p
+        .heatmap
+        .as_ref()
+        .map(|(xa, ya)| map(xa, ya, p.heatmap_value == "median_onset"));
+    let onset_heatmap = p
+        .heatmap
+        .as_ref()
+        .filter(|_| p.heatmap_value == "both")
+        .map(|(xa, ya)| map(xa, ya, true));
     PageData {
         head: Some(head.clone()),
         survival,
         heatmap,
+        onset_heatmap,
     }
 }
 

@@ -492,9 +492,10 @@ impl Lines {
     }
 }
 
-/// A study page's heat map must draw one cell per pair of its two axes' values: the cells
+/// A study page's heat map must draw one cell per pair of its two sides' entries: the cells
 /// of `heatmap.svg` (its white cell outlines, on a grid) counted against the product of the
-/// axes' values in the `study.json` beside the page. `None` where the page shows no heat map
+/// sides' values (for axes joined by '+', their combinations that some member has) in the
+/// `study.json` beside the page. `None` where the page shows no heat map
 /// of a study, or the counts agree.
 fn heatmap_cells(dir: &Path, markup: &Markup) -> anyhow::Result<Option<String>> {
     let shown = markup.tags.iter().any(|t| {
@@ -511,7 +512,7 @@ fn heatmap_cells(dir: &Path, markup: &Markup) -> anyhow::Result<Option<String>> 
     let Some((xa, ya)) = &header.study.plots.heatmap else {
         return Ok(None);
     };
-    let values = |a: &str| crate::analysis::summary::axis_values(&header.study, a).len();
+    let values = |a: &str| crate::analysis::summary::heat_side(&header.study, a).len();
     let (nx, ny) = (values(xa), values(ya));
     let text = std::fs::read_to_string(&svg).with_context(|| format!("{}", svg.display()))?;
     let attr = |t: &Tag, k: &str| {

@@ -12,6 +12,7 @@ td,th{border:1px solid #bbb;padding:.2em .5em;text-align:right}\
 th{background:#eee}\
 td.l,th.l{text-align:left}\
 img{max-width:100%;border:1px solid #ddd}\
+div.atlas{display:flex;gap:1em}div.atlas a{flex:1 1 0;min-width:0}div.atlas img{width:100%}\
 figcaption{color:#333;margin:.3em 0 1.2em}\
 pre{background:#f6f6f6;padding:.5em;overflow:auto}\
 section.finding{border-left:4px solid #2b6cb0;background:#f2f6fb;padding:.1em 1em;margin:1em 0;font-size:1.05em}\

@@ -1426,12 +1426,26 @@ pub fn heatmap_svg(
     scale: HeatScale,
 ) -> Result<()> {
     let (nx, ny) = (x_labels.len().max(1), y_labels.len().max(1));
-    let root = canvas(path, (900, 140 + 60 * ny as u32))?;
-    let (plot_area, bar_area) = root.split_horizontally(790);
+    // Rows of 60 px; of 30 px where there are many (an atlas of combined axes), with room for
+    // their longer labels.
+    // Many rows: 640 px wide, to be shown two side by side at about that width.
+    let (row, width, bar) = if ny > 8 {
+        (30, 640, 90)
+    } else {
+        (60, 900, 110)
+    };
+    let longest = y_labels
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let y_area = (150.0_f64).max(GLYPH_W * LABEL_SIZE as f64 * longest as f64 + 40.0) as u32;
+    let root = canvas(path, (width, 140 + row * ny as u32))?;
+    let (plot_area, bar_area) = root.split_horizontally(width - bar);
     let mut chart = ChartBuilder::on(&plot_area)
         .margin(15)
         .x_label_area_size(50)
-        .y_label_area_size(150)
+        .y_label_area_size(y_area)
         .caption(title, (FONT, TITLE_SIZE))
         .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)?;
     // A cell's label at its centre (k + 1/2), nothing at the edges.

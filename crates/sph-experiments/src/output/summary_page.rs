@@ -42,7 +42,12 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
             horizon,
         )?;
     }
-    if let Some(h) = &s.page.heatmap {
+    for (h, file) in s.page.heatmap.iter().map(|h| (h, "heatmap.svg")).chain(
+        s.page
+            .onset_heatmap
+            .iter()
+            .map(|h| (h, "heatmap-onset.svg")),
+    ) {
         // Onsets on a log axis from 0.1 s to the horizon (not reached: beyond it); fractions
         // from 0 to 1.
         let (what, fmt, scale): (&str, Box<dyn Fn(f64) -> String>, plot::HeatScale) = if h.onset {
@@ -72,7 +77,7 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
             labels.iter().map(|l| value_words(axis, l)).collect()
         };
         plot::heatmap_svg(
-            &dir.join("heatmap.svg"),
+            &dir.join(file),
             &format!("{name}: {what}"),
             (&axis_words(&h.x_axis), &words(&h.x_axis, &h.x_labels)),
             (&axis_words(&h.y_axis), &words(&h.y_axis, &h.y_labels)),
@@ -197,6 +202,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         .next()
         .unwrap_or_else(|| CHECKPOINTS_S.to_vec());
     let vortex = s.cells.iter().any(|c| c.vortex.is_some());
+    let atlas = s.page.onset_heatmap.is_some() && s.page.heatmap.is_some();
     let body = html! {
         h1 { "Study " (s.study) }
         (super::page::finding_as(
@@ -212,6 +218,17 @@ fn page(s: &Summary, dir: &Path) -> String {
             "; definition hash " code { (s.definition_hash) } ". "
             (format!("{:.0}", s.members_per_thread_hour))
             " members per thread-hour of their own run time."
+        }
+        @if let (Some(frac), Some(_)) = (&s.page.heatmap, &s.page.onset_heatmap) {
+            h2 { "Atlas" }
+            (held_words(frac, s.horizon_s))
+            div.atlas {
+                @for f in ["heatmap.svg", "heatmap-onset.svg"] {
+                    @if dir.join(f).is_file() {
+                        a href=(f) { img src=(f) alt=(f); }
+                    }
+                }
+            }
         }
         @if !s.record_builds.is_empty() {
             p {
@@ -293,7 +310,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         }
         h2 { "Plots" }
         @for (f, what) in captions(s) {
-            @if dir.join(f).is_file() {
+            @if dir.join(f).is_file() && !(atlas && f.starts_with("heatmap")) {
                 figure {
                     a href=(f) { img src=(f) alt=(f) style="max-width:100%"; }
                     figcaption { (what) }
@@ -513,6 +530,42 @@ fn study_found(s: &Summary) -> maud::Markup {
     }
 }
 
+/// The atlas's cells that every member held to the horizon, named by column: a sentence, then
+/// per column its rows (e.g. "jitter 0.1 (3 of 32): fpm, morris; fpm, adami; kgc, morris").
+fn held_words(h: &Heatmap, horizon: f64) -> maud::Markup {
+    let cols: Vec<(String, usize, String)> = h
+        .x_labels
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let rows: Vec<&str> = h
+                .y_labels
+                .iter()
+                .zip(&h.values)
+                .filter(|(_, r)| r[i] == Some(1.0))
+                .map(|(y, _)| y.as_str())
+                .collect();
+            let words = if rows.is_empty() {
+                "none".to_string()
+            } else {
+                rows.join("; ")
+            };
+            (format!("{} {x}", axis_words(&h.x_axis)), rows.len(), words)
+        })
+        .collect();
+    html! {
+        p {
+            "Held to " (plot::fmt_sig(horizon)) " s by every member of the cell (no drift, not lost: the left map's 100 % cells), of "
+            (h.y_labels.len()) " rows:"
+        }
+        ul {
+            @for (col, n, rows) in &cols {
+                li { b { (col) } " (" (n) "): " (rows) }
+            }
+        }
+    }
+}
+
 /// A median onset with its interval.
 fn median(x: &MedianTime) -> String {
     format!("{} [{}, {}]", time(x.estimate), time(x.low), time(x.high))
@@ -639,7 +692,12 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
             ),
         ));
     }
-    if let Some(h) = &s.page.heatmap {
+    for (h, file) in s.page.heatmap.iter().map(|h| (h, "heatmap.svg")).chain(
+        s.page
+            .onset_heatmap
+            .iter()
+            .map(|h| (h, "heatmap-onset.svg")),
+    ) {
         let what = if h.onset {
             format!(
                 "the median onset of drift or loss (s, on a log scale from {} s to the {} s horizon; \"> {} s\" where more than half the members never drifted)",
@@ -652,7 +710,7 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
         };
         let drawn = h.values.iter().flatten().filter(|v| v.is_some()).count();
         out.push((
-            "heatmap.svg",
+            file,
             format!(
                 "{} for each {} and {}, pooled over {}: {drawn} of {} cells hold records, each printed with its value; the bar beside it is the colour scale.",
                 capitalised(&what),

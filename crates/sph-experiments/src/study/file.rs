@@ -113,7 +113,9 @@ pub struct Compare {
 }
 
 /// The axes of the page's plots: survival curves per value of `survival_by`, a heat map over
-/// `heatmap` (two axes) of `heatmap_value` (`stable_fraction` or `median_onset`).
+/// `heatmap` (two sides, each an axis or axes joined by '+', whose rows are then their values'
+/// combinations that some member has) of `heatmap_value` (`stable_fraction`, `median_onset`,
+/// or `both`: two maps).
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Plots {
     pub survival_by: Option<String>,
@@ -175,8 +177,10 @@ fn plots(doc: PlotsDoc, axes: &[String], variants: bool, file: &str) -> Result<P
         value,
         allowed: allowed.to_string(),
     };
+    let one = |s: &str| axes.iter().any(|a| a == s) || (s == "variant" && variants);
     let axis = |k: &str, s: String| -> Result<String, StudyError> {
-        if axes.contains(&s) || (s == "variant" && variants) {
+        // A heat map's side may join axes with '+': its rows are their values' combinations.
+        if one(&s) || (k == "heatmap" && s.contains('+') && s.split('+').all(one)) {
             Ok(s)
         } else {
             Err(err(
@@ -201,12 +205,12 @@ fn plots(doc: PlotsDoc, axes: &[String], variants: bool, file: &str) -> Result<P
         },
         heatmap_value: match doc.heatmap_value.as_deref() {
             None => "stable_fraction".into(),
-            Some(s @ ("stable_fraction" | "median_onset")) => s.into(),
+            Some(s @ ("stable_fraction" | "median_onset" | "both")) => s.into(),
             Some(s) => {
                 return Err(err(
                     "heatmap_value",
                     format!("{s:?}"),
-                    "stable_fraction or median_onset",
+                    "stable_fraction, median_onset or both",
                 ))
             }
         },
@@ -304,8 +308,8 @@ fn allowed_at(path: &str) -> String {
         "study.stop_on_drift" => "true or false".into(),
         p if p.starts_with("study.") => "a string".into(),
         "plots.survival_by" => "the name of an axis".into(),
-        "plots.heatmap" => "two axis names".into(),
-        "plots.heatmap_value" => "stable_fraction or median_onset".into(),
+        "plots.heatmap" => "two axis names (a side may join axes with +)".into(),
+        "plots.heatmap_value" => "stable_fraction, median_onset or both".into(),
         p if p.starts_with("compare[") && last == "name" => "a string".into(),
         p if p.starts_with("compare[") && (last == "a" || last == "b") => {
             "a non-empty table of axis values, e.g. { scheme = \"sph\" }".into()
