@@ -368,3 +368,48 @@ shifting = [0.0, 0.1]
     let sum: serde_json::Value = serde_json::from_str(&full).unwrap();
     assert!(sum["cells"][1]["vortex"]["decay_error"]["median"].is_number());
 }
+
+#[test]
+fn packed_records_compressed_read_as_the_plain_lines() {
+    // `pack --gzip`: the same lines in members.jsonl.gz, the plain file removed; without the
+    // full records the directory summarizes to the same bytes, --resume runs nothing, and the
+    // same records give the same compressed bytes.
+    let tmp = tempfile::tempdir().unwrap();
+    let (full, packed) = (tmp.path().join("full"), tmp.path().join("packed"));
+    copy_study(crate::study::quick_study(), &full, |_| true);
+    run(&["summarize", s(&full)]);
+    copy_study(&full, &packed, |_| true);
+    run(&["pack", s(&packed)]);
+    let plain = bytes(&packed.join("members.jsonl"));
+    run(&["pack", s(&packed), "--gzip"]);
+    assert!(!packed.join("members.jsonl").exists(), "one form at a time");
+    let gz = bytes(&packed.join("members.jsonl.gz"));
+    assert!(
+        gz.len() * 3 < plain.len(),
+        "{} compressed against {}",
+        gz.len(),
+        plain.len()
+    );
+    let mut text = Vec::new();
+    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(&gz[..]), &mut text).unwrap();
+    assert_eq!(text, plain, "the same lines");
+    std::fs::remove_dir_all(packed.join("members")).unwrap();
+    run(&["summarize", s(&packed)]);
+    assert_eq!(
+        bytes(&packed.join("summary.json")),
+        bytes(&full.join("summary.json"))
+    );
+    run(&["pack", s(&packed), "--gzip"]);
+    assert_eq!(bytes(&packed.join("members.jsonl.gz")), gz, "deterministic");
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&packed),
+        "--resume",
+        "--quiet",
+    ]);
+    let sessions = read_json(&packed.join("sessions.json"));
+    let last = sessions["sessions"].as_array().unwrap().last().unwrap();
+    assert_eq!(last["members_run"], 0, "{last}");
+}

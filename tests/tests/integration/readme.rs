@@ -277,3 +277,41 @@ fn the_disorder_survival_confirmation_table_is_read_from_its_summaries() {
         );
     }
 }
+
+#[test]
+fn the_speed_table_is_read_from_the_committed_bench() {
+    // docs/performance.md's table of the fig3 case against reports/bench.json (the channel's
+    // rows), and the members per hour it quotes from it.
+    let doc = std::fs::read_to_string(root().join("docs/performance.md")).unwrap();
+    let bench = read_json(&root().join("reports/bench.json"));
+    let rows = table(&doc, "| scheme | particle-steps/s |");
+    assert_eq!(rows.len(), 4);
+    for row in &rows {
+        let scheme = row[0].to_lowercase();
+        let b = bench["schemes"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|s| s["scheme"] == scheme.as_str() && s["scene"] == "poiseuille")
+            .unwrap_or_else(|| panic!("{scheme} in reports/bench.json"));
+        agrees(&row[1], b["particle_steps_per_s"].as_f64(), 1.0, &scheme);
+        agrees(&row[2], b["pair_evals_per_s"].as_f64(), 1.0, &scheme);
+        agrees(&row[3], b["cost_vs_sph"].as_f64(), 1.0, &scheme);
+    }
+    let members = bench["members"].as_array().expect("members per hour");
+    let mph = |s: &str| {
+        members.iter().find(|m| m["scheme"] == s).unwrap()["members_per_hour"]
+            .as_f64()
+            .unwrap()
+            .round()
+    };
+    let quoted = format!(
+        "`reports/bench.json`](../reports/bench.json):\n{} and {}",
+        mph("sph"),
+        mph("fpm")
+    );
+    assert!(
+        doc.replace('\n', " ").contains(&quoted.replace('\n', " ")),
+        "{quoted}"
+    );
+}

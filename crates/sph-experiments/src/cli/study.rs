@@ -65,6 +65,10 @@ pub struct MergeArgs {
 #[derive(Args, Debug)]
 pub struct PackArgs {
     pub dir: PathBuf,
+    /// Write the lines compressed, as `DIR/members.jsonl.gz` (about a ninth of the size), for
+    /// a study committed shard by shard.
+    #[arg(long)]
+    pub gzip: bool,
     /// If another process is writing to DIR, wait for it to finish instead of stopping.
     #[arg(long)]
     pub wait: bool,
@@ -277,11 +281,17 @@ pub fn pack(a: PackArgs) -> anyhow::Result<()> {
             near(&packed)
         );
     }
-    let bytes = crate::study::write_packed(&a.dir, &records)?;
+    let bytes = crate::study::write_packed_as(&a.dir, &records, a.gzip)?;
     println!(
         "packed {} member records into {} ({bytes} bytes, {} per member)",
         records.len(),
-        a.dir.join(PACKED_FILE).display(),
+        a.dir
+            .join(if a.gzip {
+                crate::study::PACKED_GZ_FILE
+            } else {
+                PACKED_FILE
+            })
+            .display(),
         bytes / records.len().max(1)
     );
     Ok(())

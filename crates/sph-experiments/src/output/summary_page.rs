@@ -339,9 +339,9 @@ fn page(s: &Summary, dir: &Path) -> String {
                 "; no sessions.json: the study was stopped before it could record its session"
             }
             ")"
-            @if dir.join(crate::study::PACKED_FILE).is_file() {
+            @if let Some(f) = crate::study::packed_path(dir).and_then(|p| p.file_name().map(|n| n.to_string_lossy().into_owned())) {
                 "; in compact form, one line each with what this page reads of it, in "
-                a href=(crate::study::PACKED_FILE) { (crate::study::PACKED_FILE) }
+                a href=(f) { (f) }
                 " (" code { "sphx pack" } ")"
             }
             ". Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached)."

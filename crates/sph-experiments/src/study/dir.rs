@@ -227,7 +227,7 @@ pub struct Found {
 
 /// Does `dir` hold member records in either form (`members/` or `members.jsonl`)?
 pub fn has_records(dir: &Path) -> bool {
-    dir.join("members").is_dir() || dir.join(super::pack::PACKED_FILE).is_file()
+    dir.join("members").is_dir() || super::pack::packed_path(dir).is_some()
 }
 
 /// The member records of definition `hash` in `dir`, by member id: each `members/<id>.json`
@@ -255,7 +255,7 @@ pub fn read_records(dir: &Path, hash: &str) -> anyhow::Result<BTreeMap<String, F
             );
         }
     }
-    let path = dir.join(super::pack::PACKED_FILE);
+    let path = super::pack::packed_path(dir).unwrap_or_default();
     for (line, record) in read_packed(dir)? {
         if record.definition_hash == hash && !found.contains_key(&record.member.id) {
             found.insert(

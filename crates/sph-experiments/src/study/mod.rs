@@ -70,5 +70,8 @@ pub use dir::{
 };
 pub use file::{Compare, Member, MemberEntry, Plots, Study, StudyError, MAX_MEMBERS};
 pub use lock::{acquire, DirLock, Holder, InUse, LOCK_FILE};
-pub use pack::{read_packed, write_packed, PackedRecord, PackedReport, PACKED_FILE};
+pub use pack::{
+    packed_path, read_packed, write_packed, write_packed_as, PackedRecord, PackedReport,
+    PACKED_FILE, PACKED_GZ_FILE,
+};
 pub use run::{estimate, run, verify, verify_record, RunOpts};

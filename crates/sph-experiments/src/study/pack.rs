@@ -19,6 +19,18 @@ use std::path::Path;
 /// The packed records' file in a study directory.
 pub const PACKED_FILE: &str = "members.jsonl";
 
+/// The same lines compressed (`sphx pack --gzip`): a ninth of the size, for a study committed
+/// shard by shard. A directory holds one form or the other; each reader takes either.
+pub const PACKED_GZ_FILE: &str = "members.jsonl.gz";
+
+/// The packed file of `dir`, if it has one: the plain lines, else the compressed ones.
+pub fn packed_path(dir: &Path) -> Option<std::path::PathBuf> {
+    [PACKED_FILE, PACKED_GZ_FILE]
+        .iter()
+        .map(|f| dir.join(f))
+        .find(|p| p.is_file())
+}
+
 /// A line of `members.jsonl`.
 pub type PackedRecord = MemberRecord<PackedReport>;
 
@@ -235,10 +247,40 @@ pub fn packed_text(records: &BTreeMap<String, MemberRecord>) -> anyhow::Result<S
 
 /// Write `DIR/members.jsonl` from these records, atomically; returns its size in bytes.
 pub fn write_packed(dir: &Path, records: &BTreeMap<String, MemberRecord>) -> anyhow::Result<usize> {
+    write_packed_as(dir, records, false)
+}
+
+/// [`write_packed`], compressed into `DIR/members.jsonl.gz` when `gzip` (the header without a
+/// time stamp, so that the same records give the same bytes); the other form, if there was
+/// one, is removed.
+pub fn write_packed_as(
+    dir: &Path,
+    records: &BTreeMap<String, MemberRecord>,
+    gzip: bool,
+) -> anyhow::Result<usize> {
+    use std::io::Write;
     let text = packed_text(records)?;
-    let path = dir.join(PACKED_FILE);
-    write_atomic(&path, text.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
-    Ok(text.len())
+    let (name, other) = if gzip {
+        (PACKED_GZ_FILE, PACKED_FILE)
+    } else {
+        (PACKED_FILE, PACKED_GZ_FILE)
+    };
+    let bytes = if gzip {
+        let mut z = flate2::GzBuilder::new()
+            .mtime(0)
+            .write(Vec::new(), flate2::Compression::best());
+        z.write_all(text.as_bytes())?;
+        z.finish()?
+    } else {
+        text.into_bytes()
+    };
+    let path = dir.join(name);
+    write_atomic(&path, &bytes).with_context(|| format!("writing {}", path.display()))?;
+    let stale = dir.join(other);
+    if stale.is_file() {
+        std::fs::remove_file(&stale).with_context(|| format!("removing {}", stale.display()))?;
+    }
+    Ok(bytes.len())
 }
 
 /// The records of `DIR/members.jsonl` (none if there is none) with their line numbers (from
@@ -246,12 +288,22 @@ pub fn write_packed(dir: &Path, records: &BTreeMap<String, MemberRecord>) -> any
 /// does not read is damage (an edit, a merge conflict), not a member cut short: an error
 /// naming the file and the line, as is a second line of one member.
 pub fn read_packed(dir: &Path) -> anyhow::Result<Vec<(usize, MemberRecord)>> {
-    let path = dir.join(PACKED_FILE);
-    match std::fs::read_to_string(&path) {
-        Ok(text) => parse_packed(&text, &path),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(Vec::new()),
-        Err(e) => anyhow::bail!("reading {}: {e}", path.display()),
-    }
+    use std::io::Read;
+    let Some(path) = packed_path(dir) else {
+        return Ok(Vec::new());
+    };
+    let text = if path.extension().is_some_and(|e| e == "gz") {
+        let file =
+            std::fs::File::open(&path).with_context(|| format!("reading {}", path.display()))?;
+        let mut text = String::new();
+        flate2::read::GzDecoder::new(file)
+            .read_to_string(&mut text)
+            .with_context(|| format!("{}: not gzip-compressed UTF-8 lines", path.display()))?;
+        text
+    } else {
+        std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?
+    };
+    parse_packed(&text, &path)
 }
 
 /// [`read_packed`] of the text of `path`.
