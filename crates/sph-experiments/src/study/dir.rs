@@ -3,7 +3,7 @@
 //! compact form, one line each: [`super::pack`]), `sessions.json` (one entry per invocation
 //! of the runner), and the merge of shard directories.
 
-use super::file::{Member, MemberEntry, Study};
+use super::file::{MemberEntry, Study};
 use super::pack::{read_packed, write_packed};
 use crate::records::{from_json_text, write_atomic, Provenance, RunReport};
 use anyhow::{bail, Context};
@@ -11,26 +11,7 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// The record format of a member.
-pub const MEMBER_SCHEMA: u32 = 1;
-
-/// A member's record, as written to `DIR/members/<id>.json`; a line of `members.jsonl` is
-/// one with a [`super::pack::PackedReport`].
-#[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct MemberRecord<R = RunReport> {
-    pub schema_version: u32,
-    /// The build that ran the member (its report carries the same).
-    #[serde(flatten)]
-    pub provenance: Provenance,
-    pub study: String,
-    pub definition_hash: String,
-    pub member: Member,
-    pub stop_on_drift: bool,
-    /// "finished" or "error".
-    pub status: String,
-    pub error: Option<String>,
-    pub report: Option<R>,
-}
+pub use super::record::{MemberRecord, MEMBER_SCHEMA};
 
 /// One invocation of a study's runner, appended to `DIR/sessions.json`: how long it took and
 /// how much of that its members spent in the solver (their runs' own wall time).

@@ -62,6 +62,7 @@ pub mod dir;
 pub mod file;
 pub mod lock;
 pub mod pack;
+pub mod record;
 pub mod run;
 
 pub use dir::{

@@ -5,7 +5,7 @@
 //! directory's; every reader of a study directory takes the members of `members/<id>.json`
 //! and, for the ids without one, those of these lines ([`super::dir::read_records`]).
 
-use super::dir::MemberRecord;
+use super::record::MemberRecord;
 use crate::records::{from_json_text, json_text, write_atomic, Case, Outcome, Perf, RunReport};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
