@@ -333,6 +333,12 @@ pub fn selector_words(v: &serde_json::Value) -> String {
     parts.join(", ")
 }
 
+/// Up to this many cells, a study's answer gives Table 1's claim cell by cell; beyond it, one
+/// item names the cells where it held on every member.
+pub const CLAIM_CELLS_ITEMIZED: usize = 8;
+/// How many of those cells the one item names; the rest are counted.
+pub const CLAIM_CELLS_NAMED: usize = 6;
+
 /// The members of a cell that the detector judged (all but undetermined ones and errors).
 fn judged(c: &Cell) -> usize {
     c.counts
@@ -386,7 +392,43 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             end_pct(claims[0].1.departure_tol),
         ));
         let worst = |x: Option<f64>| x.map_or("—".to_string(), pct);
-        for (c, cl) in &claims {
+        if claims.len() > CLAIM_CELLS_ITEMIZED {
+            // An atlas's many cells: the ones where the claim held on every member, by name.
+            let whole: Vec<String> = claims
+                .iter()
+                .filter(|(_, cl)| cl.n > 0 && cl.held == cl.n)
+                .map(|(c, _)| cell_words(&c.cell))
+                .collect();
+            let partly = claims
+                .iter()
+                .filter(|(_, cl)| cl.held > 0 && cl.held < cl.n)
+                .count();
+            let named = whole.len().min(CLAIM_CELLS_NAMED);
+            let mut item = format!(
+                "the claim held on every member of {} of the {} cells",
+                whole.len(),
+                claims.len()
+            );
+            if partly > 0 {
+                item.push_str(&format!(" (on some members of {partly} more)"));
+            }
+            if named > 0 {
+                item.push_str(&format!(": {}", whole[..named].join("; ")));
+                if whole.len() > named {
+                    item.push_str(&format!(
+                        "; and {} more (the table below)",
+                        whole.len() - named
+                    ));
+                }
+            }
+            out.push(item);
+        }
+        let itemized = if claims.len() > CLAIM_CELLS_ITEMIZED {
+            &claims[..0]
+        } else {
+            &claims[..]
+        };
+        for (c, cl) in itemized {
             let bounds = format!(
                 "v_max at most {} off v0 at 10-30 s, L-inf at most {} from {} s (over the members \
                  kept to the end); a member's mean wall time {:.0} s",

@@ -193,7 +193,7 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
             let name = format!("studies/{}", name_of(&d));
             if crate::study::has_records(&d) {
                 t.attempt(&name, super::study::summarize_dir(&d).map(|_| ()));
-            } else if d.join("summary.json").is_file() {
+            } else if crate::records::json_form(&d.join("summary.json")).is_file() {
                 t.left.push(format!(
                     "{name} (its member records are not here; sphx study FILE --resume draws it again)"
                 ));

@@ -65,8 +65,9 @@ pub struct MergeArgs {
 #[derive(Args, Debug)]
 pub struct PackArgs {
     pub dir: PathBuf,
-    /// Write the lines compressed, as `DIR/members.jsonl.gz` (about a ninth of the size), for
-    /// a study committed shard by shard.
+    /// Write the lines compressed, as `DIR/members.jsonl.gz` (about a ninth of the size), and
+    /// keep `summary.json` and `study.json` compressed too (`.json.gz`, read wherever the plain
+    /// files are), for a study committed as a reference result or shard by shard.
     #[arg(long)]
     pub gzip: bool,
     /// If another process is writing to DIR, wait for it to finish instead of stopping.
@@ -209,7 +210,7 @@ pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
         s.recorded,
         s.members,
         s.cells.len(),
-        a.dir.join("summary.json").display()
+        crate::records::json_form(&a.dir.join("summary.json")).display()
     );
     Ok(())
 }
@@ -282,6 +283,11 @@ pub fn pack(a: PackArgs) -> anyhow::Result<()> {
         );
     }
     let bytes = crate::study::write_packed_as(&a.dir, &records, a.gzip)?;
+    // The summary and the definition in the same form, and the page again to link them.
+    for f in ["summary.json", "study.json"] {
+        crate::records::set_json_form(&a.dir.join(f), a.gzip)?;
+    }
+    summarize_dir(&a.dir)?;
     println!(
         "packed {} member records into {} ({bytes} bytes, {} per member)",
         records.len(),

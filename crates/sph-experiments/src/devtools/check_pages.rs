@@ -505,7 +505,7 @@ fn heatmap_cells(dir: &Path, markup: &Markup) -> anyhow::Result<Option<String>> 
                 .any(|(k, v)| k == "src" && v == "heatmap.svg")
     });
     let (svg, study) = (dir.join("heatmap.svg"), dir.join("study.json"));
-    if !shown || !svg.is_file() || !study.is_file() {
+    if !shown || !svg.is_file() || !crate::records::json_form(&study).is_file() {
         return Ok(None);
     }
     let header: crate::study::StudyHeader = crate::records::read_json(&study)?;

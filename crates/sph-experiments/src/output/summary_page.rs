@@ -202,7 +202,16 @@ fn page(s: &Summary, dir: &Path) -> String {
         .next()
         .unwrap_or_else(|| CHECKPOINTS_S.to_vec());
     let vortex = s.cells.iter().any(|c| c.vortex.is_some());
+    // One member per cell: the cells' table would repeat the members' with intervals of n = 1.
+    let one_each = s.cells.len() > 1 && s.cells.iter().all(|c| c.members == 1 && c.recorded == 1);
     let atlas = s.page.onset_heatmap.is_some() && s.page.heatmap.is_some();
+    // The files the page links, in the form they are kept in (compressed in a committed study).
+    let form = |f: &str| {
+        crate::records::json_form(&dir.join(f))
+            .file_name()
+            .map_or(f.to_string(), |n| n.to_string_lossy().into_owned())
+    };
+    let (summary_file, study_file) = (form("summary.json"), form("study.json"));
     let body = html! {
         h1 { "Study " (s.study) }
         (super::page::finding_as(
@@ -210,15 +219,6 @@ fn page(s: &Summary, dir: &Path) -> String {
             study.map_or("", |st| st.description.as_str()),
             study_found(s),
         ))
-        p {
-            "Stage: " (study.map_or("—", |st| st.stage.as_str())) ". "
-            (s.recorded) " of " (s.members) " members recorded; horizon " (s.horizon_s) " s; sphx "
-            (head.map_or("", |h| h.provenance.crate_version.as_ref())) " at commit "
-            code { (head.map_or("", |h| h.provenance.git_commit.as_ref())) }
-            "; definition hash " code { (s.definition_hash) } ". "
-            (format!("{:.0}", s.members_per_thread_hour))
-            " members per thread-hour of their own run time."
-        }
         @if let (Some(frac), Some(_)) = (&s.page.heatmap, &s.page.onset_heatmap) {
             h2 { "Atlas" }
             (held_words(frac, s.horizon_s))
@@ -229,6 +229,15 @@ fn page(s: &Summary, dir: &Path) -> String {
                     }
                 }
             }
+        }
+        p {
+            "Stage: " (study.map_or("—", |st| st.stage.as_str())) ". "
+            (s.recorded) " of " (s.members) " members recorded; horizon " (s.horizon_s) " s; sphx "
+            (head.map_or("", |h| h.provenance.crate_version.as_ref())) " at commit "
+            code { (head.map_or("", |h| h.provenance.git_commit.as_ref())) }
+            "; definition hash " code { (s.definition_hash) } ". "
+            (format!("{:.0}", s.members_per_thread_hour))
+            " members per thread-hour of their own run time."
         }
         @if !s.record_builds.is_empty() {
             p {
@@ -331,8 +340,8 @@ fn page(s: &Summary, dir: &Path) -> String {
             }
             "Member records are " code { "members/<id>.json" }
             " beside this page where the study was run (the committed reference results keep this page, "
-            a href="summary.json" { "summary.json" }
-            " with every member at 1, 10, 20 and 30 s, " a href="study.json" { "study.json" }
+            a href=(summary_file) { (summary_file) }
+            " with every member at 1, 10, 20 and 30 s, " a href=(study_file) { (study_file) }
             @if dir.join("sessions.json").exists() {
                 " and " a href="sessions.json" { "sessions.json" }
             } @else {
@@ -346,6 +355,11 @@ fn page(s: &Summary, dir: &Path) -> String {
             }
             ". Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached)."
         }
+        @if one_each {
+            p {
+                "Each cell is one member (one seed, no repeats): the members table below is the cells' table."
+            }
+        } @else {
         details {
         summary { (s.cells.len()) " cells: the full table" }
         table.sortable {
@@ -385,6 +399,7 @@ fn page(s: &Summary, dir: &Path) -> String {
             }
         }
         }
+        }
         h2 { "Members" }
         details {
             summary {
@@ -400,6 +415,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                 tr {
                     th.l { "cell" } th.l { "id" } th { "seed" } th.l { "verdict" }
                     th { "onset (s)" } th { "lost at (s)" }
+                    @if one_each && has_claim { th { "Table 1's claim" } }
                     @for t in &times { th { "L-inf at " (t) " s" } }
                     @if vortex {
                         @for t in &times { th { "L1 of the speed at " (t) " s" } }
@@ -419,6 +435,11 @@ fn page(s: &Summary, dir: &Path) -> String {
                                 (time(m.lost_s))
                                 @if let Some(k) = &m.lost_kind {
                                     " (" (crate::analysis::finding::loss_words(k)) ")"
+                                }
+                            }
+                            @if one_each && has_claim {
+                                td.l {
+                                    (c.claim.as_ref().map_or("—", |cl| if cl.held == cl.n && cl.n > 0 { "held" } else { "not held" }))
                                 }
                             }
                             @for &t in &times {
@@ -456,7 +477,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         @if let Some(d) = &definition {
             h2 { "Definition" }
             details {
-                summary { "The study as it was run (" a href="study.json" { "study.json" } ")" }
+                summary { "The study as it was run (" a href=(study_file) { (study_file) } ")" }
                 pre { (d) }
             }
         }

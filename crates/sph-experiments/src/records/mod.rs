@@ -4,5 +4,5 @@
 pub mod read;
 pub mod report;
 
-pub use read::{from_json_text, read_json};
+pub use read::{from_json_text, read_json, read_text};
 pub use report::*;

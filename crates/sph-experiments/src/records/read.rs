@@ -18,11 +18,30 @@ pub fn from_json_text<T: DeserializeOwned>(text: &str) -> Result<T, serde_json::
     T::deserialize(Lenient(&v))
 }
 
-/// Read the record at `path`, naming the file in the error.
+/// Read the record at `path`, naming the file in the error; where only its compressed form
+/// (`NAME.json.gz`, [`super::gz_path`]) is there, that one.
 pub fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
-    from_json_text(&text).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+    let text = read_text(path)?;
+    let shown = super::json_form(path);
+    from_json_text(&text).map_err(|e| anyhow::anyhow!("{}: {e}", shown.display()))
+}
+
+/// The text of `path`, or, where only its compressed form is there, of that one uncompressed.
+pub fn read_text(path: &Path) -> anyhow::Result<String> {
+    use std::io::Read;
+    let gz = super::gz_path(path);
+    if !path.exists() && gz.is_file() {
+        let file = std::fs::File::open(&gz)
+            .map_err(|e| anyhow::anyhow!("reading {}: {e}", gz.display()))?;
+        let mut text = String::new();
+        flate2::read::GzDecoder::new(file)
+            .read_to_string(&mut text)
+            .map_err(|e| {
+                anyhow::anyhow!("{}: not gzip-compressed UTF-8 text: {e}", gz.display())
+            })?;
+        return Ok(text);
+    }
+    std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))
 }
 
 /// Every `samples` object of equal-length columns, back into an array of row objects.

@@ -406,8 +406,76 @@ fn columns(v: &serde_json::Value) -> Option<serde_json::Value> {
     Some(serde_json::Value::Object(out))
 }
 
-/// Write [`json_text`] atomically.
+/// Write [`json_text`] atomically: to `path`, or compressed to its `.gz` form where that form
+/// is the one there ([`write_text`]).
 pub fn write_json<T: Serialize>(path: &Path, value: &T) -> anyhow::Result<()> {
-    write_atomic(path, json_text(value)?.as_bytes())?;
+    write_text(path, &json_text(value)?)
+}
+
+/// `path` with `.gz` after its name: the compressed form of a JSON file that a committed study
+/// keeps small (`sphx pack --gzip`).
+pub fn gz_path(path: &Path) -> std::path::PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".gz");
+    path.with_file_name(name)
+}
+
+/// The form of `path` that is there: the file itself, or else its compressed form if that is
+/// there, or else `path` (neither is).
+pub fn json_form(path: &Path) -> std::path::PathBuf {
+    let gz = gz_path(path);
+    if !path.exists() && gz.is_file() {
+        gz
+    } else {
+        path.to_path_buf()
+    }
+}
+
+/// Write `text` atomically to the form of `path` that is there (the plain file unless only
+/// the compressed one is), so that a file kept compressed stays so when it is rewritten.
+pub fn write_text(path: &Path, text: &str) -> anyhow::Result<()> {
+    let form = json_form(path);
+    let bytes = if form == path {
+        text.as_bytes().to_vec()
+    } else {
+        gzip_bytes(text.as_bytes())?
+    };
+    write_atomic(&form, &bytes).map_err(|e| anyhow::anyhow!("writing {}: {e}", form.display()))
+}
+
+/// `bytes` gzip-compressed at the best level, the header without a time stamp, so that the
+/// same text gives the same bytes.
+pub fn gzip_bytes(bytes: &[u8]) -> anyhow::Result<Vec<u8>> {
+    use std::io::Write;
+    let mut z = flate2::GzBuilder::new()
+        .mtime(0)
+        .write(Vec::new(), flate2::Compression::best());
+    z.write_all(bytes)?;
+    Ok(z.finish()?)
+}
+
+/// Keep the JSON file at `path` in one form: compressed (`NAME.gz`) if `gzip`, else plain; the
+/// other form is removed. Nothing is done where neither form is there.
+pub fn set_json_form(path: &Path, gzip: bool) -> anyhow::Result<()> {
+    let gz = gz_path(path);
+    let (from, to, bytes) = if gzip {
+        if !path.is_file() {
+            return Ok(());
+        }
+        let raw =
+            std::fs::read(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
+        (path, gz.as_path(), gzip_bytes(&raw)?)
+    } else {
+        if path.exists() || !gz.is_file() {
+            return Ok(());
+        }
+        (
+            gz.as_path(),
+            path,
+            super::read::read_text(path)?.into_bytes(),
+        )
+    };
+    write_atomic(to, &bytes).map_err(|e| anyhow::anyhow!("writing {}: {e}", to.display()))?;
+    std::fs::remove_file(from).map_err(|e| anyhow::anyhow!("removing {}: {e}", from.display()))?;
     Ok(())
 }

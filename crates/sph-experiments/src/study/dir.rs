@@ -273,8 +273,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
     let mut head: Option<(String, String)> = None;
     for d in dirs {
         let path = d.join("study.json");
-        let text = std::fs::read_to_string(&path)
-            .with_context(|| format!("reading {}", path.display()))?;
+        let text = crate::records::read_text(&path)?;
         let study: StudyHeader = from_json_text(&text)
             .with_context(|| format!("{} is not a study definition", path.display()))?;
         let hash = study.study.definition_hash;
@@ -328,7 +327,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
         }
     }
     std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
-    write_atomic(&out.join("study.json"), text.as_bytes())?;
+    crate::records::write_text(&out.join("study.json"), &text)?;
     let runs: Vec<Session> = dirs.iter().flat_map(|d| sessions(d)).collect();
     write_sessions(out, &runs)?;
     if !copies.is_empty() {

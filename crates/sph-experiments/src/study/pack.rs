@@ -258,7 +258,6 @@ pub fn write_packed_as(
     records: &BTreeMap<String, MemberRecord>,
     gzip: bool,
 ) -> anyhow::Result<usize> {
-    use std::io::Write;
     let text = packed_text(records)?;
     let (name, other) = if gzip {
         (PACKED_GZ_FILE, PACKED_FILE)
@@ -266,11 +265,7 @@ pub fn write_packed_as(
         (PACKED_FILE, PACKED_GZ_FILE)
     };
     let bytes = if gzip {
-        let mut z = flate2::GzBuilder::new()
-            .mtime(0)
-            .write(Vec::new(), flate2::Compression::best());
-        z.write_all(text.as_bytes())?;
-        z.finish()?
+        crate::records::gzip_bytes(text.as_bytes())?
     } else {
         text.into_bytes()
     };
