@@ -32,7 +32,8 @@ pub(crate) fn assert_no_output(dir: &Path, what: &str) {
 }
 
 pub(crate) fn read_json(path: &Path) -> Value {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    // The plain file, or its compressed form where a committed study keeps that one.
+    let text = sph_experiments::records::read_text(path).unwrap_or_else(|e| panic!("{e:#}"));
     serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: not JSON: {e}", path.display()))
 }
 

@@ -184,3 +184,69 @@ fn the_pareto_finding_counts_what_its_rows_hold() {
         }
     }
 }
+
+/// An atlas's answer: past [`CLAIM_CELLS_ITEMIZED`] cells, Table 1's claim is one item that
+/// counts the cells where it held on every member and on some, and says what the whole ones
+/// share and how they split axis by axis (an axis tied to another left out); up to that many,
+/// one item per cell. The cells are a committed study's, renamed and given claims by hand so
+/// that the counts are known.
+#[test]
+fn an_atlas_answer_counts_the_cells_where_the_claim_held_in_one_item() {
+    use sph_experiments::analysis::finding::{study_answer, CLAIM_CELLS_ITEMIZED};
+    use sph_experiments::analysis::summary::Summary;
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../reports/studies/disorder-survival/summary.json");
+    let mut v: serde_json::Value =
+        serde_json::from_str(&sph_experiments::records::read_text(&path).unwrap()).unwrap();
+    let cell = v["cells"][0].clone();
+    let with = |name: String, held: u64| {
+        let mut c = cell.clone();
+        c["cell"] = name.into();
+        c["claim"]["held"] = held.into();
+        c["claim"]["n"] = 5.into();
+        c
+    };
+    // 8 cells whole (FPM, jitter 0.01 in 5 and 0.1 in 3, the band tied to the jitter, the
+    // kernel alternating), 2 partly, 2 not at all.
+    let cells: Vec<serde_json::Value> = (0..12)
+        .map(|k| {
+            let (j, band) = if k < 5 {
+                ("0.01", "0.0")
+            } else {
+                ("0.1", "1.0")
+            };
+            let kernel = ["cubic", "wendland"][k % 2];
+            let rest = format!("wall=repulsive jitter={j} band={band} kernel={kernel}");
+            match k {
+                0..8 => with(format!("scheme=fpm {rest}"), 5),
+                8 | 9 => with(format!("scheme=sph {rest}"), 2),
+                _ => with(format!("scheme=kgc {rest}"), 0),
+            }
+        })
+        .collect();
+    v["cells"] = cells.clone().into();
+    let s: Summary = sph_experiments::records::from_json_text(&v.to_string()).unwrap();
+    let (_, items) = study_answer(&s);
+    let claim: Vec<&String> = items
+        .iter()
+        .filter(|i| i.contains("the claim held"))
+        .collect();
+    assert_eq!(claim.len(), 1, "{items:#?}");
+    assert_eq!(
+        claim[0],
+        "the claim held on every member of 8 of the 12 cells (on some members of 2 more), all \
+         of them scheme fpm, wall repulsive; by jitter 0.01 / 0.1: 5 / 3; by kernel cubic / \
+         wendland: 4 / 4"
+    );
+    // Up to the limit, each cell its own item, led by its name.
+    v["cells"] = cells[..CLAIM_CELLS_ITEMIZED].to_vec().into();
+    let s: Summary = sph_experiments::records::from_json_text(&v.to_string()).unwrap();
+    let (_, items) = study_answer(&s);
+    let named = items
+        .iter()
+        .filter(|i| {
+            i.starts_with("scheme fpm, wall repulsive") && i.contains("the claim held on 5 of 5")
+        })
+        .count();
+    assert_eq!(named, CLAIM_CELLS_ITEMIZED, "{items:#?}");
+}

@@ -369,11 +369,18 @@ shifting = [0.0, 0.1]
     assert!(sum["cells"][1]["vortex"]["decay_error"]["median"].is_number());
 }
 
+fn gunzip(gz: &[u8]) -> Vec<u8> {
+    let mut text = Vec::new();
+    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(gz), &mut text).unwrap();
+    text
+}
+
 #[test]
 fn packed_records_compressed_read_as_the_plain_lines() {
-    // `pack --gzip`: the same lines in members.jsonl.gz, the plain file removed; without the
-    // full records the directory summarizes to the same bytes, --resume runs nothing, and the
-    // same records give the same compressed bytes.
+    // `pack --gzip`: the same lines in members.jsonl.gz, and summary.json and study.json as
+    // .json.gz, each plain file removed; without the full records the directory summarizes to
+    // the same bytes, --resume runs nothing and keeps the compressed form, the same records
+    // give the same compressed bytes, and `pack` without --gzip brings the plain files back.
     let tmp = tempfile::tempdir().unwrap();
     let (full, packed) = (tmp.path().join("full"), tmp.path().join("packed"));
     copy_study(crate::study::quick_study(), &full, |_| true);
@@ -381,8 +388,11 @@ fn packed_records_compressed_read_as_the_plain_lines() {
     copy_study(&full, &packed, |_| true);
     run(&["pack", s(&packed)]);
     let plain = bytes(&packed.join("members.jsonl"));
+    let study = bytes(&packed.join("study.json"));
     run(&["pack", s(&packed), "--gzip"]);
-    assert!(!packed.join("members.jsonl").exists(), "one form at a time");
+    for f in ["members.jsonl", "summary.json", "study.json"] {
+        assert!(!packed.join(f).exists(), "{f}: one form at a time");
+    }
     let gz = bytes(&packed.join("members.jsonl.gz"));
     assert!(
         gz.len() * 3 < plain.len(),
@@ -390,14 +400,20 @@ fn packed_records_compressed_read_as_the_plain_lines() {
         gz.len(),
         plain.len()
     );
-    let mut text = Vec::new();
-    std::io::Read::read_to_end(&mut flate2::read::GzDecoder::new(&gz[..]), &mut text).unwrap();
-    assert_eq!(text, plain, "the same lines");
+    assert_eq!(gunzip(&gz), plain, "the same lines");
+    assert_eq!(gunzip(&bytes(&packed.join("study.json.gz"))), study);
     std::fs::remove_dir_all(packed.join("members")).unwrap();
     run(&["summarize", s(&packed)]);
+    assert!(!packed.join("summary.json").exists(), "kept compressed");
     assert_eq!(
-        bytes(&packed.join("summary.json")),
+        gunzip(&bytes(&packed.join("summary.json.gz"))),
         bytes(&full.join("summary.json"))
+    );
+    let page = std::fs::read_to_string(packed.join("index.html")).unwrap();
+    assert!(
+        page.contains(r#"<a href="summary.json.gz">"#)
+            && page.contains(r#"<a href="study.json.gz">"#),
+        "the page links the files that are there"
     );
     run(&["pack", s(&packed), "--gzip"]);
     assert_eq!(bytes(&packed.join("members.jsonl.gz")), gz, "deterministic");
@@ -412,4 +428,20 @@ fn packed_records_compressed_read_as_the_plain_lines() {
     let sessions = read_json(&packed.join("sessions.json"));
     let last = sessions["sessions"].as_array().unwrap().last().unwrap();
     assert_eq!(last["members_run"], 0, "{last}");
+    assert!(
+        !packed.join("study.json").exists() && packed.join("study.json.gz").is_file(),
+        "a resumed study keeps its definition compressed"
+    );
+    // The resumed session is in the summary now: the plain form is the compressed one's text.
+    let kept = gunzip(&bytes(&packed.join("summary.json.gz")));
+    run(&["pack", s(&packed)]);
+    for f in ["members.jsonl.gz", "summary.json.gz", "study.json.gz"] {
+        assert!(!packed.join(f).exists(), "{f}: back to the plain form");
+    }
+    let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
+    assert_eq!(text(bytes(&packed.join("summary.json"))), text(kept));
+    assert!(
+        bytes(&packed.join("members.jsonl")) == plain,
+        "the same lines"
+    );
 }

@@ -315,3 +315,47 @@ fn the_speed_table_is_read_from_the_committed_bench() {
         "{quoted}"
     );
 }
+
+/// The atlas's tables (by scheme, by wall) against the overnight study's committed summary:
+/// each row's members, the members on which Table 1's claim held and the detector's verdicts,
+/// summed over the cells with that value of the table's axis.
+#[test]
+fn the_atlas_tables_are_read_from_the_overnight_summary() {
+    let doc = results();
+    let sum = read_json(&root().join("reports/studies/overnight/summary.json"));
+    let cells = sum["cells"].as_array().unwrap();
+    for axis in ["scheme", "wall"] {
+        let header = format!("| {axis} | members | Table 1's claim held | stable |");
+        let rows = table(&doc, &header);
+        let mut values: Vec<String> = Vec::new();
+        for c in cells {
+            let v = c["values"][axis].as_str().unwrap().to_string();
+            if !values.contains(&v) {
+                values.push(v);
+            }
+        }
+        assert_eq!(rows.len(), values.len(), "{axis}: {rows:?}");
+        for (row, v) in rows.iter().zip(&values) {
+            assert_eq!(
+                row[0].to_lowercase(),
+                *v,
+                "{axis}: the rows in the study's order"
+            );
+            let of: Vec<&Value> = cells
+                .iter()
+                .filter(|c| c["values"][axis] == v.as_str())
+                .collect();
+            let total =
+                |f: &dyn Fn(&Value) -> u64| of.iter().map(|c| f(c)).sum::<u64>().to_string();
+            let want = [
+                total(&|c| c["members"].as_u64().unwrap()),
+                total(&|c| c["claim"]["held"].as_u64().unwrap()),
+                total(&|c| c["counts"]["stable"].as_u64().unwrap()),
+                total(&|c| c["counts"]["stable-wrong-state"].as_u64().unwrap()),
+                total(&|c| c["counts"]["drifting"].as_u64().unwrap()),
+                total(&|c| c["counts"]["diverged"].as_u64().unwrap()),
+            ];
+            assert_eq!(row[1..], want, "{axis} {v}");
+        }
+    }
+}

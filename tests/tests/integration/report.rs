@@ -198,7 +198,13 @@ fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
     use sph_experiments::output::reproduce::{Fig2, Fig8};
     use sph_experiments::records::{read_json, RunReport, Table1};
     use sph_experiments::study::{SessionsFile, StudyHeader};
+    // A compressed file (`NAME.json.gz`) is read through its plain name.
     let name = path.file_name().unwrap().to_string_lossy().into_owned();
+    let (name, path) = match name.strip_suffix(".gz") {
+        Some(plain) => (plain.to_string(), path.with_file_name(plain)),
+        None => (name, path.to_path_buf()),
+    };
+    let path = path.as_path();
     match name.as_str() {
         "bench.json" => read_json::<BenchReport>(path).map(drop),
         "fig2.json" => read_json::<Fig2>(path).map(drop),
@@ -223,7 +229,13 @@ fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
 fn committed_json() -> (std::path::PathBuf, Vec<String>) {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let out = std::process::Command::new("git")
-        .args(["ls-files", "-z", "--", "reports/*.json"])
+        .args([
+            "ls-files",
+            "-z",
+            "--",
+            "reports/*.json",
+            "reports/*.json.gz",
+        ])
         .current_dir(&root)
         .output()
         .expect("git ls-files");
@@ -334,7 +346,8 @@ fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
     let mut wrong = Vec::new();
     let mut awaiting = Vec::new();
     for f in &files {
-        let text = std::fs::read_to_string(root.join(f)).expect("a committed file reads");
+        let plain = root.join(f.strip_suffix(".gz").unwrap_or(f));
+        let text = sph_experiments::records::read_text(&plain).expect("a committed file reads");
         let value: Value = serde_json::from_str(&text).expect("committed JSON parses");
         let mut found = Vec::new();
         provenances(&value, String::new(), &mut found);

@@ -334,10 +334,75 @@ pub fn selector_words(v: &serde_json::Value) -> String {
 }
 
 /// Up to this many cells, a study's answer gives Table 1's claim cell by cell; beyond it, one
-/// item names the cells where it held on every member.
+/// item counts the cells where it held on every member and says what they have in common
+/// ([`cells_in_common`]).
 pub const CLAIM_CELLS_ITEMIZED: usize = 8;
-/// How many of those cells the one item names; the rest are counted.
-pub const CLAIM_CELLS_NAMED: usize = 6;
+
+/// What a set of cells (their names, `key=value` parts) has in common, in words: the parts
+/// every one shares, then, axis by axis, how many take each value ("by jitter 0.01 / 0.1:
+/// 8 / 7"), in the order the values first appear. An axis that splits the cells as an earlier
+/// one does (a setting tied to another) is left out. Empty for no cells.
+pub fn cells_in_common(cells: &[&str]) -> String {
+    let parts: Vec<Vec<(&str, &str)>> = cells
+        .iter()
+        .map(|c| {
+            c.split_whitespace()
+                .filter_map(|p| p.split_once('='))
+                .collect()
+        })
+        .collect();
+    let Some(first) = parts.first() else {
+        return String::new();
+    };
+    let value = |cell: &[(&str, &str)], key: &str| {
+        cell.iter()
+            .find(|(k, _)| *k == key)
+            .map_or("—", |(_, v)| *v)
+            .to_string()
+    };
+    let words = |k: &str, v: &str| cell_words(&format!("{k}={v}"));
+    let (mut shared, mut splits) = (Vec::new(), Vec::new());
+    let mut seen: Vec<Vec<usize>> = Vec::new();
+    for (key, v0) in first {
+        let values: Vec<String> = parts.iter().map(|c| value(c, key)).collect();
+        if values.iter().all(|v| v == v0) {
+            shared.push(words(key, v0));
+            continue;
+        }
+        let mut order: Vec<&String> = Vec::new();
+        let pattern: Vec<usize> = values
+            .iter()
+            .map(|v| {
+                order.iter().position(|o| *o == v).unwrap_or_else(|| {
+                    order.push(v);
+                    order.len() - 1
+                })
+            })
+            .collect();
+        if seen.contains(&pattern) {
+            continue;
+        }
+        seen.push(pattern.clone());
+        let counts: Vec<String> = (0..order.len())
+            .map(|k| pattern.iter().filter(|&&p| p == k).count().to_string())
+            .collect();
+        let names: Vec<&str> = order.iter().map(|v| v.as_str()).collect();
+        splits.push(format!(
+            "by {} {}: {}",
+            words(key, "").trim_end(),
+            names.join(" / "),
+            counts.join(" / ")
+        ));
+    }
+    let mut out = String::new();
+    if !shared.is_empty() {
+        out.push_str(&format!(", all of them {}", shared.join(", ")));
+    }
+    if !splits.is_empty() {
+        out.push_str(&format!("; {}", splits.join("; ")));
+    }
+    out
+}
 
 /// The members of a cell that the detector judged (all but undetermined ones and errors).
 fn judged(c: &Cell) -> usize {
@@ -393,17 +458,15 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         ));
         let worst = |x: Option<f64>| x.map_or("—".to_string(), pct);
         if claims.len() > CLAIM_CELLS_ITEMIZED {
-            // An atlas's many cells: the ones where the claim held on every member, by name.
-            let whole: Vec<String> = claims
+            let whole: Vec<&str> = claims
                 .iter()
                 .filter(|(_, cl)| cl.n > 0 && cl.held == cl.n)
-                .map(|(c, _)| cell_words(&c.cell))
+                .map(|(c, _)| c.cell.as_str())
                 .collect();
             let partly = claims
                 .iter()
                 .filter(|(_, cl)| cl.held > 0 && cl.held < cl.n)
                 .count();
-            let named = whole.len().min(CLAIM_CELLS_NAMED);
             let mut item = format!(
                 "the claim held on every member of {} of the {} cells",
                 whole.len(),
@@ -412,15 +475,7 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             if partly > 0 {
                 item.push_str(&format!(" (on some members of {partly} more)"));
             }
-            if named > 0 {
-                item.push_str(&format!(": {}", whole[..named].join("; ")));
-                if whole.len() > named {
-                    item.push_str(&format!(
-                        "; and {} more (the table below)",
-                        whole.len() - named
-                    ));
-                }
-            }
+            item.push_str(&cells_in_common(&whole));
             out.push(item);
         }
         let itemized = if claims.len() > CLAIM_CELLS_ITEMIZED {
