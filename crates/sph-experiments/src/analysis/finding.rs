@@ -457,7 +457,7 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             end_pct(claims[0].1.departure_tol),
         ));
         let worst = |x: Option<f64>| x.map_or("—".to_string(), pct);
-        if claims.len() > CLAIM_CELLS_ITEMIZED {
+        if claims.len() > CLAIM_CELLS_ITEMIZED && claims.iter().any(|(_, cl)| cl.held > 0) {
             let whole: Vec<&str> = claims
                 .iter()
                 .filter(|(_, cl)| cl.n > 0 && cl.held == cl.n)
