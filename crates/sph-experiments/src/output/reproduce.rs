@@ -1537,9 +1537,15 @@ fn study_table(out: &Path) -> Markup {
                     td { (v.recorded) " / " (v.members) }
                     td { (v.cells.len()) }
                     td { (v.comparisons.len()) }
-                    td { (format!("{:.0} s", v.throughput.wall_s)) }
-                    td { (format!("{:.0}", v.throughput.members_per_hour)) }
-                    td { (format!("{:.0} %", 100.0 * v.throughput.solver_share)) }
+                    @let tp = &v.throughput;
+                    // A study whose sessions were not recorded has no time to show.
+                    @if tp.wall_s > 0.0 && tp.members_per_hour.is_finite() {
+                        td { (format!("{:.0} s", tp.wall_s)) }
+                        td { (format!("{:.0}", tp.members_per_hour)) }
+                        td { (format!("{:.0} %", 100.0 * tp.solver_share)) }
+                    } @else {
+                        td { "—" } td { "—" } td { "—" }
+                    }
                 }
             }
         }

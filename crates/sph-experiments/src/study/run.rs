@@ -263,7 +263,8 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<Vec<crate::records::
         jobs: opts.jobs.max(1),
         members_run: pending.len(),
         wall_s: started.elapsed().as_secs_f64(),
-        solver_s: outcomes.iter().map(|o| o.0).sum(),
+        // From 0.0: an empty sum of f64 is -0.0, which would print as "-0 s".
+        solver_s: outcomes.iter().fold(0.0, |t, o| t + o.0),
     };
     let write_errors: Vec<&String> = outcomes
         .iter()
