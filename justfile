@@ -98,7 +98,7 @@ check:
     cargo clippy --release --workspace --all-targets -- -D warnings
     cargo test --release --workspace
 
-# Rewrite every committed reference result in reports/ from one build (about 3 h on 2 cores: longer than a session, so run its lines as steps over sessions)
+# Rewrite every committed reference result in reports/ from one build (about 4 h on 2 cores, the overnight atlas 70 min of it: longer than a session, so run its lines as steps over sessions)
 regenerate:
     cargo build --release -p sph-experiments
     rm -rf reports/studies
@@ -112,11 +112,15 @@ regenerate:
     SPHX_OUT=reports target/release/sphx spectrum --times 0,5,10,15,16.5,17,17.2,17.4 --quiet
     SPHX_OUT=reports target/release/sphx spectrum --scheme kgc --layout lattice --times 0,2,4,5,5.5,5.9 --quiet
     SPHX_OUT=reports target/release/sphx study experiments/fig3-calibration.toml --quiet
+    target/release/sphx pack reports/studies/fig3-calibration --gzip && rm -r reports/studies/fig3-calibration/members
     SPHX_OUT=reports target/release/sphx study experiments/fig3-calibration-ensemble.toml --quiet
     SPHX_OUT=reports target/release/sphx study experiments/paper-claims.toml --quiet
     SPHX_OUT=reports target/release/sphx study experiments/fpm-mesh-survival.toml --quiet
     SPHX_OUT=reports target/release/sphx study experiments/walls-or-interior.toml --quiet
     SPHX_OUT=reports target/release/sphx study experiments/taylor-green.toml --quiet
+    for k in 1 2 3 4; do target/release/sphx study experiments/overnight.toml --shard $k/4 --jobs 2 --resume --quiet --out reports/studies/overnight-shard-$k-of-4; done
+    target/release/sphx merge reports/studies/overnight-shard-*-of-4 --out reports/studies/overnight && rm -r reports/studies/overnight-shard-*-of-4
+    target/release/sphx pack reports/studies/overnight --gzip && rm -r reports/studies/overnight/members
     SPHX_OUT=reports target/release/sphx run --scene taylor-green --scheme fpm --kernel quintic-spline --h-ratio 1 --eos offset --shifting 0.1 --out reports/scenes/taylor-green --quiet
     SPHX_OUT=reports target/release/sphx run --scene couette --scheme fpm --t-end 10 --slim --out reports/scenes/couette --quiet
     SPHX_OUT=reports target/release/sphx run --scene kolmogorov --scheme fpm --slim --out reports/scenes/kolmogorov --quiet
