@@ -1,7 +1,8 @@
 //! The result tables of `docs/results.md` against the committed reports: every number it prints
 //! for the four runs, Table 1, Fig. 6's choices and the Taylor-Green study is read from
 //! `reports/` and agrees to the digits shown, so that the two cannot drift apart. (The README
-//! gives only a summary of the findings and points to `docs/results.md` for the tables.)
+//! gives only a summary of the findings and points to `docs/results.md` for the tables; its
+//! line on the atlas is checked against the atlas's summary too.)
 
 use crate::cli::read_json;
 use serde_json::Value;
@@ -358,4 +359,135 @@ fn the_atlas_tables_are_read_from_the_overnight_summary() {
             assert_eq!(row[1..], want, "{axis} {v}");
         }
     }
+}
+
+/// The number in `text` just before `before` ("held on 17 members": `17`).
+fn count_before(text: &str, before: &str) -> u64 {
+    let at = text
+        .find(before)
+        .unwrap_or_else(|| panic!("no {before:?} in {text:?}"));
+    let head = text[..at].trim_end();
+    let digits: String = head
+        .chars()
+        .rev()
+        .take_while(|c| c.is_ascii_digit())
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
+    digits
+        .parse()
+        .unwrap_or_else(|_| panic!("no count before {before:?}"))
+}
+
+/// The README's line on the atlas against the overnight study's summary: the members on which
+/// Table 1's claim held, that they are all FPM with repulsive walls, and the stable members of
+/// SPH, CSPM and KGC.
+#[test]
+fn the_readme_atlas_line_is_read_from_the_overnight_summary() {
+    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let start = readme
+        .find("- The atlas (`overnight`")
+        .expect("the atlas line");
+    let line: String = readme[start..]
+        .split("\n- ")
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    let sum = read_json(&root().join("reports/studies/overnight/summary.json"));
+    let cells = sum["cells"].as_array().unwrap();
+    let sum_of = |pick: &dyn Fn(&Value) -> bool, f: &dyn Fn(&Value) -> u64| -> u64 {
+        cells.iter().filter(|c| pick(c)).map(|c| f(c)).sum()
+    };
+    let held = |c: &Value| c["claim"]["held"].as_u64().unwrap();
+    let stable = |c: &Value| c["counts"]["stable"].as_u64().unwrap();
+    let scheme = |s: &'static str| move |c: &Value| c["values"]["scheme"] == s;
+    assert_eq!(
+        sum["members"].as_u64(),
+        Some(count_before(&line, "members of 30 s"))
+    );
+    let claim = count_before(
+        &line,
+        "members, every one FPM with the paper's repulsive walls",
+    );
+    assert_eq!(sum_of(&|_| true, &held), claim);
+    let fpm_repulsive =
+        |c: &Value| c["values"]["scheme"] == "fpm" && c["values"]["wall"] == "repulsive";
+    assert_eq!(
+        sum_of(&fpm_repulsive, &held),
+        claim,
+        "every one FPM, repulsive"
+    );
+    assert!(line.contains("steady state in none of its 96"));
+    assert_eq!(sum_of(&scheme("sph"), &stable), 0);
+    assert_eq!(
+        sum_of(&scheme("sph"), &|c| c["members"].as_u64().unwrap()),
+        96
+    );
+    assert_eq!(
+        sum_of(&scheme("cspm"), &stable),
+        count_before(&line, "and KGC in")
+    );
+    assert_eq!(
+        sum_of(&scheme("kgc"), &stable),
+        count_before(&line, ", never within the claim")
+    );
+    assert_eq!(
+        sum_of(&scheme("cspm"), &held) + sum_of(&scheme("kgc"), &held),
+        0
+    );
+}
+
+/// The committed index's clause on the atlas against the overnight study's summary: Table 1's
+/// claim over all its members and scheme by scheme, in the study's order.
+#[test]
+fn the_index_atlas_clause_is_read_from_the_overnight_summary() {
+    let page = std::fs::read_to_string(root().join("reports/index.html")).unwrap();
+    let mut text = String::new();
+    let mut in_tag = false;
+    for ch in page.chars() {
+        match ch {
+            '<' => in_tag = true,
+            '>' => in_tag = false,
+            c if !in_tag => text.push(c),
+            _ => {}
+        }
+    }
+    let start = text
+        .find("across schemes, walls, stabilisers and disorder")
+        .expect("the index's atlas clause");
+    let clause = &text[start..start + text[start..].find(". ").unwrap()];
+    let sum = read_json(&root().join("reports/studies/overnight/summary.json"));
+    let cells = sum["cells"].as_array().unwrap();
+    let mut by: Vec<(String, u64, u64)> = Vec::new();
+    for c in cells {
+        let s = c["values"]["scheme"].as_str().unwrap().to_uppercase();
+        let (h, n) = (
+            c["claim"]["held"].as_u64().unwrap(),
+            c["claim"]["n"].as_u64().unwrap(),
+        );
+        match by.iter_mut().find(|e| e.0 == s) {
+            Some(e) => (e.1, e.2) = (e.1 + h, e.2 + n),
+            None => by.push((s, h, n)),
+        }
+    }
+    let (h, n) = by.iter().fold((0, 0), |(a, b), e| (a + e.1, b + e.2));
+    assert!(
+        clause.contains(&format!("Table 1's claim held on {h} of {n} (")),
+        "{clause}"
+    );
+    let schemes: Vec<String> = by
+        .iter()
+        .map(|(s, h, n)| format!("{s} {h} of {n}"))
+        .collect();
+    assert!(
+        clause.contains(&format!("by scheme {}", schemes.join(", "))),
+        "{clause}"
+    );
+    assert!(
+        clause.contains("all have scheme fpm, wall repulsive"),
+        "{clause}"
+    );
 }

@@ -338,6 +338,30 @@ pub fn selector_words(v: &serde_json::Value) -> String {
 /// ([`cells_in_common`]).
 pub const CLAIM_CELLS_ITEMIZED: usize = 8;
 
+/// The `key=value` parts every one of `cells` shares, in words ("scheme fpm"); empty for none.
+pub fn shared_parts(cells: &[&str]) -> Vec<String> {
+    let parts: Vec<Vec<(&str, &str)>> = cells
+        .iter()
+        .map(|c| {
+            c.split_whitespace()
+                .filter_map(|p| p.split_once('='))
+                .collect()
+        })
+        .collect();
+    let Some(first) = parts.first() else {
+        return Vec::new();
+    };
+    first
+        .iter()
+        .filter(|(k, v)| {
+            parts
+                .iter()
+                .all(|c| c.iter().any(|(k2, v2)| k2 == k && v2 == v))
+        })
+        .map(|(k, v)| cell_words(&format!("{k}={v}")))
+        .collect()
+}
+
 /// What a set of cells (their names, `key=value` parts) has in common, in words: the parts
 /// every one shares, then, axis by axis, how many take each value ("by jitter 0.01 / 0.1:
 /// 8 / 7"), in the order the values first appear. An axis that splits the cells as an earlier

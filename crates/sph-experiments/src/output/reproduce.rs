@@ -1140,7 +1140,7 @@ pub fn index_html(
     let closest = read_json::<RunReport>(&out.join("fig3-morris-offset-summation/fig3.json")).ok();
     let body = html! {
         h1 { "Particle distribution and numerical stability in SPH: reproduction" }
-        (super::page::finding(asks(Which::All), index_answer(reports, closest.as_ref(), &holding(out))))
+        (super::page::finding(asks(Which::All), index_answer(reports, closest.as_ref(), &html! { (holding(out)) (atlas(out)) })))
         @if let Some(r) = reports.first() {
             p {
                 "Run by sphx " (r.provenance.crate_version) " at commit "
@@ -1322,6 +1322,62 @@ fn holding(out: &Path) -> Markup {
                 (finding::fraction_words(claim.held, claim.n, &claim.interval))
                 " meshes (v" sub { "max" } " within " (worst(claim.worst_vmax)) ", L-inf within "
                 (worst(claim.worst_linf)) ", " (format!("{wall_s:.0} s")) " a member)"
+            }
+            "."
+        }
+    }
+}
+
+/// The study that crosses every scheme with the walls, the stabilisers and the disorder.
+const ATLAS: &str = "overnight";
+
+/// The index's clause on the atlas, where it was run into `out/studies/`: Table 1's claim over
+/// its members, scheme by scheme, and what the cells where it held on every member share.
+fn atlas(out: &Path) -> Markup {
+    let path = out.join("studies").join(ATLAS).join("summary.json");
+    let Ok(s) = read_json::<Summary>(&path) else {
+        return html! {};
+    };
+    // Scheme by scheme, in the study's order: the members judged by the claim and those held.
+    let mut by: Vec<(String, usize, usize)> = Vec::new();
+    for c in &s.cells {
+        let (Some(cl), Some(scheme)) = (&c.claim, c.values.get("scheme").and_then(|v| v.as_str()))
+        else {
+            continue;
+        };
+        match by.iter_mut().find(|(k, ..)| k == scheme) {
+            Some(e) => (e.1, e.2) = (e.1 + cl.held, e.2 + cl.n),
+            None => by.push((scheme.to_string(), cl.held, cl.n)),
+        }
+    }
+    let (held, n) = by.iter().fold((0, 0), |(h, n), e| (h + e.1, n + e.2));
+    if n == 0 {
+        return html! {};
+    }
+    let whole: Vec<&str> = s
+        .cells
+        .iter()
+        .filter(|c| {
+            c.claim
+                .as_ref()
+                .is_some_and(|cl| cl.n > 0 && cl.held == cl.n)
+        })
+        .map(|c| c.cell.as_str())
+        .collect();
+    let shared = finding::shared_parts(&whole);
+    html! {
+        li {
+            strong { "across schemes, walls, stabilisers and disorder" } " (the "
+            a href=(format!("studies/{ATLAS}/index.html")) { (ATLAS) } " atlas, "
+            (s.members) " members of " (s.horizon_s) " s): Table 1's claim held on "
+            (finding::fraction_words(held, n, &crate::analysis::stats::wilson(held, n, crate::analysis::summary::CONFIDENCE)))
+            "; by scheme "
+            @for (k, (scheme, h, m)) in by.iter().enumerate() {
+                @if k > 0 { ", " }
+                (scheme.to_uppercase()) " " (h) " of " (m)
+            }
+            @if !whole.is_empty() && !shared.is_empty() {
+                "; the cells where it held all have " (shared.join(", "))
             }
             "."
         }
