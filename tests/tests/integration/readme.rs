@@ -399,7 +399,7 @@ fn the_readme_atlas_line_is_read_from_the_overnight_summary() {
     let sum = read_json(&root().join("reports/studies/overnight/summary.json"));
     let cells = sum["cells"].as_array().unwrap();
     let sum_of = |pick: &dyn Fn(&Value) -> bool, f: &dyn Fn(&Value) -> u64| -> u64 {
-        cells.iter().filter(|c| pick(c)).map(|c| f(c)).sum()
+        cells.iter().filter(|c| pick(c)).map(f).sum()
     };
     let held = |c: &Value| c["claim"]["held"].as_u64().unwrap();
     let stable = |c: &Value| c["counts"]["stable"].as_u64().unwrap();
