@@ -188,7 +188,8 @@ fn the_pareto_finding_counts_what_its_rows_hold() {
 /// An atlas's answer: past [`CLAIM_CELLS_ITEMIZED`] cells, Table 1's claim is one item that
 /// counts the cells where it held on every member and on some, and says what the whole ones
 /// share and how they split axis by axis (an axis tied to another left out); up to that many,
-/// one item per cell. The cells are a committed study's, renamed and given claims by hand so
+/// one item per cell. Cells that tie as the longest-lived are counted and described the same
+/// way, none named as the best. The cells are a committed study's, renamed and given claims by hand so
 /// that the counts are known.
 #[test]
 fn an_atlas_answer_counts_the_cells_where_the_claim_held_in_one_item() {
@@ -224,9 +225,39 @@ fn an_atlas_answer_counts_the_cells_where_the_claim_held_in_one_item() {
             }
         })
         .collect();
+    // Three cells tie as the longest-lived (every member stable, no onset); one is the
+    // shortest-lived alone.
+    let mut cells = cells;
+    for c in &mut cells[..3] {
+        c["median_onset"]["estimate"] = serde_json::Value::Null;
+        c["fractions"]["stable"]["estimate"] = 1.0.into();
+        c["counts"]["stable"] = 5.into();
+        c["counts"]["diverged"] = 0.into();
+    }
+    cells[11]["median_onset"]["estimate"] = 0.5.into();
     v["cells"] = cells.clone().into();
     let s: Summary = sph_experiments::records::from_json_text(&v.to_string()).unwrap();
     let (_, items) = study_answer(&s);
+    let longest = items
+        .iter()
+        .find(|i| i.starts_with("longest-lived"))
+        .unwrap();
+    assert!(
+        longest.starts_with("longest-lived: 3 cells alike, each stable 5 of 5 (100 %")
+            && longest.ends_with(
+                ", all of them scheme fpm, wall repulsive, jitter 0.01, band 0.0; by kernel \
+                 cubic / wendland: 2 / 1"
+            ),
+        "{longest}"
+    );
+    let shortest = items
+        .iter()
+        .find(|i| i.starts_with("shortest-lived"))
+        .unwrap();
+    assert!(
+        shortest.starts_with("shortest-lived cell, scheme kgc, wall repulsive, jitter 0.1"),
+        "{shortest}"
+    );
     let claim: Vec<&String> = items
         .iter()
         .filter(|i| i.contains("the claim held"))

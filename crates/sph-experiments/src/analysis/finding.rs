@@ -542,24 +542,45 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         let (ka, kb) = (key(a), key(b));
         kb.0.total_cmp(&ka.0).then(kb.1.total_cmp(&ka.1))
     });
-    let describe = |c: &Cell| {
+    let stats = |c: &Cell| {
         let i = c.fractions.get("stable").cloned().unwrap_or(Interval {
             estimate: f64::NAN,
             low: 0.0,
             high: 1.0,
         });
         format!(
-            "{}: stable {}, median drift onset {}",
-            cell_words(&c.cell),
+            "stable {}, median drift onset {}",
             fraction_words(c.counts.get("stable").copied().unwrap_or(0), judged(c), &i),
             median_words(&c.median_onset)
         )
     };
+    let describe = |c: &Cell| format!("{}: {}", cell_words(&c.cell), stats(c));
+    let same = |a: &Cell, b: &Cell| {
+        let (ka, kb) = (key(a), key(b));
+        ka.0.total_cmp(&kb.0).is_eq() && ka.1.total_cmp(&kb.1).is_eq()
+    };
+    // The longest- or shortest-lived end: its one cell by name, or, where several tie (an
+    // atlas's many cells that all hold to the horizon), how many and what they share, so that
+    // no one of them reads as the best.
+    let end = |label: &str, at: &Cell| {
+        let tied: Vec<&str> = cells
+            .iter()
+            .filter(|c| same(c, at))
+            .map(|c| c.cell.as_str())
+            .collect();
+        if tied.len() > 1 {
+            format!(
+                "{label}: {} cells alike, each {}{}",
+                tied.len(),
+                stats(at),
+                cells_in_common(&tied)
+            )
+        } else {
+            format!("{label} cell, {}", describe(at))
+        }
+    };
     if let (Some(first), Some(last)) = (cells.first(), cells.last()) {
-        let alike = cells.iter().all(|c| {
-            let (k, f) = (key(c), key(first));
-            k.0.total_cmp(&f.0).is_eq() && k.1.total_cmp(&f.1).is_eq()
-        });
+        let alike = cells.iter().all(|c| same(c, first));
         if cells.len() > 1 && alike {
             // No cell outlives another: name none as the longest-lived.
             out.push(format!(
@@ -568,8 +589,8 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
                 describe(first)
             ));
         } else if cells.len() > 1 {
-            out.push(format!("longest-lived cell, {}", describe(first)));
-            out.push(format!("shortest-lived cell, {}", describe(last)));
+            out.push(end("longest-lived", first));
+            out.push(end("shortest-lived", last));
         } else {
             out.push(describe(first));
         }
