@@ -338,16 +338,21 @@ pub fn selector_words(v: &serde_json::Value) -> String {
 /// ([`cells_in_common`]).
 pub const CLAIM_CELLS_ITEMIZED: usize = 8;
 
-/// The `key=value` parts every one of `cells` shares, in words ("scheme fpm"); empty for none.
-pub fn shared_parts(cells: &[&str]) -> Vec<String> {
-    let parts: Vec<Vec<(&str, &str)>> = cells
+/// Each cell name's `key=value` parts ("base" and other bare words left out).
+fn key_values<'a>(cells: &[&'a str]) -> Vec<Vec<(&'a str, &'a str)>> {
+    cells
         .iter()
         .map(|c| {
             c.split_whitespace()
                 .filter_map(|p| p.split_once('='))
                 .collect()
         })
-        .collect();
+        .collect()
+}
+
+/// The `key=value` parts every one of `cells` shares, in words ("scheme fpm"); empty for none.
+pub fn shared_parts(cells: &[&str]) -> Vec<String> {
+    let parts = key_values(cells);
     let Some(first) = parts.first() else {
         return Vec::new();
     };
@@ -367,14 +372,7 @@ pub fn shared_parts(cells: &[&str]) -> Vec<String> {
 /// 8 / 7"), in the order the values first appear. An axis that splits the cells as an earlier
 /// one does (a setting tied to another) is left out. Empty for no cells.
 pub fn cells_in_common(cells: &[&str]) -> String {
-    let parts: Vec<Vec<(&str, &str)>> = cells
-        .iter()
-        .map(|c| {
-            c.split_whitespace()
-                .filter_map(|p| p.split_once('='))
-                .collect()
-        })
-        .collect();
+    let parts = key_values(cells);
     let Some(first) = parts.first() else {
         return String::new();
     };
