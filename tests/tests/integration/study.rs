@@ -444,7 +444,16 @@ fn a_killed_study_resumes_to_the_same_records() {
     // Three kills, each at a seeded random moment: after one or two more records, then up to
     // 300 ms into the next member's run (so in the middle of a run or of a write).
     let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(9);
+    // The sessions recorded so far: a killed session keeps the time of the members it finished.
+    let sessions = || -> Vec<serde_json::Value> {
+        std::fs::read_to_string(killed.join("sessions.json")).map_or(Vec::new(), |t| {
+            let v: serde_json::Value = serde_json::from_str(&t).unwrap();
+            v["sessions"].as_array().unwrap().clone()
+        })
+    };
+    let mut checked = 0;
     for round in 0..3 {
+        let recorded = sessions().len();
         let mut args = format!("study {} --out {} --jobs 1 --quiet", s(&file), s(&killed));
         if round > 0 {
             args += " --resume";
@@ -468,10 +477,29 @@ fn a_killed_study_resumes_to_the_same_records() {
         while done(&members) < target && t0.elapsed().as_secs() < 120 {
             std::thread::sleep(std::time::Duration::from_millis(5));
         }
+        let seen = done(&members);
         std::thread::sleep(std::time::Duration::from_millis(delay));
         child.kill().unwrap();
         child.wait().unwrap();
         let at_kill = done(&members);
+        // The records seen at least 100 ms before the kill are in the session's count (a
+        // record is counted right after it is written; a shorter delay may fall between).
+        if delay >= 100 {
+            let after = sessions();
+            assert_eq!(
+                after.len(),
+                recorded + 1,
+                "round {round}: the killed session"
+            );
+            let run = after.last().unwrap()["members_run"].as_u64().unwrap() as usize;
+            assert!(
+                run >= seen - before && run <= at_kill - before,
+                "round {round}: {run} members in the session, {} records seen, {} at the kill",
+                seen - before,
+                at_kill - before
+            );
+            checked += 1;
+        }
         assert!(
             at_kill >= target && (round > 0 || at_kill < expect.len()),
             "round {round}: killed with {at_kill} of {} records",
@@ -481,6 +509,7 @@ fn a_killed_study_resumes_to_the_same_records() {
             break;
         }
     }
+    assert!(checked > 0, "no kill came late enough to check its session");
     // A record broken in the meantime is run again, not trusted.
     let first = std::fs::read_dir(&members)
         .unwrap()

@@ -67,8 +67,11 @@ fn write_sessions(dir: &Path, sessions: &[Session]) -> anyhow::Result<()> {
     Ok(())
 }
 
-pub fn record_session(dir: &Path, s: &Session) -> anyhow::Result<()> {
-    let mut all = sessions(dir);
+/// Write `DIR/sessions.json` as the sessions `earlier` (those recorded before this one began)
+/// and `s`. A study writes it after each member with the session so far, so that one killed
+/// midway keeps the time of the members it finished, and once more at the end.
+pub fn record_session(dir: &Path, earlier: &[Session], s: &Session) -> anyhow::Result<()> {
+    let mut all = earlier.to_vec();
     all.push(s.clone());
     write_sessions(dir, &all)
 }

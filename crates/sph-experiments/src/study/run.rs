@@ -202,6 +202,18 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<Vec<crate::records::
         est
     ));
     let overall = progress.overall(&study.name, pending.len() as u64);
+    let earlier = super::dir::sessions(&opts.out);
+    let session_at = |members_run: usize, wall_s: f64, solver_s: f64| Session {
+        git_commit: Provenance::current().git_commit.to_string(),
+        physics: Provenance::current().physics.to_string(),
+        shard: opts.shard.map(|(k, n)| format!("{k}/{n}")),
+        jobs: opts.jobs.max(1),
+        members_run,
+        wall_s,
+        solver_s,
+    };
+    // The members finished and their solver time so far, written to sessions.json after each.
+    let so_far = std::sync::Mutex::new((0usize, 0.0f64));
     let started = Instant::now();
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
@@ -250,22 +262,26 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<Vec<crate::records::
                         let msg = format!("writing {}: {e:#}", path.display());
                         (solver_s, Some(msg), true)
                     }
-                    Ok(()) => (solver_s, error.map(|e| format!("{}: {e}", m.id)), false),
+                    Ok(()) => {
+                        let mut done = so_far.lock().unwrap_or_else(|e| e.into_inner());
+                        (done.0, done.1) = (done.0 + 1, done.1 + solver_s);
+                        let now = session_at(done.0, started.elapsed().as_secs_f64(), done.1);
+                        // A session file that cannot be written does not stop the members;
+                        // the one written at the end reports the failure.
+                        let _ = record_session(&opts.out, &earlier, &now);
+                        (solver_s, error.map(|e| format!("{}: {e}", m.id)), false)
+                    }
                 }
             })
             .collect()
     });
     overall.finish();
-    let session = Session {
-        git_commit: Provenance::current().git_commit.to_string(),
-        physics: Provenance::current().physics.to_string(),
-        shard: opts.shard.map(|(k, n)| format!("{k}/{n}")),
-        jobs: opts.jobs.max(1),
-        members_run: pending.len(),
-        wall_s: started.elapsed().as_secs_f64(),
+    let session = session_at(
+        pending.len(),
+        started.elapsed().as_secs_f64(),
         // From 0.0: an empty sum of f64 is -0.0, which would print as "-0 s".
-        solver_s: outcomes.iter().fold(0.0, |t, o| t + o.0),
-    };
+        outcomes.iter().fold(0.0, |t, o| t + o.0),
+    );
     let write_errors: Vec<&String> = outcomes
         .iter()
         .filter(|o| o.2)
@@ -279,7 +295,7 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<Vec<crate::records::
             })
             .count()
         });
-        let _ = record_session(&opts.out, &session);
+        let _ = record_session(&opts.out, &earlier, &session);
         anyhow::bail!(
             "study {} stopped: {} ({} member records in {} are kept; `--resume` runs the rest once the output can be written)",
             study.name,
@@ -292,7 +308,7 @@ pub fn run(study: &Study, opts: &RunOpts) -> anyhow::Result<Vec<crate::records::
             dir.display()
         );
     }
-    record_session(&opts.out, &session)?;
+    record_session(&opts.out, &earlier, &session)?;
     let failures: Vec<String> = outcomes.into_iter().filter_map(|o| o.1).collect();
     if !failures.is_empty() {
         progress.println(&format!(
