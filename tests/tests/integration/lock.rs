@@ -127,3 +127,71 @@ fn a_lock_of_another_host_holds_and_wait_waits_for_a_live_one() {
     assert!(told[0].contains("waiting for pid"), "{told:?}");
     drop(lock);
 }
+
+/// Run as a child process by [`a_stale_lock_goes_to_one_of_several_takers`]: take the lock of
+/// `$SPHX_LOCK_DIR` without waiting and leave a file saying whether it was got or refused,
+/// holding a lock got for 1.5 s.
+#[test]
+#[ignore = "run as a child process by a_stale_lock_goes_to_one_of_several_takers"]
+fn child_takes_the_lock() {
+    let Some(dir) = std::env::var_os("SPHX_LOCK_DIR").map(PathBuf::from) else {
+        return;
+    };
+    let pid = std::process::id();
+    match acquire(&dir, false, &|_| {}) {
+        Ok(lock) => {
+            std::fs::write(dir.join(format!("got-{pid}")), "").unwrap();
+            std::thread::sleep(Duration::from_millis(1500));
+            drop(lock);
+        }
+        Err(e) if e.downcast_ref::<InUse>().is_some() => {
+            std::fs::write(dir.join(format!("refused-{pid}")), "").unwrap()
+        }
+        Err(e) => panic!("{e:#}"),
+    }
+}
+
+/// Several processes that find the same stale lock at once: one takes the directory, the
+/// others are refused (none removes the lock another has just taken over).
+#[test]
+fn a_stale_lock_goes_to_one_of_several_takers() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("study");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut gone = std::process::Command::new("sleep")
+        .arg("30")
+        .spawn()
+        .unwrap();
+    let pid = gone.id();
+    gone.kill().unwrap();
+    gone.wait().unwrap();
+    write_lock(&dir, pid, &sph_experiments::study::lock::host_name());
+    let takers: Vec<std::process::Child> = (0..6)
+        .map(|_| {
+            std::process::Command::new(std::env::current_exe().unwrap())
+                .args(["--ignored", "--exact", "lock::child_takes_the_lock"])
+                .env("SPHX_LOCK_DIR", &dir)
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::null())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for mut t in takers {
+        assert!(t.wait().unwrap().success());
+    }
+    let count = |prefix: &str| {
+        std::fs::read_dir(&dir)
+            .unwrap()
+            .filter(|e| {
+                e.as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .starts_with(prefix)
+            })
+            .count()
+    };
+    assert_eq!((count("got-"), count("refused-")), (1, 5));
+    assert_eq!(count(".lock"), 0, "the lock and any set aside are gone");
+}

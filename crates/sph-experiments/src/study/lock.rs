@@ -142,9 +142,19 @@ pub fn acquire(dir: &Path, wait: bool, waiting: &dyn Fn(&str)) -> anyhow::Result
         }
         match read_holder(&path) {
             Some(h) if h.is_stale() => {
-                // Gone: its lock is removed and taken (the loop creates it anew).
-                let _ = std::fs::remove_file(&path);
-                took_over = Some(h);
+                // Gone: its lock is set aside under a name of this process's own and removed
+                // only if it is still the stale one, since another taker may have replaced it
+                // since it was read; the loop then creates the lock anew.
+                let aside = dir.join(format!("{LOCK_FILE}.stale-{}", me.pid));
+                if std::fs::rename(&path, &aside).is_ok() {
+                    if read_holder(&aside).is_some_and(|a| a == h) {
+                        took_over = Some(h);
+                    } else {
+                        // Another taker's live lock: put back (a link does not overwrite).
+                        let _ = std::fs::hard_link(&aside, &path);
+                    }
+                    let _ = std::fs::remove_file(&aside);
+                }
                 continue;
             }
             Some(h) => {
