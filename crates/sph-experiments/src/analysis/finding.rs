@@ -482,7 +482,7 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         if claims.len() > CLAIM_CELLS_ITEMIZED && claims.iter().any(|(_, cl)| cl.held > 0) {
             let whole: Vec<&str> = claims
                 .iter()
-                .filter(|(_, cl)| cl.n > 0 && cl.held == cl.n)
+                .filter(|(_, cl)| cl.held_by_all())
                 .map(|(c, _)| c.cell.as_str())
                 .collect();
             let partly = claims

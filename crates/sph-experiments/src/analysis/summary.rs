@@ -114,6 +114,13 @@ pub struct Claim {
     pub departure_tol: f64,
 }
 
+impl Claim {
+    /// The claim held on every finished member (and there was one).
+    pub fn held_by_all(&self) -> bool {
+        self.n > 0 && self.held == self.n
+    }
+}
+
 /// Table 1's tolerance on v_max, and the L-inf bound that goes with it throughout.
 pub const CLAIM_VMAX: f64 = 0.01;
 pub const CLAIM_LINF: f64 = 0.02;

@@ -1357,11 +1357,7 @@ fn atlas(out: &Path) -> Markup {
     let whole: Vec<&str> = s
         .cells
         .iter()
-        .filter(|c| {
-            c.claim
-                .as_ref()
-                .is_some_and(|cl| cl.n > 0 && cl.held == cl.n)
-        })
+        .filter(|c| c.claim.as_ref().is_some_and(|cl| cl.held_by_all()))
         .map(|c| c.cell.as_str())
         .collect();
     let shared = finding::shared_parts(&whole);

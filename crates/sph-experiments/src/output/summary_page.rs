@@ -439,7 +439,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                             }
                             @if one_each && has_claim {
                                 td.l {
-                                    (c.claim.as_ref().map_or("—", |cl| if cl.held == cl.n && cl.n > 0 { "held" } else { "not held" }))
+                                    (c.claim.as_ref().map_or("—", |cl| if cl.held_by_all() { "held" } else { "not held" }))
                                 }
                             }
                             @for &t in &times {

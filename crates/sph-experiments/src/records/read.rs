@@ -28,20 +28,23 @@ pub fn read_json<T: DeserializeOwned>(path: &Path) -> anyhow::Result<T> {
 
 /// The text of `path`, or, where only its compressed form is there, of that one uncompressed.
 pub fn read_text(path: &Path) -> anyhow::Result<String> {
-    use std::io::Read;
-    let gz = super::gz_path(path);
-    if !path.exists() && gz.is_file() {
-        let file = std::fs::File::open(&gz)
-            .map_err(|e| anyhow::anyhow!("reading {}: {e}", gz.display()))?;
-        let mut text = String::new();
-        flate2::read::GzDecoder::new(file)
-            .read_to_string(&mut text)
-            .map_err(|e| {
-                anyhow::anyhow!("{}: not gzip-compressed UTF-8 text: {e}", gz.display())
-            })?;
-        return Ok(text);
+    let form = super::json_form(path);
+    if form != path {
+        return gunzip_text(&form);
     }
     std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))
+}
+
+/// The uncompressed text of the gzip file at `path`.
+pub fn gunzip_text(path: &Path) -> anyhow::Result<String> {
+    use std::io::Read;
+    let file = std::fs::File::open(path)
+        .map_err(|e| anyhow::anyhow!("reading {}: {e}", path.display()))?;
+    let mut text = String::new();
+    flate2::read::GzDecoder::new(file)
+        .read_to_string(&mut text)
+        .map_err(|e| anyhow::anyhow!("{}: not gzip-compressed UTF-8 text: {e}", path.display()))?;
+    Ok(text)
 }
 
 /// Every `samples` object of equal-length columns, back into an array of row objects.

@@ -283,18 +283,11 @@ pub fn write_packed_as(
 /// does not read is damage (an edit, a merge conflict), not a member cut short: an error
 /// naming the file and the line, as is a second line of one member.
 pub fn read_packed(dir: &Path) -> anyhow::Result<Vec<(usize, MemberRecord)>> {
-    use std::io::Read;
     let Some(path) = packed_path(dir) else {
         return Ok(Vec::new());
     };
     let text = if path.extension().is_some_and(|e| e == "gz") {
-        let file =
-            std::fs::File::open(&path).with_context(|| format!("reading {}", path.display()))?;
-        let mut text = String::new();
-        flate2::read::GzDecoder::new(file)
-            .read_to_string(&mut text)
-            .with_context(|| format!("{}: not gzip-compressed UTF-8 lines", path.display()))?;
-        text
+        crate::records::read::gunzip_text(&path)?
     } else {
         std::fs::read_to_string(&path).with_context(|| format!("reading {}", path.display()))?
     };
