@@ -8,9 +8,9 @@
 //!
 //! Each entry is computed on its own (the pair (j, i) of row j again, to the same bits: the
 //! separation is exactly antisymmetric and h_ij symmetric), so the pass has no reduction and no
-//! scatter: it runs on four lanes ([`crate::simd`]) and splits across threads by rows with
-//! identical results. A padding entry (i, i) gets a separation beyond every kernel's support,
-//! so its W and f are exact zeros.
+//! scatter: it runs on four lanes, its kernel on eight where the CPU has AVX-512
+//! ([`crate::simd`]), and splits across threads by rows with identical results. A padding
+//! entry (i, i) gets a separation beyond every kernel's support, so its W and f are exact zeros.
 //!
 //! A run that reads no W (conventional SPH and the schemes without a value row, with the
 //! continuity equation, without Adami's walls or XSPH) skips it: `w` then holds NaN, so that a
@@ -419,20 +419,22 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
         unsafe {
             let (dxa, dya, inva) = self.geometry(row, gs, ka);
             let (dxb, dyb, invb) = self.geometry(row, gs, kb);
-            let ra = Lane::<L>(L::add(L::mul(dxa, dxa), L::mul(dya, dya))).sqrt();
-            let rb = Lane::<L>(L::add(L::mul(dxb, dxb), L::mul(dyb, dyb))).sqrt();
-            let (wa, fa) = self.k.pair_r(ra, inva);
-            let (wb, fb) = self.k.pair_r(rb, invb);
+            // Both chunks side by side (eight lanes where the backend has them).
+            let (dx, dy) = (L::join(dxa, dxb), L::join(dya, dyb));
+            let r = (dx * dx + dy * dy).sqrt();
+            let (w, f) = self.k.pair_r(r, L::join(inva.0, invb.0));
+            let (fa, fb) = L::split(f);
             let (ca, cb) = (gs + LANES * ka - base, gs + LANES * kb - base);
             L::store(o.dx.as_mut_ptr().add(ca), dxa);
             L::store(o.dy.as_mut_ptr().add(ca), dya);
-            L::store(o.f.as_mut_ptr().add(ca), fa.0);
+            L::store(o.f.as_mut_ptr().add(ca), fa);
             L::store(o.dx.as_mut_ptr().add(cb), dxb);
             L::store(o.dy.as_mut_ptr().add(cb), dyb);
-            L::store(o.f.as_mut_ptr().add(cb), fb.0);
+            L::store(o.f.as_mut_ptr().add(cb), fb);
             if V {
-                L::store(o.w.as_mut_ptr().add(ca), wa.0);
-                L::store(o.w.as_mut_ptr().add(cb), wb.0);
+                let (wa, wb) = L::split(w);
+                L::store(o.w.as_mut_ptr().add(ca), wa);
+                L::store(o.w.as_mut_ptr().add(cb), wb);
             }
         }
     }

@@ -1,9 +1,12 @@
 //! Four f64 lanes for the passes: a lane per row of a group of the neighbour list, so that
 //! each row's sums are plain sums over its entries in order, with no reduction across lanes.
-//! The arithmetic is written once, over the crate's `Lanes` trait, and runs on one of two
-//! backends with the same bits: AVX2 intrinsics (chosen at run time when the CPU has AVX2) and
-//! plain arrays. Neither fuses a multiply with an add, so the rounding is the same in both.
-//! [`Real`] lets a formula (a kernel) be written once for one value or four lanes.
+//! The arithmetic is written once, over the crate's `Lanes` trait, and runs on one of three
+//! backends with the same bits: AVX-512 (AVX2's four lanes with 32 registers, and eight lanes
+//! for the pair pass's kernel, which works slot by slot and so may take two chunks at once),
+//! AVX2 intrinsics, and plain arrays; the widest the CPU has is chosen at run time. None fuses
+//! a multiply with an add or approximates a division or a square root, so the rounding is the
+//! same in all. [`Real`] lets a formula (a kernel) be written once for one value, four lanes or
+//! eight.
 
 /// A backend of four f64 lanes. Crate-private: the AVX2 backend may only run where the
 /// feature test passed, which only `dispatched!` and [`wide`] ensure.
@@ -41,6 +44,12 @@ pub(crate) trait Lanes: Copy + 'static {
     /// # Safety
     /// p points at four writable f64.
     unsafe fn store(p: *mut f64, a: Self::V);
+    /// Two chunks side by side, for a formula evaluated on both at once (the pair pass's
+    /// kernel): one register of eight lanes where the backend has it, else the two chunks in
+    /// turn. Lane for lane the same IEEE operations, so the same bits.
+    type Pair: Real;
+    fn join(a: Self::V, b: Self::V) -> Self::Pair;
+    fn split(p: Self::Pair) -> (Self::V, Self::V);
     /// a + x y (a multiply, then an add: not fused).
     #[inline(always)]
     fn acc(a: Self::V, x: Self::V, y: Self::V) -> Self::V {
@@ -59,6 +68,15 @@ pub(crate) struct Portable;
 
 impl Lanes for Portable {
     type V = [f64; 4];
+    type Pair = Two<Portable>;
+    #[inline(always)]
+    fn join(a: [f64; 4], b: [f64; 4]) -> Two<Portable> {
+        Two(Lane(a), Lane(b))
+    }
+    #[inline(always)]
+    fn split(p: Two<Portable>) -> ([f64; 4], [f64; 4]) {
+        (p.0 .0, p.1 .0)
+    }
     #[inline(always)]
     fn zero() -> [f64; 4] {
         [0.0; 4]
@@ -138,6 +156,15 @@ mod avx2 {
     // SAFETY (every function): reached only through `dispatch`, on a CPU with AVX2.
     impl Lanes for Avx2 {
         type V = __m256d;
+        type Pair = super::Two<Avx2>;
+        #[inline(always)]
+        fn join(a: __m256d, b: __m256d) -> super::Two<Avx2> {
+            super::Two(super::Lane(a), super::Lane(b))
+        }
+        #[inline(always)]
+        fn split(p: super::Two<Avx2>) -> (__m256d, __m256d) {
+            (p.0 .0, p.1 .0)
+        }
         #[inline(always)]
         fn zero() -> __m256d {
             unsafe { _mm256_setzero_pd() }
@@ -206,6 +233,174 @@ mod avx2 {
         #[inline(always)]
         fn sqrt(a: __m256d) -> __m256d {
             unsafe { _mm256_sqrt_pd(a) }
+        }
+    }
+}
+
+/// AVX2's four lanes, plus eight lanes of AVX-512 for [`Lanes::Pair`]. Its functions may only
+/// run on a CPU with AVX-512F and VL: `dispatched!` uses it only inside functions compiled for
+/// them, after the feature test.
+#[cfg(target_arch = "x86_64")]
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Avx512;
+
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::{Avx2, Avx512, Lanes, Real};
+    use std::arch::x86_64::*;
+
+    // The four-lane operations are AVX2's, compiled here with AVX-512's registers.
+    impl Lanes for Avx512 {
+        type V = __m256d;
+        type Pair = Eight;
+        #[inline(always)]
+        fn join(a: __m256d, b: __m256d) -> Eight {
+            // SAFETY (here and below): reached only on a CPU with AVX-512F and VL.
+            unsafe { Eight(_mm512_insertf64x4::<1>(_mm512_castpd256_pd512(a), b)) }
+        }
+        #[inline(always)]
+        fn split(p: Eight) -> (__m256d, __m256d) {
+            unsafe {
+                (
+                    _mm512_castpd512_pd256(p.0),
+                    _mm512_extractf64x4_pd::<1>(p.0),
+                )
+            }
+        }
+        #[inline(always)]
+        fn zero() -> __m256d {
+            Avx2::zero()
+        }
+        #[inline(always)]
+        fn splat(x: f64) -> __m256d {
+            Avx2::splat(x)
+        }
+        #[inline(always)]
+        unsafe fn load(p: *const f64) -> __m256d {
+            unsafe { Avx2::load(p) }
+        }
+        #[inline(always)]
+        unsafe fn gather(b: *const f64, i: [usize; 4]) -> __m256d {
+            unsafe { Avx2::gather(b, i) }
+        }
+        #[inline(always)]
+        fn from_array(a: [f64; 4]) -> __m256d {
+            Avx2::from_array(a)
+        }
+        #[inline(always)]
+        fn add(a: __m256d, b: __m256d) -> __m256d {
+            Avx2::add(a, b)
+        }
+        #[inline(always)]
+        fn sub(a: __m256d, b: __m256d) -> __m256d {
+            Avx2::sub(a, b)
+        }
+        #[inline(always)]
+        fn mul(a: __m256d, b: __m256d) -> __m256d {
+            Avx2::mul(a, b)
+        }
+        #[inline(always)]
+        fn to_array(a: __m256d) -> [f64; 4] {
+            Avx2::to_array(a)
+        }
+        #[inline(always)]
+        unsafe fn transpose4(p: [*const f64; 4]) -> [__m256d; 4] {
+            unsafe { Avx2::transpose4(p) }
+        }
+        #[inline(always)]
+        fn select_gt(a: __m256d, b: __m256d, x: __m256d, y: __m256d) -> __m256d {
+            Avx2::select_gt(a, b, x, y)
+        }
+        #[inline(always)]
+        unsafe fn store(p: *mut f64, a: __m256d) {
+            unsafe { Avx2::store(p, a) }
+        }
+        #[inline(always)]
+        fn div(a: __m256d, b: __m256d) -> __m256d {
+            Avx2::div(a, b)
+        }
+        #[inline(always)]
+        fn sqrt(a: __m256d) -> __m256d {
+            Avx2::sqrt(a)
+        }
+    }
+
+    /// Eight f64 lanes of one AVX-512 register, as a [`Real`]: IEEE operations lane for lane,
+    /// so the same bits as four lanes twice.
+    #[derive(Clone, Copy)]
+    pub(crate) struct Eight(__m512d);
+
+    impl std::ops::Add for Eight {
+        type Output = Self;
+        #[inline(always)]
+        fn add(self, o: Self) -> Self {
+            unsafe { Eight(_mm512_add_pd(self.0, o.0)) }
+        }
+    }
+
+    impl std::ops::Sub for Eight {
+        type Output = Self;
+        #[inline(always)]
+        fn sub(self, o: Self) -> Self {
+            unsafe { Eight(_mm512_sub_pd(self.0, o.0)) }
+        }
+    }
+
+    impl std::ops::Mul for Eight {
+        type Output = Self;
+        #[inline(always)]
+        fn mul(self, o: Self) -> Self {
+            unsafe { Eight(_mm512_mul_pd(self.0, o.0)) }
+        }
+    }
+
+    impl std::ops::Div for Eight {
+        type Output = Self;
+        #[inline(always)]
+        fn div(self, o: Self) -> Self {
+            unsafe { Eight(_mm512_div_pd(self.0, o.0)) }
+        }
+    }
+
+    impl Real for Eight {
+        #[inline(always)]
+        fn c(x: f64) -> Self {
+            unsafe { Eight(_mm512_set1_pd(x)) }
+        }
+        #[inline(always)]
+        fn sqrt(self) -> Self {
+            unsafe { Eight(_mm512_sqrt_pd(self.0)) }
+        }
+        #[inline(always)]
+        fn max0(self) -> Self {
+            // self where self > 0 (ordered: false for NaN), else 0.
+            unsafe {
+                let z = _mm512_setzero_pd();
+                Eight(_mm512_mask_blend_pd(
+                    _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, z),
+                    z,
+                    self.0,
+                ))
+            }
+        }
+        #[inline(always)]
+        fn select_lt(a: Self, b: Self, x: Self, y: Self) -> Self {
+            // x where a < b (ordered), else y.
+            unsafe {
+                Eight(_mm512_mask_blend_pd(
+                    _mm512_cmp_pd_mask::<_CMP_LT_OQ>(a.0, b.0),
+                    y.0,
+                    x.0,
+                ))
+            }
+        }
+        #[inline(always)]
+        fn exp(self) -> Self {
+            let mut a = [0.0; 8];
+            unsafe {
+                _mm512_storeu_pd(a.as_mut_ptr(), self.0);
+                Eight(_mm512_loadu_pd(a.map(f64::exp).as_ptr()))
+            }
         }
     }
 }
@@ -320,10 +515,73 @@ impl<L: Lanes> Real for Lane<L> {
     }
 }
 
+/// Two chunks of four lanes as one [`Real`], computed in turn: [`Lanes::Pair`] of the
+/// backends without eight lanes.
+#[derive(Clone, Copy)]
+pub(crate) struct Two<L: Lanes>(pub Lane<L>, pub Lane<L>);
+
+impl<L: Lanes> std::ops::Add for Two<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn add(self, o: Self) -> Self {
+        Two(self.0 + o.0, self.1 + o.1)
+    }
+}
+
+impl<L: Lanes> std::ops::Sub for Two<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn sub(self, o: Self) -> Self {
+        Two(self.0 - o.0, self.1 - o.1)
+    }
+}
+
+impl<L: Lanes> std::ops::Mul for Two<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn mul(self, o: Self) -> Self {
+        Two(self.0 * o.0, self.1 * o.1)
+    }
+}
+
+impl<L: Lanes> std::ops::Div for Two<L> {
+    type Output = Self;
+    #[inline(always)]
+    fn div(self, o: Self) -> Self {
+        Two(self.0 / o.0, self.1 / o.1)
+    }
+}
+
+impl<L: Lanes> Real for Two<L> {
+    #[inline(always)]
+    fn c(x: f64) -> Self {
+        Two(Lane::c(x), Lane::c(x))
+    }
+    #[inline(always)]
+    fn sqrt(self) -> Self {
+        Two(self.0.sqrt(), self.1.sqrt())
+    }
+    #[inline(always)]
+    fn max0(self) -> Self {
+        Two(self.0.max0(), self.1.max0())
+    }
+    #[inline(always)]
+    fn select_lt(a: Self, b: Self, x: Self, y: Self) -> Self {
+        Two(
+            Lane::select_lt(a.0, b.0, x.0, y.0),
+            Lane::select_lt(a.1, b.1, x.1, y.1),
+        )
+    }
+    #[inline(always)]
+    fn exp(self) -> Self {
+        Two(self.0.exp(), self.1.exp())
+    }
+}
+
 /// The widest instruction set this CPU offers the passes (a cached feature test).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Isa {
-    /// AVX2 lanes with AVX-512's 32 registers.
+    /// AVX2's lanes with AVX-512's 32 registers, and eight lanes for the pair pass's kernel.
     Avx512,
     Avx2,
     Portable,
@@ -419,7 +677,7 @@ macro_rules! dispatched {
                 #[target_feature(enable = "avx512f,avx512vl,avx2")]
                 #[allow(clippy::too_many_arguments)]
                 unsafe fn wide<$($g: $b),*>($($a: $t),*) $(-> $r)? {
-                    $body::<$crate::simd::Avx2, $($g),*>($($a),*)
+                    $body::<$crate::simd::Avx512, $($g),*>($($a),*)
                 }
                 #[target_feature(enable = "avx2")]
                 #[allow(clippy::too_many_arguments)]
