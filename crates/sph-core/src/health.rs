@@ -193,22 +193,15 @@ impl Default for Limits {
 pub fn check(p: &Particles, gap: f64) -> Health {
     // A vectorisable scan for any offender first; the search for the first one only then.
     let nf = p.n_fluid;
-    let ok = |x: f64, y: f64, vx: f64, vy: f64, r: f64| {
-        x.is_finite()
-            && vx.is_finite()
-            && vy.is_finite()
-            && r.is_finite()
-            && (0.0..=gap).contains(&y)
-    };
     let all_ok = crate::simd::all_ranges(nf, |r| {
-        p.x[r.clone()]
-            .iter()
-            .zip(&p.y[r.clone()])
-            .zip(p.vx[r.clone()].iter().zip(&p.vy[r.clone()]))
-            .zip(&p.rho[r])
-            .fold(true, |a, (((&x, &y), (&vx, &vy)), &r)| {
-                a & ok(x, y, vx, vy, r)
-            })
+        all_sound(
+            &p.x[r.clone()],
+            &p.y[r.clone()],
+            &p.vx[r.clone()],
+            &p.vy[r.clone()],
+            &p.rho[r],
+            gap,
+        )
     });
     if all_ok {
         return Health::Ok;
@@ -230,15 +223,84 @@ pub fn check(p: &Particles, gap: f64) -> Health {
     Health::Ok
 }
 
+crate::simd::dispatched! {
+    fn all_sound<>(x: &[f64], y: &[f64], vx: &[f64], vy: &[f64], rho: &[f64], gap: f64) -> bool
+        => all_sound_for
+}
+
+/// Is every particle's state finite and 0 <= y <= gap? No early exit, so that it vectorises.
+#[inline(always)]
+fn all_sound_for<L: crate::simd::Lanes>(
+    x: &[f64],
+    y: &[f64],
+    vx: &[f64],
+    vy: &[f64],
+    rho: &[f64],
+    gap: f64,
+) -> bool {
+    let n = x.len();
+    let (y, vx, vy, rho) = (&y[..n], &vx[..n], &vy[..n], &rho[..n]);
+    x.iter()
+        .zip(y)
+        .zip(vx.iter().zip(vy))
+        .zip(rho)
+        .fold(true, |a, (((&x, &y), (&vx, &vy)), &r)| {
+            a & x.is_finite()
+                & vx.is_finite()
+                & vy.is_finite()
+                & r.is_finite()
+                & (y >= 0.0)
+                & (y <= gap)
+        })
+}
+
+crate::simd::dispatched! {
+    fn all_within<>(rho: &[f64], lo: f64, hi: f64) -> bool => all_within_for
+}
+
+/// Is every density within [lo, hi]? No early exit.
+#[inline(always)]
+fn all_within_for<L: crate::simd::Lanes>(rho: &[f64], lo: f64, hi: f64) -> bool {
+    rho.iter().fold(true, |a, &r| a & (r >= lo) & (r <= hi))
+}
+
+crate::simd::dispatched! {
+    fn all_steps_fine<>(ax: &[f64], ay: &[f64], h: &[f64], vx: &[f64], vy: &[f64], c: f64, s: f64)
+        -> bool => all_steps_fine_for
+}
+
+/// Is every particle's stable step at least s? Squared forms, no roots: 0.25 sqrt(h / a) < s
+/// <=> a > h / (16 s^2), and 0.25 h / (c + v) < s <=> (c + v) > h / (4 s), compared as
+/// squares of v + c. No early exit.
+#[inline(always)]
+fn all_steps_fine_for<L: crate::simd::Lanes>(
+    ax: &[f64],
+    ay: &[f64],
+    h: &[f64],
+    vx: &[f64],
+    vy: &[f64],
+    c: f64,
+    s: f64,
+) -> bool {
+    let n = ax.len();
+    let (ay, h, vx, vy) = (&ay[..n], &h[..n], &vx[..n], &vy[..n]);
+    ax.iter().zip(ay).zip(h.iter().zip(vx.iter().zip(vy))).fold(
+        true,
+        |ok, ((&ax, &ay), (&h, (&vx, &vy)))| {
+            let a2 = ax * ax + ay * ay;
+            let bound_a = h / (16.0 * s * s);
+            let v2 = vx * vx + vy * vy;
+            let bound_v = h / (4.0 * s) - c;
+            ok & (a2 <= bound_a * bound_a) & (bound_v > 0.0) & (v2 <= bound_v * bound_v)
+        },
+    )
+}
+
 /// The first fluid particle (by index) whose density is outside `band` times `rho0`.
 pub fn density(p: &Particles, rho0: f64, band: (f64, f64)) -> Health {
     let (lo, hi) = (band.0 * rho0, band.1 * rho0);
     let nf = p.n_fluid;
-    let inside = crate::simd::all_ranges(nf, |r| {
-        p.rho[r]
-            .iter()
-            .fold(true, |a, &r| a & (r >= lo) & (r <= hi))
-    });
+    let inside = crate::simd::all_ranges(nf, |r| all_within(&p.rho[r], lo, hi));
     if inside {
         return Health::Ok;
     }
@@ -266,17 +328,17 @@ pub fn step(p: &Particles, ax: &[f64], ay: &[f64], c: f64, dt: f64, floor: f64) 
         };
         acoustic.min(force)
     };
-    // Squared forms for the scan (no roots): 0.25 sqrt(h / a) < s  <=>  a > h / (16 s^2), and
-    // 0.25 h / (c + v) < s  <=>  (c + v) > h / (4 s), compared as squares of v + c.
     let s = floor * dt;
     let fine = crate::simd::all_ranges(nf, |r| {
-        r.fold(true, |ok, i| {
-            let a2 = ax[i] * ax[i] + ay[i] * ay[i];
-            let bound_a = p.h[i] / (16.0 * s * s);
-            let v2 = p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i];
-            let bound_v = p.h[i] / (4.0 * s) - c;
-            ok & (a2 <= bound_a * bound_a) & (bound_v > 0.0) & (v2 <= bound_v * bound_v)
-        })
+        all_steps_fine(
+            &ax[r.clone()],
+            &ay[r.clone()],
+            &p.h[r.clone()],
+            &p.vx[r.clone()],
+            &p.vy[r],
+            c,
+            s,
+        )
     });
     if fine {
         return Health::Ok;

@@ -103,10 +103,8 @@ impl Pairs {
         self.w.resize(m, if self.values { 0.0 } else { f64::NAN });
         self.pos.resize(p.len(), Quad::default());
         crate::simd::for_chunks(&mut self.pos, |s, pos| {
-            for (k, q) in pos.iter_mut().enumerate() {
-                let i = s + k;
-                *q = Quad([p.x[i], p.y[i], p.h[i], 0.0]);
-            }
+            let r = s..s + pos.len();
+            pack_positions(pos, &p.x[r.clone()], &p.y[r.clone()], &p.h[r]);
         });
         let uniform = p.uniform_inv_h();
         let pos = &self.pos[..];
@@ -146,6 +144,20 @@ impl Pairs {
         } else {
             outs.into_iter().for_each(run);
         }
+    }
+}
+
+dispatched! {
+    fn pack_positions<>(pos: &mut [Quad], x: &[f64], y: &[f64], h: &[f64]) => pack_positions_for
+}
+
+/// pos[i] = [x_i, y_i, h_i, 0].
+#[inline(always)]
+fn pack_positions_for<L: Lanes>(pos: &mut [Quad], x: &[f64], y: &[f64], h: &[f64]) {
+    let n = pos.len();
+    let (x, y, h) = (&x[..n], &y[..n], &h[..n]);
+    for (q, ((&x, &y), &h)) in pos.iter_mut().zip(x.iter().zip(y).zip(h)) {
+        *q = Quad([x, y, h, 0.0]);
     }
 }
 
@@ -202,8 +214,7 @@ fn groups_with<L: Lanes, K: Kernel, const V: bool>(
             && nl.n_rows() <= pos.len()
     );
     let mirror = nl.mirror();
-    let (copied_chunks, copied) = nl.copied_chunks();
-    assert!(copied.len() * LANES == nl.n_slots());
+    let copied_chunks = nl.copied_chunks();
     // This task's copied chunks (each with its four mirrors in base..end, as the list was
     // built for this split).
     let first = copied_chunks.partition_point(|&c| (c as usize) < base / LANES);
@@ -244,21 +255,20 @@ fn groups_with<L: Lanes, K: Kernel, const V: bool>(
                 min_len,
             }
         };
-        let mut pending: Option<usize> = None;
-        for k in 0..glen {
-            // SAFETY: the chunk lies below n_slots / LANES = copied.len().
-            if unsafe { *copied.get_unchecked(gs / LANES + k) } {
-                continue;
-            }
-            match pending.take() {
-                None => pending = Some(k),
-                // SAFETY: both chunks lie in this task's slots.
-                Some(k0) => unsafe { c.two::<V>(&row, gs, k0, k, base, &mut o) },
-            }
+        // The group's computed chunks, listed with the neighbour list: no test per chunk.
+        let computed = nl.computed_chunks(g);
+        let first_chunk = gs / LANES;
+        let mut pairs = computed.chunks_exact(2);
+        for two in &mut pairs {
+            let (ka, kb) = (two[0] as usize - first_chunk, two[1] as usize - first_chunk);
+            debug_assert!(ka < kb && kb < glen);
+            // SAFETY: both chunks lie in this group (listed so), so in this task's slots.
+            unsafe { c.two::<V>(&row, gs, ka, kb, base, &mut o) };
         }
-        if let Some(k0) = pending {
+        if let [k] = pairs.remainder() {
+            let k = *k as usize - first_chunk;
             // SAFETY: as above.
-            unsafe { c.two::<V>(&row, gs, k0, k0, base, &mut o) };
+            unsafe { c.two::<V>(&row, gs, k, k, base, &mut o) };
         }
     }
     let zero = L::zero();

@@ -207,30 +207,136 @@ unsafe fn chunk<L: Lanes>(nl: &NeighbourList, pairs: &Pairs, e: usize) -> Chunk<
     }
 }
 
-/// Apply `f(i, &mut a[i], &mut b[i])` to every index: across threads in chunks when
-/// `parallel`, compiled for the CPU's widest instruction set either way. Element-wise, so the
-/// split changes nothing.
+/// `f(start, a_chunk, b_chunk)` over `a` and `b` cut alike: across threads in chunks when
+/// `parallel`, else the whole at once. For element-wise loops (a `dispatched!` body, compiled
+/// for the CPU's widest instruction set), so the split changes nothing.
 fn for_each2<A: Send, B: Send>(
     parallel: bool,
     a: &mut [A],
     b: &mut [B],
-    f: impl Fn(usize, &mut A, &mut B) + Sync,
+    f: impl Fn(usize, &mut [A], &mut [B]) + Sync,
 ) {
     const CHUNK: usize = 4096;
-    let run = |start: usize, a: &mut [A], b: &mut [B]| {
-        simd::wide(|| {
-            for (k, (x, y)) in a.iter_mut().zip(b.iter_mut()).enumerate() {
-                f(start + k, x, y)
-            }
-        })
-    };
     if parallel {
         a.par_chunks_mut(CHUNK)
             .zip(b.par_chunks_mut(CHUNK))
             .enumerate()
-            .for_each(|(c, (a, b))| run(c * CHUNK, a, b));
+            .for_each(|(c, (a, b))| f(c * CHUNK, a, b));
     } else {
-        run(0, a, b);
+        f(0, a, b);
+    }
+}
+
+dispatched! {
+    fn pressures<>(pres: &mut [f64], rho: &[f64], eos: Eos, c2: f64, rho0: f64) => pressures_for
+}
+
+/// The equation of state at every density (eq. 15).
+#[inline(always)]
+fn pressures_for<L: Lanes>(pres: &mut [f64], rho: &[f64], eos: Eos, c2: f64, rho0: f64) {
+    let rho = &rho[..pres.len()];
+    match eos {
+        Eos::Linear => {
+            for (pr, &r) in pres.iter_mut().zip(rho) {
+                *pr = Eos::Linear.pressure(r, c2, rho0);
+            }
+        }
+        Eos::Offset => {
+            for (pr, &r) in pres.iter_mut().zip(rho) {
+                *pr = Eos::Offset.pressure(r, c2, rho0);
+            }
+        }
+    }
+}
+
+dispatched! {
+    fn volumes<>(vol: &mut [f64], pack1: &mut [Quad], mass: &[f64], rho: &[f64], vx: &[f64], vy: &[f64])
+        => volumes_for
+}
+
+/// V = m / rho, and pass 1's record [v_x, v_y, V, m].
+#[inline(always)]
+fn volumes_for<L: Lanes>(
+    vol: &mut [f64],
+    pack1: &mut [Quad],
+    mass: &[f64],
+    rho: &[f64],
+    vx: &[f64],
+    vy: &[f64],
+) {
+    let n = vol.len();
+    let (pack1, mass, rho, vx, vy) = (&mut pack1[..n], &mass[..n], &rho[..n], &vx[..n], &vy[..n]);
+    for ((v, k), ((&m, &r), (&vx, &vy))) in vol
+        .iter_mut()
+        .zip(pack1.iter_mut())
+        .zip(mass.iter().zip(rho).zip(vx.iter().zip(vy)))
+    {
+        *v = m / r;
+        *k = Quad([vx, vy, *v, m]);
+    }
+}
+
+dispatched! {
+    fn stresses<>(stress: &mut [Stress], grad: &[VelocityGradient], pres: &[f64], mu: f64)
+        => stresses_for
+}
+
+/// Eq. 12-13 at every row.
+#[inline(always)]
+fn stresses_for<L: Lanes>(stress: &mut [Stress], grad: &[VelocityGradient], pres: &[f64], mu: f64) {
+    let n = stress.len();
+    let (grad, pres) = (&grad[..n], &pres[..n]);
+    for ((s, g), &p) in stress.iter_mut().zip(grad).zip(pres) {
+        *s = newtonian(g, p, mu);
+    }
+}
+
+dispatched! {
+    fn pack_stress<>(
+        s_rho2: &mut [Stress],
+        pack2: &mut [Quad],
+        stress: &[Stress],
+        rho: &[f64],
+        mass: &[f64],
+        vol: &[f64],
+        sph_forms: bool,
+    ) => pack_stress_for
+}
+
+/// sigma / rho^2, and pass 2's record: [sigma / rho^2, m] for eq. 14's form, [sigma, V] for
+/// the corrected one.
+#[inline(always)]
+fn pack_stress_for<L: Lanes>(
+    s_rho2: &mut [Stress],
+    pack2: &mut [Quad],
+    stress: &[Stress],
+    rho: &[f64],
+    mass: &[f64],
+    vol: &[f64],
+    sph_forms: bool,
+) {
+    let n = s_rho2.len();
+    let (pack2, stress, rho, mass, vol) = (
+        &mut pack2[..n],
+        &stress[..n],
+        &rho[..n],
+        &mass[..n],
+        &vol[..n],
+    );
+    let items = s_rho2
+        .iter_mut()
+        .zip(pack2.iter_mut())
+        .zip(stress.iter().zip(rho));
+    if sph_forms {
+        for (((s2, k), (st, &r)), &m) in items.zip(mass) {
+            *s2 = st.scaled(1.0 / (r * r));
+            *k = Quad([s2.xx, s2.xy, s2.yy, m]);
+        }
+    } else {
+        for (((s2, k), (st, &r)), &v) in items.zip(vol) {
+            *s2 = st.scaled(1.0 / (r * r));
+            *k = Quad([st.xx, st.xy, st.yy, v]);
+        }
     }
 }
 
@@ -296,9 +402,7 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
         let (eos, c2, rho0) = (params.eos, params.c2, params.rho0);
         let rho = &p.rho[..nf];
         simd::for_chunks(&mut bufs.pres[..nf], |s, pres| {
-            for (pr, &r) in pres.iter_mut().zip(&rho[s..]) {
-                *pr = eos.pressure(r, c2, rho0);
-            }
+            pressures(pres, &rho[s..], eos, c2, rho0)
         });
         if let Some(f) = imposed.pressure {
             for i in 0..nf {
@@ -323,10 +427,16 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
                 params.parallel,
                 &mut bufs.vol,
                 &mut bufs.pack1,
-                |i, v, k| {
-                    let m = pp.mass[i];
-                    *v = m / pp.rho[i];
-                    *k = Quad([pp.vx[i], pp.vy[i], *v, m]);
+                |s, v, k| {
+                    let r = s..s + v.len();
+                    volumes(
+                        v,
+                        k,
+                        &pp.mass[r.clone()],
+                        &pp.rho[r.clone()],
+                        &pp.vx[r.clone()],
+                        &pp.vy[r],
+                    )
                 },
             );
         }
@@ -341,7 +451,7 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
                 params.parallel,
                 &mut bufs.stress[..n_rows],
                 &mut bufs.grad[..n_rows],
-                |i, s, g| *s = newtonian(g, pres[i], mu),
+                |s, st, g| stresses(st, g, &pres[s..s + st.len()], mu),
             );
         }
         if let Some(f) = imposed.stress {
@@ -352,15 +462,17 @@ impl<C: Correction, W: WallModel> Rates for Solver<C, W> {
         {
             let (stress, vol, pp) = (&bufs.stress, &bufs.vol, &*p);
             let (s2, k2) = (&mut bufs.s_rho2[..n_rows], &mut bufs.pack2[..n_rows]);
-            for_each2(params.parallel, s2, k2, |i, s2, k| {
-                let r = pp.rho[i];
-                *s2 = stress[i].scaled(1.0 / (r * r));
-                let (t, a) = if C::SPH_FORMS {
-                    (*s2, pp.mass[i])
-                } else {
-                    (stress[i], vol[i])
-                };
-                *k = Quad([t.xx, t.xy, t.yy, a]);
+            for_each2(params.parallel, s2, k2, |s, s2, k| {
+                let r = s..s + s2.len();
+                pack_stress(
+                    s2,
+                    k,
+                    &stress[r.clone()],
+                    &pp.rho[r.clone()],
+                    &pp.mass[r.clone()],
+                    &vol[r],
+                    C::SPH_FORMS,
+                )
             });
         }
         // Stage 6: pass 2.

@@ -630,39 +630,12 @@ impl Isa {
     }
 }
 
-/// Run `f` compiled for the widest instruction set the CPU has (the compiler vectorises plain
-/// loops in it accordingly); the same arithmetic in each, so the same bits.
-#[inline(always)]
-pub fn wide<R>(f: impl FnOnce() -> R) -> R {
-    #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx512f,avx512vl,avx2")]
-        unsafe fn w512<R, F: FnOnce() -> R>(f: F) -> R {
-            f()
-        }
-        #[target_feature(enable = "avx2")]
-        unsafe fn w2<R, F: FnOnce() -> R>(f: F) -> R {
-            f()
-        }
-        match Isa::detect() {
-            // SAFETY: the CPU has the features (tested in detect).
-            Isa::Avx512 => unsafe { w512(f) },
-            Isa::Avx2 => unsafe { w2(f) },
-            Isa::Portable => f(),
-        }
-    }
-    #[cfg(not(target_arch = "x86_64"))]
-    {
-        f()
-    }
-}
-
 /// Declare `fn name<G...>(args) -> R` that runs the `#[inline(always)]` function
 /// `body::<L, G...>(args)`, generic over `L: Lanes` first, with the widest backend the CPU has.
 /// Each backend gets an entry point compiled for its instruction set that calls the body
 /// directly, so the body and the intrinsics in it are inlined there (a closure handed to such
 /// an entry point would be compiled apart from it). The same arithmetic in each, so the same
-/// bits.
+/// bits. Per-particle loops are such bodies as well as the passes.
 macro_rules! dispatched {
     (
         $(#[$meta:meta])*
@@ -765,18 +738,18 @@ pub fn split_elements(n: usize) -> bool {
     n >= PARALLEL_MIN_ELEMENTS && rayon::current_num_threads() > 1
 }
 
-/// `ok` over 0..n in ranges, all true? In parallel for a large `n` ([`split_elements`]); each
-/// range compiled for the widest instruction set. A conjunction of booleans: the same answer
-/// however it is split.
+/// `ok` over 0..n in ranges, all true? In parallel for a large `n` ([`split_elements`]). A
+/// conjunction of booleans: the same answer however it is split. `ok`'s loop belongs in a
+/// `dispatched!` body, to be compiled for the CPU's widest instruction set.
 pub fn all_ranges(n: usize, ok: impl Fn(std::ops::Range<usize>) -> bool + Sync) -> bool {
     use rayon::prelude::*;
     if split_elements(n) {
         (0..n.div_ceil(ELEMENT_CHUNK)).into_par_iter().all(|c| {
             let r = c * ELEMENT_CHUNK..((c + 1) * ELEMENT_CHUNK).min(n);
-            wide(|| ok(r))
+            ok(r)
         })
     } else {
-        wide(|| ok(0..n))
+        ok(0..n)
     }
 }
 
@@ -785,17 +758,17 @@ pub fn element_chunk() -> usize {
     ELEMENT_CHUNK
 }
 
-/// `f(start, chunk)` over `a` in chunks (one chunk, the whole, unless [`split_elements`]),
-/// each compiled for the widest instruction set. For element-wise loops: the same bits
-/// however it is split.
+/// `f(start, chunk)` over `a` in chunks (one chunk, the whole, unless [`split_elements`]). For
+/// element-wise loops, the same bits however it is split; the loop belongs in a `dispatched!`
+/// body.
 pub fn for_chunks<A: Send>(a: &mut [A], f: impl Fn(usize, &mut [A]) + Sync) {
     use rayon::prelude::*;
     if split_elements(a.len()) {
         a.par_chunks_mut(ELEMENT_CHUNK)
             .enumerate()
-            .for_each(|(c, x)| wide(|| f(c * ELEMENT_CHUNK, x)));
+            .for_each(|(c, x)| f(c * ELEMENT_CHUNK, x));
     } else {
-        wide(|| f(0, a));
+        f(0, a);
     }
 }
 
@@ -811,8 +784,8 @@ pub fn for_chunks2<A: Send, B: Send>(
         a.par_chunks_mut(ELEMENT_CHUNK)
             .zip(b.par_chunks_mut(ELEMENT_CHUNK))
             .enumerate()
-            .for_each(|(c, (x, y))| wide(|| f(c * ELEMENT_CHUNK, x, y)));
+            .for_each(|(c, (x, y))| f(c * ELEMENT_CHUNK, x, y));
     } else {
-        wide(|| f(0, a, b));
+        f(0, a, b);
     }
 }

@@ -491,26 +491,8 @@ impl System {
         let (ax, ay, div) = (&mut self.ax, &mut self.ay, &self.bufs.div);
         let ys = &self.p.y[..nf];
         crate::simd::for_chunks2(ax, ay, |s, ax, ay| {
-            let div = &div[s..s + ax.len()];
-            if !scene.forced() {
-                for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
-                    *x = d[0];
-                    *y = d[1];
-                }
-            } else if scene.uniform_force() {
-                let f = scene.body_force;
-                for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
-                    *x = d[0] + f; // body force F along x, eq. 11
-                    *y = d[1];
-                }
-            } else {
-                // The body force at each particle's height (Kolmogorov flow: F sin(2 pi y / L)).
-                let ys = &ys[s..s + ax.len()];
-                for (((x, y), d), &yi) in ax.iter_mut().zip(ay.iter_mut()).zip(div).zip(ys) {
-                    *x = d[0] + scene.force_at(yi);
-                    *y = d[1];
-                }
-            }
+            let r = s..s + ax.len();
+            accelerations(ax, ay, &div[r.clone()], &ys[r], &scene)
         });
         self.drho.copy_from_slice(&self.bufs.drho[..nf]);
         let ctx = TermCtx {
@@ -689,7 +671,7 @@ impl System {
         let nf = self.p.n_fluid;
         let value = self.pairs.has_values();
         let corrected = self.rates.scheme().corrects();
-        let copied = self.nl.copied_chunks().0.len() * LANES;
+        let copied = self.nl.copied_chunks().len() * LANES;
         // j (4), dx, dy, f (24) and W (8) when computed.
         let per_slot = 4 + 24 + if value { 8 } else { 0 };
         let pairs = slots * per_slot + copied * 4 + n * (24 + 32);
@@ -724,5 +706,41 @@ impl System {
             self.rates.wall().own_velocity(i)
         };
         self.rates.wall().velocity(&self.p, i, j, vi)
+    }
+}
+
+crate::simd::dispatched! {
+    fn accelerations<>(ax: &mut [f64], ay: &mut [f64], div: &[[f64; 2]], ys: &[f64], scene: &Scene)
+        => accelerations_for
+}
+
+/// a = div sigma / rho plus the scene's body force.
+#[inline(always)]
+fn accelerations_for<L: crate::simd::Lanes>(
+    ax: &mut [f64],
+    ay: &mut [f64],
+    div: &[[f64; 2]],
+    ys: &[f64],
+    scene: &Scene,
+) {
+    let n = ax.len();
+    let (ay, div, ys) = (&mut ay[..n], &div[..n], &ys[..n]);
+    if !scene.forced() {
+        for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
+            *x = d[0];
+            *y = d[1];
+        }
+    } else if scene.uniform_force() {
+        let f = scene.body_force;
+        for ((x, y), d) in ax.iter_mut().zip(ay.iter_mut()).zip(div) {
+            *x = d[0] + f; // body force F along x, eq. 11
+            *y = d[1];
+        }
+    } else {
+        // The body force at each particle's height (Kolmogorov flow: F sin(2 pi y / L)).
+        for (((x, y), d), &yi) in ax.iter_mut().zip(ay.iter_mut()).zip(div).zip(ys) {
+            *x = d[0] + scene.force_at(yi);
+            *y = d[1];
+        }
     }
 }

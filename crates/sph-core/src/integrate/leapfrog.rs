@@ -71,14 +71,7 @@ pub(crate) fn step(
         ay: &r.ay[..nf],
         xsph: r.xsph.map(|(a, b)| (&a[..nf], &b[..nf])),
     };
-    let run = |c: Chunk| {
-        crate::simd::wide(|| match (first, summed) {
-            (true, false) => update::<true, false>(c, dt, domain),
-            (true, true) => update::<true, true>(c, dt, domain),
-            (false, false) => update::<false, false>(c, dt, domain),
-            (false, true) => update::<false, true>(c, dt, domain),
-        })
-    };
+    let run = |c: Chunk| update_any(c, dt, domain, first, summed);
     if crate::simd::split_elements(nf) {
         use rayon::prelude::*;
         whole
@@ -168,6 +161,27 @@ impl<'a> Chunk<'a> {
                 xsph: xs2,
             },
         )
+    }
+}
+
+crate::simd::dispatched! {
+    fn update_any<>(c: Chunk, dt: f64, domain: &Domain, first: bool, summed: bool) => update_for
+}
+
+/// [`update`] for the step's kind, its loops compiled for the backend's instruction set.
+#[inline(always)]
+fn update_for<L: crate::simd::Lanes>(
+    c: Chunk,
+    dt: f64,
+    domain: &Domain,
+    first: bool,
+    summed: bool,
+) {
+    match (first, summed) {
+        (true, false) => update::<true, false>(c, dt, domain),
+        (true, true) => update::<true, true>(c, dt, domain),
+        (false, false) => update::<false, false>(c, dt, domain),
+        (false, true) => update::<false, true>(c, dt, domain),
     }
 }
 

@@ -68,8 +68,10 @@ pub struct NeighbourList {
     /// The chunks the pair pass copies from their mirrors: mirrored, with all four mirrors
     /// in the chunk's own task of [`PAIR_TASK_GROUPS`] groups. Ascending.
     pub(crate) copied_chunks: Vec<u32>,
-    /// Per chunk: is it in `copied_chunks`?
-    pub(crate) chunk_copied: Vec<bool>,
+    /// The other chunks, which the pair pass computes, ascending; those of group g are
+    /// `computed_chunks[group_computed[g]..group_computed[g + 1]]`.
+    pub(crate) computed_chunks: Vec<u32>,
+    pub(crate) group_computed: Vec<u32>,
     /// The fluid rows that list a wall particle.
     pub(crate) wall_rows: Vec<u32>,
     /// Skin (m) the list was built with.
@@ -181,10 +183,17 @@ impl NeighbourList {
         &self.chunk_mirrored
     }
 
-    /// The chunks the pair pass copies from their mirrors (ascending), and per chunk whether
-    /// it is one of them.
-    pub fn copied_chunks(&self) -> (&[u32], &[bool]) {
-        (&self.copied_chunks, &self.chunk_copied)
+    /// The chunks the pair pass copies from their mirrors (ascending).
+    pub fn copied_chunks(&self) -> &[u32] {
+        &self.copied_chunks
+    }
+
+    /// The chunks of group g that the pair pass computes (ascending; the group's other chunks
+    /// are copied).
+    #[inline(always)]
+    pub fn computed_chunks(&self, g: usize) -> &[u32] {
+        let (a, b) = (self.group_computed[g], self.group_computed[g + 1]);
+        &self.computed_chunks[a as usize..b as usize]
     }
 
     /// The fluid rows that list at least one wall particle.
@@ -229,8 +238,10 @@ impl NeighbourList {
         .map(|v| v.capacity() * 4)
         .sum::<usize>()
             + self.chunk_mirrored.capacity()
-            + self.copied_chunks.capacity() * 4
-            + self.chunk_copied.capacity()
+            + (self.copied_chunks.capacity()
+                + self.computed_chunks.capacity()
+                + self.group_computed.capacity())
+                * 4
             + (self.x0.capacity() + self.y0.capacity()) * 8
     }
 
@@ -244,16 +255,14 @@ impl NeighbourList {
         // counts as moved.
         let nf = p.n_fluid;
         !crate::simd::all_ranges(nf, |r| {
-            !p.x[r.clone()]
-                .iter()
-                .zip(&p.y[r.clone()])
-                .zip(self.x0[r.clone()].iter().zip(&self.y0[r]))
-                .fold(false, |m, ((&x, &y), (&x0, &y0))| {
-                    let dx = domain.wrap_dx(x - x0);
-                    let dy = domain.wrap_dy(y - y0);
-                    let d2 = dx * dx + dy * dy;
-                    m | d2.is_nan() | (d2 > lim2)
-                })
+            !any_moved(
+                &p.x[r.clone()],
+                &p.y[r.clone()],
+                &self.x0[r.clone()],
+                &self.y0[r],
+                domain,
+                lim2,
+            )
         })
     }
 
@@ -321,28 +330,63 @@ impl NeighbourList {
                 .chunks_exact(LANES)
                 .map(|c| c.iter().all(|&m| m != NO_MIRROR)),
         );
-        self.chunk_copied.clear();
         self.copied_chunks.clear();
+        self.computed_chunks.clear();
+        self.group_computed.clear();
         for t in (0..n_groups).step_by(PAIR_TASK_GROUPS) {
             let (lo, hi) = (
                 self.group_off[t] as usize,
                 self.group_off[(t + PAIR_TASK_GROUPS).min(n_groups)] as usize,
             );
-            for c in lo / LANES..hi / LANES {
-                let m = &self.mirror[LANES * c..LANES * c + LANES];
-                let copied =
-                    self.chunk_mirrored[c] && m.iter().all(|&s| (lo..hi).contains(&(s as usize)));
-                self.chunk_copied.push(copied);
-                if copied {
-                    self.copied_chunks.push(c as u32);
+            for g in t..(t + PAIR_TASK_GROUPS).min(n_groups) {
+                self.group_computed.push(self.computed_chunks.len() as u32);
+                let (gs, glen) = self.group(g);
+                for c in gs / LANES..gs / LANES + glen {
+                    let m = &self.mirror[LANES * c..LANES * c + LANES];
+                    let copied = self.chunk_mirrored[c]
+                        && m.iter().all(|&s| (lo..hi).contains(&(s as usize)));
+                    if copied {
+                        self.copied_chunks.push(c as u32);
+                    } else {
+                        self.computed_chunks.push(c as u32);
+                    }
                 }
             }
         }
+        self.group_computed.push(self.computed_chunks.len() as u32);
         self.x0.clone_from(&p.x);
         self.y0.clone_from(&p.y);
         self.n_particles = p.len();
         self.builds += 1;
     }
+}
+
+crate::simd::dispatched! {
+    fn any_moved<>(x: &[f64], y: &[f64], x0: &[f64], y0: &[f64], domain: &Domain, lim2: f64)
+        -> bool => any_moved_for
+}
+
+/// Has any particle moved more than sqrt(lim2) from (x0, y0) (a NaN counts as moved)?
+#[inline(always)]
+fn any_moved_for<L: crate::simd::Lanes>(
+    x: &[f64],
+    y: &[f64],
+    x0: &[f64],
+    y0: &[f64],
+    domain: &Domain,
+    lim2: f64,
+) -> bool {
+    let n = x.len();
+    let (y, x0, y0) = (&y[..n], &x0[..n], &y0[..n]);
+    x.iter()
+        .zip(y)
+        .zip(x0.iter().zip(y0))
+        .fold(false, |m, ((&x, &y), (&x0, &y0))| {
+            let dx = domain.wrap_dx(x - x0);
+            let dy = domain.wrap_dy(y - y0);
+            let d2 = dx * dx + dy * dy;
+            m | d2.is_nan() | (d2 > lim2)
+        })
 }
 
 /// Is the pair (i, j) within the listing radius?
