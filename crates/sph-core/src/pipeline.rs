@@ -666,6 +666,8 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
     let z = L::zero();
     let first_row = LANES * g0;
     let n_groups = grad.len().div_ceil(LANES);
+    // Walls that show their own velocities are read as the fluid is.
+    let own_velocity = W::present() && wall.shows_own_velocity();
     for g in g0..g0 + n_groups {
         let (r, nr) = lanes_of(nl, g);
         let (gs, glen) = nl.group(g);
@@ -692,7 +694,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
                     L::transpose4(c.j.map(|j| pack1.as_ptr().add(j) as *const f64));
                 // The neighbours' velocities as each row sees them (a padding entry points at
                 // a row of the group and has zero weights).
-                let (vx, vy) = if !W::present() || k < fluid_k {
+                let (vx, vy) = if !W::present() || k < fluid_k || own_velocity {
                     (vx, vy)
                 } else {
                     let (mut ax, mut ay) = (L::to_array(vx), L::to_array(vy));
@@ -939,6 +941,8 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
     let first_row = LANES * g0;
     let n_groups = out.len().div_ceil(LANES);
     let nf = p.n_fluid;
+    // Walls that are rows showing their own stress are read as the fluid is.
+    let own_stress = W::present() && wall.shows_own_stress() && nl.n_rows() == p.len();
     for g in g0..g0 + n_groups {
         let (r, nr) = lanes_of(nl, g);
         // Only fluid rows take pass 2 (the output holds n_fluid rows).
@@ -969,7 +973,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
                 // The packed [s, a] of the neighbours, where a = m (eq. 14) or V (corrected).
                 let [xx, xy, yy, a] =
                     L::transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
-                if !W::present() || k < fluid_k {
+                if !W::present() || k < fluid_k || own_stress {
                     (c, [xx, xy, yy], a)
                 } else {
                     // Walls show the stress of their treatment, with their own mass or volume

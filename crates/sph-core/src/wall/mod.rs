@@ -284,6 +284,17 @@ pub trait WallModel: WallVelocity + Send + Sync + 'static {
     // the rate terms read.
     /// Velocity of wall particle i when it is a row itself.
     fn own_velocity(&self, i: usize) -> (f64, f64);
+    /// Does every wall particle show every row the velocity the particle set holds for it?
+    /// Then pass 1 reads the walls' velocities from its packed records, as the fluid's.
+    fn shows_own_velocity(&self) -> bool {
+        false
+    }
+    /// Is every wall particle a row that shows every fluid row its own sigma and
+    /// sigma / rho^2? Then pass 2 reads them, with the walls' masses and volumes, from its
+    /// packed records, as the fluid's.
+    fn shows_own_stress(&self) -> bool {
+        false
+    }
     /// sigma_j of wall particle j as fluid row i sees it.
     fn stress(&self, p: &Particles, i: usize, j: usize, f: &StressFields) -> Stress;
     /// sigma_j / rho_j^2 of wall particle j as fluid row i sees it (eq. 14's form).

@@ -157,6 +157,17 @@ impl WallModel for RepulsiveModel {
         (0.0, 0.0)
     }
 
+    /// The wall particles rest, and the particle set holds their zero velocities (nothing
+    /// moves a wall particle; a scene with a moving plate refuses this treatment).
+    fn shows_own_velocity(&self) -> bool {
+        true
+    }
+
+    /// With their own stress the walls are rows and show it (`stress`, `s_rho2`).
+    fn shows_own_stress(&self) -> bool {
+        self.own
+    }
+
     #[inline(always)]
     fn stress(&self, _: &Particles, i: usize, j: usize, f: &StressFields) -> Stress {
         if self.own {
