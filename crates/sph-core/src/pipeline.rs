@@ -16,7 +16,7 @@
 //! imposed fields ([`Imposed`]), to check the operators on exact linear fields along the path the
 //! step runs.
 
-use crate::correction::{Correction, Moments, Scheme};
+use crate::correction::{Correction, Moments, Moments4, Scheme};
 use crate::neighbours::{NeighbourList, LANES};
 use crate::pairs::Pairs;
 use crate::particles::Particles;
@@ -742,29 +742,31 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
         let (tx, ty, cont) = (a(tx), a(ty), a(cont));
         let (m00, m01x, m01y, m10x, m10y) = (a(m00), a(m01x), a(m01y), a(m10x), a(m10y));
         let (axx, axy, ayy) = (a(axx), a(axy), a(ayy));
+        let mo = Moments4 {
+            // self term: x_ii = 0, grad W_ii = 0
+            m00: if C::VALUE {
+                let s = |l: usize| w0[r[l]] * vol[r[l]] + m00[l];
+                [s(0), s(1), s(2), s(3)]
+            } else {
+                [0.0; 4]
+            },
+            m01: [m01x, m01y],
+            m10: [m10x, m10y],
+            a: [axx, axy, ayy],
+        };
+        let operators = C::operators4(&mo, r.map(|i| p.h[i]), cond_limit);
         for l in 0..nr {
             let i = r[l];
             let k = i - first_row;
             let sx = [sxx[l], sxy[l]];
             let sy = [syx[l], syy[l]];
-            let mo = Moments {
-                // self term: x_ii = 0, grad W_ii = 0
-                m00: if C::VALUE {
-                    w0[i] * vol[i] + m00[l]
-                } else {
-                    0.0
-                },
-                m01: [m01x[l], m01y[l]],
-                m10: [m10x[l], m10y[l]],
-                a: [axx[l], axy[l], ayy[l]],
-            };
             let to_grad = |gx: [f64; 2], gy: [f64; 2]| VelocityGradient {
                 dvx_dx: gx[0],
                 dvx_dy: gx[1],
                 dvy_dx: gy[0],
                 dvy_dy: gy[1],
             };
-            match C::operator(&mo, p.h[i], cond_limit) {
+            match operators[l] {
                 Some((op, c)) => {
                     let gr = to_grad(C::gradient(&op, tx[l], sx), C::gradient(&op, ty[l], sy));
                     drho[k] = if C::SPH_FORMS {

@@ -148,3 +148,80 @@ fn badly_conditioned_and_singular_matrices() {
     assert!(invert3(&[f64::NAN, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]).is_none());
     assert!(invert3(&[0.0; 9]).is_none());
 }
+
+/// Four rows' operators at once (the lane-wise path pass 1 takes) against one row at a time:
+/// the same verdict, and to the bit the same inverse and condition number, on random moments
+/// with a usable, an ill-conditioned, a singular and a non-finite row mixed in one group.
+#[test]
+fn four_rows_at_once_give_the_bits_of_one_at_a_time() {
+    use rand::{Rng, SeedableRng};
+    use sph_core::correction::{Correction, Fpm, Moments, Moments4};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let random = |rng: &mut rand_chacha::ChaCha8Rng, h: f64| Moments {
+        m00: rng.random_range(0.5..1.5),
+        m01: [
+            rng.random_range(-0.3..0.3) * h,
+            rng.random_range(-0.3..0.3) * h,
+        ],
+        m10: [
+            rng.random_range(-0.3..0.3) / h,
+            rng.random_range(-0.3..0.3) / h,
+        ],
+        a: [
+            rng.random_range(-1.5..-0.5),
+            rng.random_range(-0.2..0.2),
+            rng.random_range(-1.5..-0.5),
+        ],
+    };
+    let (mut some, mut none) = (0, 0);
+    for trial in 0..2000 {
+        let h = [0; 4].map(|_| rng.random_range(1e-4..3e-4));
+        let mut rows = [0; 4].map(|l| random(&mut rng, h[l]));
+        // One row of each group made hard: rank-deficient A with the value row dependent,
+        // nearly so, non-finite, or all zero.
+        let hard = &mut rows[trial % 4];
+        match trial % 5 {
+            0 => {
+                hard.a = [-1.0, -1.0, -1.0];
+                hard.m10 = [0.0, 0.0];
+                hard.m01 = [0.0, 0.0];
+            }
+            1 => hard.a = [-1.0, -1.0, -1.0 - 1e-9],
+            2 => hard.a[1] = f64::NAN,
+            3 => hard.m00 = f64::INFINITY,
+            _ => *hard = Moments::default(),
+        }
+        let m = Moments4 {
+            m00: rows.map(|r| r.m00),
+            m01: [rows.map(|r| r.m01[0]), rows.map(|r| r.m01[1])],
+            m10: [rows.map(|r| r.m10[0]), rows.map(|r| r.m10[1])],
+            a: [
+                rows.map(|r| r.a[0]),
+                rows.map(|r| r.a[1]),
+                rows.map(|r| r.a[2]),
+            ],
+        };
+        for limit in [1e3, 1e8] {
+            let four = Fpm::operators4(&m, h, limit);
+            for l in 0..4 {
+                let one = Fpm::operator(&m.row(l), h[l], limit);
+                // Debug prints each f64 exactly (shortest round trip, -0 apart from 0).
+                assert_eq!(
+                    format!("{:?}", four[l]),
+                    format!("{one:?}"),
+                    "trial {trial}, lane {l}, limit {limit}"
+                );
+                if one.is_some() {
+                    some += 1;
+                } else {
+                    none += 1;
+                }
+            }
+        }
+    }
+    // Both verdicts occur (the hard rows are refused, most random ones are not).
+    assert!(
+        some > 10_000 && none > 2_000,
+        "{some} usable, {none} refused"
+    );
+}

@@ -25,7 +25,7 @@
 //! The system is inverted in scaled form (rows 2-3 times h, columns 2-3 divided by h), whose
 //! entries are O(1) on any layout; its 1-norm condition number is the one reported and limited.
 
-use super::{norm1_3, Correction, Moments, Scheme};
+use super::{norm1_3, Correction, Moments, Moments4, Scheme};
 
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Fpm;
@@ -61,6 +61,60 @@ pub fn invert3(m: &[f64; 9]) -> Option<([f64; 9], f64)> {
     ];
     let cond = norm1_3(m) * norm1_3(&inv);
     (cond.is_finite() && inv.iter().all(|v| v.is_finite())).then_some((inv, cond))
+}
+
+/// Four lanes, element by element: the same IEEE operations as on each alone.
+type F4 = [f64; 4];
+
+#[inline(always)]
+fn mul4(a: F4, b: F4) -> F4 {
+    [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
+}
+
+#[inline(always)]
+fn add4(a: F4, b: F4) -> F4 {
+    [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
+}
+
+#[inline(always)]
+fn sub4(a: F4, b: F4) -> F4 {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
+}
+
+/// [`norm1_3`] of four matrices.
+#[inline(always)]
+fn norm1_3x4(a: &[F4; 9]) -> F4 {
+    let col = |c: usize| {
+        let abs = |v: F4| v.map(f64::abs);
+        add4(add4(abs(a[c]), abs(a[3 + c])), abs(a[6 + c]))
+    };
+    let (s0, s1, s2) = (col(0), col(1), col(2));
+    let n = |l: usize| 0.0_f64.max(s0[l]).max(s1[l]).max(s2[l]);
+    [n(0), n(1), n(2), n(3)]
+}
+
+/// [`invert3`] of four matrices, lane for lane: the inverses, determinants and 1-norm
+/// condition numbers, to be tested lane by lane as `invert3` tests them.
+#[inline(always)]
+fn invert3x4(m: &[F4; 9]) -> ([F4; 9], F4, F4) {
+    let c00 = sub4(mul4(m[4], m[8]), mul4(m[5], m[7]));
+    let c01 = sub4(mul4(m[5], m[6]), mul4(m[3], m[8]));
+    let c02 = sub4(mul4(m[3], m[7]), mul4(m[4], m[6]));
+    let det = add4(add4(mul4(m[0], c00), mul4(m[1], c01)), mul4(m[2], c02));
+    let r = det.map(|d| 1.0 / d);
+    let inv = [
+        mul4(c00, r),
+        mul4(sub4(mul4(m[2], m[7]), mul4(m[1], m[8])), r),
+        mul4(sub4(mul4(m[1], m[5]), mul4(m[2], m[4])), r),
+        mul4(c01, r),
+        mul4(sub4(mul4(m[0], m[8]), mul4(m[2], m[6])), r),
+        mul4(sub4(mul4(m[2], m[3]), mul4(m[0], m[5])), r),
+        mul4(c02, r),
+        mul4(sub4(mul4(m[1], m[6]), mul4(m[0], m[7])), r),
+        mul4(sub4(mul4(m[0], m[4]), mul4(m[1], m[3])), r),
+    ];
+    let cond = mul4(norm1_3x4(m), norm1_3x4(&inv));
+    (inv, det, cond)
 }
 
 /// Row i's scaled moment matrix (eq. 22, left-hand side; rows 2-3 times h, columns 2-3 over h),
@@ -109,6 +163,53 @@ impl Correction for Fpm {
         inv.iter()
             .all(|v| v.is_finite())
             .then_some((FpmOp { inv }, cond))
+    }
+
+    #[inline(always)]
+    fn operators4(m: &Moments4, h: F4, cond_limit: f64) -> [Option<(FpmOp, f64)>; 4] {
+        // As `operator` row by row: the scaled matrix, its inverse, the tests, the units.
+        let ih = h.map(|h| 1.0 / h);
+        let scaled = [
+            m.m00,
+            mul4(m.m01[0], ih),
+            mul4(m.m01[1], ih),
+            mul4(m.m10[0], h),
+            m.a[0],
+            m.a[1],
+            mul4(m.m10[1], h),
+            m.a[1],
+            m.a[2],
+        ];
+        let (s, det, cond) = invert3x4(&scaled);
+        // (Loops, not closures: a closure here would be compiled apart from the caller's
+        // instruction set.)
+        let mut out = [None; 4];
+        for (l, o) in out.iter_mut().enumerate() {
+            let (d, c) = (det[l], cond[l]);
+            let mut usable = d.is_finite() && d != 0.0 && c.is_finite() && c <= cond_limit;
+            for row in &s {
+                usable &= row[l].is_finite();
+            }
+            if !usable {
+                continue;
+            }
+            let (h, ih) = (h[l], ih[l]);
+            let inv = [
+                s[0][l],
+                s[1][l] * h,
+                s[2][l] * h,
+                s[3][l] * ih,
+                s[4][l],
+                s[5][l],
+                s[6][l] * ih,
+                s[7][l],
+                s[8][l],
+            ];
+            if inv.iter().all(|v| v.is_finite()) {
+                *o = Some((FpmOp { inv }, c));
+            }
+        }
+        out
     }
 
     #[inline(always)]

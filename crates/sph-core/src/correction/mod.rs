@@ -60,6 +60,29 @@ pub struct Moments {
     pub a: [f64; 3],
 }
 
+/// The moments of four rows (a group of the neighbour list), component by component: lane l is
+/// row l's [`Moments`].
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Moments4 {
+    pub m00: [f64; 4],
+    pub m01: [[f64; 4]; 2],
+    pub m10: [[f64; 4]; 2],
+    pub a: [[f64; 4]; 3],
+}
+
+impl Moments4 {
+    /// Row l's moments.
+    #[inline(always)]
+    pub fn row(&self, l: usize) -> Moments {
+        Moments {
+            m00: self.m00[l],
+            m01: [self.m01[0][l], self.m01[1][l]],
+            m10: [self.m10[0][l], self.m10[1][l]],
+            a: [self.a[0][l], self.a[1][l], self.a[2][l]],
+        }
+    }
+}
+
 /// A consistency correction. The per-entry work is the same for all (see the module comment);
 /// what differs is which moments they need and how they turn them into an operator.
 pub trait Correction: Copy + Default + Send + Sync + 'static {
@@ -80,6 +103,12 @@ pub trait Correction: Copy + Default + Send + Sync + 'static {
     /// The row's operator from its moments (`h` the row's smoothing length, for scaling), with
     /// its condition number; `None` when it is unusable (the row falls back to SPH).
     fn operator(m: &Moments, h: f64, cond_limit: f64) -> Option<(Self::Op, f64)>;
+    /// [`Correction::operator`] of four rows at once, to the bit the same row by row; a scheme
+    /// whose operator is costly computes it lane-wise, so that the compiler vectorises it.
+    #[inline(always)]
+    fn operators4(m: &Moments4, h: [f64; 4], cond_limit: f64) -> [Option<(Self::Op, f64)>; 4] {
+        std::array::from_fn(|l| Self::operator(&m.row(l), h[l], cond_limit))
+    }
     /// grad phi from the value sum `t` (0 unless `VALUE`) and the gradient sums `s`.
     fn gradient(op: &Self::Op, t: f64, s: [f64; 2]) -> [f64; 2];
     /// phi_i from the plain sums b = (sum_j phi_j V_j W_ij with the self term,
