@@ -250,8 +250,14 @@ fn pressures_for<L: Lanes>(pres: &mut [f64], rho: &[f64], eos: Eos, c2: f64, rho
 }
 
 dispatched! {
-    fn volumes<>(vol: &mut [f64], pack1: &mut [Quad], mass: &[f64], rho: &[f64], vx: &[f64], vy: &[f64])
-        => volumes_for
+    fn volumes<>(
+        vol: &mut [f64],
+        pack1: &mut [Quad],
+        mass: &[f64],
+        rho: &[f64],
+        vx: &[f64],
+        vy: &[f64],
+    ) => volumes_for
 }
 
 /// V = m / rho, and pass 1's record [v_x, v_y, V, m].
