@@ -107,7 +107,10 @@ pub trait Correction: Copy + Default + Send + Sync + 'static {
     /// whose operator is costly computes it lane-wise, so that the compiler vectorises it.
     #[inline(always)]
     fn operators4(m: &Moments4, h: [f64; 4], cond_limit: f64) -> [Option<(Self::Op, f64)>; 4] {
-        std::array::from_fn(|l| Self::operator(&m.row(l), h[l], cond_limit))
+        // Written out, not `array::from_fn`: a closure would be compiled apart from the pass's
+        // instruction set.
+        let op = |l: usize| Self::operator(&m.row(l), h[l], cond_limit);
+        [op(0), op(1), op(2), op(3)]
     }
     /// grad phi from the value sum `t` (0 unless `VALUE`) and the gradient sums `s`.
     fn gradient(op: &Self::Op, t: f64, s: [f64; 2]) -> [f64; 2];
