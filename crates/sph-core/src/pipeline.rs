@@ -690,58 +690,74 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
         let (mut tx, mut ty, mut cont) = (z, z, z);
         let (mut m00, mut m01x, mut m01y, mut m10x, mut m10y) = (z, z, z, z, z);
         let (mut axx, mut axy, mut ayy) = (z, z, z);
-        let fluid_k = nl.group_wall_k()[g] as usize;
-        for k in 0..glen {
-            let e = gs + LANES * k;
-            // SAFETY: check_lengths passed (in pass1); indices are below the particle count.
-            let (c, v, m, vx, vy) = unsafe {
-                let c = chunk::<L>(nl, pairs, e);
-                let [vx, vy, v, m] =
-                    L::transpose4(c.j.map(|j| pack1.as_ptr().add(j) as *const f64));
-                // The neighbours' velocities as each row sees them (a padding entry points at
-                // a row of the group and has zero weights).
-                let (vx, vy) = if !W::present() || k < fluid_k || own_velocity {
-                    (vx, vy)
-                } else {
-                    let (mut ax, mut ay) = (L::to_array(vx), L::to_array(vy));
-                    for l in 0..nr {
-                        let j = c.j[l];
-                        if j >= nf && k < nl.row_len(r[l]).0 {
-                            (ax[l], ay[l]) = wall.velocity(p, r[l], j, vi[l]);
+        // Below fluid_k every lane's neighbour is fluid (or a wall read as the fluid is): no
+        // per-lane test there.
+        let fluid_k = if !W::present() || own_velocity {
+            glen
+        } else {
+            (nl.group_wall_k()[g] as usize).min(glen)
+        };
+        macro_rules! chunk_body {
+            ($k:ident, $walls_as_fluid:expr) => {{
+                let k = $k;
+                const WALLS_AS_FLUID: bool = $walls_as_fluid;
+                let e = gs + LANES * k;
+                // SAFETY: check_lengths passed (in pass1); indices are below the particle count.
+                let (c, v, m, vx, vy) = unsafe {
+                    let c = chunk::<L>(nl, pairs, e);
+                    let [vx, vy, v, m] =
+                        L::transpose4(c.j.map(|j| pack1.as_ptr().add(j) as *const f64));
+                    // The neighbours' velocities as each row sees them (a padding entry points at
+                    // a row of the group and has zero weights).
+                    let (vx, vy) = if WALLS_AS_FLUID {
+                        (vx, vy)
+                    } else {
+                        let (mut ax, mut ay) = (L::to_array(vx), L::to_array(vy));
+                        for l in 0..nr {
+                            let j = c.j[l];
+                            if j >= nf && k < nl.row_len(r[l]).0 {
+                                (ax[l], ay[l]) = wall.velocity(p, r[l], j, vi[l]);
+                            }
                         }
-                    }
-                    (L::from_array(ax), L::from_array(ay))
+                        (L::from_array(ax), L::from_array(ay))
+                    };
+                    (c, v, m, vx, vy)
                 };
-                (c, v, m, vx, vy)
-            };
-            let vf = L::mul(v, c.f);
-            let (gx, gy) = (L::mul(vf, c.dx), L::mul(vf, c.dy));
-            let (dvx, dvy) = (L::sub(vx, vxi), L::sub(vy, vyi));
-            sxx = L::acc(sxx, dvx, gx);
-            sxy = L::acc(sxy, dvx, gy);
-            syx = L::acc(syx, dvy, gx);
-            syy = L::acc(syy, dvy, gy);
-            if C::A {
-                axx = L::dec(axx, gx, c.dx);
-                if C::A_XY {
-                    axy = L::dec(axy, gx, c.dy);
+                let vf = L::mul(v, c.f);
+                let (gx, gy) = (L::mul(vf, c.dx), L::mul(vf, c.dy));
+                let (dvx, dvy) = (L::sub(vx, vxi), L::sub(vy, vyi));
+                sxx = L::acc(sxx, dvx, gx);
+                sxy = L::acc(sxy, dvx, gy);
+                syx = L::acc(syx, dvy, gx);
+                syy = L::acc(syy, dvy, gy);
+                if C::A {
+                    axx = L::dec(axx, gx, c.dx);
+                    if C::A_XY {
+                        axy = L::dec(axy, gx, c.dy);
+                    }
+                    ayy = L::dec(ayy, gy, c.dy);
                 }
-                ayy = L::dec(ayy, gy, c.dy);
-            }
-            if C::VALUE {
-                let om = L::mul(v, c.w);
-                m00 = L::add(m00, om);
-                m01x = L::dec(m01x, om, c.dx);
-                m01y = L::dec(m01y, om, c.dy);
-                m10x = L::add(m10x, gx);
-                m10y = L::add(m10y, gy);
-                tx = L::acc(tx, dvx, om);
-                ty = L::acc(ty, dvy, om);
-            }
-            if C::SPH_FORMS {
-                let dot = L::add(L::mul(dvx, c.dx), L::mul(dvy, c.dy));
-                cont = L::acc(cont, L::mul(m, c.f), dot);
-            }
+                if C::VALUE {
+                    let om = L::mul(v, c.w);
+                    m00 = L::add(m00, om);
+                    m01x = L::dec(m01x, om, c.dx);
+                    m01y = L::dec(m01y, om, c.dy);
+                    m10x = L::add(m10x, gx);
+                    m10y = L::add(m10y, gy);
+                    tx = L::acc(tx, dvx, om);
+                    ty = L::acc(ty, dvy, om);
+                }
+                if C::SPH_FORMS {
+                    let dot = L::add(L::mul(dvx, c.dx), L::mul(dvy, c.dy));
+                    cont = L::acc(cont, L::mul(m, c.f), dot);
+                }
+            }};
+        }
+        for k in 0..fluid_k {
+            chunk_body!(k, true);
+        }
+        for k in fluid_k..glen {
+            chunk_body!(k, false);
         }
         let a = |v: L::V| L::to_array(v);
         let (sxx, sxy, syx, syy) = (a(sxx), a(sxy), a(syx), a(syy));
@@ -972,73 +988,89 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
         ];
         let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = (z, z, z, z, z, z);
         let (mut txx, mut txy, mut tyy) = (z, z, z);
-        let fluid_k = nl.group_wall_k()[g] as usize;
-        for k in 0..glen {
-            let e = gs + LANES * k;
-            // SAFETY: check_lengths passed (in pass2); indices are below the particle count.
-            let (c, sj, aux) = unsafe {
-                let c = chunk::<L>(nl, pairs, e);
-                // The packed [s, a] of the neighbours, where a = m (eq. 14) or V (corrected).
-                let [xx, xy, yy, a] =
-                    L::transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
-                if !W::present() || k < fluid_k || own_stress {
-                    (c, [xx, xy, yy], a)
-                } else {
-                    // Walls show the stress of their treatment, with their own mass or volume
-                    // (a wall that is no row has no packed slot); padding entries have zero
-                    // weights.
-                    let mut q = [
-                        L::to_array(xx),
-                        L::to_array(xy),
-                        L::to_array(yy),
-                        L::to_array(a),
-                    ];
-                    for l in 0..nr {
-                        let (i, j) = (r[l], c.j[l]);
-                        if j >= nf && k < nl.row_len(i).0 {
-                            let (s, aux) = if C::SPH_FORMS {
-                                (wall.s_rho2(p, i, j, sf), p.mass[j])
-                            } else {
-                                (wall.stress(p, i, j, sf), vol[j])
-                            };
-                            (q[0][l], q[1][l], q[2][l], q[3][l]) = (s.xx, s.xy, s.yy, aux);
+        // Below fluid_k every lane's neighbour is fluid (or a wall read as the fluid is): no
+        // per-lane test there.
+        let fluid_k = if !W::present() || own_stress {
+            glen
+        } else {
+            (nl.group_wall_k()[g] as usize).min(glen)
+        };
+        macro_rules! chunk_body {
+            ($k:ident, $walls_as_fluid:expr) => {{
+                let k = $k;
+                const WALLS_AS_FLUID: bool = $walls_as_fluid;
+                let e = gs + LANES * k;
+                // SAFETY: check_lengths passed (in pass2); indices are below the particle count.
+                let (c, sj, aux) = unsafe {
+                    let c = chunk::<L>(nl, pairs, e);
+                    // The packed [s, a] of the neighbours, where a = m (eq. 14) or V (corrected).
+                    let [xx, xy, yy, a] =
+                        L::transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
+                    if WALLS_AS_FLUID {
+                        (c, [xx, xy, yy], a)
+                    } else {
+                        // Walls show the stress of their treatment, with their own mass or volume
+                        // (a wall that is no row has no packed slot); padding entries have zero
+                        // weights.
+                        let mut q = [
+                            L::to_array(xx),
+                            L::to_array(xy),
+                            L::to_array(yy),
+                            L::to_array(a),
+                        ];
+                        for l in 0..nr {
+                            let (i, j) = (r[l], c.j[l]);
+                            if j >= nf && k < nl.row_len(i).0 {
+                                let (s, aux) = if C::SPH_FORMS {
+                                    (wall.s_rho2(p, i, j, sf), p.mass[j])
+                                } else {
+                                    (wall.stress(p, i, j, sf), vol[j])
+                                };
+                                (q[0][l], q[1][l], q[2][l], q[3][l]) = (s.xx, s.xy, s.yy, aux);
+                            }
                         }
+                        let v = q.map(|x| L::from_array(x));
+                        (c, [v[0], v[1], v[2]], v[3])
                     }
-                    let v = q.map(|x| L::from_array(x));
-                    (c, [v[0], v[1], v[2]], v[3])
+                };
+                if C::SPH_FORMS {
+                    // Eq. 14: sum_j m_j (s_i + s_j) . grad_i W_ij with s = sigma / rho^2.
+                    let t = L::mul(aux, c.f);
+                    let (xx, xy, yy) = (
+                        L::add(sj[0], s_i[0]),
+                        L::add(sj[1], s_i[1]),
+                        L::add(sj[2], s_i[2]),
+                    );
+                    a0 = L::acc(a0, t, L::add(L::mul(xx, c.dx), L::mul(xy, c.dy)));
+                    a1 = L::acc(a1, t, L::add(L::mul(xy, c.dx), L::mul(yy, c.dy)));
+                } else {
+                    let vf = L::mul(aux, c.f);
+                    let (gx, gy) = (L::mul(vf, c.dx), L::mul(vf, c.dy));
+                    let (dxx, dxy, dyy) = (
+                        L::sub(sj[0], s_i[0]),
+                        L::sub(sj[1], s_i[1]),
+                        L::sub(sj[2], s_i[2]),
+                    );
+                    a0 = L::acc(a0, dxx, gx);
+                    a1 = L::acc(a1, dxx, gy);
+                    a2 = L::acc(a2, dxy, gx);
+                    a3 = L::acc(a3, dxy, gy);
+                    a4 = L::acc(a4, dyy, gx);
+                    a5 = L::acc(a5, dyy, gy);
+                    if C::VALUE {
+                        let om = L::mul(aux, c.w);
+                        txx = L::acc(txx, dxx, om);
+                        txy = L::acc(txy, dxy, om);
+                        tyy = L::acc(tyy, dyy, om);
+                    }
                 }
-            };
-            if C::SPH_FORMS {
-                // Eq. 14: sum_j m_j (s_i + s_j) . grad_i W_ij with s = sigma / rho^2.
-                let t = L::mul(aux, c.f);
-                let (xx, xy, yy) = (
-                    L::add(sj[0], s_i[0]),
-                    L::add(sj[1], s_i[1]),
-                    L::add(sj[2], s_i[2]),
-                );
-                a0 = L::acc(a0, t, L::add(L::mul(xx, c.dx), L::mul(xy, c.dy)));
-                a1 = L::acc(a1, t, L::add(L::mul(xy, c.dx), L::mul(yy, c.dy)));
-            } else {
-                let vf = L::mul(aux, c.f);
-                let (gx, gy) = (L::mul(vf, c.dx), L::mul(vf, c.dy));
-                let (dxx, dxy, dyy) = (
-                    L::sub(sj[0], s_i[0]),
-                    L::sub(sj[1], s_i[1]),
-                    L::sub(sj[2], s_i[2]),
-                );
-                a0 = L::acc(a0, dxx, gx);
-                a1 = L::acc(a1, dxx, gy);
-                a2 = L::acc(a2, dxy, gx);
-                a3 = L::acc(a3, dxy, gy);
-                a4 = L::acc(a4, dyy, gx);
-                a5 = L::acc(a5, dyy, gy);
-                if C::VALUE {
-                    let om = L::mul(aux, c.w);
-                    txx = L::acc(txx, dxx, om);
-                    txy = L::acc(txy, dxy, om);
-                    tyy = L::acc(tyy, dyy, om);
-                }
-            }
+            }};
+        }
+        for k in 0..fluid_k {
+            chunk_body!(k, true);
+        }
+        for k in fluid_k..glen {
+            chunk_body!(k, false);
         }
         let a = |v: L::V| L::to_array(v);
         let (a0, a1, a2, a3, a4, a5) = (a(a0), a(a1), a(a2), a(a3), a(a4), a(a5));
