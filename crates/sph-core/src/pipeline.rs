@@ -648,6 +648,23 @@ fn density_groups<L: Lanes, C: Correction>(
     }
 }
 
+/// How many of group g's glen chunks lead with neighbours that are all fluid, or walls read
+/// as the fluid is (all of them when `walls_as_fluid`): the passes take those without a
+/// per-lane test, in a loop of their own.
+#[inline(always)]
+fn fluid_chunks<W: WallModel>(
+    nl: &NeighbourList,
+    g: usize,
+    glen: usize,
+    walls_as_fluid: bool,
+) -> usize {
+    if !W::present() || walls_as_fluid {
+        glen
+    } else {
+        (nl.group_wall_k()[g] as usize).min(glen)
+    }
+}
+
 /// Pass 1 of the groups from g0 on, one output slot per row: the operator, velocity gradient
 /// and density rate of each row, a lane per row.
 #[allow(clippy::too_many_arguments)]
@@ -690,13 +707,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
         let (mut tx, mut ty, mut cont) = (z, z, z);
         let (mut m00, mut m01x, mut m01y, mut m10x, mut m10y) = (z, z, z, z, z);
         let (mut axx, mut axy, mut ayy) = (z, z, z);
-        // Below fluid_k every lane's neighbour is fluid (or a wall read as the fluid is): no
-        // per-lane test there.
-        let fluid_k = if !W::present() || own_velocity {
-            glen
-        } else {
-            (nl.group_wall_k()[g] as usize).min(glen)
-        };
+        let fluid_k = fluid_chunks::<W>(nl, g, glen, own_velocity);
         macro_rules! chunk_body {
             ($k:ident, $walls_as_fluid:expr) => {{
                 let k = $k;
@@ -988,13 +999,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
         ];
         let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = (z, z, z, z, z, z);
         let (mut txx, mut txy, mut tyy) = (z, z, z);
-        // Below fluid_k every lane's neighbour is fluid (or a wall read as the fluid is): no
-        // per-lane test there.
-        let fluid_k = if !W::present() || own_stress {
-            glen
-        } else {
-            (nl.group_wall_k()[g] as usize).min(glen)
-        };
+        let fluid_k = fluid_chunks::<W>(nl, g, glen, own_stress);
         macro_rules! chunk_body {
             ($k:ident, $walls_as_fluid:expr) => {{
                 let k = $k;
