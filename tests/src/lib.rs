@@ -54,20 +54,9 @@ pub fn near_wall(y: f64, reach: f64, gap: f64) -> bool {
     y < reach || y > gap - reach
 }
 
-/// FNV-1a (64 bits) over the bits of every position, velocity and density: a run's state as the
-/// golden hash files hold it.
+/// The state hash of the golden files ([`sph_core::particles::Particles::state_hash`]).
 pub fn state_hash(p: &sph_core::particles::Particles) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325_u64;
-    for v in
-        p.x.iter()
-            .chain(&p.y)
-            .chain(&p.vx)
-            .chain(&p.vy)
-            .chain(&p.rho)
-    {
-        h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3);
-    }
-    h
+    p.state_hash()
 }
 
 /// Run the ignored test `exact` of this test binary in a child process with `SPH_SIMD=simd`

@@ -59,6 +59,24 @@ impl Particles {
             + self.side.capacity() * std::mem::size_of::<Option<Side>>()
     }
 
+    /// FNV-1a (64 bits) over the bits of every position, velocity and density, fluid and
+    /// walls: the state as the golden hash files and a record's replay hash hold it. Two states
+    /// with the same hash are, for any purpose here, the same bits.
+    pub fn state_hash(&self) -> u64 {
+        let mut h = 0xcbf2_9ce4_8422_2325_u64;
+        for v in self
+            .x
+            .iter()
+            .chain(&self.y)
+            .chain(&self.vx)
+            .chain(&self.vy)
+            .chain(&self.rho)
+        {
+            h = (h ^ v.to_bits()).wrapping_mul(0x0100_0000_01b3);
+        }
+        h
+    }
+
     pub fn n_wall(&self) -> usize {
         self.len() - self.n_fluid
     }

@@ -11,6 +11,7 @@ pub mod run;
 pub mod search;
 pub mod spectrum;
 pub mod study;
+pub mod verify;
 
 pub use case_opts::CaseOpts;
 
@@ -92,6 +93,11 @@ pub enum Command {
     /// Measure solver speed on the fig3 case, one thread, every scheme; with --scale, steps of
     /// the same scene refined up to 819 200 fluid particles.
     Bench(bench::BenchArgs),
+    /// Replay every record of a results folder (reports by default) or --sample K of them: its
+    /// first steps rerun from its stored configuration and the state compared to the bit with
+    /// its replay hash. Exit 1 if any record does not stand; --backfill gives the records
+    /// written before replay hashes theirs, once their first stored samples replay.
+    Verify(verify::VerifyArgs),
     /// Check the report pages under DIR: every relative link and image resolves, no external
     /// request, and each page loads in headless Chromium with every image rendered and no
     /// script error. Exit 1 if a page fails, 3 if no browser is found.
@@ -172,6 +178,7 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Pack(a) => study::pack(a),
         Command::Pareto(a) => pareto::run(a),
         Command::Bench(a) => bench::run(a),
+        Command::Verify(a) => verify::run(a),
         Command::CheckPages(a) => crate::devtools::check_pages::command(&a),
     }
 }

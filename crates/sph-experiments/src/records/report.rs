@@ -139,6 +139,44 @@ pub struct RunReport {
     pub snapshots: Vec<Snapshot>,
     pub drift: DriftVerdict,
     pub perf: Perf,
+    /// The state after the run's first steps, for `sphx verify` to replay (none in records
+    /// written before it was recorded, until `sphx verify --backfill` gives them one).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replay: Option<Replay>,
+}
+
+/// Steps a record's replay hash is taken after: enough for every pass, rate term, position
+/// correction and post-step of the configuration to act a hundred times from the first
+/// neighbour build, few enough that replaying every committed record takes minutes.
+pub const REPLAY_STEPS: u64 = 100;
+
+/// The state of a run after its first [`REPLAY_STEPS`] steps (or at its last step, if it
+/// ended sooner), hashed: FNV-1a over the bits of every position, velocity and density
+/// ([`sph_core::particles::Particles::state_hash`]). `sphx verify` reruns those steps from the
+/// record's own configuration and compares, so that a record proves that the build reading it
+/// computes what it says, on whatever physics path it took.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Replay {
+    /// The step the state was hashed at.
+    pub steps: u64,
+    /// The hash, 16 hex digits.
+    pub state: String,
+    /// The build that computed the hash, where it is not the record's own: a record written
+    /// before replay hashes, given one by `sphx verify --backfill` once a rerun from its
+    /// stored configuration gave its stored samples.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub by: Option<Provenance>,
+}
+
+impl Replay {
+    /// The hash of `p`'s state at `step`.
+    pub fn of(step: u64, p: &sph_core::particles::Particles) -> Replay {
+        Replay {
+            steps: step,
+            state: format!("{:016x}", p.state_hash()),
+            by: None,
+        }
+    }
 }
 
 /// How a run ended.

@@ -4,7 +4,9 @@
 //! ensemble keeps its finished work.
 
 use super::progress::Progress;
-use crate::records::{Case, Machine, Outcome, Perf, Provenance, RunReport, SCHEMA_VERSION};
+use crate::records::{
+    Case, Machine, Outcome, Perf, Provenance, Replay, RunReport, REPLAY_STEPS, SCHEMA_VERSION,
+};
 use rayon::prelude::*;
 use sph_core::diagnostics::{
     self, assess, Divergence, DriftCriterion, DriftStatus, Profile, Sample, Snapshot, Watch,
@@ -114,6 +116,9 @@ struct Recorder<'a> {
     sample_every: u64,
     /// Set when the run was ended by a confirmed drift.
     stopped_on_drift: bool,
+    /// The step of the replay hash, and the hash once taken.
+    replay_at: u64,
+    replay: Option<Replay>,
 }
 
 fn at(times: &[f64], step: u64, dt: f64) -> bool {
@@ -123,6 +128,10 @@ fn at(times: &[f64], step: u64, dt: f64) -> bool {
 impl Observer for Recorder<'_> {
     fn observe(&mut self, sys: &System) -> Control {
         let dt = sys.cfg.dt;
+        // The replay hash: at its step, or where the run was lost before it.
+        if self.replay.is_none() && (sys.step == self.replay_at || sys.health != Health::Ok) {
+            self.replay = Some(Replay::of(sys.step, &sys.p));
+        }
         if sys.step.is_multiple_of(self.sample_every)
             || sys.health != Health::Ok
             || at(&[self.spec.t_end], sys.step, dt)
@@ -210,6 +219,9 @@ pub fn run_case_with(
         .collect();
     extra.push(spec.t_end);
     let mut schedule = Schedule::new(cfg.dt, spec.t_end, spec.sample_interval, &extra);
+    // Observers do not perturb the state, so the replay hash's step costs nothing but the hash.
+    let replay_at = REPLAY_STEPS.min(schedule.end_step);
+    schedule.steps.insert(replay_at);
     // The snapshot steps join the observers' steps only with snapshots: the recorder does
     // nothing at a step that is none of its own.
     if let Some(v) = sink {
@@ -225,6 +237,8 @@ pub fn run_case_with(
         snapshots: Vec::new(),
         sample_every: ((spec.sample_interval / cfg.dt).round() as u64).max(1),
         stopped_on_drift: false,
+        replay_at,
+        replay: None,
     };
     let mut tick = bar.observer();
     let mut watcher = sink.map(|v| v.start(&spec.name, schedule.end_step));
@@ -306,6 +320,7 @@ pub fn run_case_with(
         snapshots: rec.snapshots,
         drift,
         perf,
+        replay: rec.replay,
     })
 }
 

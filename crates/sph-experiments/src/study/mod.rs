@@ -64,6 +64,7 @@ pub mod lock;
 pub mod pack;
 pub mod record;
 pub mod run;
+pub mod verify;
 
 pub use dir::{
     has_records, member_files, merge, read_records, restyle, sessions, thin, Found, MemberRecord,

@@ -6,7 +6,9 @@
 //! and, for the ids without one, those of these lines ([`super::dir::read_records`]).
 
 use super::record::MemberRecord;
-use crate::records::{from_json_text, json_text, write_atomic, Case, Outcome, Perf, RunReport};
+use crate::records::{
+    from_json_text, json_text, write_atomic, Case, Outcome, Perf, Replay, RunReport,
+};
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use sph_core::diagnostics::{DriftVerdict, Sample};
@@ -51,6 +53,8 @@ pub struct PackedReport {
     pub samples: Vec<PackedSample>,
     pub drift: DriftVerdict,
     pub perf: PackedPerf,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub replay: Option<Replay>,
 }
 
 #[derive(Clone, Debug, Serialize, Deserialize)]
@@ -113,6 +117,7 @@ impl PackedReport {
             perf: PackedPerf {
                 wall_s: r.perf.wall_s,
             },
+            replay: r.replay.clone(),
         }
     }
 }
@@ -219,6 +224,7 @@ pub fn unpack(p: PackedRecord) -> MemberRecord {
                 threads: 0,
                 machine: None,
             },
+            replay: r.replay,
         }
     });
     MemberRecord {

@@ -45,8 +45,9 @@ pub fn verify_record(
     verify(&r, study, m, stop_on_drift)
 }
 
-/// Is `r` a complete record of this member, written by a build of this build's physics?
-/// [`verify_record`] for a record read already (from its file or its line of
+/// Is `r` a complete record of this member, written by a build of this build's physics (its
+/// fingerprint, or else its replay hash replayed by this build)? [`verify_record`] for a
+/// record read already (from its file or its line of
 /// `members.jsonl`).
 pub fn verify(
     r: &MemberRecord,
@@ -64,14 +65,20 @@ pub fn verify(
     }
     let physics = Provenance::current().physics;
     if r.provenance.physics != physics {
-        return Err(format!(
-            "was written by a build of other physics (fingerprint {}, this build's {physics})",
-            if r.provenance.physics.is_empty() {
-                "none"
-            } else {
-                &r.provenance.physics
-            }
-        ));
+        let written = if r.provenance.physics.is_empty() {
+            "none"
+        } else {
+            &r.provenance.physics
+        };
+        return match super::verify::replays_here(r) {
+            Some(true) => Ok(()),
+            Some(false) => Err(format!(
+                "was written by a build of other physics (fingerprint {written}, this build's {physics}) and its replay hash does not replay here"
+            )),
+            None => Err(format!(
+                "was written by a build of other physics (fingerprint {written}, this build's {physics}) and has no replay hash to check"
+            )),
+        };
     }
     Ok(())
 }
