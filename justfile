@@ -127,6 +127,7 @@ regenerate:
     SPHX_OUT=reports target/release/sphx bench --scale --json reports/bench.json
     SPHX_OUT=reports target/release/sphx pareto --t-end 30 --quiet
     SPHX_OUT=reports target/release/sphx reproduce all --quiet
+    target/release/sphx verify reports --quiet
     target/release/sphx check-pages reports
 
 # FPM on the lattice to t = 300 s: stable, with memory flat per step (5-8 minutes)
@@ -137,7 +138,12 @@ long-horizon:
 million:
     cargo test --release -p sph-tests --test integration long::a_million -- --ignored --nocapture
 
-# Rewrite tests/golden/state-hashes.txt and wall-free-hashes.txt, only after a change meant to move the physics
+# Replay every committed record's first steps and compare its state to the bit (a few minutes)
+verify DIR="reports" *ARGS:
+    {{sphx}} verify {{DIR}} {{ARGS}}
+
+# Rewrite the golden state files (tests/golden/), only after a change meant to move the physics
 golden:
     cargo test --release -p sph-tests --test integration determinism::print_state_hashes -- --ignored --nocapture --test-threads=1 | sed -n 's/.*\(state .*\)/\1/p' > tests/golden/state-hashes.txt
     cargo test --release -p sph-tests --test integration scenes::print_wall_free_hashes -- --ignored --nocapture --test-threads=1 | sed -n 's/.*\(wall-free .*\)/\1/p' > tests/golden/wall-free-hashes.txt
+    cargo test --release -p sph-tests --test integration golden::print_path_hashes -- --ignored --nocapture --test-threads=1 | sed -n 's/.*\(path .*\)/\1/p' > tests/golden/path-hashes.txt

@@ -1,20 +1,49 @@
-//! Records the git commit the binary was built from, and the physics fingerprint of the build,
-//! for the reports.
+//! Records the git commit the binary was built from, whether its sources differ from that
+//! commit, and the physics fingerprint of the build, for the reports.
 //!
-//! The fingerprint is FNV-1a (64 bits) of `tests/golden/state-hashes.txt`: the hashes of the
-//! state after a fixed number of steps of every scheme, layout and wall. The determinism test
-//! holds every build to that file, and a change meant to move the physics rewrites it (`just
-//! golden`), so two builds with the same fingerprint run the same trajectories bit for bit.
+//! The fingerprint is FNV-1a (64 bits) of the golden state files in `tests/golden/` (the state
+//! hashes after a fixed number of steps of every scheme, layout and wall, of the wall-free
+//! scenes, and of the matrix of physics paths: every scene, kernel, equation of state, density
+//! form and optional term), read in a fixed order. The golden tests hold every build to those
+//! files, and a change meant to move the physics rewrites them (`just golden`), so two builds
+//! with the same fingerprint run the same trajectories bit for bit on every path the matrix
+//! reaches.
+//!
+//! The dirty flag cannot go stale: the script reruns whenever a source of the binary changes
+//! (the two crates' sources and manifests, the lock file), and whenever git's own state does
+//! (HEAD, the branch it points to, the index), so that a build from unstaged edits is labelled
+//! dirty and a build of exactly a commit's sources is labelled clean.
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn main() {
-    let commit = Command::new("git")
-        .args(["rev-parse", "--short=12", "HEAD"])
+/// The golden files, in the order the fingerprint reads them.
+const GOLDEN: [&str; 3] = [
+    "../../tests/golden/state-hashes.txt",
+    "../../tests/golden/wall-free-hashes.txt",
+    "../../tests/golden/path-hashes.txt",
+];
+
+/// What the binary is built from, besides git's state.
+const SOURCES: [&str; 6] = [
+    "src",
+    "Cargo.toml",
+    "../sph-core/src",
+    "../sph-core/Cargo.toml",
+    "../../Cargo.toml",
+    "../../Cargo.lock",
+];
+
+fn git(args: &[&str]) -> Option<String> {
+    Command::new("git")
+        .args(args)
         .output()
         .ok()
         .filter(|o| o.status.success())
         .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
-        .unwrap_or_else(|| "unknown".into());
+}
+
+fn main() {
+    let commit = git(&["rev-parse", "--short=12", "HEAD"]).unwrap_or_else(|| "unknown".into());
     let dirty = Command::new("git")
         .args(["status", "--porcelain", "--untracked-files=no"])
         .output()
@@ -26,20 +55,43 @@ fn main() {
         commit,
         if dirty { "-dirty" } else { "" }
     );
-    let golden = "../../tests/golden/state-hashes.txt";
-    let physics = std::fs::read(golden).map_or_else(
-        |_| "unknown".to_string(),
-        |bytes| {
-            let mut h: u64 = 0xcbf29ce484222325;
-            for b in bytes {
-                h ^= b as u64;
-                h = h.wrapping_mul(0x100000001b3);
+    let mut h: u64 = 0xcbf29ce484222325;
+    let mut all = true;
+    for golden in GOLDEN {
+        match std::fs::read(golden) {
+            Ok(bytes) => {
+                for b in bytes {
+                    h ^= b as u64;
+                    h = h.wrapping_mul(0x100000001b3);
+                }
             }
-            format!("{h:016x}")
-        },
-    );
+            Err(_) => all = false,
+        }
+    }
+    let physics = if all {
+        format!("{h:016x}")
+    } else {
+        "unknown".to_string()
+    };
     println!("cargo:rustc-env=SPHX_PHYSICS={physics}");
-    for p in ["../../.git/HEAD", "../../.git/index", golden] {
+    for p in GOLDEN.iter().chain(&SOURCES) {
         println!("cargo:rerun-if-changed={p}");
+    }
+    // Git's state, wherever the git directory is (a worktree's `.git` is a file naming it).
+    let mut watched: Vec<PathBuf> = Vec::new();
+    if let Some(dir) = git(&["rev-parse", "--absolute-git-dir"]) {
+        let dir = PathBuf::from(dir);
+        watched.push(dir.join("HEAD"));
+        watched.push(dir.join("index"));
+    }
+    if let Some(common) = git(&["rev-parse", "--path-format=absolute", "--git-common-dir"]) {
+        let common = Path::new(&common);
+        watched.push(common.join("packed-refs"));
+        if let Some(branch) = git(&["symbolic-ref", "-q", "HEAD"]) {
+            watched.push(common.join(branch));
+        }
+    }
+    for p in watched.iter().filter(|p| p.exists()) {
+        println!("cargo:rerun-if-changed={}", p.display());
     }
 }

@@ -334,17 +334,56 @@ fn provenances<'a>(value: &'a Value, path: String, out: &mut Vec<(String, &'a Va
 /// the fingerprint.
 const AWAITING_REGENERATION: &[&str] = &[];
 
+/// The fingerprint of the builds before the golden matrix of physics paths: FNV-1a of the
+/// channel's 24 golden states alone, which this build's `state-hashes.txt` still gives.
+fn fingerprint_of_the_24_states() -> String {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden/state-hashes.txt");
+    let mut h: u64 = 0xcbf29ce484222325;
+    for b in std::fs::read(file).unwrap() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x100000001b3);
+    }
+    format!("{h:016x}")
+}
+
+/// Results gathered from runs (a search, a spectrum, a table, a study kept as its summary)
+/// written by a build of the 24-state fingerprint: no run record of theirs can be replayed, so
+/// they carry that fingerprint until the next regeneration. The bound only falls.
+const CARRIED_OVER_AT_MOST: usize = 70;
+
+/// Does the record holding provenance block `p` carry a replay hash that a build of
+/// `physics` computed (its own, or the build that replayed it)?
+fn replayed_by(p: &Value, physics: &str) -> bool {
+    [
+        p.get("replay"),
+        p.get("report").and_then(|r| r.get("replay")),
+    ]
+    .into_iter()
+    .flatten()
+    .any(|r| {
+        r.get("by")
+            .and_then(|b| b.get("physics"))
+            .and_then(Value::as_str)
+            == Some(physics)
+    })
+}
+
 /// A committed result is rerun only when the physics changes: every record under `reports/`
 /// carries the physics fingerprint of the build that wrote it (the golden state hashes), which
-/// must be the current build's, and comes from a clean commit.
+/// must be the current build's, and comes from a clean commit. A record of the builds before
+/// the golden matrix (the 24 channel states' fingerprint) stands if a build of the current
+/// physics replayed it (its replay hash, written by `sphx verify --backfill`); results gathered
+/// from runs, which have none, are counted and bounded.
 #[test]
 fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
     use sph_experiments::records::Provenance;
     let current = Provenance::current();
+    let before = fingerprint_of_the_24_states();
     let (root, files) = committed_json();
     let mut checked = 0;
     let mut wrong = Vec::new();
     let mut awaiting = Vec::new();
+    let mut carried = Vec::new();
     for f in &files {
         let plain = root.join(f.strip_suffix(".gz").unwrap_or(f));
         let text = sph_experiments::records::read_text(&plain).expect("a committed file reads");
@@ -367,15 +406,29 @@ fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
             }
             continue;
         }
+        let runs = value.get("case").is_some();
         for (path, p) in found {
             checked += 1;
             let physics = p.get("physics").and_then(Value::as_str).unwrap_or("");
             let commit = p.get("git_commit").and_then(Value::as_str).unwrap_or("");
             if physics != current.physics {
-                wrong.push(format!(
-                    "{f}{path}: physics {physics:?}, the build's is {:?}",
-                    current.physics
-                ));
+                if physics == before && replayed_by(p, &current.physics) {
+                    // Replayed by this physics.
+                } else if physics == before && !runs {
+                    if !carried.contains(f) {
+                        carried.push(f.clone());
+                    }
+                } else {
+                    wrong.push(format!(
+                        "{f}{path}: physics {physics:?}, the build's is {:?}{}",
+                        current.physics,
+                        if physics == before {
+                            " (a run record of the 24-state fingerprint without a replay hash by this physics: `sphx verify --backfill`)"
+                        } else {
+                            ""
+                        }
+                    ));
+                }
             }
             if commit.is_empty() || commit.ends_with("-dirty") || commit == "unknown" {
                 wrong.push(format!(
@@ -383,6 +436,12 @@ fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
                 ));
             }
         }
+    }
+    if carried.len() > CARRIED_OVER_AT_MOST {
+        wrong.push(format!(
+            "{} files carried over on the 24-state fingerprint, at most {CARRIED_OVER_AT_MOST}: {carried:?}",
+            carried.len()
+        ));
     }
     for f in AWAITING_REGENERATION {
         if !awaiting.iter().any(|a| a == f) {
