@@ -37,8 +37,9 @@ pub struct StudyArgs {
     /// record into DIR/members/ID.json, its figures and page into DIR/members/ID/.
     #[arg(long, value_name = "ID", conflicts_with_all = ["shard", "resume", "dry_run"])]
     pub only: Option<String>,
-    /// If another process is writing to the output directory, wait for it to finish instead
-    /// of stopping at once.
+    /// If another process is writing to the output directory, wait for it to finish (or, if
+    /// it is gone, for its lock's lease to run out: SPHX_LOCK_LEASE_S, 120 s unless set)
+    /// instead of stopping at once.
     #[arg(long)]
     pub wait: bool,
 }
@@ -75,17 +76,12 @@ pub struct PackArgs {
     pub wait: bool,
 }
 
-/// Take `dir` for this process (one writer per study directory), saying whom it waits for
-/// and which stale lock it replaced.
+/// Take `dir` for this process (one writer per study directory, held as a lease refreshed
+/// while the lock lives), saying whom it waits for and which stale lock it replaced.
 fn lock(dir: &std::path::Path, wait: bool) -> anyhow::Result<crate::study::DirLock> {
     let lock = crate::study::acquire(dir, wait, &|m| eprintln!("sphx: {m}"))?;
-    if let Some(h) = &lock.took_over {
-        eprintln!(
-            "sphx: {}: took over the lock of pid {} on {}, which is no longer running",
-            dir.display(),
-            h.pid,
-            h.host
-        );
+    if let Some(m) = lock.took_over_message() {
+        eprintln!("sphx: {m}");
     }
     Ok(lock)
 }
