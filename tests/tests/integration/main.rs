@@ -30,6 +30,7 @@ mod render;
 mod report;
 mod scenes;
 mod shifting;
+mod slurm;
 mod spectrum;
 mod stats;
 mod study;
