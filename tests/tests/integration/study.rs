@@ -399,9 +399,10 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
 }
 
 /// Runs the study named by SPHX_STUDY_ARGS (space-separated), as a child process of this test
-/// binary, so that the next test can kill it.
+/// binary, so that the next test can kill it (or any sphx command, for a test that reads what
+/// it prints: [`printed`]).
 #[test]
-#[ignore = "run as a child process by a_killed_study_resumes_to_the_same_records"]
+#[ignore = "run as a child process by a_killed_study_resumes_to_the_same_records and printed"]
 fn child_runs_a_study() {
     let args = std::env::var("SPHX_STUDY_ARGS").expect("SPHX_STUDY_ARGS");
     let args: Vec<&str> = args.split(' ').collect();
@@ -1053,4 +1054,214 @@ heatmap_value = "both"
     )
     .expect_err("refused");
     assert!(err.message.contains("plots.heatmap"), "{}", err.message);
+}
+
+/// What `sphx ARGS` prints on standard output, run in a child process of this test binary
+/// (arguments without spaces).
+fn printed(args: &[&str]) -> String {
+    let out = std::process::Command::new(std::env::current_exe().unwrap())
+        .args([
+            "--ignored",
+            "--exact",
+            "study::child_runs_a_study",
+            "--nocapture",
+            "--test-threads",
+            "1",
+        ])
+        .env("SPHX_STUDY_ARGS", args.join(" "))
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    assert!(
+        out.status.success(),
+        "sphx {args:?}: {text}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    text
+}
+
+/// The quick study run as three shards (`--shard K/3`), once for the test binary: shard K in
+/// `thirds()[K - 1]`. Tests copy a shard before changing it.
+fn thirds() -> [PathBuf; 3] {
+    static DIR: std::sync::OnceLock<tempfile::TempDir> = std::sync::OnceLock::new();
+    let root = DIR.get_or_init(|| {
+        let tmp = tempfile::tempdir().unwrap();
+        for k in 1..=3 {
+            run(&[
+                "study",
+                s(&quick()),
+                "--out",
+                s(&tmp.path().join(format!("s{k}"))),
+                "--shard",
+                &format!("{k}/3"),
+                "--quiet",
+            ]);
+        }
+        tmp
+    });
+    [1, 2, 3].map(|k| root.path().join(format!("s{k}")))
+}
+
+/// A refused `sphx ARGS`: its exit code and message.
+fn refusal(args: &[&str]) -> (u8, String) {
+    let all = std::iter::once("sphx").chain(args.iter().copied());
+    match sph_experiments::cli::try_main_with(all.map(std::ffi::OsString::from)) {
+        Ok(()) => panic!("sphx {args:?} succeeded"),
+        Err(f) => (f.code, f.message),
+    }
+}
+
+/// The `<section class="finding">` a study's page leads with.
+fn finding(dir: &Path) -> String {
+    let page = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    page.split("<section class=\"finding\">")
+        .nth(1)
+        .and_then(|f| f.split("</section>").next())
+        .expect("a finding section")
+        .to_string()
+}
+
+/// The ids of a study directory's member record files.
+fn ids(dir: &Path) -> Vec<String> {
+    records(dir)
+        .into_iter()
+        .map(|(name, _)| name.trim_end_matches(".json").to_string())
+        .collect()
+}
+
+#[test]
+fn a_merge_missing_a_shard_is_refused_unless_partial_and_then_says_partial() {
+    let tmp = tempfile::tempdir().unwrap();
+    let [s1, s2, s3] = thirds();
+    let members = read_json(&s1.join("study.json"))["study"]["members"]
+        .as_array()
+        .unwrap()
+        .len();
+    assert_eq!(members, 8);
+    let missing = ids(&s3);
+    assert_eq!(missing.len(), 2, "shard 3/3 of 8 members: indices 2 and 5");
+    // Two shards of three: refused as invalid input, naming the missing members and the shard
+    // no directory ran, and --partial as the way to merge anyway; nothing is written.
+    let out = tmp.path().join("merged");
+    let (code, msg) = refusal(&["merge", s(&s1), s(&s2), "--out", s(&out)]);
+    assert_eq!(code, 2, "{msg}");
+    assert!(
+        msg.contains("2 of the study's 8 members have no record"),
+        "{msg}"
+    );
+    for id in &missing {
+        assert!(msg.contains(id.as_str()), "{id}: {msg}");
+    }
+    assert!(msg.contains("shard 3/3 looks missing"), "{msg}");
+    assert!(msg.contains("--partial"), "{msg}");
+    assert_no_output(&out, "a refused partial merge");
+    // With --partial it merges, says so, and the summary and the page's finding say partial.
+    let said = printed(&["merge", s(&s1), s(&s2), "--out", s(&out), "--partial"]);
+    assert!(
+        said.contains(&format!("merged 6 of 8 members into {} (partial)", s(&out))),
+        "{said}"
+    );
+    let sum = read_json(&out.join("summary.json"));
+    assert_eq!(
+        (sum["recorded"].as_u64(), sum["members"].as_u64()),
+        (Some(6), Some(8))
+    );
+    assert_eq!(sum["partial"], true, "{}", sum["partial"]);
+    let found = finding(&out);
+    assert!(
+        found.contains("partial: 6 of 8 members recorded"),
+        "{found}"
+    );
+    assert_eq!(found.matches("members recorded").count(), 1, "{found}");
+    // The missing shard merged in afterwards completes it: every member recorded, two new.
+    let said = printed(&["merge", s(&s3), "--out", s(&out)]);
+    assert!(
+        said.contains(&format!(
+            "merged 8 of 8 members into {}, 2 of them new to it",
+            s(&out)
+        )) && !said.contains("partial"),
+        "{said}"
+    );
+    let sum = read_json(&out.join("summary.json"));
+    assert_eq!(sum["partial"], false);
+    assert!(!finding(&out).contains("partial"));
+}
+
+#[test]
+fn a_complete_merge_says_every_member_and_is_not_partial() {
+    let tmp = tempfile::tempdir().unwrap();
+    let [s1, s2, s3] = thirds();
+    let out = tmp.path().join("merged");
+    let said = printed(&["merge", s(&s1), s(&s2), s(&s3), "--out", s(&out)]);
+    assert!(
+        said.contains(&format!("merged 8 of 8 members into {}\n", s(&out))),
+        "{said}"
+    );
+    let sum = read_json(&out.join("summary.json"));
+    assert_eq!(
+        (sum["recorded"].as_u64(), sum["members"].as_u64()),
+        (Some(8), Some(8))
+    );
+    assert_eq!(sum["partial"], false);
+    let found = finding(&out);
+    assert!(
+        found.contains("8 of 8 members recorded") && !found.contains("partial"),
+        "{found}"
+    );
+}
+
+#[test]
+fn a_shard_given_twice_or_shards_of_two_counts_are_refused_as_overlapping() {
+    let tmp = tempfile::tempdir().unwrap();
+    let [s1, s2, s3] = thirds();
+    let out = tmp.path().join("merged");
+    // One shard twice: its three members are recorded in both.
+    let (code, msg) = refusal(&["merge", s(&s1), s(&s2), s(&s1), s(&s3), "--out", s(&out)]);
+    assert_eq!(code, 2, "{msg}");
+    assert!(
+        msg.contains(&format!(
+            "3 members are recorded in both {} and {} (one directory given twice)",
+            s(&s1),
+            s(&s1)
+        )),
+        "{msg}"
+    );
+    assert!(msg.contains("--partial"), "{msg}");
+    assert_no_output(&out, "a refused overlapping merge");
+    // Shards of two counts: shard 1/2 (indices 0, 2, 4, 6) shares 0 and 6 with 1/3, 4 with
+    // 2/3 and 2 with 3/3; the first pair is named.
+    let half = tmp.path().join("half");
+    run(&[
+        "study",
+        s(&quick()),
+        "--out",
+        s(&half),
+        "--shard",
+        "1/2",
+        "--quiet",
+    ]);
+    let (code, msg) = refusal(&["merge", s(&s1), s(&s2), s(&s3), s(&half), "--out", s(&out)]);
+    assert_eq!(code, 2, "{msg}");
+    assert!(
+        msg.contains(&format!(
+            "2 members are recorded in both {} and {}",
+            s(&s1),
+            s(&half)
+        )) && msg.contains("4 members in all"),
+        "{msg}"
+    );
+    assert_no_output(&out, "a refused merge of two shard counts");
+    // With --partial the first directory's record is kept: the merge is complete.
+    let said = printed(&[
+        "merge",
+        s(&s1),
+        s(&s1),
+        s(&s2),
+        s(&s3),
+        "--out",
+        s(&out),
+        "--partial",
+    ]);
+    assert!(said.contains("merged 8 of 8 members into"), "{said}");
+    assert_eq!(read_json(&out.join("summary.json"))["partial"], false);
 }

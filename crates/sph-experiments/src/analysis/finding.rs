@@ -435,6 +435,17 @@ fn judged(c: &Cell) -> usize {
         .sum()
 }
 
+/// How many of a study's members have a record: "N of M members recorded", led by "partial: "
+/// where some have none.
+pub fn recorded_words(s: &Summary) -> String {
+    format!(
+        "{}{} of {} members recorded",
+        if s.partial { "partial: " } else { "" },
+        s.recorded,
+        s.members
+    )
+}
+
 /// A study's answer: how many members stayed stable (the headline), then the longest- and
 /// shortest-lived cells by their median drift onset and stable fraction, the cell nearest the
 /// paper's Fig. 3 and each comparison's log-rank test (the items).
@@ -453,9 +464,8 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         .collect();
     if claims.is_empty() {
         out.push(format!(
-            "{} of {} members recorded; {stable} of the {n} judged stayed stable (accurate, no drift) to {} s",
-            s.recorded,
-            s.members,
+            "{}; {stable} of the {n} judged stayed stable (accurate, no drift) to {} s",
+            recorded_words(s),
             fmt_s(s.horizon_s)
         ));
     } else {
@@ -465,12 +475,11 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             .iter()
             .fold((0, 0), |(h, n), (_, c)| (h + c.held, n + c.n));
         out.push(format!(
-            "{} of {} members recorded; Table 1's claim (v_max within {:.0} % of v0 at 10, 20 \
+            "{}; Table 1's claim (v_max within {:.0} % of v0 at 10, 20 \
              and 30 s, the L-inf error within {:.0} % from {} s to {} s) held on {}; {stable} of \
              the {n} judged stayed stable by the drift detector, which also counts a profile \
              that moves from its own developed state by more than {} % of v0",
-            s.recorded,
-            s.members,
+            recorded_words(s),
             100.0 * CLAIM_VMAX,
             100.0 * CLAIM_LINF,
             fmt_s(CLAIM_FROM_S),

@@ -314,6 +314,10 @@ pub struct Summary {
     pub horizon_s: f64,
     pub members: usize,
     pub recorded: usize,
+    /// Some member has no record (`recorded < members`): a shard, an interrupted study, a
+    /// merge with `--partial`. False in summaries written before it was recorded.
+    #[serde(default)]
+    pub partial: bool,
     /// The cells with a record; those without one (a shard's, an interrupted study's) are only
     /// counted.
     pub cells: Vec<Cell>,
@@ -745,6 +749,7 @@ pub fn summary_of(
         horizon_s: horizon,
         members: members.len(),
         recorded: records.len(),
+        partial: records.len() < members.len(),
         cells,
         cells_without_records,
         comparisons,

@@ -77,8 +77,10 @@ pub enum Command {
     /// partial or merged study too).
     Summarize(study::SummarizeArgs),
     /// Combine the member records of shard directories of one study (members/*.json or
-    /// members.jsonl) into --out, with its members.jsonl; refuses directories of different
-    /// study definitions or records of different physics.
+    /// members.jsonl) into --out, with its members.jsonl, and say how many of the study's
+    /// members it now holds; refuses directories of different study definitions or records of
+    /// different physics, and without --partial a merge that leaves a member without a record
+    /// or finds one recorded twice.
     Merge(study::MergeArgs),
     /// Write DIR/members.jsonl: a study directory's member records in compact form, one line
     /// each, small enough to commit; every reader of the directory takes them as it takes

@@ -57,6 +57,11 @@ pub struct MergeArgs {
     pub dirs: Vec<PathBuf>,
     #[arg(long)]
     pub out: PathBuf,
+    /// Merge even if some member of the study has no record in the directories (nor in OUT),
+    /// or one is recorded in two of them (the first directory's record is kept); the summary
+    /// and the page then say the study is partial.
+    #[arg(long)]
+    pub partial: bool,
     /// If another process is writing to OUT, wait for it to finish instead of stopping.
     #[arg(long)]
     pub wait: bool,
@@ -205,10 +210,9 @@ pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
     }
     let s = summarize_dir(&a.dir)?;
     println!(
-        "{}: {} of {} members recorded, {} cells; wrote {}",
+        "{}: {}, {} cells; wrote {}",
         s.study,
-        s.recorded,
-        s.members,
+        crate::analysis::finding::recorded_words(&s),
         s.cells.len(),
         crate::records::json_form(&a.dir.join("summary.json")).display()
     );
@@ -218,8 +222,8 @@ pub fn summarize(a: SummarizeArgs) -> anyhow::Result<()> {
 pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
     let existed = a.out.exists();
     let held = lock(&a.out, a.wait)?;
-    let n = match crate::study::merge(&a.dirs, &a.out) {
-        Ok(n) => n,
+    let merged = match crate::study::merge(&a.dirs, &a.out, a.partial) {
+        Ok(m) => m,
         Err(e) => {
             // A refused merge leaves no directory it created (remove_dir takes only an empty one).
             drop(held);
@@ -230,7 +234,19 @@ pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
         }
     };
     summarize_dir(&a.out)?;
-    println!("merged {n} member records into {}", a.out.display());
+    let mut said = format!(
+        "merged {} of {} members into {}",
+        merged.recorded,
+        merged.members,
+        a.out.display()
+    );
+    if merged.new != merged.recorded {
+        said.push_str(&format!(", {} of them new to it", merged.new));
+    }
+    if merged.partial() {
+        said.push_str(" (partial)");
+    }
+    println!("{said}");
     Ok(())
 }
 

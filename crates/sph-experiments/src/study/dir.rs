@@ -262,39 +262,63 @@ fn fingerprint(r: &MemberRecord) -> String {
     }
 }
 
+/// What a merge did: the study's members, those the merged directory holds a record of, and
+/// how many of those records are new to it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Merged {
+    pub members: usize,
+    pub recorded: usize,
+    pub new: usize,
+}
+
+impl Merged {
+    /// Some member of the study has no record in the merged directory.
+    pub fn partial(&self) -> bool {
+        self.recorded < self.members
+    }
+}
+
+/// How many ids of a refusal are named before "and N more".
+const NAMED_IDS: usize = 3;
+
 /// Merge the member records of shard directories of one study into `out`, with its
 /// `study.json`: each full record copied into `out/members/`, and every record of `out`
 /// afterwards packed into `out/members.jsonl` (a shard may hold its records in either form).
-/// A record `out` holds already stays, as does the first directory's of a member several
-/// hold. Refuses directories whose study definitions differ, or whose records come from
-/// builds of different physics (fingerprints), before anything is written. Returns the number
-/// of records new to `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
+/// A record `out` holds already stays. Refuses, before anything is written, directories whose
+/// study definitions differ or whose records come from builds of different physics
+/// (fingerprints); and unless `partial`, a merge that leaves some member of the study without
+/// a record, or that finds a member recorded in two of `dirs` (with `partial`, the first
+/// directory's record is kept).
+pub fn merge(dirs: &[PathBuf], out: &Path, partial: bool) -> anyhow::Result<Merged> {
     if dirs.is_empty() {
         bail!("merge: no directories given");
     }
-    let mut head: Option<(String, String)> = None;
+    let mut head: Option<(StudyHeader, String)> = None;
     for d in dirs {
         let path = d.join("study.json");
         let text = crate::records::read_text(&path)?;
         let study: StudyHeader = from_json_text(&text)
             .with_context(|| format!("{} is not a study definition", path.display()))?;
-        let hash = study.study.definition_hash;
+        let hash = &study.study.definition_hash;
         match &head {
-            None => head = Some((hash, text)),
-            Some((h, _)) if *h != hash => bail!(
-                "{}: another study definition (hash {hash}, the first directory's is {h}); shards of one study share it",
-                d.display()
+            None => head = Some((study, text)),
+            Some((h, _)) if h.study.definition_hash != *hash => bail!(
+                "{}: another study definition (hash {hash}, the first directory's is {}); shards of one study share it",
+                d.display(),
+                h.study.definition_hash
             ),
             Some(_) => {}
         }
     }
-    let (hash, text) = head.expect("one directory at least");
+    let (study, text) = head.expect("one directory at least");
+    let hash = study.study.definition_hash.clone();
     // The records to copy, all of one physics: shards run by builds whose trajectories differ
     // are not one study.
     let mut picked: BTreeMap<String, Found> = BTreeMap::new();
+    // The directories (by their place in `dirs`) that record each member.
+    let mut found_in: BTreeMap<String, Vec<usize>> = BTreeMap::new();
     let mut physics: Option<(String, Source)> = None;
-    for d in dirs {
+    for (k, d) in dirs.iter().enumerate() {
         for (id, f) in read_records(d, &hash)? {
             let fp = fingerprint(&f.record);
             match &physics {
@@ -305,10 +329,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
                 ),
                 Some(_) => {}
             }
+            found_in.entry(id.clone()).or_default().push(k);
             picked.entry(id).or_insert(f);
         }
     }
     let held = read_records(out, &hash)?;
+    if !partial {
+        coverage(dirs, out, &study.study.members, &found_in, &held)?;
+    }
     // The full records' text as written, to copy byte for byte.
     let mut copies: Vec<(PathBuf, String)> = Vec::new();
     let mut n = 0;
@@ -345,5 +373,150 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> anyhow::Result<usize> {
         picked.into_iter().map(|(id, f)| (id, f.record)).collect();
     all.extend(held.into_iter().map(|(id, f)| (id, f.record)));
     write_packed(out, &all)?;
-    Ok(n)
+    let members = &study.study.members;
+    Ok(Merged {
+        members: members.len(),
+        recorded: members.iter().filter(|m| all.contains_key(&m.id)).count(),
+        new: n,
+    })
+}
+
+/// Does the merge of `dirs` into `out` record every member of the study once? Refused,
+/// naming what is wrong, if some member has a record in none of `dirs` nor in `out` (with the
+/// shards that look missing, where the directories' sessions name their shards), or if some
+/// member is recorded in two of `dirs` (with the first two directories that share members).
+fn coverage(
+    dirs: &[PathBuf],
+    out: &Path,
+    members: &[MemberEntry],
+    found_in: &BTreeMap<String, Vec<usize>>,
+    held: &BTreeMap<String, Found>,
+) -> Result<(), sph_core::ConfigError> {
+    let mut wrong = Vec::new();
+    let missing: Vec<&MemberEntry> = members
+        .iter()
+        .filter(|m| !found_in.contains_key(&m.id) && !held.contains_key(&m.id))
+        .collect();
+    if !missing.is_empty() {
+        let mut ids: Vec<&str> = missing
+            .iter()
+            .take(NAMED_IDS)
+            .map(|m| m.id.as_str())
+            .collect();
+        if missing.len() > NAMED_IDS {
+            ids.push("...");
+        }
+        let mut said = format!(
+            "{} of the study's {} members have no record in them{}: {}",
+            missing.len(),
+            members.len(),
+            if held.is_empty() {
+                String::new()
+            } else {
+                format!(" nor in {}", out.display())
+            },
+            ids.join(", ")
+        );
+        let ran: Vec<(usize, usize)> = dirs
+            .iter()
+            .flat_map(|d| sessions(d))
+            .filter_map(|s| parse_shard(s.shard.as_deref()?))
+            .collect();
+        if let Some(shards) = missing_shards(&missing, &ran) {
+            said.push_str(&format!("; {shards}"));
+        }
+        wrong.push(said);
+    }
+    // Members recorded in more than one directory, by the first pair of directories that
+    // share them.
+    let mut pairs: BTreeMap<(usize, usize), usize> = BTreeMap::new();
+    for ks in found_in.values() {
+        if ks.len() > 1 {
+            *pairs.entry((ks[0], ks[1])).or_insert(0) += 1;
+        }
+    }
+    if let Some((&(a, b), &n)) = pairs.iter().next() {
+        let twice: usize = pairs.values().sum();
+        let same = std::fs::canonicalize(&dirs[a]).ok() == std::fs::canonicalize(&dirs[b]).ok();
+        let mut said = format!(
+            "{n} members are recorded in both {} and {}{}",
+            dirs[a].display(),
+            dirs[b].display(),
+            if same {
+                " (one directory given twice)"
+            } else {
+                ""
+            }
+        );
+        if twice > n {
+            said.push_str(&format!(
+                " ({twice} members in all are recorded in more than one directory)"
+            ));
+        }
+        wrong.push(said);
+    }
+    if wrong.is_empty() {
+        return Ok(());
+    }
+    let given: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+    Err(sph_core::ConfigError {
+        field: "dirs",
+        value: format!("{} ({})", given.join(" "), wrong.join("; ")),
+        allowed: "directories that record each member of the study once (every shard of one --shard K/N, each once), or --partial to merge them anyway (a member recorded twice keeps the first directory's record)",
+    })
+}
+
+/// `K/N` of a session's shard.
+fn parse_shard(s: &str) -> Option<(usize, usize)> {
+    let (k, n) = s.split_once('/')?;
+    Some((k.parse().ok()?, n.parse().ok()?))
+}
+
+/// The shards the `missing` members belong to, for each shard count N the directories'
+/// sessions ran (`ran`, their K/N): shard K of N runs the members whose index is K - 1 modulo
+/// N ([`super::file::Study::shard`]). Those no session ran look missing; those one ran did not
+/// record all their members. `None` if no session ran a shard.
+fn missing_shards(missing: &[&MemberEntry], ran: &[(usize, usize)]) -> Option<String> {
+    let counts: std::collections::BTreeSet<usize> =
+        ran.iter().map(|&(_, n)| n).filter(|&n| n > 0).collect();
+    let mut said = Vec::new();
+    for n in counts {
+        let of: std::collections::BTreeSet<usize> =
+            missing.iter().map(|m| m.index % n + 1).collect();
+        let (unrun, short): (Vec<usize>, Vec<usize>) =
+            of.into_iter().partition(|k| !ran.contains(&(*k, n)));
+        let list = |ks: &[usize]| {
+            ks.iter()
+                .map(|k| format!("{k}/{n}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        if !unrun.is_empty() {
+            let had: std::collections::BTreeSet<usize> =
+                ran.iter().filter(|r| r.1 == n).map(|r| r.0).collect();
+            let had: Vec<usize> = had.into_iter().collect();
+            let (word, verb) = if unrun.len() == 1 {
+                ("shard", "looks")
+            } else {
+                ("shards", "look")
+            };
+            said.push(format!(
+                "{word} {} {verb} missing (the directories' sessions ran {})",
+                list(&unrun),
+                list(&had)
+            ));
+        }
+        if !short.is_empty() {
+            let (word, its) = if short.len() == 1 {
+                ("shard", "its")
+            } else {
+                ("shards", "their")
+            };
+            said.push(format!(
+                "{word} {} ran but did not record all {its} members (--resume completes them)",
+                list(&short)
+            ));
+        }
+    }
+    (!said.is_empty()).then(|| said.join("; "))
 }

@@ -67,7 +67,7 @@ pub mod run;
 
 pub use dir::{
     has_records, member_files, merge, read_records, restyle, sessions, thin, Found, MemberRecord,
-    Session, SessionsFile, Source, StudyHeader, MEMBER_SCHEMA,
+    Merged, Session, SessionsFile, Source, StudyHeader, MEMBER_SCHEMA,
 };
 pub use file::{Compare, Member, MemberEntry, Plots, Study, StudyError, MAX_MEMBERS};
 pub use lock::{acquire, DirLock, Holder, InUse, LOCK_FILE};
