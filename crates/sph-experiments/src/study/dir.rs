@@ -403,8 +403,9 @@ fn coverage(
             .take(NAMED_IDS)
             .map(|m| m.id.as_str())
             .collect();
+        let more = format!("and {} more", missing.len().saturating_sub(NAMED_IDS));
         if missing.len() > NAMED_IDS {
-            ids.push("...");
+            ids.push(&more);
         }
         let mut said = format!(
             "{} of the study's {} members have no record in them{}: {}",
