@@ -254,7 +254,9 @@ fn packed_lines_hold_the_floats_of_their_records_to_the_bit() {
     assert!(compared > 20, "{compared} samples");
     // The definition's floats read back as written: the member's configuration in a packed
     // line is the one its run had, so a replay from it is the run.
-    let r: RunReport = sph_experiments::records::read_json(&member_paths(&dir)[0]).unwrap();
+    let m: sph_experiments::study::MemberRecord =
+        sph_experiments::records::read_json(&member_paths(&dir)[0]).unwrap();
+    let r = m.report.unwrap();
     let text = sph_experiments::records::json_text(&r).unwrap();
     let back: RunReport = sph_experiments::records::from_json_text(&text).unwrap();
     assert_eq!(
@@ -276,7 +278,12 @@ fn packed_lines_hold_the_floats_of_their_records_to_the_bit() {
             }
         }
     }
-    assert!(off.is_empty(), "{} numbers read back otherwise: {:?}", off.len(), &off[..off.len().min(5)]);
+    assert!(
+        off.is_empty(),
+        "{} numbers read back otherwise: {:?}",
+        off.len(),
+        &off[..off.len().min(5)]
+    );
 }
 
 /// A fixed sample of the committed records, replayed: each one's replay hash (its own, or the
@@ -355,4 +362,43 @@ fn the_build_script_watches_the_sources_and_gits_state() {
             "git's HEAD not watched: {watched:?}"
         );
     }
+}
+
+#[test]
+fn merge_takes_shards_of_another_fingerprint_only_where_their_records_replay() {
+    let tmp = tempfile::tempdir().unwrap();
+    let all = tmp.path().join("all");
+    quick_copy(&all);
+    let files = member_paths(&all);
+    // Two shards of the same study, the second's records written (so they say) by a build of
+    // another fingerprint.
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    for (dir, part) in [(&a, &files[..4]), (&b, &files[4..])] {
+        std::fs::create_dir_all(dir.join("members")).unwrap();
+        for f in ["study.json", "sessions.json"] {
+            std::fs::copy(all.join(f), dir.join(f)).unwrap();
+        }
+        for p in part {
+            std::fs::copy(p, dir.join("members").join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let foreign = |v: &mut Value| {
+        v["physics"] = Value::from("0000000000000000");
+        v["report"]["physics"] = Value::from("0000000000000000");
+    };
+    for p in member_paths(&b) {
+        edit(&p, foreign);
+    }
+    let out = tmp.path().join("merged");
+    run(&["merge", s(&a), s(&b), "--out", s(&out)]).unwrap();
+    // One of them no longer replays: the shards are of two physics.
+    let first = &member_paths(&b)[0];
+    edit(first, |v| {
+        v["report"]["replay"]["state"] = Value::from("0123456789abcdef");
+    });
+    let out2 = tmp.path().join("merged2");
+    let (code, msg) = run(&["merge", s(&a), s(&b), "--out", s(&out2)]).unwrap_err();
+    assert_eq!(code, 1, "{msg}");
+    assert!(msg.contains("other physics"), "{msg}");
+    assert!(!out2.exists());
 }

@@ -254,9 +254,14 @@ pub fn read_records(dir: &Path, hash: &str) -> anyhow::Result<BTreeMap<String, F
     Ok(found)
 }
 
-/// A record's physics fingerprint, "none" for records written before it was recorded.
+/// The physics a record is of: its fingerprint ("none" for records written before it was
+/// recorded), or this build's where its replay hash replays on this build (the fingerprint
+/// changes with the golden states; the replay shows the record's own path).
 fn fingerprint(r: &MemberRecord) -> String {
+    let current = Provenance::current().physics;
     match r.provenance.physics.as_ref() {
+        p if p == current => p.to_string(),
+        _ if super::verify::replays_here(r) == Some(true) => current.to_string(),
         "" => "none".to_string(),
         p => p.to_string(),
     }
