@@ -1,48 +1,68 @@
 //! The result tables of `docs/results.md` against the committed reports: every number it prints
-//! for the four runs, Table 1, Fig. 6's choices and the Taylor-Green study is read from
-//! `reports/` and agrees to the digits shown, so that the two cannot drift apart. (The README
-//! gives only a summary of the findings and points to `docs/results.md` for the tables; its
-//! line on the atlas is checked against the atlas's summary too.)
+//! for the four runs, Table 1, Fig. 6's choices, the atlas, the disorder-survival studies and the
+//! Taylor-Green study is read from `reports/` and agrees to the digits shown, so that the two
+//! cannot drift apart. (The README gives only a summary of the findings and points to
+//! `docs/results.md` for the tables; its line on the atlas is checked against the atlas's summary
+//! too.) The helpers here read a table of any page; `docs_tables` checks the other pages' tables
+//! with them.
 
 use crate::cli::read_json;
 use serde_json::Value;
 use sph_experiments::records::{from_json_text, RunReport};
 use std::path::{Path, PathBuf};
 
-fn root() -> PathBuf {
+pub(crate) fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
 /// The page that holds the result tables.
 const RESULTS: &str = "docs/results.md";
 
-fn results() -> String {
-    std::fs::read_to_string(root().join(RESULTS)).unwrap_or_else(|e| panic!("{RESULTS}: {e}"))
+/// A page of the repository, by its path from the root.
+pub(crate) fn page(path: &str) -> String {
+    std::fs::read_to_string(root().join(path)).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
-/// The body rows of the table in `doc` whose header starts with `header`, as trimmed cells.
-fn table(doc: &str, header: &str) -> Vec<Vec<String>> {
-    let mut lines = doc.lines().skip_while(|l| !l.starts_with(header));
-    assert!(
-        lines.next().is_some(),
-        "no table headed {header:?} in {RESULTS}"
-    );
+fn results() -> String {
+    page(RESULTS)
+}
+
+/// The body rows of every table in `doc` whose header starts with `header`, in the page's
+/// order, as trimmed cells.
+pub(crate) fn tables(doc: &str, header: &str) -> Vec<Vec<Vec<String>>> {
+    let lines: Vec<&str> = doc.lines().collect();
     lines
-        .skip(1) // the |---| line
-        .take_while(|l| l.starts_with('|'))
-        .map(|l| {
-            l.trim()
-                .trim_matches('|')
-                .split('|')
-                .map(|c| c.trim().to_string())
+        .iter()
+        .enumerate()
+        .filter(|(_, l)| l.starts_with(header))
+        .map(|(i, _)| {
+            lines[i + 1..]
+                .iter()
+                .skip(1) // the |---| line
+                .take_while(|l| l.starts_with('|'))
+                .map(|l| {
+                    l.trim()
+                        .trim_matches('|')
+                        .split('|')
+                        .map(|c| c.trim().to_string())
+                        .collect()
+                })
                 .collect()
         })
         .collect()
 }
 
+/// The body rows of the first table in `doc` whose header starts with `header`.
+pub(crate) fn table(doc: &str, header: &str) -> Vec<Vec<String>> {
+    tables(doc, header)
+        .into_iter()
+        .next()
+        .unwrap_or_else(|| panic!("no table headed {header:?}"))
+}
+
 /// The first number in `cell` and half a unit of its last printed digit: "0.29 %" gives
 /// (0.29, 0.005), "7.8e6" (7.8e6, 5e4), "1053 %" (1053, 0.5). None for a dash or "n/a".
-fn number(cell: &str) -> Option<(f64, f64)> {
+pub(crate) fn number(cell: &str) -> Option<(f64, f64)> {
     let cell = cell.replace("**", "");
     if cell.starts_with("n/a") {
         return None;
@@ -69,21 +89,56 @@ fn number(cell: &str) -> Option<(f64, f64)> {
 }
 
 /// The cell agrees with `value` (times `scale`) to its printed digits; a dash means no value.
-fn agrees(cell: &str, value: Option<f64>, scale: f64, what: &str) {
+pub(crate) fn agrees(cell: &str, value: Option<f64>, scale: f64, what: &str) {
     match (number(cell), value.filter(|v| v.is_finite())) {
         (Some((shown, half)), Some(v)) => assert!(
             (shown - v * scale).abs() <= half,
-            "{what}: {RESULTS} {cell:?}, report {}",
+            "{what}: the page's {cell:?}, the record's {}",
             v * scale
         ),
         (None, None) => {}
-        (shown, v) => panic!("{what}: {RESULTS} {cell:?} ({shown:?}), report {v:?}"),
+        (shown, v) => panic!("{what}: the page's {cell:?} ({shown:?}), the record's {v:?}"),
     }
 }
 
 fn linf_at(report: &Value, t: f64) -> Option<f64> {
     let r: RunReport = from_json_text(&report.to_string()).expect("a run report");
     r.sample_near(t, 1e-6).map(|s| s.linf_rel)
+}
+
+/// A verdict's numbers against the report's: "drifting from 4.4 s" its onset, "diverged at
+/// 4.79 s" its divergence, and "stable" or "stable about a wrong state" its status.
+fn verdict_agrees(cell: &str, report: &Value, what: &str) {
+    let drift = &report["drift"];
+    let cell = cell.replace("**", "");
+    if let Some((_, from)) = cell.split_once("drifting from") {
+        agrees(
+            from,
+            drift["onset_s"].as_f64(),
+            1.0,
+            &format!("{what}: onset"),
+        );
+    }
+    if let Some((_, at)) = cell.split_once("diverged at") {
+        let t = drift["divergence"]["t"].as_f64();
+        agrees(at, t, 1.0, &format!("{what}: divergence"));
+    }
+    if let Some((_, m)) = cell.split_once("(median ") {
+        let median = drift["accuracy"]["reference_median"].as_f64();
+        agrees(m, median, 100.0, &format!("{what}: median over 1-2 s"));
+    }
+    if let Some((_, v)) = cell.split_once("(v_max ") {
+        let r: RunReport = from_json_text(&report.to_string()).expect("a run report");
+        let end = r.samples.last().expect("samples");
+        let t = number(v.split_once(" at ").expect("v_max at a time").1);
+        assert_eq!(t.map(|t| t.0), Some(end.t), "{what}: v_max at the end");
+        agrees(v, Some(end.vmax), 1.0, &format!("{what}: v_max"));
+    }
+    if cell.starts_with("stable about a wrong state") {
+        assert_eq!(drift["status"], "stable-wrong-state", "{what}");
+    } else if cell.starts_with("stable") {
+        assert_eq!(drift["status"], "stable", "{what}");
+    }
 }
 
 #[test]
@@ -108,16 +163,11 @@ fn the_four_runs_table_is_read_from_the_reports() {
                 &format!("{label} at {t} s"),
             );
         }
-        // A divergence the verdict names is the report's.
-        if let Some(d) = r["drift"]["divergence"]["t"].as_f64() {
-            let shown = number(
-                row[5]
-                    .split("diverged at")
-                    .nth(1)
-                    .expect("the verdict says diverged"),
-            );
-            agrees(&format!("{}", shown.unwrap().0), Some(d), 1.0, label);
+        // A divergence is named in the verdict, and the verdict's numbers are the report's.
+        if r["drift"]["divergence"]["t"].is_f64() {
+            assert!(row[5].contains("diverged at"), "{label}: {:?}", row[5]);
         }
+        verdict_agrees(&row[5], &r, label);
     }
 }
 
@@ -183,6 +233,7 @@ fn the_fig6_choices_table_is_read_from_the_reports() {
                 &format!("{label} at {t} s"),
             );
         }
+        verdict_agrees(&row[4], &r, label);
         agrees(
             &row[5],
             r["perf"]["particle_steps_per_s"].as_f64(),
@@ -235,55 +286,137 @@ fn the_taylor_green_study_table_is_read_from_its_summary() {
     }
 }
 
+/// The numbers in `text` in order, each with its half unit ("meshes 5, 6 and 7 lost at 96.4,
+/// 38.6 and 40.3 s": 5, 6, 7, 96.4, 38.6, 40.3).
+pub(crate) fn numbers(text: &str) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut rest = text;
+    while let Some(at) = rest.find(|c: char| c.is_ascii_digit()) {
+        let tail = &rest[at..];
+        let len = tail
+            .find(|c: char| !(c.is_ascii_digit() || c == '.'))
+            .unwrap_or(tail.len());
+        if let Some(n) = number(&tail[..len]) {
+            out.push(n);
+        }
+        rest = &tail[len..];
+    }
+    out
+}
+
+/// The two tables of the disorder-survival studies (`irregular-stable` and the transport
+/// velocity) against their summaries: per row, the members on which Table 1's claim held with
+/// its Wilson interval, the worst v_max and L-inf errors, the detector's verdicts with the
+/// median onset and its interval, the members lost and when, and the mean wall time.
 #[test]
-fn the_disorder_survival_confirmation_table_is_read_from_its_summaries() {
+fn the_disorder_survival_tables_are_read_from_their_summaries() {
     let doc = results();
-    let rows = table(&doc, "| study | cell | Table 1's claim held");
-    assert!(!rows.is_empty());
-    for row in &rows {
-        let sum = read_json(&root().join(format!("reports/studies/{}/summary.json", row[0])));
-        let cells = sum["cells"].as_array().unwrap();
-        // A one-cell study's cell is its base; the others are named by their axis value.
-        let c = if cells.len() == 1 {
-            &cells[0]
-        } else {
-            let want = row[1].replace(' ', "=");
-            cells
-                .iter()
-                .find(|c| c["cell"] == want.as_str())
-                .unwrap_or_else(|| panic!("{row:?}: no cell {want}"))
-        };
-        let cl = &c["claim"];
-        let what = format!("{} {}", row[0], row[1]);
-        let held = format!("{} of {}", cl["held"], cl["n"]);
-        assert!(
-            row[2].starts_with(&held),
-            "{what}: {:?} against {held}",
-            row[2]
-        );
-        agrees(&row[3], cl["worst_vmax"].as_f64(), 100.0, &what);
-        agrees(&row[4], cl["worst_linf"].as_f64(), 100.0, &what);
-        agrees(&row[6], c["mean_wall_s"].as_f64(), 1.0, &what);
-        let stable = c["counts"]["stable"].as_u64().unwrap();
-        let drifting = c["counts"]["drifting"].as_u64().unwrap();
-        let said = if stable == c["members"].as_u64().unwrap() {
-            format!("{stable} stable")
-        } else {
-            format!("{drifting} drifting")
-        };
-        assert!(
-            row[5].starts_with(&said),
-            "{what}: {:?} against {said}",
-            row[5]
+    let all = tables(&doc, "| study | cell | Table 1's claim held");
+    assert_eq!(
+        all.len(),
+        2,
+        "irregular-stable's table and the transport velocity's"
+    );
+    for rows in &all {
+        assert!(!rows.is_empty());
+        for row in rows {
+            check_survival_row(row);
+        }
+    }
+}
+
+fn check_survival_row(row: &[String]) {
+    let sum = read_json(&root().join(format!("reports/studies/{}/summary.json", row[0])));
+    let cells = sum["cells"].as_array().unwrap();
+    // A one-cell study's cell is its base; the others are named by their axis value.
+    let c = if cells.len() == 1 {
+        &cells[0]
+    } else {
+        let want = row[1].replace(' ', "=");
+        cells
+            .iter()
+            .find(|c| c["cell"] == want.as_str())
+            .unwrap_or_else(|| panic!("{row:?}: no cell {want}"))
+    };
+    let what = format!("{} {}", row[0], row[1]);
+    // "meshes 0-9 (5 recorded)": a study stopped before its last member.
+    if let Some((_, n)) = row[1].split_once('(') {
+        assert_eq!(
+            c["recorded"].as_f64(),
+            number(n).map(|n| n.0),
+            "{what}: recorded"
         );
     }
+    let cl = &c["claim"];
+    let held = format!("{} of {}", cl["held"], cl["n"]);
+    assert!(
+        row[2].starts_with(&held),
+        "{what}: {:?} against {held}",
+        row[2]
+    );
+    let interval = row[2].split_once('[').expect("the claim's interval").1;
+    let (lo, hi) = interval.split_once('-').unwrap();
+    agrees(lo, cl["interval"]["low"].as_f64(), 100.0, &what);
+    agrees(hi, cl["interval"]["high"].as_f64(), 100.0, &what);
+    agrees(&row[3], cl["worst_vmax"].as_f64(), 100.0, &what);
+    agrees(&row[4], cl["worst_linf"].as_f64(), 100.0, &what);
+    agrees(&row[6], c["mean_wall_s"].as_f64(), 1.0, &what);
+    let count = |k: &str| c["counts"][k].as_u64().unwrap();
+    let said = if count("stable") == c["members"].as_u64().unwrap() {
+        format!("{} stable", count("stable"))
+    } else {
+        format!("{} drifting", count("drifting"))
+    };
+    assert!(
+        row[5].starts_with(&said),
+        "{what}: {:?} against {said}",
+        row[5]
+    );
+    if count("stable") > 0 && count("drifting") > 0 {
+        assert!(
+            row[5].contains(&format!("{} stable", count("stable"))),
+            "{what}"
+        );
+    }
+    if let Some((_, onset)) = row[5].split_once("median onset") {
+        let m = &c["median_onset"];
+        let shown = numbers(onset);
+        for (n, key) in shown.iter().zip(["estimate", "low", "high"]) {
+            let v = m[key].as_f64().unwrap();
+            assert!((n.0 - v).abs() <= n.1, "{what}: onset {key} {n:?}, {v}");
+        }
+        assert!(shown.len() >= 3, "{what}: the onset and its interval");
+    }
+    // The members lost, by mesh (seed) and time; a row that names none has none.
+    let lost: Vec<(u64, f64)> = c["member_rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter_map(|m| Some((m["seed"].as_u64()?, m["lost_s"].as_f64()?)))
+        .collect();
+    match row[5].split_once("lost at") {
+        Some((who, when)) => {
+            let seeds = numbers(who.rsplit(';').next().unwrap());
+            let times = numbers(when);
+            assert_eq!(seeds.len(), lost.len(), "{what}: {lost:?}");
+            for (s, t) in seeds.iter().zip(&times) {
+                let (_, at) = lost
+                    .iter()
+                    .find(|l| l.0 as f64 == s.0)
+                    .unwrap_or_else(|| panic!("{what}: mesh {} is not lost", s.0));
+                assert!((t.0 - at).abs() <= t.1, "{what}: mesh {} lost at {at}", s.0);
+            }
+        }
+        None => assert!(lost.is_empty(), "{what}: lost {lost:?}"),
+    }
+    assert_eq!(lost.len() as u64, count("diverged"), "{what}");
 }
 
 #[test]
 fn the_speed_table_is_read_from_the_committed_bench() {
     // docs/performance.md's table of the fig3 case against reports/bench.json (the channel's
     // rows), and the members per hour it quotes from it.
-    let doc = std::fs::read_to_string(root().join("docs/performance.md")).unwrap();
+    let doc = page("docs/performance.md");
     let bench = read_json(&root().join("reports/bench.json"));
     let rows = table(&doc, "| scheme | particle-steps/s |");
     assert_eq!(rows.len(), 4);
@@ -385,7 +518,7 @@ fn count_before(text: &str, before: &str) -> u64 {
 /// SPH, CSPM and KGC.
 #[test]
 fn the_readme_atlas_line_is_read_from_the_overnight_summary() {
-    let readme = std::fs::read_to_string(root().join("README.md")).unwrap();
+    let readme = page("README.md");
     let start = readme
         .find("- The atlas (`overnight`")
         .expect("the atlas line");
