@@ -12,6 +12,7 @@ mod density;
 mod determinism;
 mod disorder;
 mod divergence;
+mod docs_tables;
 mod drift;
 mod finding;
 mod fpm_matrix;
