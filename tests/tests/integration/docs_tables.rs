@@ -1,7 +1,8 @@
 //! The tables of `docs/` beyond those `readme` checks, against the committed records they are
 //! read from: the search, the Taylor-Green and Couette reference runs and the Pareto study in
-//! `docs/results.md`. Every number agrees with its record to the digits shown, so that a page
-//! cannot quote a figure its record does not hold.
+//! `docs/results.md`, and the scaling rows of `docs/performance.md`. Every number agrees with
+//! its record to the digits shown, so that a page cannot quote a figure its record does not
+//! hold.
 
 use crate::cli::read_json;
 use crate::readme::{agrees, number, numbers, page, root, table};
@@ -317,6 +318,39 @@ fn the_pareto_table_is_read_from_its_record() {
                 }
             }
             agrees(time, r["wall_s_per_sim_s"].as_f64(), 1.0, &what);
+        }
+    }
+}
+
+/// `docs/performance.md`'s scaling table against the `scale` rows of `reports/bench.json`: per
+/// particle count, each scheme's time per step on one thread, particle-steps per second, the
+/// speed-up on two threads, and the heap per particle.
+#[test]
+fn the_scaling_table_is_read_from_the_committed_bench() {
+    let doc = page("docs/performance.md");
+    let rows = table(&doc, "| fluid particles | SPH s/step, 1 thread |");
+    let bench = read_json(&root().join("reports/bench.json"));
+    let scale = bench["scale"].as_array().unwrap();
+    assert_eq!(rows.len() * 2, scale.len(), "every scale row: {rows:?}");
+    for row in &rows {
+        let n: u64 = row[0].replace(' ', "").parse().expect("a particle count");
+        let heap: Vec<&str> = row[7].split('/').collect();
+        for (k, scheme) in ["sph", "fpm"].into_iter().enumerate() {
+            let what = format!("{scheme} at {n}");
+            let b = scale
+                .iter()
+                .find(|b| b["scheme"] == scheme && b["n_fluid"].as_u64() == Some(n))
+                .unwrap_or_else(|| panic!("{what}: not in reports/bench.json"));
+            let col = 1 + 3 * k;
+            agrees(&row[col], b["s_per_step"].as_f64(), 1.0, &what);
+            agrees(
+                &row[col + 1],
+                b["particle_steps_per_s"].as_f64(),
+                1.0,
+                &what,
+            );
+            agrees(&row[col + 2], b["speedup"].as_f64(), 1.0, &what);
+            agrees(heap[k], b["heap_bytes_per_particle"].as_f64(), 1.0, &what);
         }
     }
 }
