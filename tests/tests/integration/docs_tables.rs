@@ -1,14 +1,15 @@
 //! The tables of `docs/` beyond those `readme` checks, against the committed records they are
 //! read from: the search, the Taylor-Green and Couette reference runs and the Pareto study in
-//! `docs/results.md`, and the scaling rows of `docs/performance.md`. Every number agrees with
-//! its record to the digits shown, so that a page cannot quote a figure its record does not
-//! hold.
+//! `docs/results.md`, the scaling rows of `docs/performance.md`, and the reproductions and
+//! study files of `docs/studies.md`. Every number agrees with its record to the digits shown, so
+//! that a page cannot quote a figure its record does not hold.
 
 use crate::cli::read_json;
 use crate::readme::{agrees, number, numbers, page, root, table};
 use serde_json::Value;
 use sph_experiments::analysis::scene::vortex;
 use sph_experiments::records::{from_json_text, RunReport};
+use sph_experiments::study::Study;
 
 /// A cell's range, "51-93 %" or "10.7-11.3 s", as its two ends with their half units; a single
 /// value ("6.2 %") is both ends. None without a number.
@@ -351,6 +352,181 @@ fn the_scaling_table_is_read_from_the_committed_bench() {
             );
             agrees(&row[col + 2], b["speedup"].as_f64(), 1.0, &what);
             agrees(heap[k], b["heap_bytes_per_particle"].as_f64(), 1.0, &what);
+        }
+    }
+}
+
+/// `docs/studies.md`'s table of the reproductions against their committed records: the times
+/// of the velocity profiles each keeps (all of the page's that the run reached) and the mesh's
+/// particle count.
+#[test]
+fn the_reproductions_table_is_read_from_their_records() {
+    let doc = page("docs/studies.md");
+    let rows = table(&doc, "| name | run | scheme, layout | figure times (s) |");
+    let mut checked = 0;
+    for row in &rows {
+        let name = row[0].split('`').nth(1).expect("a name");
+        let Some(times) = row[3].strip_prefix("profiles ") else {
+            continue;
+        };
+        let times: Vec<f64> = numbers(times.split(';').next().unwrap())
+            .iter()
+            .map(|n| n.0)
+            .collect();
+        let r = run_report(&format!("reports/{name}/{name}.json"));
+        let end = r.samples.last().map_or(0.0, |s| s.t);
+        let kept: Vec<f64> = r.profiles.iter().map(|p| p.t).collect();
+        let reached: Vec<f64> = times.iter().copied().filter(|t| *t <= end).collect();
+        assert_eq!(kept, reached, "{name}: the profiles to {end} s");
+        if let Some((_, n)) = row[2].split_once(": ") {
+            let n = number(n).expect("a particle count").0;
+            assert_eq!(r.case.n_fluid as f64, n, "{name}: particles");
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, 4, "fig3, fig5, fig6 and fig7");
+}
+
+/// The text of `cell` outside its `code` spans.
+fn prose(cell: &str) -> String {
+    cell.split('`').step_by(2).collect::<Vec<_>>().join(" ")
+}
+
+/// The number written just before each `unit` in `text` ("28 min (1674 s" with " min": 28), a
+/// unit that is a whole word ("5 seeds" has no " s").
+fn before_unit(text: &str, unit: &str) -> Vec<(f64, f64)> {
+    text.match_indices(unit)
+        .filter(|(at, _)| !text[at + unit.len()..].starts_with(|c: char| c.is_ascii_alphanumeric()))
+        .filter_map(|(at, _)| {
+            let head = &text[..at];
+            let start = head
+                .rfind(|c: char| !(c.is_ascii_digit() || c == '.'))
+                .map_or(0, |i| i + 1);
+            number(&head[start..])
+        })
+        .collect()
+}
+
+/// `docs/studies.md`'s table of the shipped study files against the files and the committed
+/// studies: each file's member count, as it loads and as its summary counts them, the members
+/// recorded of a study stopped early and those it lost, and every wall time, build and
+/// throughput the row quotes, against the study's `sessions.json`. A study with no committed
+/// sessions quotes no time.
+#[test]
+fn the_study_files_table_is_read_from_the_files_and_their_records() {
+    let doc = page("docs/studies.md");
+    let rows = table(&doc, "| file | what | members | wall time here |");
+    let files: Vec<String> = std::fs::read_dir(root().join("experiments"))
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|f| f.ends_with(".toml"))
+        .collect();
+    assert_eq!(rows.len(), files.len(), "every shipped study file");
+    for row in &rows {
+        let file = row[0].trim_matches('`');
+        let what = file.to_string();
+        let study = Study::load(&root().join("experiments").join(file))
+            .unwrap_or_else(|e| panic!("{file}: {e:#}"));
+        let members: u64 = row[2].parse().expect("a member count");
+        assert_eq!(study.members.len() as u64, members, "{what}");
+        let dir = root().join("reports/studies").join(&study.name);
+        let text = prose(&row[3]);
+        let minutes = before_unit(&text, " min");
+        let seconds = before_unit(&text, " s");
+        let has = |f: &str| dir.join(f).exists() || dir.join(format!("{f}.gz")).exists();
+        if !has("sessions.json") {
+            assert!(
+                minutes.is_empty() && seconds.is_empty(),
+                "{what}: a time without a committed record: {:?}",
+                row[3]
+            );
+        }
+        if !has("summary.json") {
+            continue;
+        }
+        let sum = read_json(&dir.join("summary.json"));
+        assert_eq!(sum["members"].as_u64(), Some(members), "{what}: summary");
+        let recorded = sum["recorded"].as_u64().unwrap();
+        if recorded < members {
+            assert!(text.contains(&format!("{recorded} members")), "{what}");
+        }
+        if let Some((head, _)) = text.split_once(" lost)") {
+            let lost: u64 = sum["cells"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|c| c["counts"]["diverged"].as_u64().unwrap())
+                .sum();
+            assert_eq!(
+                numbers(head).last().map(|n| n.0),
+                Some(lost as f64),
+                "{what}"
+            );
+        }
+        if !has("sessions.json") {
+            continue;
+        }
+        let sessions = read_json(&dir.join("sessions.json"));
+        let sessions = sessions["sessions"].as_array().unwrap();
+        let wall = |pick: &dyn Fn(&Value) -> bool| -> f64 {
+            sessions
+                .iter()
+                .filter(|s| pick(s))
+                .map(|s| s["wall_s"].as_f64().unwrap())
+                .sum()
+        };
+        let total = wall(&|_| true);
+        let near = |n: &(f64, f64), v: f64| (n.0 - v).abs() <= n.1;
+        for s in &seconds {
+            assert!(near(s, total), "{what}: {} s, the record's {total}", s.0);
+        }
+        // A sharded study gives each shard's minutes too: "shards 1-3 15.4, 14.7 and 17.5 min
+        // ..., shard 4 22.4 min".
+        let shard = |k: usize| {
+            let of = format!("{k}/");
+            wall(&|s| s["shard"].as_str().is_some_and(|x| x.starts_with(&of))) / 60.0
+        };
+        let mut shard_minutes: Vec<f64> = Vec::new();
+        if let Some((_, list)) = text.split_once("shards 1-3 ") {
+            let list = &list[..list.find(" min").unwrap()];
+            shard_minutes = numbers(list).iter().map(|n| n.0).collect();
+            assert_eq!(shard_minutes.len(), 3, "{what}");
+            for (k, m) in shard_minutes.iter().enumerate() {
+                assert!((m - shard(k + 1)).abs() <= 0.05, "{what}: shard {}", k + 1);
+            }
+        }
+        if let Some((_, rest)) = text.split_once("shard 4 ") {
+            let m = number(rest).unwrap();
+            assert!(near(&m, shard(4)), "{what}: shard 4");
+            shard_minutes.push(m.0);
+        }
+        for m in &minutes {
+            assert!(
+                near(m, total / 60.0) || shard_minutes.contains(&m.0),
+                "{what}: {} min, the record's {}",
+                m.0,
+                total / 60.0
+            );
+        }
+        for m in before_unit(&text, " members per hour") {
+            let v = sum["throughput"]["members_per_hour"].as_f64().unwrap();
+            assert!(
+                near(&m, v),
+                "{what}: {} members per hour, the record's {v}",
+                m.0
+            );
+        }
+        // Every build the row names ran one of the study's sessions.
+        for word in text.split(|c: char| !c.is_ascii_alphanumeric()) {
+            let hex = word.len() == 7 && word.chars().all(|c| c.is_ascii_hexdigit());
+            if hex && word.chars().any(|c| c.is_ascii_alphabetic()) {
+                assert!(
+                    sessions
+                        .iter()
+                        .any(|s| s["git_commit"].as_str().unwrap().starts_with(word)),
+                    "{what}: build {word} ran none of its sessions"
+                );
+            }
         }
     }
 }
