@@ -245,8 +245,7 @@ fn the_taylor_green_run_table_is_read_from_the_committed_run() {
     );
     assert_eq!(v.end_s, 2.0, "the L1 error is at 2 s");
     agrees(&row[6], Some(v.l1_speed_end), 100.0, "L1 at 2 s");
-    let status = serde_json::to_value(&r.drift.status).unwrap();
-    assert_eq!(row[7], status.as_str().unwrap(), "the verdict");
+    assert_eq!(row[7], r.drift.status.name(), "the verdict");
 }
 
 /// `docs/results.md`'s Couette table against the committed run (`reports/scenes/couette/`):
