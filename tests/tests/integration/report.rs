@@ -349,7 +349,7 @@ fn fingerprint_of_the_24_states() -> String {
 /// Results gathered from runs (a search, a spectrum, a table, a study kept as its summary)
 /// written by a build of the 24-state fingerprint: no run record of theirs can be replayed, so
 /// they carry that fingerprint until the next regeneration. The bound only falls.
-const CARRIED_OVER_AT_MOST: usize = 70;
+const CARRIED_OVER_AT_MOST: usize = 62;
 
 /// Does the record holding provenance block `p` carry a replay hash that a build of
 /// `physics` computed (its own, or the build that replayed it)?
