@@ -121,9 +121,12 @@ fn overrides(name: &str) -> Vec<Override> {
         .collect()
 }
 
+/// A configuration and its name.
+type Named = (String, RunConfig);
+
 /// The matrix resolved: each accepted configuration by name, and the names refused (a
 /// combination the configuration's validation does not allow is no path).
-fn resolved() -> (Vec<(String, RunConfig)>, Vec<(String, String)>) {
+fn resolved() -> (Vec<Named>, Vec<(String, String)>) {
     let mut ok = Vec::new();
     let mut refused = Vec::new();
     for name in matrix() {
