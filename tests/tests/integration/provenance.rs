@@ -70,6 +70,14 @@ fn every_member_of_a_new_study_carries_a_replay_hash_that_verify_replays() {
         .iter()
         .any(|e| e.replay.as_ref().unwrap().steps < REPLAY_STEPS));
     run(&["verify", s(&dir), "--quiet"]).unwrap();
+    // A fixed sample: spread evenly over the records in their order, the first included.
+    use sph_experiments::study::verify::spread;
+    assert_eq!(spread(10, 4), vec![0, 2, 5, 7]);
+    assert_eq!(spread(3, 5), vec![0, 1, 2]);
+    run(&["verify", s(&dir), "--sample", "3", "--quiet"]).unwrap();
+    let (code, msg) = run(&["verify", s(&dir), "--sample", "0"]).unwrap_err();
+    assert_eq!(code, 2, "{msg}");
+    assert!(msg.contains("sample"), "{msg}");
 }
 
 #[test]
@@ -286,19 +294,19 @@ fn packed_lines_hold_the_floats_of_their_records_to_the_bit() {
     );
 }
 
-/// A fixed sample of the committed records, replayed: each one's replay hash (its own, or the
-/// one `verify --backfill` gave it once its samples replayed) is what this build computes.
+/// Every committed record, replayed (a few seconds a hundred): each one's replay hash (its
+/// own, or the one `verify --backfill` gave it once its samples replayed) is what this build
+/// computes.
 #[test]
-fn a_fixed_sample_of_the_committed_records_replays() {
+fn every_committed_record_replays() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports");
     let found = collect(&root).unwrap();
     assert!(found.entries.len() > 600, "{} records", found.entries.len());
-    let picked = sph_experiments::study::verify::spread(found.entries.len(), 48);
     let bad: Vec<String> = {
         use rayon::prelude::*;
-        picked
+        found
+            .entries
             .par_iter()
-            .map(|&i| &found.entries[i])
             .filter_map(|e| {
                 let v = check(e, Missing::Report);
                 (v != Verdict::Matches).then(|| format!("{}: {v}", e.holder))
@@ -306,7 +314,7 @@ fn a_fixed_sample_of_the_committed_records_replays() {
             .collect()
     };
     assert!(bad.is_empty(), "{}", bad.join("\n"));
-    // The run records are all in the sample's reach: every one of them has a hash.
+    // And every one of them has a hash.
     let without: Vec<String> = found
         .entries
         .iter()
