@@ -211,17 +211,17 @@ fn merged_packed_shards_equal_merged_full_shards() {
         bytes(&dir("mp").join("members.jsonl")),
         bytes(&whole.join("members.jsonl"))
     );
-    // A packed record of other physics is refused, named by its file and line, before
-    // anything is written.
+    // A packed record of other physics (its fingerprint another build's, and the state its
+    // replay hash names one this build does not reach) is refused, named by its file and line,
+    // before anything is written.
     let physics: &str = &sph_experiments::records::Provenance::current().physics;
     let lines = dir("p2").join("members.jsonl");
     let text = std::fs::read_to_string(&lines).unwrap();
     let (first, rest) = text.split_once('\n').unwrap();
-    std::fs::write(
-        &lines,
-        format!("{}\n{rest}", first.replace(physics, "0123456789abcdef")),
-    )
-    .unwrap();
+    let mut line: serde_json::Value =
+        serde_json::from_str(&first.replace(physics, "0123456789abcdef")).unwrap();
+    line["report"]["replay"]["state"] = serde_json::Value::from("fedcba9876543210");
+    std::fs::write(&lines, format!("{line}\n{rest}")).unwrap();
     let out = dir("refused");
     let (code, msg) = refused(&["merge", s(&dir("p1")), s(&dir("p2")), "--out", s(&out)]);
     assert_eq!(code, 1, "{msg}");

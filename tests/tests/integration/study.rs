@@ -191,8 +191,13 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
             .map(|e| e.unwrap().path())
             .find(|p| p.extension().is_some_and(|e| e == "json"))
             .unwrap();
+        // Another build's fingerprint, and the state its replay hash names one this build
+        // does not reach.
         let text = std::fs::read_to_string(&p).unwrap();
-        std::fs::write(&p, text.replace(physics, "0123456789abcdef")).unwrap();
+        let mut v: serde_json::Value =
+            serde_json::from_str(&text.replace(physics, "0123456789abcdef")).unwrap();
+        v["report"]["replay"]["state"] = serde_json::Value::from("fedcba9876543210");
+        std::fs::write(&p, v.to_string()).unwrap();
         p
     };
     let edited = other_physics(&s2);
@@ -208,13 +213,7 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     let resumed = tmp.path().join("resumed");
     copy_study(&one, &resumed);
     let in_one = resumed.join("members").join(name);
-    std::fs::write(
-        &in_one,
-        std::fs::read_to_string(&in_one)
-            .unwrap()
-            .replace(physics, "0123456789abcdef"),
-    )
-    .unwrap();
+    std::fs::copy(&edited, &in_one).unwrap();
     let before: Vec<_> = records(&resumed);
     run(&[
         "study",
