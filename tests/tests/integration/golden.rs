@@ -253,19 +253,14 @@ fn every_term_moves_the_state_of_each_setup_it_is_added_to() {
 #[test]
 fn the_physics_fingerprint_is_that_of_every_golden_file() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("golden");
-    let mut h: u64 = 0xcbf29ce484222325;
-    for f in [
+    let files = [
         "state-hashes.txt",
         "wall-free-hashes.txt",
         "path-hashes.txt",
-    ] {
-        for b in std::fs::read(dir.join(f)).unwrap() {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x100000001b3);
-        }
-    }
+    ]
+    .map(|f| dir.join(f));
     let fp = sph_experiments::records::Provenance::current().physics;
-    assert_eq!(fp, format!("{h:016x}"));
+    assert_eq!(fp, sph_tests::fnv_of_files(&files));
 }
 
 /// The run configurations inside a JSON document: every object under a key `config` that

@@ -17,17 +17,7 @@ fn run(args: &[&str]) -> Result<(), (u8, String)> {
 
 /// A copy of the quick study's directory (definition, sessions, member records).
 fn quick_copy(to: &Path) {
-    let from = crate::study::quick_study();
-    std::fs::create_dir_all(to.join("members")).unwrap();
-    for f in ["study.json", "sessions.json"] {
-        std::fs::copy(from.join(f), to.join(f)).unwrap();
-    }
-    for e in std::fs::read_dir(from.join("members")).unwrap() {
-        let p = e.unwrap().path();
-        if p.extension().is_some_and(|x| x == "json") {
-            std::fs::copy(&p, to.join("members").join(p.file_name().unwrap())).unwrap();
-        }
-    }
+    crate::study::copy_study(crate::study::quick_study(), to);
 }
 
 fn member_paths(dir: &Path) -> Vec<PathBuf> {

@@ -338,12 +338,7 @@ const AWAITING_REGENERATION: &[&str] = &[];
 /// channel's 24 golden states alone, which this build's `state-hashes.txt` still gives.
 fn fingerprint_of_the_24_states() -> String {
     let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("golden/state-hashes.txt");
-    let mut h: u64 = 0xcbf29ce484222325;
-    for b in std::fs::read(file).unwrap() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x100000001b3);
-    }
-    format!("{h:016x}")
+    sph_tests::fnv_of_files(&[file])
 }
 
 /// Results gathered from runs (a search, a spectrum, a table, a study kept as its summary)

@@ -32,7 +32,7 @@ pub(crate) fn quick_study() -> &'static Path {
 }
 
 /// A copy of a study directory's definition, sessions and member records (not its pages).
-fn copy_study(from: &Path, to: &Path) {
+pub(crate) fn copy_study(from: &Path, to: &Path) {
     std::fs::create_dir_all(to.join("members")).unwrap();
     for f in ["study.json", "sessions.json"] {
         std::fs::copy(from.join(f), to.join(f)).unwrap();

@@ -42,6 +42,17 @@ pub fn replay(cfg: RunConfig, steps: u64) -> Result<Replay, String> {
     })
 }
 
+/// Does the replay hash of a run's report replay on this build? None where it has none.
+/// What `--resume` and `merge` ask of a record written by a build of another fingerprint: the
+/// fingerprint changes with the golden states, a replay shows this record's own path.
+pub fn replays_here(report: &crate::records::RunReport) -> Option<bool> {
+    let recorded = report.replay.as_ref()?;
+    Some(
+        replay(report.case.config, recorded.steps)
+            .is_ok_and(|got| got.steps == recorded.steps && got.state == recorded.state),
+    )
+}
+
 /// What a record keeps of its samples: every field (a full report) or only the packed
 /// line's (time, L-inf error, v_max and the vortex's L1 error).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -261,7 +261,9 @@ fn fingerprint(r: &MemberRecord) -> String {
     let current = Provenance::current().physics;
     match r.provenance.physics.as_ref() {
         p if p == current => p.to_string(),
-        _ if super::verify::replays_here(r) == Some(true) => current.to_string(),
+        _ if r.report.as_ref().and_then(crate::run::replay::replays_here) == Some(true) => {
+            current.to_string()
+        }
         "" => "none".to_string(),
         p => p.to_string(),
     }

@@ -70,7 +70,7 @@ pub fn verify(
         } else {
             &r.provenance.physics
         };
-        return match super::verify::replays_here(r) {
+        return match r.report.as_ref().and_then(crate::run::replay::replays_here) {
             Some(true) => Ok(()),
             Some(false) => Err(format!(
                 "was written by a build of other physics (fingerprint {written}, this build's {physics}) and its replay hash does not replay here"

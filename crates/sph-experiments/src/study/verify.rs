@@ -286,18 +286,6 @@ pub fn check(e: &Entry, missing: Missing) -> Verdict {
     }
 }
 
-/// Does the record's replay hash replay on this build? None where it has none (or no run).
-/// What `--resume` and `merge` ask of a record written by a build of another fingerprint: the
-/// fingerprint changes with the golden states, a replay shows this record's own path.
-pub fn replays_here(r: &super::MemberRecord) -> Option<bool> {
-    let report = r.report.as_ref()?;
-    let recorded = report.replay.as_ref()?;
-    Some(
-        replay(report.case.config, recorded.steps)
-            .is_ok_and(|got| got.steps == recorded.steps && got.state == recorded.state),
-    )
-}
-
 /// `k` of `n` indices spread evenly from the first: the fixed sample of `--sample K`.
 pub fn spread(n: usize, k: usize) -> Vec<usize> {
     if k >= n {
