@@ -98,24 +98,12 @@ pub fn summarize_dir(dir: &std::path::Path) -> anyhow::Result<Summary> {
     Ok(s)
 }
 
-/// Parse `K/N` with 1 <= K <= N.
-fn parse_shard(s: &str) -> Result<(usize, usize), ConfigError> {
-    let bad = || ConfigError {
-        field: "shard",
-        value: s.to_string(),
-        allowed: "K/N with 1 <= K <= N, e.g. 2/4",
-    };
-    let (k, n) = s.split_once('/').ok_or_else(bad)?;
-    let (k, n): (usize, usize) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
-    if k >= 1 && k <= n {
-        Ok((k, n))
-    } else {
-        Err(bad())
-    }
-}
-
 pub fn run(a: StudyArgs) -> anyhow::Result<()> {
-    let shard = a.shard.as_deref().map(parse_shard).transpose()?;
+    let shard = a
+        .shard
+        .as_deref()
+        .map(crate::study::dir::parse_shard)
+        .transpose()?;
     let jobs = super::jobs(a.jobs)?;
     let study = Study::load(&a.file)?;
     let out = a

@@ -428,7 +428,7 @@ fn coverage(
         let ran: Vec<(usize, usize)> = dirs
             .iter()
             .flat_map(|d| sessions(d))
-            .filter_map(|s| parse_shard(s.shard.as_deref()?))
+            .filter_map(|s| parse_shard(s.shard.as_deref()?).ok())
             .collect();
         if let Some(shards) = missing_shards(&missing, &ran) {
             said.push_str(&format!("; {shards}"));
@@ -474,10 +474,20 @@ fn coverage(
     })
 }
 
-/// `K/N` of a session's shard.
-fn parse_shard(s: &str) -> Option<(usize, usize)> {
-    let (k, n) = s.split_once('/')?;
-    Some((k.parse().ok()?, n.parse().ok()?))
+/// `K/N` as `--shard` takes it and a session records it: 1 <= K <= N.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), sph_core::ConfigError> {
+    let bad = || sph_core::ConfigError {
+        field: "shard",
+        value: s.to_string(),
+        allowed: "K/N with 1 <= K <= N, e.g. 2/4",
+    };
+    let (k, n) = s.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (k.parse().map_err(|_| bad())?, n.parse().map_err(|_| bad())?);
+    if k >= 1 && k <= n {
+        Ok((k, n))
+    } else {
+        Err(bad())
+    }
 }
 
 /// The shards the `missing` members belong to, for each shard count N the directories'
