@@ -1,60 +1,105 @@
-//! The drift detector: is the developed flow right, and does it stay where it settled?
+//! The drift detector: did the run settle on a correct state, and did it stay there?
 //!
-//! Two questions, answered apart in every verdict:
+//! It watches the error against the exact solution, sample by sample: the L-infinity error
+//! of the velocity over the scene's scale (v0, or the decaying vortex's current amplitude),
+//! and where the record has them the RMS error and the RMS of v_y's error. The L-inf error
+//! sees a handful of particles go wrong, which a band or a mean hides; the RMS error sees a
+//! small coherent change of the whole profile under the L-inf error's particle noise. Each
+//! watched series x(t) is judged on its own, and the earliest drift of any counts:
 //!
-//! - **Accuracy**, against the analytic solution: the median L-infinity error of v_x over v0 in
-//!   the reference window (default 1-2 s: the flow has developed by one viscous time l^2/nu,
-//!   when the slowest transient mode has decayed to exp(-pi^2) = 5e-5 of its start). Accurate
-//!   when that median is within `accuracy_tol`.
-//! - **Stability**, against the run's own developed state: the departure d(t) is the largest
-//!   change, over v0, of the channel's velocity profile (v_x averaged over each lattice row's
-//!   band of y) from its mean over the reference window, or of the RMS v_y from its reference
-//!   mean. The flow drifts from the first time d(t) exceeds `departure_tol` after which it
-//!   never comes back below `return_fraction` x `departure_tol` (hysteresis: an excursion that
-//!   returns, however long, and noise about the tolerance are not drift). The onset is
-//!   confirmed once the departure has held for `persist_s`; a rise in the record's last
-//!   `persist_s` is still reported, as unconfirmed. The departure does not depend on the error
-//!   level, so a large but steady error neither hides a drift nor counts as one, and a slow
-//!   growth from a small error is seen once it has moved the profile by `departure_tol`.
+//! - **Level**: a centred running median m(t) over the reference window's length (at least
+//!   five samples), which follows a ramp without lag and ignores a spike.
+//! - **Noise**: sigma, the run's own fluctuation before any drift: 1.4826 x the median of
+//!   |x_k - the median of its window's other samples| (robust to a jump or a spike; a steady
+//!   trend is not noise), measured from the developed time to the onset.
+//! - **Tolerance**: `departure_tol` (an absolute floor, over the scale) plus `noise_z` sigma;
+//!   the return band is `return_fraction` of it.
+//! - **Settling**: the settled time t_s is the first time from `reference_from_s` after which
+//!   the level never falls by more than the return band. Settling toward the exact solution,
+//!   however slow, moves t_s later and is never drift; a run whose error is still falling at
+//!   its end is "still settling".
+//! - **Drift**: against the baseline b(t), the lowest level since t_s, the run drifts from the
+//!   first time m - b exceeds the tolerance after which it never comes back within the return
+//!   band (hysteresis: an excursion that returns is not drift), confirmed once it has held
+//!   `persist_s`; a rise in the record's last `persist_s` is reported apart, unconfirmed. The
+//!   direction is against the exact solution: only a growth of the error is drift.
 //!
-//! The trend of d(t) after the reference window is reported beside the verdict: the
-//! least-squares slope with its confidence interval, the standard error widened for the
-//! samples' lag-1 autocorrelation (effective sample size n (1 - r1) / (1 + r1); Santer et al.
-//! 2000, J. Geophys. Res. 105(D6)).
+//! The method is a retrospective form of a one-sided change-point test (Page 1954's CUSUM
+//! alarms on a mean's upward shift beyond an allowance k; here the allowance is the tolerance
+//! and the reference follows the settling): see docs/drift-detector.md for the choice against
+//! CUSUM, PELT (Killick et al. 2012) and Bayesian online change-point detection (Adams &
+//! MacKay 2007).
 //!
-//! Verdicts: stable, stable about a wrong state (steady but inaccurate), drifting (with its
-//! onset), diverged (NaN or a particle through a wall: time, step, reason, particle; an earlier
-//! drift onset is kept), and undetermined (the record ends before the reference window and
-//! `persist_s` after it). A non-finite value in the record counts as a divergence at its sample.
+//! **Accuracy** is the median L-inf error over the reference window from t_s (its length is
+//! `reference_to_s - reference_from_s`), accurate within `accuracy_tol`. **Frozen**: the
+//! largest speed stays under `frozen_below` of the scale over that window (the flow never
+//! developed).
+//!
+//! One verdict per run, the first that applies, in this order: lost (NaN, a particle out,
+//! a limit; with its cause and any drift onset before it), frozen, wrong state (steady or not,
+//! the settled state is not within `accuracy_tol`), drifting (onset, rate, size at the end),
+//! steady (noting a late settling, a settling still under way, or an unconfirmed rise at the
+//! end), too short (the record ends before `reference_to_s + persist_s`). Every verdict names
+//! the time it holds to.
+//!
+//! Beside the verdict: the least-squares trend of the L-inf error after t_s with its 95 %
+//! interval, widened for the samples' lag-1 autocorrelation (effective sample size
+//! n (1 - r1) / (1 + r1); Santer et al. 2000, J. Geophys. Res. 105(D6)).
 
 use serde::{Deserialize, Serialize};
 use statrs::distribution::{ContinuousCDF, StudentsT};
 
-/// Parameters of the criterion; every one is written into each verdict.
+fn default_noise_z() -> f64 {
+    3.0
+}
+fn is_default_noise_z(z: &f64) -> bool {
+    *z == default_noise_z()
+}
+fn default_frozen_below() -> f64 {
+    0.05
+}
+fn is_default_frozen_below(f: &f64) -> bool {
+    *f == default_frozen_below()
+}
+
+/// Parameters of the criterion; every one is written into each verdict's `criterion_text`,
+/// and into `criterion` where it is not its default (so that a study's member ids, which hash
+/// the criterion, do not change when a parameter is added).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct DriftCriterion {
-    /// The flow counts as developed from this time (s).
+    /// The flow counts as developed from this time (s): the noise is measured from here.
     pub developed_s: f64,
-    /// The reference window of the developed state (s).
+    /// The earliest reference window (s); its length is also the level's smoothing window.
+    /// The window moves later while the error is still settling.
     pub reference_from_s: f64,
     pub reference_to_s: f64,
-    /// Accurate when the reference median L-inf error is at most this (relative to v0).
+    /// Accurate when the settled state's median L-inf error is at most this (over the scale).
     pub accuracy_tol: f64,
-    /// Drift when the departure from the reference state exceeds this (relative to v0)...
+    /// The tolerance's absolute floor (over the scale), added to `noise_z` times the noise.
     pub departure_tol: f64,
-    /// ...and never falls back below this fraction of it.
+    /// The return band, as a fraction of the tolerance.
     pub return_fraction: f64,
-    /// How long the departure must hold for the onset to be confirmed (s).
+    /// How long a rise must hold for the onset to be confirmed (s).
     pub persist_s: f64,
     /// Two-sided confidence level of the trend's interval.
     pub trend_confidence: f64,
     /// A decaying flow (the Taylor-Green vortex): the errors are over the current amplitude
-    /// U e^{bt}, not v0, and the watched profile is one number, the RMS velocity error, so that
-    /// the departure is the growth of the relative error from its developed value. Left out
-    /// of the records of the steady flows.
+    /// U e^{bt}, not v0. Left out of the records of the steady flows.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub decaying: bool,
+    /// The tolerance's noise multiple: tolerance = departure_tol + noise_z sigma.
+    #[serde(
+        default = "default_noise_z",
+        skip_serializing_if = "is_default_noise_z"
+    )]
+    pub noise_z: f64,
+    /// Frozen when the largest speed over the settled window stays under this (over the scale).
+    #[serde(
+        default = "default_frozen_below",
+        skip_serializing_if = "is_default_frozen_below"
+    )]
+    pub frozen_below: f64,
 }
 
 impl Default for DriftCriterion {
@@ -69,6 +114,8 @@ impl Default for DriftCriterion {
             persist_s: 2.0,
             trend_confidence: 0.95,
             decaying: false,
+            noise_z: default_noise_z(),
+            frozen_below: default_frozen_below(),
         }
     }
 }
@@ -79,8 +126,8 @@ impl DriftCriterion {
     /// developed (its exact state) and decays with e-folding time 1 / |b| = Re / (8 pi^2) =
     /// 1.27 s at Re = 100, so it is judged early: its reference window is 0.2-0.5 s (after the
     /// weakly compressible start's acoustic waves, L / c = 0.1 s, have crossed the box twice),
-    /// accurate within 5 % of the current amplitude, drifting once its RMS error has grown by
-    /// 2 % of the current amplitude for 0.3 s.
+    /// accurate within 5 % of the current amplitude, drifting once its error has grown by
+    /// 2 % of the current amplitude past its noise for 0.3 s.
     pub fn for_scene(kind: crate::scene::SceneKind) -> DriftCriterion {
         if kind.decays() {
             DriftCriterion {
@@ -93,10 +140,21 @@ impl DriftCriterion {
                 persist_s: 0.3,
                 trend_confidence: 0.95,
                 decaying: true,
+                ..DriftCriterion::default()
             }
         } else {
             DriftCriterion::default()
         }
+    }
+
+    /// The length of the reference window, which is also the level's smoothing window (s).
+    pub fn window_s(&self) -> f64 {
+        self.reference_to_s - self.reference_from_s
+    }
+
+    /// The shortest record that can be judged (s).
+    pub fn judged_from_s(&self) -> f64 {
+        self.reference_to_s + self.persist_s
     }
 
     /// Check the parameters; the error names the field and its allowed range.
@@ -145,63 +203,109 @@ impl DriftCriterion {
         if !(c.trend_confidence > 0.0 && c.trend_confidence < 1.0) {
             return bad("drift.trend_confidence", c.trend_confidence, "0 < c < 1");
         }
+        if !(c.noise_z.is_finite() && c.noise_z >= 0.0) {
+            return bad("drift.noise_z", c.noise_z, ">= 0");
+        }
+        if !(c.frozen_below.is_finite() && c.frozen_below >= 0.0 && c.frozen_below < 1.0) {
+            return bad(
+                "drift.frozen_below",
+                c.frozen_below,
+                "0 <= frozen_below < 1",
+            );
+        }
         Ok(())
     }
 
     pub fn describe(&self) -> String {
-        if self.decaying {
-            return format!(
-                "accurate: median L-inf error of the velocity over {}-{} s <= {} of the current amplitude U e^(bt); drift: from t >= {} s the RMS velocity error (or the RMS error of v_y) over the current amplitude departs from its {}-{} s mean by > {} and never returns below {} (confirmed after {} s); NaN or a particle escaping: diverged",
-                self.reference_from_s,
-                self.reference_to_s,
-                self.accuracy_tol,
-                self.developed_s,
-                self.reference_from_s,
-                self.reference_to_s,
-                self.departure_tol,
-                self.return_fraction * self.departure_tol,
-                self.persist_s
-            );
-        }
+        let scale = if self.decaying {
+            "the current amplitude U e^(bt)"
+        } else {
+            "v0"
+        };
         format!(
-            "accurate: median L-inf over {}-{} s <= {}; drift: from t >= {} s the profile (or RMS v_y) departs from its {}-{} s mean by > {} v0 and never returns below {} v0 (confirmed after {} s); NaN or a particle through a wall: diverged",
-            self.reference_from_s,
-            self.reference_to_s,
-            self.accuracy_tol,
+            "errors against the exact solution over {scale}; noise sigma: 1.4826 x median |x - m| from {} s, m the running median over {} s; settled from the first t >= {} s after which the level never falls by more than {} x the tolerance; accurate: median L-inf over the {} s from settling <= {}; frozen: largest speed < {} of the scale there; drift: the level rises above its lowest since settling by > {} + {} sigma and never returns within {} x that (confirmed after {} s); NaN, a particle out or a limit: lost",
             self.developed_s,
+            self.window_s(),
             self.reference_from_s,
-            self.reference_to_s,
+            self.return_fraction,
+            self.window_s(),
+            self.accuracy_tol,
+            self.frozen_below,
             self.departure_tol,
-            self.return_fraction * self.departure_tol,
+            self.noise_z,
+            self.return_fraction,
             self.persist_s
         )
     }
 }
 
-/// One sample of the record, as the detector reads it.
+/// One sample of the record, as the detector reads it: every error is over the scene's
+/// scale (v0, or the vortex's current amplitude).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Watch {
     /// Time (s).
     pub t: f64,
-    /// L-inf error of v_x over v0.
+    /// L-inf error of the velocity against the exact solution.
     pub linf_rel: f64,
-    /// RMS v_y over v0.
-    pub vy_rms_rel: f64,
-    /// The velocity profile over v0: mean v_x in each band of y (NaN for an empty band).
-    pub profile: Vec<f64>,
+    /// RMS error of the velocity, where the record keeps it.
+    pub rms_rel: Option<f64>,
+    /// RMS error of v_y, where the record keeps it.
+    pub vy_rms_rel: Option<f64>,
+    /// The largest speed, where the record keeps it (the frozen test).
+    pub vmax_rel: Option<f64>,
+    /// The banded error's largest growth from its reference-window mean, where the record
+    /// keeps it ([`crate::diagnostics::BandWatch`]): a coherent change of the profile away
+    /// from the exact solution that the L-inf error can miss.
+    pub band_rel: Option<f64>,
+}
+
+impl Watch {
+    /// A sample of the L-inf error alone.
+    pub fn linf(t: f64, linf_rel: f64) -> Watch {
+        Watch {
+            t,
+            linf_rel,
+            rms_rel: None,
+            vy_rms_rel: None,
+            vmax_rel: None,
+            band_rel: None,
+        }
+    }
 }
 
 crate::choice! {
-    /// The detector's verdict on a run.
+    /// The detector's verdict on a run: one of these, the first that applies, in this order.
     pub enum DriftStatus {
-        Stable = "stable",
-        /// Steady, but the developed state is not within `accuracy_tol` of the analytic
-        /// solution.
-        StableWrongState = "stable-wrong-state",
+        /// The run ended unhealthy: NaN, a particle out of the domain, a limit.
+        #[serde(alias = "diverged")]
+        Lost = "lost",
+        /// The flow never developed: its largest speed stayed under `frozen_below`.
+        Frozen = "frozen",
+        /// The settled state is not within `accuracy_tol` of the exact solution.
+        #[serde(alias = "stable-wrong-state")]
+        WrongState = "wrong-state",
+        /// Settled accurate, then the error rose past its tolerance and stayed.
         Drifting = "drifting",
-        Diverged = "diverged",
-        /// Too short to judge.
-        Undetermined = "undetermined",
+        /// Settled accurate and stayed, to the end of the record.
+        #[serde(alias = "stable")]
+        Steady = "steady",
+        /// The record ends before it can be judged.
+        #[serde(alias = "undetermined")]
+        TooShort = "too-short",
+    }
+}
+
+impl DriftStatus {
+    /// The verdict in a reader's words ("wrong state", "too short").
+    pub fn words(self) -> &'static str {
+        match self {
+            DriftStatus::Lost => "lost",
+            DriftStatus::Frozen => "frozen",
+            DriftStatus::WrongState => "wrong state",
+            DriftStatus::Drifting => "drifting",
+            DriftStatus::Steady => "steady",
+            DriftStatus::TooShort => "too short",
+        }
     }
 }
 
@@ -221,10 +325,10 @@ pub struct Divergence {
     pub particle: Option<usize>,
 }
 
-/// The accuracy of the developed flow.
+/// The accuracy of the settled flow.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Accuracy {
-    /// Median L-inf error over the reference window.
+    /// Median L-inf error over the reference window from the settled time.
     pub reference_median: f64,
     pub accurate: bool,
     /// Largest and last L-inf error from `developed_s` on.
@@ -232,34 +336,48 @@ pub struct Accuracy {
     pub last: f64,
 }
 
-/// The least-squares trend of the departure after the reference window.
+/// The least-squares trend of the L-inf error after settling.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Trend {
-    /// Slope (v0 per second) and its confidence interval.
+    /// Slope (scale per second) and its confidence interval.
     pub slope_per_s: f64,
     pub ci_low: f64,
     pub ci_high: f64,
     /// Samples, and the effective number after the lag-1 autocorrelation.
     pub n: usize,
     pub n_eff: f64,
-    /// Slope times the span of the fit (v0).
+    /// Slope times the span of the fit (scale).
     pub rise: f64,
-    /// The interval excludes zero on the rising side and the rise exceeds half the departure
-    /// tolerance.
+    /// The interval excludes zero on the rising side and the rise exceeds half the floor of
+    /// the tolerance.
     pub rising: bool,
+}
+
+/// The numbers a drift rests on.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DriftRise {
+    /// The watched series that drifted first: "linf", "rms" or "vy".
+    pub channel: String,
+    /// Least-squares slope of that series from the onset to the end (scale per second).
+    pub rate_per_s: f64,
+    /// Its level at the end above its baseline (scale).
+    pub size_at_end: f64,
 }
 
 /// The detector's verdict on a run.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DriftVerdict {
     pub status: DriftStatus,
-    /// Drift onset (s), also kept when the run diverged later.
+    /// Confirmed drift onset (s), also kept when the run was lost later or is in a wrong state.
     pub onset_s: Option<f64>,
-    /// Did the departure stay above the tolerance for `persist_s` (false: it rose within the
-    /// record's last `persist_s`)?
+    /// Whether a rise was confirmed: Some(false) with `rising_from_s` for a rise in the
+    /// record's last `persist_s`.
     pub onset_confirmed: Option<bool>,
+    /// A rise past the tolerance in the record's last `persist_s`: not a drift verdict.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rising_from_s: Option<f64>,
     pub accuracy: Option<Accuracy>,
-    /// Largest departure from the reference state over the developed record (v0).
+    /// Largest rise of the L-inf level above its baseline after settling (scale).
     pub max_departure: Option<f64>,
     pub trend: Option<Trend>,
     pub divergence: Option<Divergence>,
@@ -267,66 +385,183 @@ pub struct DriftVerdict {
     pub criterion_text: String,
     /// Last sample time the verdict covers (s).
     pub assessed_until_s: f64,
-    /// The verdict in words, e.g. "diverged at 17.94 s, after drifting from 12.3 s".
+    /// The settled time t_s (s): where the reference window starts.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub settled_s: Option<f64>,
+    /// The error was still falling at the end: the settled state is the record's last.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub still_settling: bool,
+    /// The L-inf error's noise sigma and its tolerance, departure_tol + noise_z sigma (scale).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub noise: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    /// For a drift: its channel, rate and size at the end.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rise: Option<DriftRise>,
+    /// The verdict in words, e.g. "lost at 17.94 s (a particle left the channel), after
+    /// drifting from 12.3 s".
     pub summary: String,
+}
+
+/// A percentage with three significant digits ("74.8 %", "0.279 %", "1053 %").
+pub fn pct(x: f64) -> String {
+    let p = 100.0 * x;
+    if !p.is_finite() {
+        return "n/a".into();
+    }
+    let digits = if p.abs() >= 100.0 {
+        0
+    } else {
+        (2 - p.abs().log10().floor() as i32).clamp(0, 6) as usize
+    };
+    format!("{p:.digits$} %")
+}
+
+/// A time in seconds as the records round it ("17.94 s", "0.03 s", "30 s"); under 0.1 s it
+/// keeps three figures ("0.025 s"), as the figures label it.
+pub fn secs(t: f64) -> String {
+    if t != 0.0 && t.abs() < 0.1 {
+        return format!("{} s", sig3(t));
+    }
+    let s = format!("{t:.2}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    format!("{s} s")
+}
+
+/// A number to three significant digits without a unit: 19.2, 0.0597, 10.
+pub fn sig3(t: f64) -> String {
+    if t == 0.0 || !t.is_finite() {
+        return format!("{t}");
+    }
+    let digits = (2 - t.abs().log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{t:.digits$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// What ended a lost run, in a reader's words, from its divergence's stable kind.
+pub fn loss_words(kind: &str) -> &'static str {
+    match kind {
+        "escaped" => "a particle through the wall",
+        "non-finite" => "a non-finite state",
+        "density" => "the density out of its band",
+        "fallbacks" => "the correction failing at many particles",
+        "step-collapse" => "the stable time step collapsing",
+        "panicked" => "the solver panicked",
+        "non-finite-record" => "a non-finite value in the record",
+        _ => "an unphysical state",
+    }
 }
 
 impl DriftVerdict {
     /// The verdict in words.
     fn describe(&self) -> String {
-        let onset = |o: f64| {
-            let unconfirmed = if self.onset_confirmed == Some(false) {
-                ", unconfirmed"
-            } else {
-                ""
-            };
-            format!("{o:.1} s{unconfirmed}")
+        let to = secs(self.assessed_until_s);
+        let scale = if self.criterion.decaying {
+            "the current amplitude"
+        } else {
+            "v0"
         };
-        let wrong = match &self.accuracy {
-            Some(a) if !a.accurate => format!(
-                " (about a wrong state: median L-inf {:.1} % over {}-{} s)",
-                100.0 * a.reference_median,
-                self.criterion.reference_from_s,
-                self.criterion.reference_to_s
-            ),
+        let settled = match (self.settled_s, self.still_settling) {
+            (_, true) => self
+                .accuracy
+                .as_ref()
+                .map(|a| format!(", still settling at the end (L-inf {})", pct(a.last)))
+                .unwrap_or_default(),
+            (Some(s), false) if s > self.criterion.reference_from_s + 1e-9 => {
+                format!(", settled from {}", secs(s))
+            }
             _ => String::new(),
         };
+        let rising = self
+            .rising_from_s
+            .map(|r| {
+                format!(
+                    "; rising from {} (unconfirmed: the record ends within {})",
+                    secs(r),
+                    secs(self.criterion.persist_s)
+                )
+            })
+            .unwrap_or_default();
+        let drift_words = |o: f64| match &self.rise {
+            Some(r) => format!(
+                "drifting from {} ({}{} of {scale} per s; {} above its settled level at {to})",
+                secs(o),
+                if r.rate_per_s >= 0.0 { "+" } else { "" },
+                pct(r.rate_per_s),
+                pct(r.size_at_end)
+            ),
+            None => format!("drifting from {}", secs(o)),
+        };
         match self.status {
-            DriftStatus::Stable => "stable".into(),
-            DriftStatus::StableWrongState => format!("stable{wrong}"),
-            DriftStatus::Drifting => format!(
-                "drifting from {}{wrong}",
-                onset(self.onset_s.unwrap_or(f64::NAN))
-            ),
-            DriftStatus::Undetermined => format!(
-                "undetermined (record ends at {:.2} s)",
-                self.assessed_until_s
-            ),
-            DriftStatus::Diverged => {
-                let t = self.diverged_at_s().unwrap_or(f64::NAN);
+            DriftStatus::Lost => {
+                let d = self.divergence.as_ref();
+                let t = d.map_or(f64::NAN, |d| d.t);
+                let cause = d.map_or("", |d| loss_words(&d.kind));
                 match self.onset_s {
                     Some(o) if o < t => {
-                        format!("diverged at {t:.2} s, after drifting from {}", onset(o))
+                        format!(
+                            "lost at {} ({cause}), after drifting from {}",
+                            secs(t),
+                            secs(o)
+                        )
                     }
-                    _ => format!("diverged at {t:.2} s"),
+                    _ => format!("lost at {} ({cause})", secs(t)),
                 }
             }
+            DriftStatus::Frozen => format!(
+                "frozen to {to}: the largest speed stayed under {} of {scale}",
+                pct(self.criterion.frozen_below)
+            ),
+            DriftStatus::WrongState => {
+                let a = self.accuracy.as_ref();
+                format!(
+                    "wrong state to {to}: L-inf {} once settled{settled}",
+                    pct(a.map_or(f64::NAN, |a| a.reference_median))
+                )
+            }
+            DriftStatus::Drifting => {
+                format!("{}{settled}", drift_words(self.onset_s.unwrap_or(f64::NAN)))
+            }
+            DriftStatus::Steady => format!("steady to {to}{settled}{rising}"),
+            DriftStatus::TooShort => format!("too short to judge (the record ends at {to})"),
         }
     }
 
-    /// The divergence time, if the run diverged.
+    /// The divergence time, if the run was lost.
     pub fn diverged_at_s(&self) -> Option<f64> {
         self.divergence.as_ref().map(|d| d.t)
     }
 
-    /// The developed state's accuracy, if it was measured.
+    /// The settled state's accuracy, if it was measured.
     pub fn accurate(&self) -> Option<bool> {
         self.accuracy.as_ref().map(|a| a.accurate)
     }
+
+    /// When the run stopped holding a correct steady state: its drift onset, else the time it
+    /// was lost; `None` if it held to the end. Frozen, wrong-state and too-short runs never
+    /// held one and have no such time (see [`DriftVerdict::held_steady`]).
+    pub fn left_steady_s(&self) -> Option<f64> {
+        self.onset_s.or(self.diverged_at_s())
+    }
+
+    /// Whether the run held an accurate settled state at all (so that its time on it is an
+    /// observation of a survival curve): lost after settling accurate, drifting, or steady.
+    pub fn held_steady(&self) -> bool {
+        match self.status {
+            DriftStatus::Drifting | DriftStatus::Steady => true,
+            DriftStatus::Lost => self.accurate() == Some(true),
+            _ => false,
+        }
+    }
 }
 
-/// The verdict and the departure of every sample (NaN before the flow developed or without a
-/// reference).
+/// The verdict and the departure of every sample: the L-inf level's rise above its baseline
+/// (NaN before settling or without a settled state).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assessment {
     pub verdict: DriftVerdict,
@@ -347,7 +582,21 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
 }
 
 fn finite(w: &Watch) -> bool {
-    w.t.is_finite() && w.linf_rel.is_finite() && w.vy_rms_rel.is_finite()
+    w.t.is_finite()
+        && w.linf_rel.is_finite()
+        && w.rms_rel.is_none_or(f64::is_finite)
+        && w.vy_rms_rel.is_none_or(f64::is_finite)
+        && w.band_rel.is_none_or(f64::is_finite)
+}
+
+/// Centred running median over `half` samples each side, truncated at the ends.
+pub fn running_median(x: &[f64], half: usize) -> Vec<f64> {
+    (0..x.len())
+        .map(|k| {
+            let (a, b) = (k.saturating_sub(half), (k + half + 1).min(x.len()));
+            median(x[a..b].to_vec()).unwrap()
+        })
+        .collect()
 }
 
 /// Least-squares slope of (t, d) with its interval, widened for lag-1 autocorrelation.
@@ -391,13 +640,184 @@ fn trend(pts: &[(f64, f64)], c: &DriftCriterion) -> Option<Trend> {
     })
 }
 
+/// One watched series over the developed samples from its first, `k0`.
+struct Channel {
+    name: &'static str,
+    k0: usize,
+    x: Vec<f64>,
+    level: Vec<f64>,
+    half: usize,
+    noise: f64,
+    tolerance: f64,
+    back: f64,
+    /// The level's rise above the lowest it has been since it stopped falling (NaN before).
+    rise: Vec<f64>,
+}
+
+/// The half-width (samples) of the level's window: the reference window's length, at least
+/// five samples (a median of fewer follows single spikes).
+fn half_window(t: &[f64], c: &DriftCriterion) -> usize {
+    let spacing = median(t.windows(2).map(|w| w[1] - w[0]).collect()).unwrap_or(c.window_s());
+    (((c.window_s() / spacing.max(1e-12)).round() as usize).div_ceil(2)).max(2)
+}
+
+/// The noise of samples `a..b` of a series: 1.4826 x the median absolute residual of each
+/// sample from the median of its window's other samples (leaving the sample out keeps the
+/// estimate from shrinking where the window holds few samples; the centred window follows a
+/// slide, so a steady trend is not noise).
+fn noise_of(x: &[f64], half: usize, a: usize, b: usize) -> f64 {
+    let n = x.len();
+    let r: Vec<f64> = (a..b)
+        .filter_map(|k| {
+            let others: Vec<f64> = (k.saturating_sub(half)..(k + half + 1).min(n))
+                .filter(|&j| j != k)
+                .map(|j| x[j])
+                .collect();
+            median(others).map(|m| (x[k] - m).abs())
+        })
+        .collect();
+    1.4826 * median(r).unwrap_or(0.0)
+}
+
+/// The first sample from `from` at which the level has stopped falling: it falls by no
+/// more than `back` over the following `persist_s` (the end of the record if sooner).
+fn settles(t: &[f64], level: &[f64], from: usize, back: f64, c: &DriftCriterion) -> usize {
+    let n = level.len();
+    (from..n)
+        .find(|&a| {
+            let low = (a..n)
+                .take_while(|&k| t[k] <= t[a] + c.persist_s + 1e-9)
+                .map(|k| level[k])
+                .fold(f64::INFINITY, f64::min);
+            level[a] - low <= back + 1e-9
+        })
+        .unwrap_or(n - 1)
+}
+
+impl Channel {
+    fn new(name: &'static str, k0: usize, t: &[f64], x: Vec<f64>, c: &DriftCriterion) -> Channel {
+        let half = half_window(t, c);
+        let level = running_median(&x, half);
+        Channel {
+            name,
+            k0,
+            x,
+            level,
+            half,
+            noise: 0.0,
+            tolerance: c.departure_tol,
+            back: c.return_fraction * c.departure_tol,
+            rise: Vec::new(),
+        }
+    }
+
+    /// Measure the noise over the channel's samples before `end` (an index of the developed
+    /// samples; the samples whose windows reach it are left out, at least five kept), then
+    /// its tolerance and its rise from `from` on.
+    fn judge(&mut self, t: &[f64], c: &DriftCriterion, from: usize, end: usize) {
+        let n = self.x.len();
+        let from = from.saturating_sub(self.k0).min(n - 1);
+        let end = end.saturating_sub(self.k0).saturating_sub(self.half).min(n);
+        let end = if end >= from + 5 { end } else { n };
+        self.noise = noise_of(&self.x, self.half, from, end);
+        self.tolerance = c.departure_tol + c.noise_z * self.noise;
+        self.back = c.return_fraction * self.tolerance;
+        let start = settles(t, &self.level, from, self.back, c);
+        self.rise = vec![f64::NAN; n];
+        let mut base = f64::INFINITY;
+        for k in start..n {
+            base = base.min(self.level[k]);
+            self.rise[k] = self.level[k] - base;
+        }
+    }
+
+    /// The rise at developed sample k over the tolerance (NaN where the channel has none).
+    fn departure(&self, k: usize) -> f64 {
+        k.checked_sub(self.k0)
+            .and_then(|j| self.rise.get(j))
+            .map_or(f64::NAN, |r| r / self.tolerance)
+    }
+}
+
+/// The departure of the run at each developed sample: the largest rise of a watched series
+/// over its own tolerance (1 is the tolerance); NaN before any series is watched.
+fn departures(channels: &[Channel], n: usize) -> Vec<f64> {
+    (0..n)
+        .map(|k| {
+            channels
+                .iter()
+                .map(|ch| ch.departure(k))
+                .filter(|d| d.is_finite())
+                .reduce(f64::max)
+                .unwrap_or(f64::NAN)
+        })
+        .collect()
+}
+
+/// The onset in the departures: after the last sample back within the return band, the
+/// first from which the departure stays above the tolerance for persist_s (a crossing that
+/// falls back under the tolerance, though not into the return band, is noise, not the
+/// start); confirmed if it held `persist_s`, else (from two samples on) unconfirmed.
+fn onset(t: &[f64], d: &[f64], c: &DriftCriterion) -> Option<(usize, bool)> {
+    let eps = 1e-9;
+    let n = d.len();
+    let watched = d.iter().position(|x| x.is_finite())?;
+    let last_return = (watched..n)
+        .rev()
+        .find(|&k| d[k] <= c.return_fraction + eps);
+    let first = last_return.map_or(watched, |k| k + 1);
+    let holds = |k: usize| {
+        (k..n)
+            .take_while(|&j| t[j] <= t[k] + c.persist_s + eps)
+            .all(|j| d[j] > 1.0)
+    };
+    let k = (first..n).find(|&k| d[k] > 1.0 && holds(k))?;
+    if t[n - 1] - t[k] >= c.persist_s - eps {
+        Some((k, true))
+    } else if n - 1 > k {
+        Some((k, false))
+    } else {
+        None
+    }
+}
+
+/// Judge the watched series together from developed sample `from` on. The noise that sets
+/// each tolerance is measured before the onset (a drift's own growth is not noise): over the
+/// whole record first, then again over the samples before the onset found, until it stands.
+fn judge_all(
+    t: &[f64],
+    channels: &mut [Channel],
+    c: &DriftCriterion,
+    from: usize,
+) -> (Vec<f64>, Option<(usize, bool)>) {
+    let n = t.len();
+    let mut end = n;
+    let mut found = None;
+    // Each pass moves the end of the noise's samples earlier, or stops; a record has few.
+    for _ in 0..n {
+        for ch in channels.iter_mut() {
+            let tk = &t[ch.k0..];
+            ch.judge(tk, c, from, end);
+        }
+        let d = departures(channels, n);
+        let o = onset(t, &d, c);
+        let next = o.map_or(n, |(k, _)| k);
+        if next == end || o == found {
+            return (d, o);
+        }
+        found = o;
+        end = next;
+    }
+    (departures(channels, n), found)
+}
+
 /// Judge a run from its samples, in time order. `divergence` says how the run stopped
 /// unhealthy, if it did.
 pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence>) -> Assessment {
     let eps = 1e-9;
     let len = track.len();
     let until = track.last().map_or(0.0, |s| s.t);
-    // A non-finite value in the record is a divergence at its sample.
+    // A non-finite value in the record is a loss at its sample.
     let bad = track.iter().position(|w| !finite(w));
     let divergence = divergence.or_else(|| {
         bad.map(|k| Divergence {
@@ -409,14 +829,12 @@ pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence
         })
     });
     let track = &track[..bad.unwrap_or(track.len())];
-    let in_ref = |w: &&Watch| w.t >= c.reference_from_s - eps && w.t <= c.reference_to_s + eps;
-    let refs: Vec<&Watch> = track.iter().filter(in_ref).collect();
-    let reached_ref = track.last().is_some_and(|w| w.t >= c.reference_to_s - eps);
-    let mut departure = vec![f64::NAN; track.len()];
+    let mut departure = vec![f64::NAN; len];
     let mut verdict = DriftVerdict {
-        status: DriftStatus::Undetermined,
+        status: DriftStatus::TooShort,
         onset_s: None,
         onset_confirmed: None,
+        rising_from_s: None,
         accuracy: None,
         max_departure: None,
         trend: None,
@@ -424,95 +842,148 @@ pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence
         criterion: *c,
         criterion_text: c.describe(),
         assessed_until_s: until,
+        settled_s: None,
+        still_settling: false,
+        noise: None,
+        tolerance: None,
+        rise: None,
         summary: String::new(),
     };
-    if reached_ref && !refs.is_empty() {
-        let developed: Vec<usize> = (0..track.len())
-            .filter(|&k| track[k].t >= c.developed_s - eps)
-            .collect();
+    let developed: Vec<usize> = (0..track.len())
+        .filter(|&k| track[k].t >= c.developed_s - eps)
+        .collect();
+    let reached_ref = track.last().is_some_and(|w| w.t >= c.reference_to_s - eps);
+    if reached_ref && developed.len() >= 2 {
+        let t: Vec<f64> = developed.iter().map(|&k| track[k].t).collect();
+        let n = t.len();
+        let from = t
+            .iter()
+            .position(|&s| s >= c.reference_from_s - eps)
+            .unwrap_or(0);
         let linf: Vec<f64> = developed.iter().map(|&k| track[k].linf_rel).collect();
-        let reference_median = median(refs.iter().map(|w| w.linf_rel).collect()).unwrap();
-        verdict.accuracy = Some(Accuracy {
-            reference_median,
-            accurate: reference_median <= c.accuracy_tol,
-            developed_max: linf.iter().cloned().fold(0.0, f64::max),
-            last: *linf.last().unwrap(),
-        });
-        // The reference state: the mean profile and RMS v_y over the window.
-        let bands = refs[0].profile.len();
-        let mut mean = vec![0.0; bands];
-        let mut count = vec![0usize; bands];
-        for w in &refs {
-            for (b, &v) in w.profile.iter().enumerate().take(bands) {
-                if v.is_finite() {
-                    mean[b] += v;
-                    count[b] += 1;
-                }
-            }
-        }
-        for b in 0..bands {
-            mean[b] = if count[b] == refs.len() {
-                mean[b] / count[b] as f64
-            } else {
-                f64::NAN // a band empty at some time of the window is not compared
+        // Each watched series over the developed samples that have it (the band departure
+        // exists from the end of the reference window on): its first sample and its values.
+        let mut channels: Vec<Channel> = Vec::new();
+        let getters: [(&'static str, fn(&Watch) -> Option<f64>); 4] = [
+            ("linf", |w| Some(w.linf_rel)),
+            ("rms", |w| w.rms_rel),
+            ("vy", |w| w.vy_rms_rel),
+            ("band", |w| w.band_rel),
+        ];
+        for (name, get) in getters {
+            let Some(k0) = developed.iter().position(|&k| get(&track[k]).is_some()) else {
+                continue;
             };
-        }
-        let vy_ref = refs.iter().map(|w| w.vy_rms_rel).sum::<f64>() / refs.len() as f64;
-        for &k in &developed {
-            let w = &track[k];
-            let mut d = (w.vy_rms_rel - vy_ref).abs();
-            for (b, &v) in w.profile.iter().enumerate().take(bands) {
-                if mean[b].is_finite() {
-                    // A band that emptied since is skipped; a non-finite value in a band that
-                    // has particles was caught as a divergence above.
-                    if v.is_finite() {
-                        d = d.max((v - mean[b]).abs());
-                    }
-                }
+            let x: Option<Vec<f64>> = developed[k0..].iter().map(|&k| get(&track[k])).collect();
+            if let Some(x) = x.filter(|x| x.len() >= 2) {
+                channels.push(Channel::new(name, k0, &t[k0..], x, c));
             }
-            departure[k] = d;
         }
-        verdict.max_departure = developed.iter().map(|&k| departure[k]).reduce(f64::max);
-        // Onset: the first developed sample above the tolerance after which the departure
-        // never falls back to the return level; confirmed once it has held for persist_s (a
-        // rise at the very end needs two samples to be reported at all).
-        let back = c.return_fraction * c.departure_tol;
-        // The last developed sample at or below the return level, if any: an onset must come
-        // after it.
-        let last_return = developed.iter().rposition(|&k| departure[k] <= back);
-        let from = last_return.map_or(0, |a| a + 1);
-        if let Some(a) =
-            (from..developed.len()).find(|&a| departure[developed[a]] > c.departure_tol)
-        {
-            let (k, end) = (developed[a], *developed.last().unwrap());
-            let held = track[end].t - track[k].t;
-            if held >= c.persist_s - eps {
-                verdict.onset_s = Some(track[k].t);
+        let (d, found) = judge_all(&t, &mut channels, c, from);
+        let mut before = n;
+        match found {
+            Some((k, true)) => {
+                let o = t[k];
+                verdict.onset_s = Some(o);
                 verdict.onset_confirmed = Some(true);
-            } else if end > k {
-                verdict.onset_s = Some(track[k].t);
+                before = k;
+                // The series that crossed first, its mean rate since the onset (the rise at
+                // the end over the time it took) and its rise at the end.
+                let ch = channels
+                    .iter()
+                    .max_by(|a, b| a.departure(k).total_cmp(&b.departure(k)))
+                    .unwrap();
+                let end_rise = ch.rise[ch.rise.len() - 1];
+                verdict.rise = Some(DriftRise {
+                    channel: ch.name.to_string(),
+                    rate_per_s: end_rise / (t[n - 1] - o).max(1e-12),
+                    size_at_end: end_rise,
+                });
+            }
+            Some((k, false)) => {
+                verdict.rising_from_s = Some(t[k]);
                 verdict.onset_confirmed = Some(false);
             }
+            None => {}
         }
-        let after: Vec<(f64, f64)> = developed
-            .iter()
-            .filter(|&&k| track[k].t >= c.reference_to_s - eps)
-            .map(|&k| (track[k].t, departure[k]))
+        // The settled state: the first time from reference_from_s after which the L-inf
+        // level never falls by more than its return band, before any drift; the accuracy is
+        // that of one window from there, or of the last window if the run settles later.
+        let main = &channels[0];
+        let low_end = before.max(from + 1).min(n);
+        let mut low = main.level[..low_end].to_vec();
+        for k in (0..low.len().saturating_sub(1)).rev() {
+            low[k] = low[k].min(low[k + 1]);
+        }
+        let settled = (from..low_end)
+            .find(|&k| main.level[k] - low[k] <= main.back + eps)
+            .unwrap_or(low_end - 1);
+        let ts = t[settled];
+        let end = t[low_end - 1];
+        let still = before == n && settled > from && ts + c.persist_s > until + eps;
+        let win_from = if ts + c.window_s() > end + eps {
+            (end - c.window_s()).max(t[from])
+        } else {
+            ts
+        };
+        let in_win: Vec<usize> = (0..n)
+            .filter(|&k| t[k] >= win_from - eps && t[k] <= win_from + c.window_s() + eps)
             .collect();
+        let reference_median = median(in_win.iter().map(|&k| linf[k]).collect()).unwrap();
+        let speed = |ks: &[usize]| {
+            median(
+                ks.iter()
+                    .filter_map(|&k| track[developed[k]].vmax_rel)
+                    .collect(),
+            )
+        };
+        // Frozen: at rest over the settled window, or, never accurate, at rest at the end.
+        let last_win: Vec<usize> = (0..n)
+            .filter(|&k| t[k] >= until - c.window_s() - eps)
+            .collect();
+        let at_rest = |v: Option<f64>| v.is_some_and(|v| v.abs() < c.frozen_below);
+        let inaccurate = reference_median > c.accuracy_tol;
+        let frozen = at_rest(speed(&in_win)) || (inaccurate && at_rest(speed(&last_win)));
+        verdict.accuracy = Some(Accuracy {
+            reference_median,
+            accurate: !inaccurate,
+            developed_max: linf.iter().cloned().fold(0.0, f64::max),
+            last: linf[n - 1],
+        });
+        verdict.settled_s = Some(ts);
+        verdict.still_settling = still;
+        verdict.noise = Some(main.noise);
+        verdict.tolerance = Some(main.tolerance);
+        for k in 0..n {
+            departure[developed[k]] = d[k];
+        }
+        verdict.max_departure = main
+            .rise
+            .iter()
+            .cloned()
+            .filter(|d| d.is_finite())
+            .reduce(f64::max);
+        let after: Vec<(f64, f64)> = (settled..n).map(|k| (t[k], linf[k])).collect();
         verdict.trend = trend(&after, c);
-        let judged = until >= c.reference_to_s + c.persist_s - eps;
-        verdict.status = match (verdict.onset_s, judged, reference_median <= c.accuracy_tol) {
-            (Some(_), _, _) => DriftStatus::Drifting,
-            (None, false, _) => DriftStatus::Undetermined,
-            (None, true, true) => DriftStatus::Stable,
-            (None, true, false) => DriftStatus::StableWrongState,
+        // The state's accuracy is known once the reference window is; a drift needs
+        // persist_s more.
+        let judged = until >= c.judged_from_s() - eps;
+        verdict.status = if frozen {
+            DriftStatus::Frozen
+        } else if inaccurate {
+            DriftStatus::WrongState
+        } else if !judged {
+            DriftStatus::TooShort
+        } else if verdict.onset_s.is_some() {
+            DriftStatus::Drifting
+        } else {
+            DriftStatus::Steady
         };
     }
     if let Some(d) = divergence {
-        verdict.status = DriftStatus::Diverged;
+        verdict.status = DriftStatus::Lost;
         verdict.divergence = Some(d);
     }
     verdict.summary = verdict.describe();
-    departure.resize(len, f64::NAN);
     Assessment { verdict, departure }
 }

@@ -9,8 +9,8 @@ use crate::system::System;
 use serde::{Deserialize, Serialize};
 
 pub use drift::{
-    assess, Accuracy, Assessment, Divergence, DriftCriterion, DriftStatus, DriftVerdict, Trend,
-    Watch,
+    assess, loss_words, pct, running_median, secs, sig3, Accuracy, Assessment, Divergence,
+    DriftCriterion, DriftRise, DriftStatus, DriftVerdict, Trend, Watch,
 };
 
 /// One diagnostic sample at time t. For the parallel flows (the channel, Kolmogorov flow) the
@@ -59,9 +59,19 @@ pub struct Sample {
     /// code of Ramachandran & Puri 2019) reports it. Left out of the records of the other scenes.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l1_speed: Option<f64>,
-    /// Departure of the velocity profile from the run's developed state (over v0), set by the
-    /// drift detector once the run is judged ([`drift::assess`]); `None` before the flow
-    /// developed.
+    /// In a record thinned to fewer samples: the largest L-inf error over the samples the
+    /// run took since the previous kept one, this one included (the claims are checked on
+    /// it, so that an error between kept samples is not lost). Left out of unthinned records.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linf_max: Option<f64>,
+    /// The parallel flows: the banded error's largest growth away from the exact solution
+    /// since the reference window ([`BandWatch`]), over v0; from the window's end on, and
+    /// left out of the records of the other scenes and of those written before it was kept.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band_rel: Option<f64>,
+    /// The rise of the L-inf error's level above its lowest since the run settled (over the
+    /// scale), set by the drift detector once the run is judged ([`drift::assess`]); `None`
+    /// before the run settled.
     pub departure: Option<f64>,
 }
 
@@ -141,50 +151,118 @@ pub fn sample(sys: &System) -> Sample {
         fell_back_now: sys.fell_back()[..nf].iter().filter(|&&b| b).count() as u64,
         fallbacks: sys.counters.fallbacks,
         l1_speed,
+        linf_max: None,
+        band_rel: None,
         departure: None,
     }
 }
 
-/// The velocity profile the drift detector watches: the mean v_x over v0 of the fluid
-/// particles in each of `ny` equal bands of y across the gap (one per lattice row), NaN for
-/// an empty band. A particle outside the gap counts in the band at its edge.
-///
-/// The Taylor-Green vortex has no steady profile: what the detector watches there is one
-/// number, the RMS error of the velocity over the current amplitude, so that its departure is
-/// the growth of the relative error from its developed value.
-pub fn banded_profile(sys: &System) -> Vec<f64> {
+/// The banded error of a parallel flow: in each of `ny` equal bands of y across the box (one
+/// per lattice row), the mean of v_x,i - v_x(y_i, t) over the band's fluid particles, over v0
+/// (NaN for an empty band; a particle outside the gap counts in the band at its edge). Each
+/// particle is compared with the exact solution at its own height, so a band whose particles
+/// move across it does not change its error by moving: what changes it is the flow. `None`
+/// for a flow that is not parallel.
+pub fn banded_error(sys: &System) -> Option<Vec<f64>> {
     let p = &sys.p;
     let scene = &sys.cfg.scene;
     if !scene.parallel() {
-        return vec![sample_rms_rel(sys)];
+        return None;
     }
+    let t = sys.time();
     let bands = scene.ny.max(1);
     let (mut sum, mut count) = (vec![0.0; bands], vec![0usize; bands]);
     for i in 0..p.n_fluid {
         let b = ((p.y[i] / scene.gap * bands as f64).floor().max(0.0) as usize).min(bands - 1);
-        sum[b] += p.vx[i];
+        sum[b] += p.vx[i] - scene.vx(p.y[i], t);
         count[b] += 1;
     }
     let v0 = scene.v0();
-    sum.iter()
-        .zip(&count)
-        .map(|(&s, &c)| if c > 0 { s / c as f64 / v0 } else { f64::NAN })
-        .collect()
+    Some(
+        sum.iter()
+            .zip(&count)
+            .map(|(&s, &c)| if c > 0 { s / c as f64 / v0 } else { f64::NAN })
+            .collect(),
+    )
 }
 
-/// RMS of |v_i - v(x_i, t)| over the current amplitude (the Taylor-Green vortex's watched
-/// error).
-fn sample_rms_rel(sys: &System) -> f64 {
-    let p = &sys.p;
-    let scene = &sys.cfg.scene;
-    let t = sys.time();
-    let sq: f64 = (0..p.n_fluid)
-        .map(|i| {
-            let (u, v) = scene.velocity(p.x[i], p.y[i], t);
-            (p.vx[i] - u).powi(2) + (p.vy[i] - v).powi(2)
-        })
-        .sum();
-    (sq / p.n_fluid as f64).sqrt() / scene.amplitude(t)
+/// What the drift detector watches of the banded error along a run: its mean in each band
+/// over the criterion's reference window, then at each sample from the window's end the
+/// largest growth of a band's error magnitude away from it, max_b (|B_b(t)| - |B_b,ref|). A
+/// coherent change of the profile shows here though it moves the L-inf error (one particle's)
+/// by less; a profile settling toward the exact solution gives a negative growth, never a
+/// drift.
+#[derive(Clone, Debug)]
+pub struct BandWatch {
+    from: f64,
+    to: f64,
+    sum: Vec<f64>,
+    count: Vec<usize>,
+    samples: usize,
+    reference: Option<Vec<f64>>,
+}
+
+impl BandWatch {
+    pub fn new(c: &drift::DriftCriterion) -> BandWatch {
+        BandWatch {
+            from: c.reference_from_s,
+            to: c.reference_to_s,
+            sum: Vec::new(),
+            count: Vec::new(),
+            samples: 0,
+            reference: None,
+        }
+    }
+
+    /// The growth at this sample (none before the window's end, or for a flow that is not
+    /// parallel); call at every sample, in time order.
+    pub fn observe(&mut self, sys: &System) -> Option<f64> {
+        let eps = 1e-9;
+        let t = sys.time();
+        let b = banded_error(sys)?;
+        if t >= self.from - eps && t <= self.to + eps && self.reference.is_none() {
+            self.sum.resize(b.len(), 0.0);
+            self.count.resize(b.len(), 0);
+            for (k, &v) in b.iter().enumerate() {
+                if v.is_finite() {
+                    self.sum[k] += v;
+                    self.count[k] += 1;
+                }
+            }
+            self.samples += 1;
+        }
+        if t < self.to - eps {
+            return None;
+        }
+        if self.reference.is_none() {
+            // A band empty at some sample of the window is not compared.
+            let r = (0..self.sum.len())
+                .map(|k| {
+                    if self.count[k] == self.samples && self.samples > 0 {
+                        self.sum[k] / self.samples as f64
+                    } else {
+                        f64::NAN
+                    }
+                })
+                .collect();
+            self.reference = Some(r);
+        }
+        let r = self.reference.as_ref()?;
+        let growth = b
+            .iter()
+            .zip(r)
+            .filter(|(v, r)| r.is_finite() && !v.is_nan())
+            .map(|(v, r)| v.abs() - r.abs())
+            .fold(f64::NEG_INFINITY, f64::max);
+        // A non-finite band value of a band with particles is a non-finite state: kept so.
+        if b.iter()
+            .zip(r)
+            .any(|(v, r)| r.is_finite() && !v.is_finite())
+        {
+            return Some(f64::NAN);
+        }
+        growth.is_finite().then_some(growth)
+    }
 }
 
 /// Largest value and 99th percentile (nearest rank) of a set of condition numbers.

@@ -2,112 +2,147 @@
 //! Sec. 4.1: conventional SPH close to the analytic profile at about 1 s, visibly away from it
 //! by 10 s), shared by the search and the study summaries.
 //!
-//! It is made from the drift detector's verdict alone ([`Facts::of`]): whether the developed
-//! flow is accurate (the median L-inf error over the reference window, 1-2 s by default, within
-//! the criterion's `accuracy_tol`, 5 % of v0), the drift onset, and the divergence, which counts
-//! as the onset when no drift came first (as in the studies' survival curves, where either ends
-//! a member's stable time).
+//! It refines the drift detector's verdict and nothing else ([`Facts::of`]): lost, frozen,
+//! wrong state and too short are the verdict's own; a run that held an accurate settled
+//! state is placed by when it left it (its drift onset, else the time it was lost): before
+//! 5 s, within 5-20 s (the paper's behaviour), after 20 s, or not at all (steady).
 
 use crate::records::RunReport;
 use serde::Serialize;
 use sph_core::diagnostics::{DriftStatus, DriftVerdict};
 
-/// How a run compares with the paper's Fig. 3.
+/// How a run compares with the paper's Fig. 3: the drift verdict, with the time a steady run
+/// left its state placed against the paper's.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum Verdict {
-    /// Blew up (NaN, a particle through a wall, a state out of bounds) before the flow
-    /// developed: before 1 s, or before the detector could judge its accuracy.
-    DivergedEarly,
-    /// The developed flow is not accurate: wrong before any disorder (e.g. the frozen lattice).
-    WrongFromStart,
-    /// Accurate once developed, drift onset before 5 s.
-    EarlyDrift,
-    /// Accurate once developed, drift onset between 5 and 20 s: the paper's behaviour.
+pub enum Fig3Class {
+    /// Lost before it held an accurate settled state.
+    Lost,
+    /// Never developed (the literal lattice's pressure lock).
+    Frozen,
+    /// Settled on a state not within the accuracy tolerance.
+    WrongState,
+    /// Settled accurate, left it (drift or loss) before 5 s.
+    LeavesEarly,
+    /// Settled accurate, left it between 5 and 20 s: the paper's behaviour.
     PaperLike,
-    /// Accurate once developed, drift onset after 20 s.
-    LateDrift,
-    /// Accurate once developed and no drift to the end.
-    Accurate,
-    /// Ended healthy before the detector could judge the developed flow: too short to say.
+    /// Settled accurate, left it after 20 s.
+    LeavesLate,
+    /// Settled accurate and stayed to the end.
+    Steady,
+    /// Ended healthy before it could be judged.
     TooShort,
 }
 
-impl Verdict {
-    /// Every verdict, in the order above.
-    pub const ALL: [Verdict; 7] = [
-        Verdict::DivergedEarly,
-        Verdict::WrongFromStart,
-        Verdict::EarlyDrift,
-        Verdict::PaperLike,
-        Verdict::LateDrift,
-        Verdict::Accurate,
-        Verdict::TooShort,
+impl Fig3Class {
+    /// Every class, in the order above.
+    pub const ALL: [Fig3Class; 8] = [
+        Fig3Class::Lost,
+        Fig3Class::Frozen,
+        Fig3Class::WrongState,
+        Fig3Class::LeavesEarly,
+        Fig3Class::PaperLike,
+        Fig3Class::LeavesLate,
+        Fig3Class::Steady,
+        Fig3Class::TooShort,
     ];
 
-    /// The developed flow's accuracy was judged (the run lived through the reference window).
+    /// The settled state was judged.
     pub fn judged(self) -> bool {
-        !matches!(self, Verdict::DivergedEarly | Verdict::TooShort)
+        !matches!(self, Fig3Class::Lost | Fig3Class::TooShort)
     }
 
-    /// Accurate once developed, whatever came after.
+    /// Settled accurate, whatever came after.
     pub fn accurate(self) -> bool {
         matches!(
             self,
-            Verdict::EarlyDrift | Verdict::PaperLike | Verdict::LateDrift | Verdict::Accurate
+            Fig3Class::LeavesEarly
+                | Fig3Class::PaperLike
+                | Fig3Class::LeavesLate
+                | Fig3Class::Steady
         )
+    }
+
+    /// The class's name in the records ("paper-like").
+    pub fn name(self) -> &'static str {
+        match self {
+            Fig3Class::Lost => "lost",
+            Fig3Class::Frozen => "frozen",
+            Fig3Class::WrongState => "wrong-state",
+            Fig3Class::LeavesEarly => "leaves-early",
+            Fig3Class::PaperLike => "paper-like",
+            Fig3Class::LeavesLate => "leaves-late",
+            Fig3Class::Steady => "steady",
+            Fig3Class::TooShort => "too-short",
+        }
+    }
+
+    /// The class in a reader's words.
+    pub fn words(self) -> String {
+        let (a, b) = PAPER_ONSET;
+        match self {
+            Fig3Class::Lost => "lost before it settled".into(),
+            Fig3Class::Frozen => "frozen".into(),
+            Fig3Class::WrongState => "wrong state".into(),
+            Fig3Class::LeavesEarly => format!("left its steady state before {a} s"),
+            Fig3Class::PaperLike => format!("left its steady state at {a}-{b} s, as in Fig. 3"),
+            Fig3Class::LeavesLate => format!("left its steady state after {b} s"),
+            Fig3Class::Steady => "steady".into(),
+            Fig3Class::TooShort => "too short".into(),
+        }
     }
 }
 
-/// The time (s) by which the flow counts as developed: a divergence before it is early.
-pub const DEVELOPED_S: f64 = 1.0;
 /// The drift onsets (s) of the paper's Fig. 3 behaviour: agreement to about 1 s, a visible
 /// departure by 10 s (Liu & Chang 2010, Sec. 4.1), widened to 5-20 s.
 pub const PAPER_ONSET: (f64, f64) = (5.0, 20.0);
 
-/// What a verdict is made of.
+/// What a class is made of.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Facts {
-    /// The developed flow within the accuracy tolerance; `None` where the detector could not
-    /// judge it (the run ended before the reference window did).
-    pub accurate: Option<bool>,
     pub status: DriftStatus,
-    /// The drift onset (s), if any.
-    pub onset_s: Option<f64>,
-    /// The time of the divergence (s), if the run diverged.
-    pub diverged_s: Option<f64>,
+    /// The settled state within the accuracy tolerance; `None` where it was not judged.
+    pub accurate: Option<bool>,
+    /// When the run left its settled state: the drift onset, else the loss (s).
+    pub left_s: Option<f64>,
 }
 
 impl Facts {
     /// The facts of a detector's verdict.
     pub fn of(d: &DriftVerdict) -> Facts {
         Facts {
-            accurate: d.accuracy.as_ref().map(|a| a.accurate),
             status: d.status,
-            onset_s: d.onset_s,
-            diverged_s: d.diverged_at_s(),
+            accurate: d.accurate(),
+            left_s: d.left_steady_s(),
         }
     }
 }
 
-/// The verdict of the facts.
-pub fn verdict(f: Facts) -> Verdict {
-    match (f.accurate, f.onset_s.or(f.diverged_s), f.diverged_s) {
-        (_, _, Some(t)) if t < DEVELOPED_S => Verdict::DivergedEarly,
-        (None, _, Some(_)) => Verdict::DivergedEarly,
-        (None, _, None) => Verdict::TooShort,
-        (Some(false), _, _) => Verdict::WrongFromStart,
-        (_, Some(t), _) if t < PAPER_ONSET.0 => Verdict::EarlyDrift,
-        (_, Some(t), _) if t <= PAPER_ONSET.1 => Verdict::PaperLike,
-        (_, Some(_), _) => Verdict::LateDrift,
-        (_, None, _) if f.status == DriftStatus::Undetermined => Verdict::TooShort,
-        (_, None, _) => Verdict::Accurate,
+/// The class of the facts.
+pub fn fig3_class(f: Facts) -> Fig3Class {
+    let placed = |t: f64| {
+        if t < PAPER_ONSET.0 {
+            Fig3Class::LeavesEarly
+        } else if t <= PAPER_ONSET.1 {
+            Fig3Class::PaperLike
+        } else {
+            Fig3Class::LeavesLate
+        }
+    };
+    match f.status {
+        DriftStatus::Lost if f.accurate == Some(true) => placed(f.left_s.unwrap_or(f64::INFINITY)),
+        DriftStatus::Lost => Fig3Class::Lost,
+        DriftStatus::Frozen => Fig3Class::Frozen,
+        DriftStatus::WrongState => Fig3Class::WrongState,
+        DriftStatus::Drifting => placed(f.left_s.unwrap_or(f64::INFINITY)),
+        DriftStatus::Steady => Fig3Class::Steady,
+        DriftStatus::TooShort => Fig3Class::TooShort,
     }
 }
 
-/// The verdict of one run.
-pub fn classify(r: &RunReport) -> Verdict {
-    verdict(Facts::of(&r.drift))
+/// The class of one run.
+pub fn classify(r: &RunReport) -> Fig3Class {
+    fig3_class(Facts::of(&r.drift))
 }
 
 /// The L-inf error over v0 of the sample at time t, if the run got there.

@@ -2,7 +2,7 @@
 //! against the analytic solution (the one rule of [`super::classify`]) and, where it applies,
 //! that the flow froze. The pages lead with these sentences; they format no HTML.
 
-use super::classify::{classify, error_at, Verdict, PAPER_ONSET};
+use super::classify::error_at;
 use super::pareto::{ParetoReport, Row as ParetoRow};
 use super::stats::wilson;
 use super::stats::{Interval, MedianTime};
@@ -10,71 +10,15 @@ use super::summary::{
     Cell, Claim, Summary, VortexCell, CLAIM_FROM_S, CLAIM_LINF, CLAIM_VMAX, CONFIDENCE,
 };
 use crate::records::{Outcome, RunReport};
+use sph_core::diagnostics::DriftStatus;
 use sph_core::scene::LayoutKind;
 
-/// A final v_max below this fraction of v0 is a frozen flow: the lattice held by a pressure
-/// field that stops the body force from driving it (the literal Fig. 3 setup).
-pub const FROZEN_VMAX: f64 = 0.01;
+pub use sph_core::diagnostics::{loss_words, pct, secs, sig3};
 
-/// A percentage with three significant digits ("74.8 %", "0.279 %", "1053 %").
-pub fn pct(x: f64) -> String {
-    let p = 100.0 * x;
-    if !p.is_finite() {
-        return "n/a".into();
-    }
-    let digits = if p.abs() >= 100.0 {
-        0
-    } else {
-        (2 - p.abs().log10().floor() as i32).clamp(0, 6) as usize
-    };
-    format!("{p:.digits$} %")
-}
-
-/// A time in seconds, as the records round it ("17.94 s", "0.03 s", "30 s"); under 0.1 s it
-/// keeps three figures ("0.025 s"), as the figures label it, so a loss in the first steps
-/// reads the same in a sentence and on its panel.
-pub fn secs(t: f64) -> String {
-    if t != 0.0 && t.abs() < 0.1 {
-        return format!("{} s", sig3(t));
-    }
-    let s = format!("{t:.2}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    format!("{s} s")
-}
-
-/// What ended a lost run, in a reader's words, from its divergence's stable kind.
-pub fn loss_words(kind: &str) -> &'static str {
-    match kind {
-        "escaped" => "a particle through the wall",
-        "non-finite" => "a non-finite state",
-        "density" => "the density out of its band",
-        "fallbacks" => "the correction failing at many particles",
-        "step-collapse" => "the stable time step collapsing",
-        "panicked" => "the solver panicked",
-        "non-finite-record" => "a non-finite value in the record",
-        _ => "an unphysical state",
-    }
-}
-
-/// The drift detector's verdict for a table cell: its own summary, or for a run that diverged
-/// the time as [`secs`] gives it ("diverged at 0.025 s", with the drift onset if one came first).
+/// The drift detector's verdict in words, for a table cell: the verdict's own summary, the
+/// one sentence every page gives for the run.
 pub fn drift_words(r: &RunReport) -> String {
-    match r.drift.divergence.as_ref().map(|d| d.t) {
-        Some(t) => match r.drift.onset_s.filter(|o| *o < t) {
-            Some(o) => format!(
-                "diverged at {}, after drifting from {}{}",
-                secs(t),
-                secs(o),
-                if r.drift.onset_confirmed == Some(false) {
-                    ", unconfirmed"
-                } else {
-                    ""
-                }
-            ),
-            None => format!("diverged at {}", secs(t)),
-        },
-        None => r.drift.summary.clone(),
-    }
+    r.drift.summary.clone()
 }
 
 /// "lost at 17.94 s (a particle through the wall)", if the run was lost.
@@ -106,59 +50,18 @@ pub fn ended(r: &RunReport) -> String {
     }
 }
 
-/// The verdict against the analytic solution in words, with the numbers it rests on.
+/// The verdict against the analytic solution in words, with the numbers it rests on: the
+/// detector's summary, and for a settled accurate run the settled error.
 pub fn verdict_words(r: &RunReport) -> String {
     let d = &r.drift;
-    let window = format!(
-        "{}-{}",
-        secs(d.criterion.reference_from_s).trim_end_matches(" s"),
-        secs(d.criterion.reference_to_s)
-    );
-    let median = d.accuracy.as_ref().map(|a| {
-        format!(
-            "median L-inf error {} of v0 over {window}",
+    match (d.status, &d.accuracy) {
+        (DriftStatus::Drifting | DriftStatus::Steady, Some(a)) => format!(
+            "{} (median L-inf error {} of v0 once settled)",
+            d.summary,
             pct(a.reference_median)
-        )
-    });
-    let onset = d.onset_s.map(secs).unwrap_or_default();
-    match classify(r) {
-        Verdict::DivergedEarly => "blew up before the flow developed".into(),
-        Verdict::TooShort => "too short to judge the developed flow".into(),
-        Verdict::WrongFromStart => format!("wrong from the start ({})", median.unwrap_or_default()),
-        Verdict::EarlyDrift => format!(
-            "accurate once developed ({}), then drifting from {onset}, before the paper's {}-{}",
-            median.unwrap_or_default(),
-            PAPER_ONSET.0,
-            secs(PAPER_ONSET.1)
         ),
-        Verdict::PaperLike => format!(
-            "accurate once developed ({}), then drifting from {onset} (within {}-{}: the paper's Fig. 3 behaviour)",
-            median.unwrap_or_default(),
-            PAPER_ONSET.0,
-            secs(PAPER_ONSET.1)
-        ),
-        Verdict::LateDrift => format!(
-            "accurate once developed ({}), drifting only from {onset}",
-            median.unwrap_or_default()
-        ),
-        Verdict::Accurate => format!(
-            "accurate and steady to the end ({}; at most {} from 1 s on)",
-            median.unwrap_or_default(),
-            pct(d.accuracy.as_ref().map_or(f64::NAN, |a| a.developed_max))
-        ),
+        _ => d.summary.clone(),
     }
-}
-
-/// "frozen (v_max 3.2e-11 of v0 at 30 s)" if the flow stopped; the literal lattice's fate.
-pub fn frozen(r: &RunReport) -> Option<String> {
-    let s = r.samples.last()?;
-    (r.outcome.completed() && s.vmax < FROZEN_VMAX * r.case.v0).then(|| {
-        format!(
-            "frozen (v_max {:.1e} of v0 at {})",
-            s.vmax / r.case.v0,
-            secs(s.t)
-        )
-    })
 }
 
 /// The L-inf errors at the times a reader compares with the paper (1, 10 and 30 s, those the
@@ -172,23 +75,29 @@ pub fn errors(r: &RunReport) -> String {
         .join(", ")
 }
 
-/// The whole answer for one run: "completed to 30 s; wrong from the start (...); frozen (...).
-/// L-inf error of v_x over v0: 74.8 % at 1 s, ...".
+/// The whole answer for one run: "completed to 30 s; steady to 30 s (median L-inf error
+/// 0.35 % of v0 once settled). L-inf error of v_x over v0: 0.4 % at 1 s, ...".
 pub fn run_answer(r: &RunReport) -> String {
-    let mut parts = vec![ending(r), verdict_words(r)];
-    if let Some(f) = frozen(r) {
-        parts.push(f);
-    }
+    let head = run_head(r, &verdict_words(r));
     let errs = errors(r);
     if errs.is_empty() {
-        format!("{}.", parts.join("; "))
+        format!("{head}.")
     } else {
-        format!("{}. L-inf error of v_x over v0: {errs}.", parts.join("; "))
+        format!("{head}. L-inf error of v_x over v0: {errs}.")
     }
 }
 
-/// One run in a clause, for a page over several: "completed to 30 s; wrong from the start;
-/// frozen (L-inf error 74.8 % at 1 s, 99.9 % at 30 s)".
+/// How the run ended and its verdict, once each: a lost run's verdict says its loss.
+fn run_head(r: &RunReport, verdict: &str) -> String {
+    if r.drift.status == DriftStatus::Lost {
+        verdict.to_string()
+    } else {
+        format!("{}; {verdict}", ending(r))
+    }
+}
+
+/// One run in a clause, for a page over several: "completed to 30 s; frozen to 30 s: ...
+/// (L-inf error 74.8 % at 1 s, 99.9 % at 30 s)".
 pub fn run_brief(r: &RunReport) -> String {
     let errs = errors(r);
     if errs.is_empty() {
@@ -198,45 +107,20 @@ pub fn run_brief(r: &RunReport) -> String {
     }
 }
 
-/// A run in a few words, for a panel's title: "wrong from the start, frozen", "drifts from
-/// 3.4 s", "holds", "lost at 17.94 s".
+/// A run in a few words, for a panel's title: "frozen", "drifting from 3.4 s", "steady",
+/// "lost at 17.94 s".
 pub fn run_outline(r: &RunReport) -> String {
-    let onset = r.drift.onset_s.map(secs).unwrap_or_default();
-    let mut words = match classify(r) {
-        Verdict::DivergedEarly => "blew up".to_string(),
-        Verdict::TooShort => "too short to judge".to_string(),
-        Verdict::WrongFromStart => "wrong from the start".to_string(),
-        Verdict::EarlyDrift | Verdict::PaperLike | Verdict::LateDrift => {
-            format!("drifts from {onset}")
-        }
-        Verdict::Accurate => "holds".to_string(),
-    };
-    if frozen(r).is_some() {
-        words += ", frozen";
+    let d = &r.drift;
+    match d.status {
+        DriftStatus::Lost => format!("lost at {}", secs(d.diverged_at_s().unwrap_or(f64::NAN))),
+        DriftStatus::Drifting => format!("drifting from {}", secs(d.onset_s.unwrap_or(f64::NAN))),
+        s => s.words().to_string(),
     }
-    if let Some(d) = &r.drift.divergence {
-        words += &format!(", lost at {}", secs(d.t));
-    }
-    words
 }
 
-/// [`run_brief`] without the errors: "completed to 30 s; wrong from the start; frozen".
+/// [`run_brief`] without the errors: "completed to 30 s; the verdict".
 pub fn run_state(r: &RunReport) -> String {
-    let onset = r.drift.onset_s.map(secs).unwrap_or_default();
-    let head = match classify(r) {
-        Verdict::DivergedEarly => "blew up before the flow developed".to_string(),
-        Verdict::TooShort => "too short to judge".to_string(),
-        Verdict::WrongFromStart => "wrong from the start".to_string(),
-        Verdict::EarlyDrift | Verdict::PaperLike | Verdict::LateDrift => {
-            format!("accurate once developed, then drifting from {onset}")
-        }
-        Verdict::Accurate => "accurate and steady to the end".to_string(),
-    };
-    let mut parts = vec![ending(r), head];
-    if frozen(r).is_some() {
-        parts.push("frozen".into());
-    }
-    parts.join("; ")
+    run_head(r, &r.drift.summary)
 }
 
 /// A cell's name in words: "sound_speed_factor=1.0 shifting=0.1" -> "sound speed factor 1.0,
@@ -258,20 +142,6 @@ pub fn cell_words(cell: &str) -> String {
         })
         .collect();
     parts.join(", ")
-}
-
-/// A number to three significant digits without a unit: 19.2, 0.0597, 10.
-pub fn sig3(t: f64) -> String {
-    if t == 0.0 || !t.is_finite() {
-        return format!("{t}");
-    }
-    let digits = (2 - t.abs().log10().floor() as i32).clamp(0, 6) as usize;
-    let s = format!("{t:.digits$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
 }
 
 /// A median survival time with its 95 % interval: "19.2 s [17.8, 20.9]" (an open end as —),

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod classify;
+pub mod drift_bench;
 pub mod finding;
 pub mod pareto;
 pub mod scene;

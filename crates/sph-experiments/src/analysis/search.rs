@@ -6,7 +6,7 @@
 //! Only leap-frog is searched over for the integrator: it is the one Liu & Liu's code uses and
 //! the only one implemented; halving dt is the probe of time-integration error.
 
-use super::classify::{classify, error_at, Verdict, PAPER_ONSET};
+use super::classify::{classify, error_at, Fig3Class, PAPER_ONSET};
 use crate::records::{Outcome, Provenance, SCHEMA_VERSION};
 use crate::run::{run_ensemble, CaseSpec, Progress};
 use crate::setup::resolve::{resolve_strict, Override, SetupError};
@@ -114,7 +114,7 @@ fn grid_at(viscosity: Viscosity, dts: &[f64]) -> Vec<Choice> {
 pub struct SearchRow {
     pub name: String,
     pub choice: Choice,
-    pub verdict: Verdict,
+    pub verdict: Fig3Class,
     pub outcome: Outcome,
     /// L-inf error over v0 at 0.1, 1, 10 s and at the end (null: not reached).
     pub error_0_1: Option<f64>,
@@ -191,7 +191,9 @@ pub fn search(
         paper_onset_window_s: PAPER_ONSET,
         paper_like: rows
             .iter()
-            .filter(|r| r.verdict == Verdict::PaperLike && r.choice.viscosity == Viscosity::Stress)
+            .filter(|r| {
+                r.verdict == Fig3Class::PaperLike && r.choice.viscosity == Viscosity::Stress
+            })
             .map(|r| r.name.clone())
             .collect(),
         rows,

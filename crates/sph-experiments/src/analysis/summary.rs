@@ -1,10 +1,12 @@
 //! A study's summary, from the member records in a directory (a finished, partial or merged
-//! study): per cell of the axes, the fractions stable, stable about a wrong state, drifting and
-//! diverged with Wilson intervals, the drift onset as a Kaplan-Meier survival curve (members
-//! still stable at the end of their record right-censored) with its median, and error quantiles
-//! at chosen times. Written to `DIR/summary.json` and `DIR/index.html`.
+//! study): per cell of the axes, the fraction of each drift verdict (lost, frozen, wrong state,
+//! drifting, steady) with Wilson intervals; the time the members that settled on an accurate
+//! state held it (to a drift onset or a loss) as a Kaplan-Meier survival curve (those still
+//! steady at the end of their record right-censored; frozen and wrong-state members never held
+//! one and are counted apart) with its median; and error quantiles at chosen times, a lost
+//! member counting as beyond every error from its loss on. Written to `DIR/summary.json` and `DIR/index.html`.
 
-use super::classify::{verdict, Facts, Verdict};
+use super::classify::{fig3_class, Facts, Fig3Class};
 use super::scene::{vortex, Vortex};
 use super::stats::{
     kaplan_meier, log_rank, quantile, wilson, Interval, KaplanMeier, LogRank, MedianTime,
@@ -15,7 +17,7 @@ use crate::setup::resolve::label;
 use crate::study::{read_records, MemberEntry, MemberRecord, Session, Study, StudyHeader};
 use serde::Serialize;
 use serde_json::Value;
-use sph_core::diagnostics::{DriftStatus, Sample};
+use sph_core::diagnostics::Sample;
 use sph_core::scene::SceneKind;
 use sph_core::{Scheme, Viscosity};
 use std::collections::BTreeMap;
@@ -29,13 +31,14 @@ pub const CONFIDENCE: f64 = 0.95;
 
 pub use super::classify::PAPER_ONSET as PAPER_ONSET_S;
 
-/// The verdict classes counted per cell.
-pub const CLASSES: [&str; 5] = [
-    "stable",
-    "stable-wrong-state",
+/// The verdicts counted per cell, in the detector's order; the last, too short, is not judged.
+pub const CLASSES: [&str; 6] = [
+    "lost",
+    "frozen",
+    "wrong-state",
     "drifting",
-    "diverged",
-    "undetermined",
+    "steady",
+    "too-short",
 ];
 
 #[derive(Clone, Debug, Serialize, serde::Deserialize)]
@@ -58,22 +61,23 @@ pub struct Cell {
     /// Members per verdict class, and those that ended in an error.
     pub counts: BTreeMap<String, usize>,
     pub errors: usize,
-    /// Fraction of the judged members (all but undetermined and errors) in each class.
+    /// Fraction of the judged members (all but too short and errors) in each verdict.
     pub fractions: BTreeMap<String, Interval>,
     /// The finished members by their verdict against the paper's Fig. 3
     /// ([`super::classify`], the rule the search uses); empty in summaries written before it.
     #[serde(default)]
-    pub verdicts: BTreeMap<Verdict, usize>,
-    /// Fraction accurate once developed (of the members whose accuracy was judged).
+    pub verdicts: BTreeMap<Fig3Class, usize>,
+    /// Fraction settled accurate (of the members whose settled state was judged).
     pub accurate: Interval,
-    /// Fraction with the paper's Fig. 3 behaviour (of the same members): the verdict
-    /// paper-like, accurate once developed, then a drift onset (or, with none before it, a
-    /// divergence) in [`PAPER_ONSET_S`].
+    /// Fraction with the paper's Fig. 3 behaviour (of the same members): settled accurate,
+    /// then left that state (a drift onset, or a loss with none before it) in
+    /// [`PAPER_ONSET_S`].
     pub paper_like: Interval,
     /// Whether every member is conventional SPH with eq. 14's viscous term, the method of the
     /// paper's Fig. 3 (only such cells are ranked against it).
     pub fig3_method: bool,
-    /// Drift onset (or divergence, if no drift came first) as a survival curve.
+    /// The time on an accurate settled state (to a drift onset, or a loss if no drift came
+    /// first) as a survival curve, over the members that held one ([`sph_core::diagnostics::DriftVerdict::held_steady`]).
     pub onset: KaplanMeier,
     pub median_onset: MedianTime,
     pub linf: Vec<ErrorQuantiles>,
@@ -437,8 +441,8 @@ pub fn fig3_distance(linf_1s: Option<f64>, median_onset: Option<f64>, horizon: f
 /// as an event; otherwise censored at the end of its record.
 fn observation(r: &MemberRecord) -> Option<Observation> {
     let d = &finished(r)?.drift;
-    match (d.status, d.onset_s.or(d.divergence.as_ref().map(|x| x.t))) {
-        (DriftStatus::Undetermined, _) => None,
+    match (d.status, d.left_steady_s()) {
+        _ if !d.held_steady() => None,
         (_, Some(t)) => Some(Observation { t, event: true }),
         (_, None) => Some(Observation {
             t: d.assessed_until_s,
@@ -529,7 +533,7 @@ pub fn summary_of(
         let mut counts: BTreeMap<String, usize> =
             CLASSES.iter().map(|k| (k.to_string(), 0)).collect();
         let mut errors = 0;
-        let mut verdicts: BTreeMap<Verdict, usize> = BTreeMap::new();
+        let mut verdicts: BTreeMap<Fig3Class, usize> = BTreeMap::new();
         let (mut acc_yes, mut acc_n, mut paper) = (0, 0, 0);
         let mut obs = Vec::new();
         let mut wall = 0.0;
@@ -541,12 +545,12 @@ pub fn summary_of(
             let d = &rep.drift;
             *counts.entry(d.status.name().to_string()).or_insert(0) += 1;
             // Accurate and paper-like by the one rule the search uses too.
-            let v = verdict(Facts::of(d));
+            let v = fig3_class(Facts::of(d));
             *verdicts.entry(v).or_insert(0) += 1;
             if v.judged() {
                 acc_n += 1;
                 acc_yes += usize::from(v.accurate());
-                paper += usize::from(v == Verdict::PaperLike);
+                paper += usize::from(v == Fig3Class::PaperLike);
             }
             wall += rep.perf.wall_s;
             total_wall += rep.perf.wall_s;
@@ -555,10 +559,10 @@ pub fn summary_of(
         }
         let judged: usize = counts
             .iter()
-            .filter(|(k, _)| k.as_str() != "undetermined")
+            .filter(|(k, _)| k.as_str() != "too-short")
             .map(|(_, v)| v)
             .sum();
-        let fractions = CLASSES[..4]
+        let fractions = CLASSES[..5]
             .iter()
             .map(|k| (k.to_string(), wilson(counts[*k], judged, CONFIDENCE)))
             .collect();
@@ -618,10 +622,12 @@ pub fn summary_of(
                     seed: Some(m.seed),
                     status: match (r.status.as_str(), drift) {
                         ("finished", Some(d)) => d.status.name().to_string(),
-                        ("finished", None) => "undetermined".to_string(),
+                        ("finished", None) => "too-short".to_string(),
                         _ => "error".to_string(),
                     },
-                    onset_s: drift.and_then(|d| d.onset_s.or(d.divergence.as_ref().map(|x| x.t))),
+                    onset_s: drift
+                        .filter(|d| d.held_steady())
+                        .and_then(|d| d.left_steady_s()),
                     lost_s: drift.and_then(|d| d.divergence.as_ref().map(|x| x.t)),
                     lost_kind: drift
                         .and_then(|d| d.divergence.as_ref().map(|x| x.kind.to_string())),

@@ -4,7 +4,10 @@
 
 pub mod bench;
 pub mod case_opts;
+pub mod drift;
+pub mod drift_bench;
 pub mod pareto;
+pub mod rejudge;
 pub mod render;
 pub mod reproduce;
 pub mod run;
@@ -100,6 +103,17 @@ pub enum Command {
     /// its replay hash. Exit 1 if any record does not stand; --backfill gives the records
     /// written before replay hashes theirs, once their first stored samples replay.
     Verify(verify::VerifyArgs),
+    /// Judge every record's drift again from its own samples (reports by default) and list
+    /// the verdicts that change; --write writes them into the records.
+    Rejudge(rejudge::RejudgeArgs),
+    /// The drift verdict of any code's run: a CSV time series with a header row (`t` in
+    /// seconds and any of `linf_rel`, `rms_rel`, `vy_rms_rel`, `vmax` with --v0), judged by
+    /// the harness's detector; --json prints the verdict and the numbers it rests on.
+    Drift(drift::DriftArgs),
+    /// The drift detector's labelled benchmark: synthetic histories of every behaviour it
+    /// must tell apart and the committed records of experiments/drift-labels.toml, scored
+    /// (false alarms, detection, delay) into bench.json and a page.
+    DriftBench(drift_bench::DriftBenchArgs),
     /// Check the report pages under DIR: every relative link and image resolves, no external
     /// request, and each page loads in headless Chromium with every image rendered and no
     /// script error. Exit 1 if a page fails, 3 if no browser is found.
@@ -181,6 +195,9 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Pareto(a) => pareto::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Verify(a) => verify::run(a),
+        Command::Rejudge(a) => rejudge::run(a),
+        Command::Drift(a) => drift::run(a),
+        Command::DriftBench(a) => drift_bench::run(a),
         Command::CheckPages(a) => crate::devtools::check_pages::command(&a),
     }
 }

@@ -1,6 +1,7 @@
 //! What readers see: HTML pages, SVG plots and ParaView files, from records and analyses. No
 //! function here runs a case.
 
+pub mod drift_page;
 pub mod page;
 pub mod pareto_page;
 pub mod plot;

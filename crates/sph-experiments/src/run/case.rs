@@ -9,7 +9,7 @@ use crate::records::{
 };
 use rayon::prelude::*;
 use sph_core::diagnostics::{
-    self, assess, Divergence, DriftCriterion, DriftStatus, Profile, Sample, Snapshot, Watch,
+    self, assess, Divergence, DriftCriterion, Profile, Sample, Snapshot, Watch,
 };
 use sph_core::run::{run, Control, Observer, Schedule};
 use sph_core::scene::{fluid_layout, layout_stats};
@@ -103,6 +103,49 @@ impl CaseSpec {
     }
 }
 
+/// What the drift detector reads of a sample: its errors over the scene's scale, and the
+/// largest speed over it (the vortex's current amplitude, else v0).
+pub fn watch_of(s: &Sample, scene: &sph_core::scene::Scene) -> Watch {
+    let scale = if scene.parallel() {
+        scene.v0()
+    } else {
+        scene.amplitude(s.t)
+    };
+    Watch {
+        t: s.t,
+        linf_rel: s.linf_rel,
+        // A column a record does not keep reads as NaN (a packed line's): not watched. A
+        // non-finite state shows in the L-inf error, which every record keeps.
+        rms_rel: s.rms_rel.is_finite().then_some(s.rms_rel),
+        vy_rms_rel: s.vy_rms_rel.is_finite().then_some(s.vy_rms_rel),
+        vmax_rel: Some(s.vmax / scale),
+        band_rel: s.band_rel,
+    }
+}
+
+/// The drift verdict of a run's samples as recorded, with each sample's departure set: what a
+/// record's verdict is, whether judged as it ran or again from its record.
+pub fn judge(
+    samples: &mut [Sample],
+    scene: &sph_core::scene::Scene,
+    criterion: &DriftCriterion,
+    divergence: Option<Divergence>,
+) -> sph_core::diagnostics::DriftVerdict {
+    let watch: Vec<Watch> = samples.iter().map(|s| watch_of(s, scene)).collect();
+    let judged = assess(&watch, criterion, divergence);
+    for (s, d) in samples.iter_mut().zip(&judged.departure) {
+        s.departure = d.is_finite().then_some(*d);
+    }
+    judged.verdict
+}
+
+/// A report's verdict judged again from its own samples, its criterion and its loss: the
+/// verdict of a record thinned to fewer samples, or of a record judged by an older detector.
+pub fn rejudge(r: &mut RunReport) {
+    let (c, d) = (r.drift.criterion, r.drift.divergence.clone());
+    r.drift = judge(&mut r.samples, &r.case.config.scene, &c, d);
+}
+
 /// The most steps one run may take.
 pub const MAX_STEPS: f64 = 1e9;
 
@@ -116,6 +159,8 @@ struct Recorder<'a> {
     sample_every: u64,
     /// Set when the run was ended by a confirmed drift.
     stopped_on_drift: bool,
+    /// The banded error's reference and growth, for the drift detector.
+    bands: diagnostics::BandWatch,
     /// The step of the replay hash, and the hash once taken.
     replay_at: u64,
     replay: Option<Replay>,
@@ -136,18 +181,14 @@ impl Observer for Recorder<'_> {
             || sys.health != Health::Ok
             || at(&[self.spec.t_end], sys.step, dt)
         {
-            let s = diagnostics::sample(sys);
-            self.watch.push(Watch {
-                t: s.t,
-                linf_rel: s.linf_rel,
-                vy_rms_rel: s.vy_rms_rel,
-                profile: diagnostics::banded_profile(sys),
-            });
+            let mut s = diagnostics::sample(sys);
+            s.band_rel = self.bands.observe(sys);
+            self.watch.push(watch_of(&s, &sys.cfg.scene));
             self.samples.push(s);
             let c = &self.spec.drift;
             if self.spec.stop_on_drift && sys.time() >= c.reference_to_s - 1e-9 {
                 let v = assess(&self.watch, c, None).verdict;
-                if v.status == DriftStatus::Drifting && v.onset_confirmed == Some(true) {
+                if v.onset_confirmed == Some(true) {
                     self.stopped_on_drift = true;
                     return Control::Stop;
                 }
@@ -237,6 +278,7 @@ pub fn run_case_with(
         snapshots: Vec::new(),
         sample_every: ((spec.sample_interval / cfg.dt).round() as u64).max(1),
         stopped_on_drift: false,
+        bands: diagnostics::BandWatch::new(&spec.drift),
         replay_at,
         replay: None,
     };
@@ -294,11 +336,7 @@ pub fn run_case_with(
             (outcome, Some(diverged("panicked".into(), reason, None)))
         }
     };
-    let judged = assess(&rec.watch, &spec.drift, divergence);
-    for (s, d) in rec.samples.iter_mut().zip(&judged.departure) {
-        s.departure = d.is_finite().then_some(*d);
-    }
-    let drift = judged.verdict;
+    let drift = judge(&mut rec.samples, &cfg.scene, &spec.drift, divergence);
     let steps = sys.step;
     let perf = Perf {
         wall_s,

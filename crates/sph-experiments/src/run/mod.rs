@@ -7,6 +7,7 @@ pub mod progress;
 pub mod replay;
 
 pub use case::{
-    run_case, run_case_with, run_ensemble, run_ensemble_with, CaseSpec, Sink, SinkRun, MAX_STEPS,
+    judge, rejudge, run_case, run_case_with, run_ensemble, run_ensemble_with, watch_of, CaseSpec,
+    Sink, SinkRun, MAX_STEPS,
 };
 pub use progress::Progress;

@@ -8,6 +8,7 @@ use super::pack::{read_packed, write_packed};
 use crate::records::{from_json_text, write_atomic, Provenance, RunReport};
 use anyhow::{bail, Context};
 use serde::{Deserialize, Serialize};
+use sph_core::diagnostics::Sample;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
@@ -77,20 +78,31 @@ pub fn record_session(dir: &Path, earlier: &[Session], s: &Session) -> anyhow::R
 }
 
 /// A member's report as its record keeps it: every `every`-th sample of the sampling grid (the
-/// samples fall on the time step nearest each multiple of `interval`) and the last one; the
-/// assessment in `drift` was made on all of them.
+/// samples fall on the time step nearest each multiple of `interval`) and the last one, each
+/// with the largest L-inf error since the one before; its verdict judged on them.
 pub fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
     let n = r.samples.len();
     let mut out = r.clone();
-    out.samples = r
-        .samples
-        .iter()
-        .enumerate()
-        .filter(|(i, s)| {
-            ((s.t / interval).round() as u64).is_multiple_of(every.max(1)) || i + 1 == n
-        })
-        .map(|(_, s)| *s)
-        .collect();
+    out.samples = Vec::new();
+    // The largest L-inf error since the previous kept sample, kept with the next.
+    let mut worst = f64::NEG_INFINITY;
+    for (i, s) in r.samples.iter().enumerate() {
+        worst = if s.linf_rel.is_nan() {
+            f64::NAN
+        } else {
+            worst.max(s.linf_rel)
+        };
+        if ((s.t / interval).round() as u64).is_multiple_of(every.max(1)) || i + 1 == n {
+            out.samples.push(Sample {
+                linf_max: Some(worst),
+                ..*s
+            });
+            worst = f64::NEG_INFINITY;
+        }
+    }
+    // The verdict of the record as kept: judged again from these samples, so that a
+    // record's verdict is always that of its own samples.
+    crate::run::rejudge(&mut out);
     out
 }
 

@@ -63,6 +63,7 @@ pub mod file;
 pub mod lock;
 pub mod pack;
 pub mod record;
+pub mod rejudge;
 pub mod run;
 pub mod verify;
 

@@ -72,13 +72,23 @@ pub struct PackedPerf {
     pub wall_s: f64,
 }
 
-/// What the summary reads of a sample: its time, the L-inf error, v_max and, for the vortex,
-/// the L1 error of the speed.
+/// What the summary and the drift detector read of a sample: its time, the L-inf error (and
+/// its largest since the previous kept sample), v_max, the RMS errors of the velocity and of
+/// v_y (left out of lines packed before they were kept) and, for the vortex, the L1 error of
+/// the speed.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct PackedSample {
     pub t: f64,
     pub linf_rel: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub linf_max: Option<f64>,
     pub vmax: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rms_rel: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vy_rms_rel: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub band_rel: Option<f64>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub l1_speed: Option<f64>,
 }
@@ -105,7 +115,11 @@ impl PackedReport {
                 .map(|s| PackedSample {
                     t: s.t,
                     linf_rel: s.linf_rel,
+                    linf_max: s.linf_max,
                     vmax: s.vmax,
+                    rms_rel: s.rms_rel.is_finite().then_some(s.rms_rel),
+                    vy_rms_rel: s.vy_rms_rel.is_finite().then_some(s.vy_rms_rel),
+                    band_rel: s.band_rel,
                     l1_speed: l1.then(|| s.l1_speed.unwrap_or(f64::NAN)),
                 })
                 .collect(),
@@ -189,9 +203,9 @@ pub fn unpack(p: PackedRecord) -> MemberRecord {
                 .map(|s| Sample {
                     t: s.t,
                     linf_rel: s.linf_rel,
-                    rms_rel: nan,
+                    rms_rel: s.rms_rel.unwrap_or(nan),
                     vmax: s.vmax,
-                    vy_rms_rel: nan,
+                    vy_rms_rel: s.vy_rms_rel.unwrap_or(nan),
                     rho_min: nan,
                     rho_max: nan,
                     disorder: nan,
@@ -206,6 +220,8 @@ pub fn unpack(p: PackedRecord) -> MemberRecord {
                     fell_back_now: 0,
                     fallbacks: 0,
                     l1_speed: s.l1_speed,
+                    linf_max: s.linf_max,
+                    band_rel: s.band_rel,
                     departure: None,
                 })
                 .collect(),
