@@ -1,60 +1,74 @@
 //! The one classification of a run against the paper's Fig. 3 (the search's and the study
-//! summaries'): accurate once developed, then a drift onset between 5 and 20 s, a divergence
-//! counting as the onset when no drift came first.
+//! summaries'): the drift verdict, with the time a run that settled accurate left that state
+//! (its drift onset, else its loss) placed against the paper's 5-20 s.
 
 use sph_core::diagnostics::DriftStatus::{self, *};
-use sph_experiments::analysis::classify::{verdict, Facts, Verdict};
+use sph_experiments::analysis::classify::{fig3_class, Facts, Fig3Class};
 
-fn v(accurate: Option<bool>, status: DriftStatus, onset: Option<f64>, div: Option<f64>) -> Verdict {
-    verdict(Facts {
-        accurate,
+fn v(accurate: Option<bool>, status: DriftStatus, left: Option<f64>) -> Fig3Class {
+    fig3_class(Facts {
         status,
-        onset_s: onset,
-        diverged_s: div,
+        accurate,
+        left_s: left,
     })
 }
 
 #[test]
-fn every_verdict_from_its_defining_history() {
+fn every_class_from_its_defining_verdict() {
     let ok = Some(true);
     let wrong = Some(false);
-    // Blew up before the flow developed, with or without a judged accuracy.
-    assert_eq!(v(None, Diverged, None, Some(0.03)), Verdict::DivergedEarly);
-    assert_eq!(v(ok, Diverged, None, Some(0.99)), Verdict::DivergedEarly);
-    assert_eq!(v(None, Diverged, None, Some(1.5)), Verdict::DivergedEarly);
-    // Ended healthy before the detector could judge.
-    assert_eq!(v(None, Undetermined, None, None), Verdict::TooShort);
-    assert_eq!(v(ok, Undetermined, None, None), Verdict::TooShort);
-    // Not accurate once developed, whatever follows.
-    assert_eq!(
-        v(wrong, StableWrongState, None, None),
-        Verdict::WrongFromStart
-    );
-    assert_eq!(v(wrong, Drifting, Some(7.0), None), Verdict::WrongFromStart);
-    assert_eq!(v(wrong, Diverged, None, Some(3.0)), Verdict::WrongFromStart);
-    // Accurate: by the onset, the divergence counting as one when no drift came first.
-    assert_eq!(v(ok, Drifting, Some(4.9), None), Verdict::EarlyDrift);
-    assert_eq!(v(ok, Diverged, None, Some(3.0)), Verdict::EarlyDrift);
-    assert_eq!(v(ok, Drifting, Some(5.0), None), Verdict::PaperLike);
-    assert_eq!(v(ok, Drifting, Some(20.0), None), Verdict::PaperLike);
-    // An earlier drift decides, not the later divergence.
-    assert_eq!(v(ok, Diverged, Some(8.0), Some(25.0)), Verdict::PaperLike);
-    assert_eq!(v(ok, Diverged, None, Some(12.0)), Verdict::PaperLike);
-    assert_eq!(v(ok, Drifting, Some(20.1), None), Verdict::LateDrift);
-    assert_eq!(v(ok, Diverged, None, Some(25.0)), Verdict::LateDrift);
-    assert_eq!(v(ok, Stable, None, None), Verdict::Accurate);
+    // Lost before its settled state was judged, or lost from a wrong one.
+    assert_eq!(v(None, Lost, Some(0.03)), Fig3Class::Lost);
+    assert_eq!(v(wrong, Lost, Some(3.0)), Fig3Class::Lost);
+    // The verdict's own classes.
+    assert_eq!(v(None, TooShort, None), Fig3Class::TooShort);
+    assert_eq!(v(wrong, Frozen, None), Fig3Class::Frozen);
+    assert_eq!(v(wrong, WrongState, Some(7.0)), Fig3Class::WrongState);
+    assert_eq!(v(ok, Steady, None), Fig3Class::Steady);
+    // Settled accurate, then left: by when, a loss counting as the leaving when no drift
+    // came first, an earlier drift deciding over a later loss.
+    assert_eq!(v(ok, Drifting, Some(4.9)), Fig3Class::LeavesEarly);
+    assert_eq!(v(ok, Lost, Some(3.0)), Fig3Class::LeavesEarly);
+    assert_eq!(v(ok, Drifting, Some(5.0)), Fig3Class::PaperLike);
+    assert_eq!(v(ok, Drifting, Some(20.0)), Fig3Class::PaperLike);
+    assert_eq!(v(ok, Lost, Some(12.0)), Fig3Class::PaperLike);
+    assert_eq!(v(ok, Drifting, Some(20.1)), Fig3Class::LeavesLate);
+    assert_eq!(v(ok, Lost, Some(25.0)), Fig3Class::LeavesLate);
 }
 
 #[test]
-fn judged_and_accurate_partition_the_verdicts() {
-    for x in Verdict::ALL {
-        // Accurate only where judged; judged but not accurate only for the wrong state.
+fn judged_and_accurate_partition_the_classes() {
+    for x in Fig3Class::ALL {
+        // Accurate only where judged; judged but not accurate only for frozen and wrong state.
         assert!(!x.accurate() || x.judged(), "{x:?}");
         assert_eq!(
             x.judged() && !x.accurate(),
-            x == Verdict::WrongFromStart,
+            matches!(x, Fig3Class::WrongState | Fig3Class::Frozen),
             "{x:?}"
         );
     }
-    assert_eq!(Verdict::ALL.iter().filter(|x| x.judged()).count(), 5);
+    assert_eq!(Fig3Class::ALL.iter().filter(|x| x.judged()).count(), 6);
+}
+
+#[test]
+fn an_older_summary_classes_read_in_today_names() {
+    for (old, new) in [
+        ("diverged-early", Fig3Class::Lost),
+        ("wrong-from-start", Fig3Class::WrongState),
+        ("early-drift", Fig3Class::LeavesEarly),
+        ("late-drift", Fig3Class::LeavesLate),
+        ("accurate", Fig3Class::Steady),
+    ] {
+        let got: Fig3Class = serde_json::from_str(&format!("\"{old}\"")).unwrap();
+        assert_eq!(got, new, "{old}");
+    }
+    for (old, new) in [
+        ("stable", Steady),
+        ("stable-wrong-state", WrongState),
+        ("diverged", Lost),
+        ("undetermined", TooShort),
+    ] {
+        let got: DriftStatus = serde_json::from_str(&format!("\"{old}\"")).unwrap();
+        assert_eq!(got, new, "{old}");
+    }
 }

@@ -28,7 +28,7 @@ fn check_diverged(name: &str, mut cfg: RunConfig, t_end: f64, sample_interval: f
         .expect("a valid configuration runs, even if it diverges");
     assert_eq!(
         r.drift.status,
-        DriftStatus::Diverged,
+        DriftStatus::Lost,
         "{name}: outcome {}, drift {:?}",
         r.outcome,
         r.drift

@@ -3,7 +3,7 @@
 //! what becomes of FPM on the lattice with and without shifting, the decaying flow's drift
 //! criterion, and the refusals of what the scene cannot have.
 
-use sph_core::diagnostics::{assess, banded_profile, sample, DriftCriterion, DriftStatus, Watch};
+use sph_core::diagnostics::{assess, banded_error, sample, DriftCriterion, DriftStatus, Watch};
 use sph_core::kernel::KernelKind;
 use sph_core::physics::eos::Eos;
 use sph_core::scene::{taylor_green, Layout, Scene, SceneKind};
@@ -242,13 +242,9 @@ fn the_vortex_watches_its_relative_rms_error() {
         sys.advance();
     }
     let s = sample(&sys);
-    let w = banded_profile(&sys);
-    assert_eq!(w.len(), 1);
-    assert!(
-        (w[0] / s.rms_rel - 1.0).abs() < 1e-12,
-        "{w:?} against {}",
-        s.rms_rel
-    );
+    // The vortex is not a parallel flow: it has no banded error, and its errors are over the
+    // current amplitude.
+    assert!(banded_error(&sys).is_none());
     assert!(s.rms_rel > 0.0 && s.rms_rel < 0.01, "{}", s.rms_rel);
 }
 
@@ -257,10 +253,10 @@ fn decaying(t_end: f64, e: impl Fn(f64) -> f64) -> Vec<Watch> {
     (0..=(t_end * 20.0).round() as usize)
         .map(|k| k as f64 / 20.0)
         .map(|t| Watch {
-            t,
-            linf_rel: 2.0 * e(t),
-            vy_rms_rel: e(t),
-            profile: vec![e(t)],
+            rms_rel: Some(e(t)),
+            vy_rms_rel: Some(0.5 * e(t)),
+            vmax_rel: Some(1.0),
+            ..Watch::linf(t, 2.0 * e(t))
         })
         .collect()
 }
@@ -289,7 +285,7 @@ fn the_decaying_criterion_tells_a_steady_relative_error_from_a_growing_one() {
     );
     assert!(c.describe().contains("current amplitude"));
     // A relative error that stays at 1.5 % (with a wobble of 0.3 %) however far the amplitude
-    // decays: stable and accurate.
+    // decays: steady and accurate.
     let steady = assess(
         &decaying(5.0, |t| 0.015 + 0.003 * (7.0 * t).sin()),
         &c,
@@ -297,12 +293,12 @@ fn the_decaying_criterion_tells_a_steady_relative_error_from_a_growing_one() {
     );
     assert_eq!(
         steady.verdict.status,
-        DriftStatus::Stable,
+        DriftStatus::Steady,
         "{}",
         steady.verdict.summary
     );
-    // The same, then growing as 0.015 e^{2 (t - 1)} from t = 1 s: it passes 0.015 + 0.02 at
-    // t = 1 + ln(7/3) / 2 = 1.42 s.
+    // The same, then growing as 0.015 e^{2 (t - 1)} from t = 1 s: its L-inf error (twice it)
+    // passes its settled 3 % by the tolerance, 2 %, at t = 1 + ln(5/3) / 2 = 1.26 s.
     let grow = |t: f64| {
         0.015
             * if t > 1.0 {
@@ -314,12 +310,12 @@ fn the_decaying_criterion_tells_a_steady_relative_error_from_a_growing_one() {
     let v = assess(&decaying(3.0, grow), &c, None).verdict;
     assert_eq!(v.status, DriftStatus::Drifting, "{}", v.summary);
     let onset = v.onset_s.unwrap();
-    assert!((onset - 1.45).abs() < 0.051, "onset {onset}");
+    assert!((onset - 1.26).abs() < 0.051, "onset {onset}");
     // Above 5 % of the current amplitude in the reference window: a wrong state.
     let wrong = assess(&decaying(2.0, |_| 0.04), &c, None).verdict;
     assert_eq!(
         wrong.status,
-        DriftStatus::StableWrongState,
+        DriftStatus::WrongState,
         "{}",
         wrong.summary
     );

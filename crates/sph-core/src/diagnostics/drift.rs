@@ -542,26 +542,30 @@ impl DriftVerdict {
         self.accuracy.as_ref().map(|a| a.accurate)
     }
 
-    /// When the run stopped holding a correct steady state: its drift onset, else the time it
-    /// was lost; `None` if it held to the end. Frozen, wrong-state and too-short runs never
-    /// held one and have no such time (see [`DriftVerdict::held_steady`]).
+    /// When the run stopped being a correct steady solution: its drift onset, else the time it
+    /// was lost; `None` if it held to the end (see [`DriftVerdict::held_steady`] for the runs
+    /// this time means something for).
     pub fn left_steady_s(&self) -> Option<f64> {
         self.onset_s.or(self.diverged_at_s())
     }
 
-    /// Whether the run held an accurate settled state at all (so that its time on it is an
-    /// observation of a survival curve): lost after settling accurate, drifting, or steady.
+    /// Whether the run's time as a correct solution is an observation of a survival curve:
+    /// drifting or steady (it settled accurate), or lost (its time ends at its loss, or at a
+    /// drift before it, however early). Frozen, wrong-state and too-short runs are not: they
+    /// never held an accurate state, and an onset for them would be pinned to the reference
+    /// window's edge.
     pub fn held_steady(&self) -> bool {
-        match self.status {
-            DriftStatus::Drifting | DriftStatus::Steady => true,
-            DriftStatus::Lost => self.accurate() == Some(true),
-            _ => false,
-        }
+        matches!(
+            self.status,
+            DriftStatus::Drifting | DriftStatus::Steady | DriftStatus::Lost
+        )
     }
 }
 
-/// The verdict and the departure of every sample: the L-inf level's rise above its baseline
-/// (NaN before settling or without a settled state).
+/// The verdict and the departure of every sample (over the scale): the largest rise of a
+/// watched error above its lowest since it settled, each over its own tolerance, times the
+/// L-inf error's tolerance (the verdict's `tolerance`), so that it crosses that tolerance
+/// where the run crosses its threshold; NaN before any error is watched.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Assessment {
     pub verdict: DriftVerdict,
@@ -954,8 +958,10 @@ pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence
         verdict.still_settling = still;
         verdict.noise = Some(main.noise);
         verdict.tolerance = Some(main.tolerance);
+        // On the L-inf error's scale: it crosses the verdict's tolerance where the run's
+        // departure crosses its threshold.
         for k in 0..n {
-            departure[developed[k]] = d[k];
+            departure[developed[k]] = d[k] * main.tolerance;
         }
         verdict.max_departure = main
             .rise

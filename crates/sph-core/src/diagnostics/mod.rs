@@ -69,9 +69,9 @@ pub struct Sample {
     /// left out of the records of the other scenes and of those written before it was kept.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub band_rel: Option<f64>,
-    /// The rise of the L-inf error's level above its lowest since the run settled (over the
-    /// scale), set by the drift detector once the run is judged ([`drift::assess`]); `None`
-    /// before the run settled.
+    /// The run's departure from its settled state (over the scale) on the L-inf error's
+    /// tolerance scale, set by the drift detector once the run is judged
+    /// ([`drift::Assessment::departure`]); `None` before any error is watched.
     pub departure: Option<f64>,
 }
 

@@ -17,18 +17,24 @@ use sph_core::diagnostics::{DriftStatus, DriftVerdict};
 #[serde(rename_all = "kebab-case")]
 pub enum Fig3Class {
     /// Lost before it held an accurate settled state.
+    #[serde(alias = "diverged-early")]
     Lost,
     /// Never developed (the literal lattice's pressure lock).
     Frozen,
-    /// Settled on a state not within the accuracy tolerance.
+    /// Settled on a state not within the accuracy tolerance (an older summary's
+    /// "wrong-from-start" also counted the frozen).
+    #[serde(alias = "wrong-from-start")]
     WrongState,
     /// Settled accurate, left it (drift or loss) before 5 s.
+    #[serde(alias = "early-drift")]
     LeavesEarly,
     /// Settled accurate, left it between 5 and 20 s: the paper's behaviour.
     PaperLike,
     /// Settled accurate, left it after 20 s.
+    #[serde(alias = "late-drift")]
     LeavesLate,
     /// Settled accurate and stayed to the end.
+    #[serde(alias = "accurate")]
     Steady,
     /// Ended healthy before it could be judged.
     TooShort,

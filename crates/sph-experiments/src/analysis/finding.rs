@@ -296,11 +296,11 @@ pub fn cells_in_common(cells: &[&str]) -> String {
     out
 }
 
-/// The members of a cell that the detector judged (all but undetermined ones and errors).
+/// The members of a cell that the detector judged (all but too-short ones and errors).
 fn judged(c: &Cell) -> usize {
     c.counts
         .iter()
-        .filter(|(k, _)| k.as_str() != "undetermined")
+        .filter(|(k, _)| !matches!(k.as_str(), "too-short" | "undetermined"))
         .map(|(_, v)| v)
         .sum()
 }
@@ -316,15 +316,107 @@ pub fn recorded_words(s: &Summary) -> String {
     )
 }
 
-/// A study's answer: how many members stayed stable (the headline), then the longest- and
-/// shortest-lived cells by their median drift onset and stable fraction, the cell nearest the
-/// paper's Fig. 3 and each comparison's log-rank test (the items).
+/// The judged members of a study by verdict, in the detector's order: "2 lost, 1 frozen, 3
+/// drifting, 4 steady" (the verdicts no member has left out).
+pub fn verdict_counts(s: &Summary) -> String {
+    crate::analysis::summary::CLASSES[..5]
+        .iter()
+        .filter_map(|k| {
+            let n: usize = s.cells.iter().map(|c| c.count(k)).sum();
+            (n > 0).then(|| format!("{n} {}", k.replace('-', " ")))
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// An atlas's answer in plain sentences, before its statistics: for each axis (the scheme,
+/// the wall, each stabiliser, the disorder), how its values' members ended, verdict by
+/// verdict, with the median time of the losses: "scheme fpm steady in 47 of 96 (lost 30,
+/// median at 7.65 s; wrong state 16; drifting 3); scheme kgc ...". Axes of one value, and an
+/// axis that splits the members as another did, are left out.
+pub fn atlas_sentences(s: &Summary) -> Vec<String> {
+    use std::collections::BTreeMap;
+    let words = |k: &str, v: &str| cell_words(&format!("{k}={v}"));
+    // The axes in the study's order (a cell's name lists them so).
+    let mut axes: Vec<String> = Vec::new();
+    for c in &s.cells {
+        for part in c.cell.split_whitespace() {
+            if let Some((k, _)) = part.split_once('=') {
+                if !axes.iter().any(|a| a == k) {
+                    axes.push(k.to_string());
+                }
+            }
+        }
+    }
+    let mut seen: Vec<Vec<(usize, usize)>> = Vec::new();
+    let mut out = Vec::new();
+    for axis in &axes {
+        // value -> (members by verdict, loss times)
+        let mut by: BTreeMap<String, (BTreeMap<String, usize>, Vec<f64>)> = BTreeMap::new();
+        for c in &s.cells {
+            let v = c.values.get(axis).map_or("—".to_string(), crate::setup::resolve::label);
+            let e = by.entry(v).or_default();
+            for m in &c.member_rows {
+                let k = crate::analysis::summary::current_name(&m.status).to_string();
+                *e.0.entry(k).or_insert(0) += 1;
+                if let Some(t) = m.lost_s {
+                    e.1.push(t);
+                }
+            }
+        }
+        // An axis that splits the members as another did (a stabiliser's own band) says
+        // nothing new.
+        let split: Vec<(usize, usize)> = by
+            .values()
+            .map(|(n, _)| (n.values().sum(), n.get("steady").copied().unwrap_or(0)))
+            .collect();
+        if by.len() < 2 || seen.contains(&split) {
+            continue;
+        }
+        seen.push(split);
+        let parts: Vec<String> = by
+            .iter()
+            .map(|(v, (n, lost))| {
+                let total: usize = n.values().sum();
+                let steady = n.get("steady").copied().unwrap_or(0);
+                let rest: Vec<String> = crate::analysis::summary::CLASSES
+                    .iter()
+                    .filter(|k| **k != "steady")
+                    .filter_map(|k| {
+                        let x = n.get(*k).copied().unwrap_or(0);
+                        (x > 0).then(|| {
+                            if *k == "lost" {
+                                let med = crate::analysis::stats::quantile(lost, 0.5);
+                                format!("lost {x}{}", med.map_or(String::new(), |m| format!(", median at {}", secs(m))))
+                            } else {
+                                format!("{} {x}", k.replace('-', " "))
+                            }
+                        })
+                    })
+                    .collect();
+                let rest = if rest.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", rest.join("; "))
+                };
+                format!("{} steady in {steady} of {total}{rest}", words(axis, v))
+            })
+            .collect();
+        out.push(parts.join("; "));
+    }
+    out
+}
+
+/// A study's answer: how many members held an accurate steady state (the headline, with the
+/// other verdicts), then the longest- and shortest-lived cells by their median onset and
+/// steady fraction, the cell nearest the paper's Fig. 3 and each comparison's log-rank test
+/// (the items).
 pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
     let mut out = Vec::new();
     let stable: usize = s
         .cells
         .iter()
-        .map(|c| c.counts.get("stable").copied().unwrap_or(0))
+        .map(|c| c.count("steady"))
         .sum();
     let n: usize = s.cells.iter().map(judged).sum();
     let claims: Vec<(&Cell, &Claim)> = s
@@ -334,21 +426,23 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         .collect();
     if claims.is_empty() {
         out.push(format!(
-            "{}; {stable} of the {n} judged stayed stable (accurate, no drift) to {} s",
+            "{}; {stable} of the {n} judged were steady (settled accurate, no drift) to {} s ({})",
             recorded_words(s),
-            fmt_s(s.horizon_s)
+            fmt_s(s.horizon_s),
+            verdict_counts(s)
         ));
     } else {
         // The paper's own measure first: Table 1's claim, member by member; then the
-        // detector's stricter one, which also counts a profile that moves within the claim.
+        // detector's, which also counts an error that grows within the claim's bounds.
         let (held, of) = claims
             .iter()
             .fold((0, 0), |(h, n), (_, c)| (h + c.held, n + c.n));
         out.push(format!(
             "{}; Table 1's claim (v_max within {:.0} % of v0 at 10, 20 \
-             and 30 s, the L-inf error within {:.0} % from {} s to {} s) held on {}; {stable} of \
-             the {n} judged stayed stable by the drift detector, which also counts a profile \
-             that moves from its own developed state by more than {} % of v0",
+             and 30 s, the L-inf error within {:.0} % at every sample from {} s to {} s) held \
+             on {}; by the drift detector, which also counts an error that rises more than {} % \
+             of v0 past its noise from its settled level and stays, {stable} of the {n} judged \
+             were steady ({})",
             recorded_words(s),
             100.0 * CLAIM_VMAX,
             100.0 * CLAIM_LINF,
@@ -356,6 +450,7 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             fmt_s(s.horizon_s),
             fraction_words(held, of, &wilson(held, of, CONFIDENCE)),
             end_pct(claims[0].1.departure_tol),
+            verdict_counts(s)
         ));
         let worst = |x: Option<f64>| x.map_or("—".to_string(), pct);
         if claims.len() > CLAIM_CELLS_ITEMIZED && claims.iter().any(|(_, cl)| cl.held > 0) {
@@ -411,7 +506,7 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
     let key = |c: &Cell| {
         (
             c.median_onset.estimate.unwrap_or(f64::INFINITY),
-            c.fractions.get("stable").map_or(0.0, |i| i.estimate),
+            c.fraction("steady").map_or(0.0, |i| i.estimate),
         )
     };
     let mut cells: Vec<&Cell> = s.cells.iter().filter(|c| judged(c) > 0).collect();
@@ -420,14 +515,14 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         kb.0.total_cmp(&ka.0).then(kb.1.total_cmp(&ka.1))
     });
     let stats = |c: &Cell| {
-        let i = c.fractions.get("stable").cloned().unwrap_or(Interval {
+        let i = c.fraction("steady").cloned().unwrap_or(Interval {
             estimate: f64::NAN,
             low: 0.0,
             high: 1.0,
         });
         format!(
-            "stable {}, median drift onset {}",
-            fraction_words(c.counts.get("stable").copied().unwrap_or(0), judged(c), &i),
+            "steady {}, median onset {}",
+            fraction_words(c.count("steady"), judged(c), &i),
             median_words(&c.median_onset)
         )
     };
@@ -474,7 +569,7 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
     }
     if let Some(near) = s.nearest_fig3.first() {
         out.push(format!(
-            "nearest the paper's Fig. 3: {} (median L-inf error at 1 s {}, median drift onset {})",
+            "nearest the paper's Fig. 3: {} (median L-inf error at 1 s {}, median onset {})",
             cell_words(&near.cell),
             near.linf_1s.map_or("—".to_string(), pct),
             near.median_onset.map_or("not reached".to_string(), secs)

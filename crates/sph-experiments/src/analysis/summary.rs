@@ -26,6 +26,10 @@ use std::path::Path;
 /// One group's error band: (t, q10, median, q90) on the sampling grid.
 pub type Band = Vec<(f64, f64, f64, f64)>;
 
+/// The error a lost member counts as in the error bands, from its loss on: beyond every
+/// error (the plots draw it at the top of the axis).
+pub const LOST_ERROR: f64 = f64::MAX;
+
 /// Confidence level of every interval.
 pub const CONFIDENCE: f64 = 0.95;
 
@@ -97,6 +101,51 @@ pub struct Cell {
     /// Table 1's claim member by member, for the paper's channel run to 30 s or longer.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub claim: Option<Claim>,
+}
+
+/// A verdict's name in summaries written before the vocabulary was the detector's own.
+fn older_name(verdict: &str) -> &'static str {
+    match verdict {
+        "steady" => "stable",
+        "wrong-state" => "stable-wrong-state",
+        "lost" => "diverged",
+        "too-short" => "undetermined",
+        _ => "",
+    }
+}
+
+/// A member's verdict in today's name, from a summary of either vocabulary.
+pub fn current_name(verdict: &str) -> &str {
+    match verdict {
+        "stable" => "steady",
+        "stable-wrong-state" => "wrong-state",
+        "diverged" => "lost",
+        "undetermined" => "too-short",
+        v => v,
+    }
+}
+
+impl Cell {
+    /// Members with this verdict (a name of [`CLASSES`]), read from an older summary too.
+    pub fn count(&self, verdict: &str) -> usize {
+        self.counts
+            .get(verdict)
+            .or_else(|| self.counts.get(older_name(verdict)))
+            .copied()
+            .unwrap_or(0)
+    }
+
+    /// The fraction of the judged members with this verdict, read from an older summary too.
+    pub fn fraction(&self, verdict: &str) -> Option<&Interval> {
+        self.fractions
+            .get(verdict)
+            .or_else(|| self.fractions.get(older_name(verdict)))
+    }
+
+    /// Was this summary written by an older detector (its verdicts in the older names)?
+    pub fn older_verdicts(&self) -> bool {
+        self.counts.contains_key("stable") || self.counts.contains_key("diverged")
+    }
 }
 
 /// The paper's claim for FPM (section 4, Table 1: "within 1 %" to 30 s) held member by member:
@@ -358,7 +407,7 @@ pub struct PageData {
     pub onset_heatmap: Option<Heatmap>,
 }
 
-/// A heat map over two axes of the stable fraction or of the median drift onset.
+/// A heat map over two axes of the steady fraction or of the median onset.
 #[derive(Clone, Debug)]
 pub struct Heatmap {
     pub x_axis: String,
@@ -368,7 +417,7 @@ pub struct Heatmap {
     /// Rows by y, columns by x; `None` where no member has a record; a median onset not
     /// reached is +inf.
     pub values: Vec<Vec<Option<f64>>>,
-    /// The median onset (s) if true, else the fraction without drift or divergence.
+    /// The median onset (s) if true, else the fraction of the judged members steady to the end.
     pub onset: bool,
 }
 
@@ -585,12 +634,22 @@ pub fn summary_of(
             })
             .collect();
         let steps = (horizon / interval).round().max(0.0) as usize;
+        // A member lost by t counts as beyond every error from its loss on (LOST_ERROR), so
+        // that the band is never the survivors' alone: a quantile the lost reach is drawn at
+        // the top of the axis. A member whose record ended healthy before t is left out.
         let band = (0..=steps)
             .filter_map(|k| {
                 let t = k as f64 * interval;
                 let v: Vec<f64> = reports
                     .iter()
-                    .filter_map(|r| r.sample_near(t, tol).map(|s| s.linf_rel))
+                    .filter_map(|r| match r.sample_near(t, tol) {
+                        Some(s) => Some(s.linf_rel),
+                        None => r
+                            .drift
+                            .diverged_at_s()
+                            .filter(|&d| d <= t + tol)
+                            .map(|_| LOST_ERROR),
+                    })
                     .collect();
                 Some((
                     t,
@@ -718,7 +777,23 @@ pub fn summary_of(
             })
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let page = page_data(head, &pick);
+    // Members steady to the end of their record, and those judged, of a selection.
+    let steady = |sel: &BTreeMap<String, Value>| -> (usize, usize) {
+        let ds: Vec<&sph_core::diagnostics::DriftVerdict> = members
+            .iter()
+            .filter(|m| selects(m, sel))
+            .filter_map(|m| records.get(&m.id))
+            .filter_map(finished)
+            .map(|r| &r.drift)
+            .filter(|d| d.status != sph_core::diagnostics::DriftStatus::TooShort)
+            .collect();
+        let held = ds
+            .iter()
+            .filter(|d| d.status == sph_core::diagnostics::DriftStatus::Steady)
+            .count();
+        (held, ds.len())
+    };
+    let page = page_data(head, &pick, &steady);
     let mut nearest_fig3: Vec<Nearest> = if study.reproduction == "fig3" {
         cells
             .iter()
@@ -925,6 +1000,7 @@ fn short_axis(a: &str) -> String {
 fn page_data(
     head: &StudyHeader,
     pick: &dyn Fn(&BTreeMap<String, Value>) -> Vec<Observation>,
+    steady: &dyn Fn(&BTreeMap<String, Value>) -> (usize, usize),
 ) -> PageData {
     let study = &head.study;
     let p = &study.plots;
@@ -956,9 +1032,14 @@ fn page_data(
                         let pairs: Vec<(&str, &Value)> =
                             x.iter().chain(y).map(|(a, v)| (a.as_str(), v)).collect();
                         let obs = pick(&sel(&pairs));
-                        if obs.is_empty() {
+                        let (held, judged) = steady(&sel(&pairs));
+                        if !onset {
+                            // Steady of all the judged members: a frozen or wrong-state
+                            // member is not steady, though it is not on the survival curve.
+                            (judged > 0).then(|| held as f64 / judged as f64)
+                        } else if obs.is_empty() {
                             None
-                        } else if onset {
+                        } else {
                             // Not reached: beyond the horizon.
                             Some(
                                 kaplan_meier(&obs, CONFIDENCE)
@@ -966,9 +1047,6 @@ fn page_data(
                                     .estimate
                                     .unwrap_or(f64::INFINITY),
                             )
-                        } else {
-                            let stable = obs.iter().filter(|o| !o.event).count();
-                            Some(stable as f64 / obs.len() as f64)
                         }
                     })
                     .collect()

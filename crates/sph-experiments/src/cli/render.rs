@@ -6,9 +6,10 @@
 //! fig3-morris-offset-summation), Fig. 2 (its layouts are built again, without a time step),
 //! Fig. 8's page, Table 1, the index, the Pareto page and the scenes' runs (`scenes/<name>/run.json`). Left as the run drew them: the
 //! positions figures and Fig. 8's vectors (drawn from particle snapshots, which the records
-//! leave out), a slim variant's profiles (which its record leaves out), and a study whose
-//! member records are not in the folder (the committed studies
-//! keep only their summaries; `sphx summarize` draws one whose members are there).
+//! leave out) and a slim variant's profiles (which its record leaves out). A study is
+//! summarized again from its member records where they are in the folder, and otherwise its
+//! page and figures are drawn again from its summary alone (which says whose verdicts they
+//! are).
 
 use crate::analysis::pareto::ParetoReport;
 use crate::analysis::table1::table1;
@@ -194,9 +195,10 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
             if crate::study::has_records(&d) {
                 t.attempt(&name, super::study::summarize_dir(&d).map(|_| ()));
             } else if crate::records::json_form(&d.join("summary.json")).is_file() {
-                t.left.push(format!(
-                    "{name} (its member records are not here; sphx study FILE --resume draws it again)"
-                ));
+                // Drawn again from its summary alone: the page says whose verdicts they are.
+                let drawn = read_json::<crate::analysis::summary::Summary>(&d.join("summary.json"))
+                    .and_then(|s| crate::output::summary_page::write(&d, &s));
+                t.attempt(&name, drawn);
             }
         }
     }

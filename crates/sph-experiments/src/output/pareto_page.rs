@@ -293,6 +293,13 @@ fn page(r: &ParetoReport) -> String {
             }
         }
         h2 { "The runs" }
+        @if r.rows.iter().any(|x| crate::analysis::summary::current_name(&x.drift) != x.drift) {
+            p {
+                "The drift column is the previous drift detector's verdict, in today's words (its "
+                "words on hover): pareto.json keeps no samples to judge again, and the study is to be "
+                "rerun (" code { "just regenerate" } ")."
+            }
+        }
         table {
             tr {
                 th { "layout" } th { "scheme" } th { "nx x ny" } th { "dt (s)" } th { "threads" }
@@ -324,7 +331,7 @@ fn page(r: &ParetoReport) -> String {
                     }
                     td { (pct(x.rms_rel_end)) }
                     td { (pct(x.vmax_rel_end)) }
-                    td title=(x.drift_summary) { (x.drift) }
+                    td title=(x.drift_summary) { (crate::analysis::summary::current_name(&x.drift).replace('-', " ")) }
                     td { (format!("{:.1} MB", x.heap_bytes / 1e6)) }
                     td { @if x.non_dominated { "yes" } }
                 }

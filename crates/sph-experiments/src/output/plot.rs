@@ -882,7 +882,7 @@ pub fn errors_svg(
 ) -> Result<()> {
     let series: [(&str, Field); 5] = [
         ("L∞ error / v0", |s| s.linf_rel),
-        ("departure from the developed state / v0", |s| {
+        ("departure from the settled state / v0", |s| {
             s.departure.unwrap_or(f64::NAN)
         }),
         ("RMS error / v0", |s| s.rms_rel),
@@ -1691,6 +1691,8 @@ mod tests {
             fell_back_now: 0,
             fallbacks: 0,
             l1_speed: None,
+            linf_max: None,
+            band_rel: None,
             departure: Some(0.2 * e),
         }
     }
@@ -1803,7 +1805,7 @@ mod tests {
         assert!(s.contains("L∞ error / v0"));
         assert!(s.contains("drift onset"));
         assert!(s.contains("departure tolerance"));
-        assert!(s.contains("departure from the developed state"));
+        assert!(s.contains("departure from the settled state"));
         assert!(s.contains("t (s)"));
     }
 
@@ -2139,7 +2141,7 @@ pub fn runs_panels_svg(
 ) -> Result<()> {
     let series: [(&str, Field); 2] = [
         ("L∞ error / v0", |s| s.linf_rel),
-        ("departure from the developed state / v0", |s| {
+        ("departure from the settled state / v0", |s| {
             s.departure.unwrap_or(f64::NAN)
         }),
     ];

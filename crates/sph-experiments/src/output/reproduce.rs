@@ -156,7 +156,7 @@ pub fn draw_figure(
         &format!("{title}: error against time"),
         &r.samples,
         r.drift.onset_s,
-        Some(r.drift.criterion.departure_tol),
+        Some(r.drift.tolerance.unwrap_or(r.drift.criterion.departure_tol)),
     )?;
     let pos = positions_file(which);
     let mut figures: Vec<(String, String)> = vec![
@@ -174,7 +174,7 @@ pub fn draw_figure(
             &out.join(BESIDE_SVG),
             "SPH from the lattice: the literal setup and the runs that explain it",
             &panels,
-            Some(r.drift.criterion.departure_tol),
+            Some(r.drift.tolerance.unwrap_or(r.drift.criterion.departure_tol)),
         )?;
     }
     write_atomic(
@@ -400,7 +400,7 @@ fn positions_caption(which: Which, r: &RunReport) -> String {
     )
 }
 
-const ERROR_CAPTION: &str = "The L-inf and RMS error of v_x over v0 against time, the departure from the run's own developed state (what the drift detector watches), the RMS of v_y and the spread of nearest-neighbour distances; the vertical line is the drift onset, the horizontal one the detector's tolerance. The paper has no such plot: it reads the drift off profiles at chosen times.";
+const ERROR_CAPTION: &str = "The L-inf and RMS error of v_x over v0 against time, the run's departure from its settled state (the drift detector's measure: the largest rise of a watched error above its lowest since it settled, on the L-inf error's tolerance scale), the RMS of v_y and the spread of nearest-neighbour distances; the vertical line is the drift onset, the horizontal one the detector's tolerance. The paper has no such plot: it reads the drift off profiles at chosen times.";
 
 const CONSISTENCY_CAPTION: &str = "Mean zeroth- and first-moment residuals of the plain SPH sums, the disorder of the distribution and, for corrected schemes, the correction's condition number, beside the L-inf error: the distribution goes before the velocity. Not in the paper, whose Sec. 3 argues this link.";
 
@@ -444,7 +444,7 @@ fn beside_section(r: &RunReport, beside: &[Beside]) -> Markup {
     let pct = |v: Option<f64>| v.map_or("—".to_string(), |v| format!("{:.3} %", 100.0 * v));
     html! {
         h2 { "The literal run beside the runs that explain it" }
-        (figure(BESIDE_SVG, "L-inf error of v_x over v0 and the departure from each run's own developed state (the drift detector's measure) against time, on shared axes; dashed: the drift onset, dotted: the detector's tolerance, red: where a run was lost. The literal setup freezes; within the paper's open choices the closest setup is accurate once developed and then drifts, as Fig. 3 shows; Morris's viscous term and FPM hold."))
+        (figure(BESIDE_SVG, "L-inf error of v_x over v0 and each run's departure from its settled state (the drift detector's measure) against time, on shared axes; dashed: the drift onset, dotted: the literal run's tolerance, red: where a run was lost. The literal setup freezes; within the paper's open choices the closest setup settles accurate and then drifts, as Fig. 3 shows; Morris's viscous term and FPM stay steady."))
         table {
             tr {
                 th.l { "run" } th { "at 1 s" } th { "at 10 s" } th { "at 30 s" }
@@ -572,17 +572,15 @@ fn run_page(
             (terms) "."
         }
         pre { (serde_json::to_string_pretty(&c.config).unwrap_or_default()) }
-        h2 { "The drift criterion" }
+        h2 { "The drift verdict" }
         p {
-            "The flow counts as developed from " (plot::fmt_sig(d.developed_s))
-            " s; its reference state is the median profile over "
-            (plot::fmt_sig(d.reference_from_s)) "-" (plot::fmt_sig(d.reference_to_s))
-            " s, accurate if the median L-inf error there is at most "
-            (plot::fmt_sig(100.0 * d.accuracy_tol))
-            " % of v0. A drift is a departure from that state above "
-            (plot::fmt_sig(100.0 * d.departure_tol)) " % of v0 that holds for "
-            (plot::fmt_sig(d.persist_s)) " s and never falls back below "
-            (plot::fmt_sig(d.return_fraction)) " of it."
+            (r.drift.summary) ". "
+            @if let (Some(ts), Some(noise), Some(tol)) = (r.drift.settled_s, r.drift.noise, r.drift.tolerance) {
+                "The error settled from " (finding::secs(ts)) "; the L-inf error's noise is "
+                (finding::pct(noise)) " of v0 and its tolerance " (finding::pct(tol))
+                " (" (finding::pct(d.departure_tol)) " + " (plot::fmt_sig(d.noise_z)) " x the noise). "
+            }
+            "The criterion: " (r.drift.criterion_text) "."
         }
         h2 { "The run" }
         p {
@@ -1241,7 +1239,7 @@ fn index_caption(dir: &str, f: &str) -> String {
         "fig2.svg" => "The paper's Fig. 2: the initial lattice and mesh-centroid layouts, wall particles as squares.".into(),
         "fig4.svg" => "The paper's Fig. 4: the particles of SPH from the lattice at the snapshot times.".into(),
         "fig8.svg" => "The paper's Fig. 8: the velocity vectors of FPM from the mesh.".into(),
-        "error.svg" => format!("{}: the L-inf and RMS errors, the departure from the developed state, RMS v_y and the disorder against time.", fig(dir)),
+        "error.svg" => format!("{}: the L-inf and RMS errors, the departure from the settled state, RMS v_y and the disorder against time.", fig(dir)),
         "consistency.svg" => format!("{}: the moment residuals of the plain SPH sums and the disorder against time, beside the L-inf error.", fig(dir)),
         "search/search.svg" => "The search over the paper's open choices, SPH from the lattice with eq. 14: each setup's L-inf error against time (capped at 10 v0).".into(),
         "search/search-morrisvisc.svg" => "The same setups with Morris's Laplacian viscosity in place of eq. 14's viscous stress.".into(),

@@ -52,7 +52,7 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
         // from 0 to 1.
         let (what, fmt, scale): (&str, Box<dyn Fn(f64) -> String>, plot::HeatScale) = if h.onset {
             (
-                "median drift onset (s)",
+                "median onset (s): drift or loss",
                 Box::new(move |v| {
                     if v.is_infinite() {
                         format!("> {} s", plot::fmt_sig(horizon))
@@ -64,7 +64,7 @@ fn plots(dir: &Path, s: &Summary) -> anyhow::Result<()> {
             )
         } else {
             (
-                "fraction without drift or divergence",
+                "fraction steady to the end",
                 Box::new(|v| format!("{:.0} %", 100.0 * v)),
                 plot::HeatScale {
                     lo: 0.0,
@@ -257,7 +257,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         @if !s.comparisons.is_empty() {
             h2 { "Comparisons" }
             p {
-                "Log-rank test of the onset (drift, or divergence when no drift came first; stable members right-censored) between two selections of members."
+                "Log-rank test of the onset (when a member that settled accurate left that state: its drift, or its loss when no drift came first; members steady to the end right-censored, frozen and wrong-state members left out) between two selections of members."
             }
             table {
                 tr {
@@ -296,7 +296,7 @@ fn page(s: &Summary, dir: &Path) -> String {
         @if !s.nearest_fig3.is_empty() {
             h2 { "Nearest the paper's Fig. 3" }
             p {
-                "The cells of conventional SPH with eq. 14 (the method of the paper's Fig. 3), nearest first. The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = accurate once developed (median L-inf over the reference window at most 5 % of v0) and a drift onset (or, with no drift before it, a divergence) in "
+                "The cells of conventional SPH with eq. 14 (the method of the paper's Fig. 3), nearest first. The paper's Fig. 3: conventional SPH agrees with the analytic profile to about 1 s and has visibly left it by 10 s. Here: paper-like = settled on an accurate state (median L-inf over its settled window at most 5 % of v0) and left it (a drift onset, or a loss with no drift before it) in "
                 (PAPER_ONSET_S.0) "-" (PAPER_ONSET_S.1)
                 " s; distance = ln(L-inf median at 1 s / 5 %) where above 5 %, plus the log distance of the median onset from that window (0 inside)."
             }
@@ -353,7 +353,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                 a href=(f) { (f) }
                 " (" code { "sphx pack" } ")"
             }
-            ". Fractions of the judged members with 95 % Wilson intervals; the onset is the drift's, or the divergence's when no drift came first, with members still stable right-censored (Kaplan-Meier median and its 95 % interval; — where not reached)."
+            ". Fractions of the judged members with 95 % Wilson intervals. The onset is when a member that settled on an accurate state left it: its drift onset, or its loss when no drift came first; members still steady at the end of their record are right-censored, and frozen or wrong-state members, which never held an accurate state, are not in it (Kaplan-Meier median and its 95 % interval; — where not reached)."
         }
         @if one_each {
             p {
@@ -364,8 +364,8 @@ fn page(s: &Summary, dir: &Path) -> String {
         summary { (s.cells.len()) " cells: the full table" }
         table.sortable {
             tr {
-                th { "cell" } th { "members" } th { "stable" } th { "stable, wrong state" }
-                th { "drifting" } th { "diverged" } th { "undetermined / error" } th { "accurate" }
+                th { "cell" } th { "members" } th { "lost" } th { "frozen" } th { "wrong state" }
+                th { "drifting" } th { "steady" } th { "too short / error" } th { "settled accurate" }
                 @if has_claim { th { "Table 1's claim held" } }
                 th { "median onset (s)" } th { "L-inf median at 1 s" } th { "at the end" }
                 th { "mean wall time" } th { "records" }
@@ -374,11 +374,10 @@ fn page(s: &Summary, dir: &Path) -> String {
                 tr {
                     td style=(left) { (cell_words(&c.cell)) }
                     td { (c.recorded) " / " (c.members) }
-                    td { (interval(&c.fractions["stable"])) }
-                    td { (interval(&c.fractions["stable-wrong-state"])) }
-                    td { (interval(&c.fractions["drifting"])) }
-                    td { (interval(&c.fractions["diverged"])) }
-                    td { (c.counts["undetermined"]) " / " (c.errors) }
+                    @for k in &crate::analysis::summary::CLASSES[..5] {
+                        td { (c.fraction(k).map_or("—".to_string(), interval)) }
+                    }
+                    td { (c.count("too-short")) " / " (c.errors) }
                     td { (interval(&c.accurate)) }
                     @if has_claim {
                         td {
@@ -429,7 +428,7 @@ fn page(s: &Summary, dir: &Path) -> String {
                             td.l { (cell_words(&c.cell)) }
                             td.l { code { (m.id) } }
                             td { (m.seed.map_or("—".to_string(), |x| x.to_string())) }
-                            td.l { (m.status) }
+                            td.l { (crate::analysis::summary::current_name(&m.status).replace('-', " ")) }
                             td { (time(m.onset_s)) }
                             td {
                                 (time(m.lost_s))
@@ -543,9 +542,27 @@ fn vortex_table(s: &Summary) -> maud::Markup {
 /// The study's answer: the headline, then one item per cell or comparison that answers it.
 fn study_found(s: &Summary) -> maud::Markup {
     let (head, items) = crate::analysis::finding::study_answer(s);
+    let older = s.cells.iter().any(|c| c.older_verdicts());
+    // An atlas answers in sentences first: how each axis's members ended.
+    let atlas = s.page.onset_heatmap.is_some() && s.page.heatmap.is_some();
+    let plain = if atlas {
+        crate::analysis::finding::atlas_sentences(s)
+    } else {
+        Vec::new()
+    };
     html! {
+        @if older {
+            strong { "Judged by the previous drift detector" }
+            " (a banded profile's departure from its 1-2 s mean, which called accurate and settling runs drifting): this study is kept as its summary, without the member records to judge again, and is to be rerun. Its verdicts below are that detector's, in today's words. "
+        }
         (head)
-        @if !items.is_empty() {
+        @if !plain.is_empty() {
+            @for p in &plain { p { (p) "." } }
+            details {
+                summary { "The statistics: " (items.len()) " tests and cells" }
+                ul { @for i in &items { li { (i) "." } } }
+            }
+        } @else if !items.is_empty() {
             ul { @for i in &items { li { (i) "." } } }
         }
     }
@@ -576,7 +593,7 @@ fn held_words(h: &Heatmap, horizon: f64) -> maud::Markup {
         .collect();
     html! {
         p {
-            "Held to " (plot::fmt_sig(horizon)) " s by every member of the cell (no drift, not lost: the left map's 100 % cells), of "
+            "Steady to " (plot::fmt_sig(horizon)) " s in every member of the cell (settled accurate, no drift, not lost: the left map's 100 % cells), of "
             (h.y_labels.len()) " rows:"
         }
         ul {
@@ -701,7 +718,7 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
         out.push((
             "survival.svg",
             format!(
-                "The fraction of members not yet drifting or lost against time (Kaplan-Meier, with 95 % bands; a member still stable at the {} s horizon is censored there): one curve per {} ({} curves, {members} members, each pooled over {}). Members start from {}{base}.{paper}",
+                "The fraction of the members that settled on an accurate state and still hold it, against time (Kaplan-Meier, with 95 % bands): a member leaves at its drift onset, or at its loss when no drift came first; one still steady at the {} s horizon is censored there; frozen and wrong-state members never held one and are not counted. One curve per {} ({} curves, {members} members, each pooled over {}). Members start from {}{base}.{paper}",
                 plot::fmt_sig(s.horizon_s),
                 axis_words(axis),
                 kms.len(),
@@ -727,7 +744,7 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
                 plot::fmt_sig(s.horizon_s)
             )
         } else {
-            "the fraction of members without drift or divergence (0-100 %)".to_string()
+            "the fraction of the judged members steady to the end (0-100 %)".to_string()
         };
         let drawn = h.values.iter().flatten().filter(|v| v.is_some()).count();
         out.push((
@@ -759,7 +776,7 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
     out.push((
         "bands.svg",
         format!(
-            "The L-inf error {error} against time for {which}: the median of its members (line) and their 10-90 % quantiles (shaded band); a lost run's last samples above 1000 % are cut at the top edge."
+            "The L-inf error {error} against time for {which}: the median of its members (line) and their 10-90 % quantiles (shaded band). A lost member counts as beyond the top of the axis from its loss on, so the band is never the survivors' alone: the band reaches the top edge once a tenth of a cell's members are lost, and its median line ends once half are; errors above 1000 % are cut at the top edge."
         ),
     ));
     out
