@@ -2266,3 +2266,126 @@ pub fn runs_panels_svg(
     }
     finish(root, path)
 }
+
+/// One history of [`history_panels_svg`]: a watched error against time, the detector's view
+/// of it, and the times to mark.
+pub struct HistoryPanel {
+    pub title: String,
+    /// The error as sampled, (t, value over v0).
+    pub error: Vec<Pt>,
+    /// Its level, the detector's running median.
+    pub level: Vec<Pt>,
+    /// The alarm line: the level's lowest since settling plus the tolerance (NaN before the
+    /// run settled, which breaks the line).
+    pub alarm: Vec<Pt>,
+    /// The true onset (s) of the history's drift.
+    pub truth: Option<f64>,
+    /// The onset the detector reported (s).
+    pub onset: Option<f64>,
+    /// When the run was lost (s).
+    pub lost: Option<f64>,
+}
+
+/// Small multiples of labelled histories, two a row on one time axis: per panel the error
+/// as sampled (thin), its level (thick), the alarm line (dotted), the true onset (grey) and
+/// the reported one (dashed), and a loss (red). Each panel's log value axis is fitted to its
+/// own data (its lines span decades from one panel to the next), at least a factor 5 tall.
+pub fn history_panels_svg(path: &Path, title: &str, panels: &[HistoryPanel]) -> Result<()> {
+    let ok = |&(t, v): &Pt| t.is_finite() && v.is_finite() && v > 0.0;
+    let mut ts = Extent::EMPTY;
+    for p in panels {
+        for &(t, _) in p.error.iter().filter(|p| ok(p)) {
+            ts.add(t);
+        }
+    }
+    let (t0, t1) = ts.range(0.0, (0.0, 1.0));
+    // Room right of the last time for its tick label.
+    let t1 = t1 + 0.02 * (t1 - t0);
+    let cols = 2usize;
+    let rows = panels.len().div_ceil(cols).max(1);
+    let root = canvas(path, (PAGE_FIGURE_WIDTH, 70 + 300 * rows as u32))?;
+    let (head, body) = root.split_vertically(70);
+    head.draw(&Text::new(
+        title.to_string(),
+        (10, 8),
+        (FONT, TITLE_SIZE).into_font(),
+    ))?;
+    // The key, once for every panel.
+    let key_y = 50;
+    let thin = colour(0).mix(0.45).stroke_width(1);
+    let thick = colour(0).stroke_width(3);
+    let grey = NEUTRAL.stroke_width(2);
+    // (name, style, dash): a solid line where the dash is None.
+    let entries: [(&str, ShapeStyle, Option<(i32, i32)>); 6] = [
+        ("L∞ error / v0, sampled", thin, None),
+        ("its level (running median)", thick, None),
+        (
+            "alarm: lowest level + tolerance",
+            BLACK.stroke_width(2),
+            Some((2, 4)),
+        ),
+        ("true onset", grey, None),
+        ("reported onset", BLACK.stroke_width(1), Some((8, 5))),
+        ("lost", RED.stroke_width(2), None),
+    ];
+    let mut x = 10;
+    for (name, style, dash) in entries {
+        let pts = vec![(x, key_y), (x + 24, key_y)];
+        match dash {
+            None => head.draw(&PathElement::new(pts, style))?,
+            Some((len, gap)) => head.draw(&DashedPathElement::new(pts, len, gap, style))?,
+        }
+        head.draw(&Text::new(name.to_string(), (x + 30, key_y), legend_text()))?;
+        x += 40 + (name.chars().count() as f64 * 0.56 * LABEL_SIZE as f64) as i32;
+    }
+
+    for (p, area) in panels.iter().zip(body.split_evenly((rows, cols))) {
+        let mut vs = Extent::EMPTY;
+        for &(_, v) in [&p.error, &p.level, &p.alarm]
+            .into_iter()
+            .flatten()
+            .filter(|p| ok(p))
+        {
+            vs.add(v);
+        }
+        let (mut lo, mut hi) = if vs.is_empty() {
+            (1e-3, 1.0)
+        } else {
+            (vs.lo / 1.3, vs.hi * 1.3)
+        };
+        if hi / lo < 5.0 {
+            let mid = (hi * lo).sqrt();
+            (lo, hi) = (mid / 5f64.sqrt(), mid * 5f64.sqrt());
+        }
+        let mut chart = log_chart(&area, Some(&p.title), (t0, t1), (lo, hi), "relative to v0")?;
+        let draw = |chart: &mut LogChart<'_, '_>, pts: &[Pt], style: ShapeStyle| -> Result<()> {
+            let runs = stretches(pts.iter().copied(), (lo, hi));
+            chart.draw_series(runs.iter().map(|r| PathElement::new(r.clone(), style)))?;
+            Ok(())
+        };
+        draw(&mut chart, &p.error, thin)?;
+        draw(&mut chart, &p.level, thick)?;
+        for r in stretches(p.alarm.iter().copied(), (lo, hi)) {
+            chart.draw_series(DashedLineSeries::new(r, 2, 4, BLACK.stroke_width(2)))?;
+        }
+        let vertical = |t: f64| vec![(t, lo), (t, hi)];
+        if let Some(t) = p.truth.filter(|t| t.is_finite()) {
+            chart.draw_series(std::iter::once(PathElement::new(vertical(t), grey)))?;
+        }
+        if let Some(t) = p.onset.filter(|t| t.is_finite()) {
+            chart.draw_series(DashedLineSeries::new(
+                vertical(t),
+                8,
+                5,
+                BLACK.stroke_width(1),
+            ))?;
+        }
+        if let Some(t) = p.lost.filter(|t| t.is_finite()) {
+            chart.draw_series(std::iter::once(PathElement::new(
+                vertical(t),
+                RED.stroke_width(2),
+            )))?;
+        }
+    }
+    finish(root, path)
+}
