@@ -14,6 +14,7 @@ mod disorder;
 mod divergence;
 mod docs_tables;
 mod drift;
+mod drift_bench;
 mod finding;
 mod fpm_matrix;
 mod golden;

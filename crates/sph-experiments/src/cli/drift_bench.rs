@@ -19,9 +19,9 @@ pub struct DriftBenchArgs {
     pub out: Option<PathBuf>,
 }
 
-/// The benchmark: the synthetic histories and the labelled records (paths from the current
-/// directory, the repository root).
-pub fn bench(labels: &std::path::Path) -> anyhow::Result<Bench> {
+/// The benchmark: the synthetic histories and the labelled records (their paths from `root`,
+/// the repository root).
+pub fn bench(labels: &std::path::Path, root: &std::path::Path) -> anyhow::Result<Bench> {
     let c = DriftCriterion::default();
     let (rates, histories) = run_synthetic(&c);
     let text =
@@ -29,7 +29,7 @@ pub fn bench(labels: &std::path::Path) -> anyhow::Result<Bench> {
     let l: Labels = toml::from_str(&text).with_context(|| format!("{}", labels.display()))?;
     let mut records = Vec::new();
     for label in &l.record {
-        let r: RunReport = read_json(std::path::Path::new(&label.record))
+        let r: RunReport = read_json(&root.join(&label.record))
             .with_context(|| format!("the labelled record {}", label.record))?;
         records.push(score_record(label, r));
     }
@@ -43,7 +43,7 @@ pub fn bench(labels: &std::path::Path) -> anyhow::Result<Bench> {
 }
 
 pub fn run(a: DriftBenchArgs) -> anyhow::Result<()> {
-    let b = bench(&a.labels)?;
+    let b = bench(&a.labels, std::path::Path::new("."))?;
     let out = a
         .out
         .unwrap_or_else(|| super::default_out("drift-detector"));
