@@ -1691,6 +1691,8 @@ mod tests {
             fell_back_now: 0,
             fallbacks: 0,
             l1_speed: None,
+            linf_max: None,
+            band_rel: None,
             departure: Some(0.2 * e),
         }
     }
