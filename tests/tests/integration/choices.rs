@@ -100,11 +100,12 @@ fn every_choice_has_one_name_in_json_display_and_from_str() {
     check_choice!(
         sph_core::diagnostics::drift::DriftStatus,
         [
-            "stable",
-            "stable-wrong-state",
+            "lost",
+            "frozen",
+            "wrong-state",
             "drifting",
-            "diverged",
-            "undetermined"
+            "steady",
+            "too-short"
         ]
     );
 }

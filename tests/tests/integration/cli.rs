@@ -187,7 +187,7 @@ fn check_fig6(t_end: &str) {
         assert_eq!(p["y"].as_array().unwrap().len(), 800);
     }
     // Too short for the drift detector to judge the developed flow (from 1 s, for 1.5 s).
-    assert_eq!(r["drift"]["status"], "undetermined");
+    assert_eq!(r["drift"]["status"], "too-short");
     assert_eq!(r["drift"]["criterion"]["departure_tol"], 0.01);
     finite_positive(
         &r["perf"]["particle_steps_per_s"],

@@ -64,7 +64,7 @@ fn check_diverged(name: &str, mut cfg: RunConfig, t_end: f64, sample_interval: f
         "{name}: the flow never developed, so no drift onset can be judged"
     );
     assert!(
-        r.drift.summary.starts_with("diverged at"),
+        r.drift.summary.starts_with("lost at"),
         "{}",
         r.drift.summary
     );

@@ -64,13 +64,7 @@ fn the_default_criterion_is_the_documented_one_and_bad_values_are_named() {
             },
             "drift.reference_to_s",
         ),
-        (
-            DriftCriterion {
-                noise_z: -1.0,
-                ..c
-            },
-            "drift.noise_z",
-        ),
+        (DriftCriterion { noise_z: -1.0, ..c }, "drift.noise_z"),
         (
             DriftCriterion {
                 frozen_below: 1.5,
@@ -84,14 +78,21 @@ fn the_default_criterion_is_the_documented_one_and_bad_values_are_named() {
     // The parameters added since the criterion entered study member ids are written only
     // where they differ from their defaults, so those ids stand.
     let json = serde_json::to_string(&c).unwrap();
-    assert!(!json.contains("noise_z") && !json.contains("frozen_below"), "{json}");
+    assert!(
+        !json.contains("noise_z") && !json.contains("frozen_below"),
+        "{json}"
+    );
     let set = serde_json::to_string(&DriftCriterion { noise_z: 2.0, ..c }).unwrap();
     assert!(set.contains("\"noise_z\":2.0"), "{set}");
     // Every parameter is in the verdict's sentence.
     let v = judge(&history(15.0, |_| 0.01)).verdict;
     assert_eq!(v.criterion, c);
     for part in ["0.01 + 3 sigma", "confirmed after 2 s", "<= 0.05", "< 0.05"] {
-        assert!(v.criterion_text.contains(part), "{part}: {}", v.criterion_text);
+        assert!(
+            v.criterion_text.contains(part),
+            "{part}: {}",
+            v.criterion_text
+        );
     }
 }
 
@@ -100,10 +101,16 @@ fn a_flat_accurate_history_is_steady_to_its_end() {
     let a = judge(&history(15.0, |_| 0.01));
     let v = &a.verdict;
     assert_eq!(v.status, DriftStatus::Steady, "{v:?}");
-    assert_eq!((v.onset_s, v.onset_confirmed, v.rising_from_s), (None, None, None));
+    assert_eq!(
+        (v.onset_s, v.onset_confirmed, v.rising_from_s),
+        (None, None, None)
+    );
     let acc = v.accuracy.as_ref().unwrap();
     assert_eq!((acc.reference_median, acc.accurate), (0.01, true));
-    assert_eq!((v.settled_s, v.noise, v.tolerance), (Some(1.0), Some(0.0), Some(0.01)));
+    assert_eq!(
+        (v.settled_s, v.noise, v.tolerance),
+        (Some(1.0), Some(0.0), Some(0.01))
+    );
     assert_eq!(v.summary, "steady to 15 s");
     // One departure per sample, none before the flow developed, zero after.
     assert_eq!(a.departure.len(), 151);
@@ -139,11 +146,19 @@ fn a_large_settled_error_is_a_wrong_state_and_a_flow_at_rest_is_frozen() {
 #[test]
 fn a_flow_that_freezes_after_settling_accurate_is_drifting() {
     let h: Vec<Watch> = history(20.0, |t| {
-        0.01 + if t > 8.0 { 1.0 - (-(t - 8.0)).exp() } else { 0.0 }
+        0.01 + if t > 8.0 {
+            1.0 - (-(t - 8.0)).exp()
+        } else {
+            0.0
+        }
     })
     .into_iter()
     .map(|w| Watch {
-        vmax_rel: Some(if w.t > 8.0 { (-(w.t - 8.0) * 3.0).exp() } else { 1.0 }),
+        vmax_rel: Some(if w.t > 8.0 {
+            (-(w.t - 8.0) * 3.0).exp()
+        } else {
+            1.0
+        }),
         ..w
     })
     .collect();
@@ -169,7 +184,11 @@ fn a_slow_slide_is_caught_once_it_has_moved_one_percent() {
     assert!((r.rate_per_s - 0.03825 / 9.6).abs() < 1e-12, "{r:?}");
     let tr = v.trend.as_ref().unwrap();
     assert!(tr.rising && (tr.slope_per_s - 0.003).abs() < 1e-3, "{tr:?}");
-    assert!(v.summary.starts_with("drifting from 5.4 s"), "{}", v.summary);
+    assert!(
+        v.summary.starts_with("drifting from 5.4 s"),
+        "{}",
+        v.summary
+    );
     // Half the rate, for a shorter record: 0.75 % at 7 s, under the tolerance: steady.
     let slow = |t: f64| 0.01 + 0.0015 * (t - 2.0).max(0.0);
     let v = judge(&history(7.0, slow)).verdict;
@@ -179,13 +198,19 @@ fn a_slow_slide_is_caught_once_it_has_moved_one_percent() {
 #[test]
 fn settling_toward_the_exact_solution_is_not_drift_however_slow() {
     // Couette flow's way: 17.6 % at 1 s, falling with a 13 s time constant to 30 s.
-    let v = judge(&history(30.0, |t| 0.03 + 0.146 * (-(t - 1.0).max(0.0) / 13.0).exp())).verdict;
+    let v = judge(&history(30.0, |t| {
+        0.03 + 0.146 * (-(t - 1.0).max(0.0) / 13.0).exp()
+    }))
+    .verdict;
     assert_ne!(v.status, DriftStatus::Drifting, "{}", v.summary);
     assert_eq!(v.onset_s, None);
     // Its settled time moves as late as the settling goes; judged on the record's last window.
     assert!(v.settled_s.unwrap() > 10.0, "{v:?}");
     // A fast settling into an accurate state: steady, settled from a later time.
-    let v = judge(&history(20.0, |t| 0.01 + 0.1 * (-(t - 1.0).max(0.0) / 1.5).exp())).verdict;
+    let v = judge(&history(20.0, |t| {
+        0.01 + 0.1 * (-(t - 1.0).max(0.0) / 1.5).exp()
+    }))
+    .verdict;
     assert_eq!(v.status, DriftStatus::Steady, "{}", v.summary);
     assert!(v.settled_s.unwrap() > 2.0, "{v:?}");
     assert!(v.summary.contains("settled from"), "{}", v.summary);
@@ -237,7 +262,9 @@ fn the_tolerance_scales_with_the_run_own_noise() {
     // tolerance (1 % + 3 sigma), a 5 % one is not.
     let noisy = |jump: f64| {
         let mut n = noise(12345, 0.005);
-        history(20.0, move |t| 0.02 + n() + if t >= 8.0 { jump } else { 0.0 })
+        history(20.0, move |t| {
+            0.02 + n() + if t >= 8.0 { jump } else { 0.0 }
+        })
     };
     let v = judge(&noisy(0.015)).verdict;
     assert_eq!(v.status, DriftStatus::Steady, "{}", v.summary);
@@ -285,7 +312,11 @@ fn a_departure_handed_between_the_watched_errors_stays_one_drift() {
     let h: Vec<Watch> = history(25.0, |t| 0.01 + if t >= 12.0 { 0.03 } else { 0.0 })
         .into_iter()
         .map(|w| Watch {
-            vy_rms_rel: Some(if (10.0..14.0).contains(&w.t) { 0.03 } else { 1e-3 }),
+            vy_rms_rel: Some(if (10.0..14.0).contains(&w.t) {
+                0.03
+            } else {
+                1e-3
+            }),
             ..w
         })
         .collect();
@@ -310,7 +341,12 @@ fn a_departure_handed_between_the_watched_errors_stays_one_drift() {
         })
         .collect();
     let v = judge(&growing).verdict;
-    assert_eq!((v.status, v.onset_s), (DriftStatus::Drifting, Some(9.0)), "{}", v.summary);
+    assert_eq!(
+        (v.status, v.onset_s),
+        (DriftStatus::Drifting, Some(9.0)),
+        "{}",
+        v.summary
+    );
     assert_eq!(v.rise.as_ref().unwrap().channel, "band");
 }
 

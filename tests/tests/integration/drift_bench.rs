@@ -1,6 +1,6 @@
 //! The drift detector's labelled benchmark (`sphx drift-bench`): the synthetic histories at
 //! both record spacings against the goal (no false alarm; every drift within 2 s of its true
-//! time), the committed records against their labels (`experiments/drift-labels.toml`), and a
+//! time), the committed records against their labels (`experiments/drift/labels.toml`), and a
 //! broken criterion that must be seen to fail.
 
 use sph_core::diagnostics::{DriftCriterion, DriftStatus};
@@ -88,9 +88,9 @@ fn a_criterion_blind_to_the_noise_raises_false_alarms() {
         .all(|x| x.status == DriftStatus::Steady));
 }
 
-/// The labels of `experiments/drift-labels.toml`, read by the command's own reader.
+/// The labels of `experiments/drift/labels.toml`, read by the command's own reader.
 fn labelled() -> sph_experiments::analysis::drift_bench::Bench {
-    sph_experiments::cli::drift_bench::bench(&root().join("experiments/drift-labels.toml"), &root())
+    sph_experiments::cli::drift_bench::bench(&root().join("experiments/drift/labels.toml"), &root())
         .unwrap()
 }
 

@@ -49,19 +49,20 @@ fn number_after(text: &str, after: &str) -> f64 {
 }
 
 #[test]
-fn the_literal_lattice_run_reads_completed_and_wrong_from_the_start_with_its_numbers() {
+fn the_literal_lattice_run_reads_completed_and_in_a_wrong_state_with_its_numbers() {
     // SPH from the lattice, the paper's setup taken literally, past the reference window.
     let spec = CaseSpec::new("sph-lattice", RunConfig::default(), 2.5);
     let r = run_case(&spec, &Progress::hidden()).unwrap();
     let a = run_answer(&r);
     let acc = r.drift.accuracy.as_ref().expect("judged by 2.5 s");
     assert!(!acc.accurate, "the literal lattice is wrong once developed");
+    // By 2.5 s its flow still moves (it stops later): a wrong state, said to its horizon.
     assert!(
-        a.starts_with("completed to 2.5 s; wrong from the start (median L-inf error "),
+        a.starts_with("completed to 2.5 s; wrong state to 2.5 s: L-inf "),
         "{a}"
     );
     // The quoted median and the error at 1 s are the record's, to the digits shown.
-    let median = number_after(&a, "median L-inf error ");
+    let median = number_after(&a, "wrong state to 2.5 s: L-inf ");
     assert!(
         (median - 100.0 * acc.reference_median).abs() <= 0.051,
         "{median} against {}: {a}",
@@ -75,13 +76,11 @@ fn the_literal_lattice_run_reads_completed_and_wrong_from_the_start_with_its_num
         at_1.linf_rel
     );
     assert!(a.contains(" at 1 s") && !a.contains("at 10 s"), "{a}");
-    // "frozen" exactly when the last v_max is below 1 % of v0.
-    let last = r.samples.last().unwrap();
+    // "frozen" exactly when that is the verdict.
     assert_eq!(
         a.contains("frozen"),
-        last.vmax < 0.01 * r.case.v0,
-        "{a} (v_max {})",
-        last.vmax
+        r.drift.status == sph_core::diagnostics::DriftStatus::Frozen,
+        "{a}"
     );
 }
 
@@ -108,7 +107,8 @@ fn a_lost_run_reads_lost_at_its_divergence_time_with_the_reason() {
         other => panic!("unexpected divergence kind {other}: {a}"),
     };
     assert!(a.contains(reason), "{a}");
-    assert!(a.contains("blew up before the flow developed"), "{a}");
+    // Its ending and its verdict are one sentence, not said twice.
+    assert_eq!(a.matches("lost at").count(), 1, "{a}");
 }
 
 /// The heat maps' colour scale: onsets on a log axis from 0.1 s to the horizon (1 s sits a
@@ -243,7 +243,7 @@ fn an_atlas_answer_counts_the_cells_where_the_claim_held_in_one_item() {
         .find(|i| i.starts_with("longest-lived"))
         .unwrap();
     assert!(
-        longest.starts_with("longest-lived: 3 cells alike, each stable 5 of 5 (100 %")
+        longest.starts_with("longest-lived: 3 cells alike, each steady 5 of 5 (100 %")
             && longest.ends_with(
                 ", all of them scheme fpm, wall repulsive, jitter 0.01, band 0.0; by kernel \
                  cubic / wendland: 2 / 1"

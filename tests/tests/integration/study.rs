@@ -88,10 +88,10 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
     // members that reach the 5 s horizon keep t = 0, 1, ..., 5.
     let full = a
         .iter()
-        .filter(|(_, r)| r["report"]["drift"]["status"] == "stable")
+        .filter(|(_, r)| r["report"]["drift"]["status"] == "steady")
         .map(|(_, r)| r["report"]["samples"]["t"].as_array().unwrap().clone())
         .next()
-        .expect("a stable member");
+        .expect("a steady member");
     let ts: Vec<f64> = full.iter().map(|t| t.as_f64().unwrap()).collect();
     assert_eq!(ts.len(), 6, "{ts:?}");
     for (k, t) in ts.iter().enumerate() {
@@ -534,9 +534,22 @@ fn a_killed_study_resumes_to_the_same_records() {
 fn stop_on_drift_ends_a_drifting_member_and_only_that() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("stop");
+    // The quick study judged without its noise's share and with a tolerance of 0.05 % of v0:
+    // its members' own fluctuation is then a drift, which is what this test needs of them.
+    let file = tmp.path().join("quick.toml");
+    let text = std::fs::read_to_string(quick()).unwrap();
+    assert!(text.contains("departure_tol = 0.01\n"));
+    std::fs::write(
+        &file,
+        text.replace(
+            "departure_tol = 0.01\n",
+            "departure_tol = 0.0005\nnoise_z = 0.0\n",
+        ),
+    )
+    .unwrap();
     run(&[
         "study",
-        s(&quick()),
+        s(&file),
         "--out",
         s(&out),
         "--stop-on-drift",
@@ -553,11 +566,11 @@ fn stop_on_drift_ends_a_drifting_member_and_only_that() {
             .unwrap()
             .as_f64()
             .unwrap();
-        match rep["drift"]["status"].as_str().unwrap() {
-            "drifting" => {
+        match rep["outcome"].as_str().unwrap() {
+            "stopped on a confirmed drift" => {
                 // Stopped as soon as the drift is confirmed: persist_s (2 s) after its onset,
-                // and not before the 1-2 s reference window is complete.
-                assert_eq!(rep["outcome"], "stopped on a confirmed drift", "{name}");
+                // and not before the 1-2 s reference window is complete; the record keeps
+                // every sample, so its verdict is the one that stopped it.
                 let onset = rep["drift"]["onset_s"].as_f64().unwrap();
                 let confirmed = (onset + 2.0).max(2.0);
                 assert!(
@@ -567,7 +580,10 @@ fn stop_on_drift_ends_a_drifting_member_and_only_that() {
                 assert_eq!(rep["drift"]["onset_confirmed"], true, "{name}");
                 stopped += 1;
             }
-            "stable" => assert!((last - 5.0).abs() < 0.1, "{name}: ended at {last}"),
+            "ok" => {
+                assert!((last - 5.0).abs() < 0.1, "{name}: ended at {last}");
+                assert_ne!(rep["drift"]["onset_confirmed"], true, "{name}");
+            }
             _ => {}
         }
     }
@@ -735,7 +751,7 @@ cond_limit = [1.0]
             assert!(rep["drift"]["divergence"].is_null(), "{name}");
             continue;
         }
-        assert_eq!(rep["drift"]["status"], "diverged", "{variant}");
+        assert_eq!(rep["drift"]["status"], "lost", "{variant}");
         let d = &rep["drift"]["divergence"];
         let (t, step) = (d["t"].as_f64().unwrap(), d["step"].as_u64().unwrap());
         assert!(t > 0.0 && t < 0.5 && step >= 1, "{variant}: {d}");
@@ -777,7 +793,7 @@ cond_limit = [1.0]
         .as_array()
         .unwrap()
         .iter()
-        .map(|c| c["counts"]["diverged"].as_u64().unwrap())
+        .map(|c| c["counts"]["lost"].as_u64().unwrap())
         .sum();
     assert_eq!(diverged, 4);
 }
@@ -1043,7 +1059,7 @@ heatmap_value = "both"
         assert!(out.join(f).is_file(), "{f}");
     }
     let page = std::fs::read_to_string(out.join("index.html")).unwrap();
-    assert!(page.contains("Atlas") && page.contains("Held to 5 s by every member"));
+    assert!(page.contains("Atlas") && page.contains("Steady to 5 s in every member"));
     // A side naming an axis the study does not have is refused with the field.
     let bad = tmp.path().join("bad.toml");
     let text = std::fs::read_to_string(&file).unwrap();

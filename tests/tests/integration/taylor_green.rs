@@ -313,12 +313,7 @@ fn the_decaying_criterion_tells_a_steady_relative_error_from_a_growing_one() {
     assert!((onset - 1.26).abs() < 0.051, "onset {onset}");
     // Above 5 % of the current amplitude in the reference window: a wrong state.
     let wrong = assess(&decaying(2.0, |_| 0.04), &c, None).verdict;
-    assert_eq!(
-        wrong.status,
-        DriftStatus::WrongState,
-        "{}",
-        wrong.summary
-    );
+    assert_eq!(wrong.status, DriftStatus::WrongState, "{}", wrong.summary);
 }
 
 #[test]

@@ -121,6 +121,21 @@ impl Default for DriftCriterion {
 }
 
 impl DriftCriterion {
+    /// The parameters a study file or `sphx drift --set` may set (`decaying` follows the
+    /// scene).
+    pub const FIELDS: [&'static str; 10] = [
+        "developed_s",
+        "reference_from_s",
+        "reference_to_s",
+        "accuracy_tol",
+        "departure_tol",
+        "return_fraction",
+        "persist_s",
+        "trend_confidence",
+        "noise_z",
+        "frozen_below",
+    ];
+
     /// The criterion for a scene. The steady flows share the default: developed by one
     /// viscous time l^2 / nu = 1 s of the paper's channel. The Taylor-Green vortex starts
     /// developed (its exact state) and decays with e-folding time 1 / |b| = Re / (8 pi^2) =
@@ -223,9 +238,9 @@ impl DriftCriterion {
             "v0"
         };
         format!(
-            "errors against the exact solution over {scale}; noise sigma: 1.4826 x median |x - m| from {} s, m the running median over {} s; settled from the first t >= {} s after which the level never falls by more than {} x the tolerance; accurate: median L-inf over the {} s from settling <= {}; frozen: largest speed < {} of the scale there; drift: the level rises above its lowest since settling by > {} + {} sigma and never returns within {} x that (confirmed after {} s); NaN, a particle out or a limit: lost",
-            self.developed_s,
+            "errors against the exact solution over {scale} (L-inf; RMS, v_y and the banded error where kept); each error's level m: its running median over {} s; its noise sigma: 1.4826 x the median |x - the median of its window's other samples| from {} s to before any onset; settled from the first t >= {} s after which the L-inf level never falls by more than {} x its tolerance; accurate: median L-inf over the {} s from settling <= {}; frozen: largest speed < {} of the scale there; drift: an error's level rises above its lowest since settling by > {} + {} sigma and the run never returns within {} x that (confirmed after {} s); NaN, a particle out or a limit: lost",
             self.window_s(),
+            self.developed_s,
             self.reference_from_s,
             self.return_fraction,
             self.window_s(),
@@ -472,7 +487,10 @@ impl DriftVerdict {
                 .as_ref()
                 .map(|a| format!(", still settling at the end (L-inf {})", pct(a.last)))
                 .unwrap_or_default(),
-            (Some(s), false) if s > self.criterion.reference_from_s + 1e-9 => {
+            // Later than the first reference window by more than a sample's rounding.
+            (Some(s), false)
+                if s > self.criterion.reference_from_s + 0.05 * self.criterion.window_s() =>
+            {
                 format!(", settled from {}", secs(s))
             }
             _ => String::new(),
@@ -716,14 +734,22 @@ impl Channel {
     }
 
     /// Measure the noise over the channel's samples before `end` (an index of the developed
-    /// samples; the samples whose windows reach it are left out, at least five kept), then
-    /// its tolerance and its rise from `from` on.
+    /// samples, the onset found; the record's length for none), then its tolerance and its
+    /// rise from `from` on.
     fn judge(&mut self, t: &[f64], c: &DriftCriterion, from: usize, end: usize) {
         let n = self.x.len();
         let from = from.saturating_sub(self.k0).min(n - 1);
-        let end = end.saturating_sub(self.k0).saturating_sub(self.half).min(n);
-        let end = if end >= from + 5 { end } else { n };
-        self.noise = noise_of(&self.x, self.half, from, end);
+        let raw = end.saturating_sub(self.k0).min(n);
+        let cut = raw.saturating_sub(self.half);
+        // Before an onset: the samples whose windows end before it; fewer than three (a run
+        // that left its state at once) leave no noise to measure, and the floor alone.
+        self.noise = if raw == n {
+            noise_of(&self.x, self.half, from, n)
+        } else if cut >= from + 3 {
+            noise_of(&self.x, self.half, from, cut)
+        } else {
+            0.0
+        };
         self.tolerance = c.departure_tol + c.noise_z * self.noise;
         self.back = c.return_fraction * self.tolerance;
         let start = settles(t, &self.level, from, self.back, c);
@@ -868,7 +894,8 @@ pub fn assess(track: &[Watch], c: &DriftCriterion, divergence: Option<Divergence
         // Each watched series over the developed samples that have it (the band departure
         // exists from the end of the reference window on): its first sample and its values.
         let mut channels: Vec<Channel> = Vec::new();
-        let getters: [(&'static str, fn(&Watch) -> Option<f64>); 4] = [
+        type Get = fn(&Watch) -> Option<f64>;
+        let getters: [(&'static str, Get); 4] = [
             ("linf", |w| Some(w.linf_rel)),
             ("rms", |w| w.rms_rel),
             ("vy", |w| w.vy_rms_rel),

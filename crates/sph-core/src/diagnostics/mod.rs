@@ -247,20 +247,15 @@ impl BandWatch {
                 .collect();
             self.reference = Some(r);
         }
+        // A band emptied since is not compared (a non-finite velocity shows in the L-inf
+        // error, which every record keeps).
         let r = self.reference.as_ref()?;
         let growth = b
             .iter()
             .zip(r)
-            .filter(|(v, r)| r.is_finite() && !v.is_nan())
+            .filter(|(v, r)| r.is_finite() && v.is_finite())
             .map(|(v, r)| v.abs() - r.abs())
             .fold(f64::NEG_INFINITY, f64::max);
-        // A non-finite band value of a band with particles is a non-finite state: kept so.
-        if b.iter()
-            .zip(r)
-            .any(|(v, r)| r.is_finite() && !v.is_finite())
-        {
-            return Some(f64::NAN);
-        }
         growth.is_finite().then_some(growth)
     }
 }

@@ -48,8 +48,11 @@ pub struct Labelled {
     pub family: &'static str,
     pub name: String,
     pub expect: Expect,
-    /// The true onset (s) of a drift, a freeze or a jump.
+    /// The true onset (s) of a drift, a freeze or a jump: when it has moved past its band.
     pub truth_s: Option<f64>,
+    /// When the drift begins (s): an onset before it is an alarm before there is anything to
+    /// see, not a detection.
+    pub start_s: Option<f64>,
     pub watch: Vec<Watch>,
     pub divergence: Option<Divergence>,
 }
@@ -141,14 +144,15 @@ pub fn synthetic(dt: f64, c: &DriftCriterion) -> Vec<Labelled> {
             let mut add = |family: &'static str,
                            name: String,
                            expect: Expect,
-                           truth: Option<f64>,
+                           truth: Option<(f64, f64)>,
                            e: &dyn Fn(f64) -> f64,
                            speed: &dyn Fn(f64) -> f64| {
                 out.push(Labelled {
                     family,
                     name: format!("{name}, sigma {sigma}, seed {seed}"),
                     expect,
-                    truth_s: truth,
+                    truth_s: truth.map(|t| t.1),
+                    start_s: truth.map(|t| t.0),
                     watch: history(dt, sigma, seed, e, speed),
                     divergence: None,
                 });
@@ -193,7 +197,7 @@ pub fn synthetic(dt: f64, c: &DriftCriterion) -> Vec<Labelled> {
                     "slide",
                     format!("slide of {rate} per s from {t0} s"),
                     Expect::Drifting,
-                    Some(truth),
+                    Some((t0, truth)),
                     &move |t| E0 + startup(t) + rate * (t - t0).max(0.0),
                     &moving,
                 );
@@ -209,7 +213,7 @@ pub fn synthetic(dt: f64, c: &DriftCriterion) -> Vec<Labelled> {
                     "growth",
                     format!("exponential growth at {g} per s"),
                     Expect::Drifting,
-                    Some(truth),
+                    Some((2.0, truth)),
                     &move |t| E0 + startup(t) + a * (((t - 2.0).max(0.0) * g).exp() - 1.0),
                     &moving,
                 );
@@ -222,7 +226,7 @@ pub fn synthetic(dt: f64, c: &DriftCriterion) -> Vec<Labelled> {
                     "step",
                     format!("step of {jump} at {t0} s"),
                     Expect::Drifting,
-                    Some(t0),
+                    Some((t0, t0)),
                     &move |t| E0 + startup(t) + if t >= t0 { jump } else { 0.0 },
                     &moving,
                 );
@@ -234,7 +238,7 @@ pub fn synthetic(dt: f64, c: &DriftCriterion) -> Vec<Labelled> {
                 "freeze at 10 s".into(),
                 Expect::Drifting,
                 // When the error has risen past the band: 1 - e^{-(t - 10)} = band.
-                Some(10.0 - (1.0 - band(sigma)).ln()),
+                Some((10.0, 10.0 - (1.0 - band(sigma)).ln())),
                 &|t| {
                     E0 + startup(t)
                         + if t > 10.0 {
@@ -287,6 +291,7 @@ pub fn synthetic(dt: f64, c: &DriftCriterion) -> Vec<Labelled> {
             name: format!("blow-up at 14 s, sigma {sigma}"),
             expect: Expect::Lost,
             truth_s: None,
+            start_s: None,
             watch: w,
             divergence: None,
         });
@@ -301,9 +306,10 @@ pub fn score(h: &Labelled, c: &DriftCriterion, spacing_s: f64) -> Scored {
         (Some(t), Some(o)) => Some(o - t),
         _ => None,
     };
+    let early = matches!((h.start_s, v.onset_s), (Some(s), Some(o)) if o < s - 1e-9);
     let right = v.status == h.expect.status()
         && match h.expect {
-            Expect::Drifting => delay.is_some_and(|d| d <= MAX_DELAY_S + 1e-9),
+            Expect::Drifting => !early && delay.is_some_and(|d| d <= MAX_DELAY_S + 1e-9),
             _ => true,
         };
     Scored {

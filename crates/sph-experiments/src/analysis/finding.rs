@@ -354,7 +354,10 @@ pub fn atlas_sentences(s: &Summary) -> Vec<String> {
         // value -> (members by verdict, loss times)
         let mut by: BTreeMap<String, (BTreeMap<String, usize>, Vec<f64>)> = BTreeMap::new();
         for c in &s.cells {
-            let v = c.values.get(axis).map_or("—".to_string(), crate::setup::resolve::label);
+            let v = c
+                .values
+                .get(axis)
+                .map_or("—".to_string(), crate::setup::resolve::label);
             let e = by.entry(v).or_default();
             for m in &c.member_rows {
                 let k = crate::analysis::summary::current_name(&m.status).to_string();
@@ -387,7 +390,13 @@ pub fn atlas_sentences(s: &Summary) -> Vec<String> {
                         (x > 0).then(|| {
                             if *k == "lost" {
                                 let med = crate::analysis::stats::quantile(lost, 0.5);
-                                format!("lost {x}{}", med.map_or(String::new(), |m| format!(", median at {}", secs(m))))
+                                format!(
+                                    "lost {x}{}",
+                                    med.map_or(String::new(), |m| format!(
+                                        ", median at {}",
+                                        secs(m)
+                                    ))
+                                )
                             } else {
                                 format!("{} {x}", k.replace('-', " "))
                             }
@@ -413,11 +422,7 @@ pub fn atlas_sentences(s: &Summary) -> Vec<String> {
 /// (the items).
 pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
     let mut out = Vec::new();
-    let stable: usize = s
-        .cells
-        .iter()
-        .map(|c| c.count("steady"))
-        .sum();
+    let stable: usize = s.cells.iter().map(|c| c.count("steady")).sum();
     let n: usize = s.cells.iter().map(judged).sum();
     let claims: Vec<(&Cell, &Claim)> = s
         .cells

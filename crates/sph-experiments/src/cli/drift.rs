@@ -44,7 +44,7 @@ fn criterion(a: &DriftArgs) -> anyhow::Result<DriftCriterion> {
             allowed: "a number as VALUE",
         })?;
         let obj = v.as_object_mut().expect("the criterion is an object");
-        if k == "decaying" || !obj.contains_key(k) && !["noise_z", "frozen_below"].contains(&k) {
+        if !DriftCriterion::FIELDS.contains(&k) {
             return Err(ConfigError {
                 field: "set",
                 value: s.clone(),
@@ -132,7 +132,7 @@ pub fn read_series(file: &std::path::Path, v0: Option<f64>) -> anyhow::Result<Ve
             band_rel: band.map(num).transpose()?,
         };
         if let Some(p) = out.last() {
-            if !(w.t > p.t) {
+            if w.t.partial_cmp(&p.t) != Some(std::cmp::Ordering::Greater) {
                 return Err(bad(
                     format!(
                         "{}: row {}, t = {} after {}",

@@ -1,5 +1,5 @@
 //! `sphx drift-bench`: the drift detector's labelled benchmark (synthetic histories at both
-//! record spacings, and the committed records of `experiments/drift-labels.toml`), scored and
+//! record spacings, and the committed records of `experiments/drift/labels.toml`), scored and
 //! written as `bench.json`, its figure and its page.
 
 use crate::analysis::drift_bench::{run_synthetic, score_record, Bench, Labels, MAX_DELAY_S};
@@ -12,7 +12,7 @@ use std::path::PathBuf;
 #[derive(Args, Debug)]
 pub struct DriftBenchArgs {
     /// The labels of committed records.
-    #[arg(long, default_value = "experiments/drift-labels.toml")]
+    #[arg(long, default_value = "experiments/drift/labels.toml")]
     pub labels: PathBuf,
     /// Output directory [default: <output root>/drift-detector].
     #[arg(long)]

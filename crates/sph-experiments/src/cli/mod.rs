@@ -111,7 +111,7 @@ pub enum Command {
     /// the harness's detector; --json prints the verdict and the numbers it rests on.
     Drift(drift::DriftArgs),
     /// The drift detector's labelled benchmark: synthetic histories of every behaviour it
-    /// must tell apart and the committed records of experiments/drift-labels.toml, scored
+    /// must tell apart and the committed records of experiments/drift/labels.toml, scored
     /// (false alarms, detection, delay) into bench.json and a page.
     DriftBench(drift_bench::DriftBenchArgs),
     /// Check the report pages under DIR: every relative link and image resolves, no external

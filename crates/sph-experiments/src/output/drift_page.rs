@@ -366,7 +366,7 @@ fn page(b: &Bench) -> String {
         p {
             "Committed records of this harness, each labelled by eye from its own error trace "
             "(the L-inf, RMS and v_y errors and the largest speed, once a second; "
-            code { "experiments/drift-labels.toml" } "), then judged again from its samples by "
+            code { "experiments/drift/labels.toml" } "), then judged again from its samples by "
             "the detector. A drift's label holds a window its onset must fall in (a loss after "
             "a drift: the drift's onset)."
         }

@@ -79,7 +79,8 @@ pub fn record_session(dir: &Path, earlier: &[Session], s: &Session) -> anyhow::R
 
 /// A member's report as its record keeps it: every `every`-th sample of the sampling grid (the
 /// samples fall on the time step nearest each multiple of `interval`) and the last one, each
-/// with the largest L-inf error since the one before; its verdict judged on them.
+/// with the largest L-inf error since the one before (every sample of a member stopped on its
+/// drift); its verdict judged on them.
 pub fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
     let n = r.samples.len();
     let mut out = r.clone();
@@ -92,7 +93,12 @@ pub fn thin(r: &RunReport, interval: f64, every: u64) -> RunReport {
         } else {
             worst.max(s.linf_rel)
         };
-        if ((s.t / interval).round() as u64).is_multiple_of(every.max(1)) || i + 1 == n {
+        // A member stopped on its drift keeps every sample: its record's verdict is then
+        // the one that stopped it.
+        let kept = r.outcome == crate::records::Outcome::StoppedOnDrift
+            || ((s.t / interval).round() as u64).is_multiple_of(every.max(1))
+            || i + 1 == n;
+        if kept {
             out.samples.push(Sample {
                 linf_max: Some(worst),
                 ..*s

@@ -609,8 +609,8 @@ impl Study {
                 )
                 .into());
             }
-            if !obj.contains_key(k) {
-                return Err(err(&format!("drift.{k}"), v.to_string(), "a field of the drift criterion (developed_s, reference_from_s, reference_to_s, accuracy_tol, departure_tol, return_fraction, persist_s, trend_confidence)").into());
+            if !DriftCriterion::FIELDS.contains(&k.as_str()) {
+                return Err(err(&format!("drift.{k}"), v.to_string(), "a field of the drift criterion (developed_s, reference_from_s, reference_to_s, accuracy_tol, departure_tol, return_fraction, persist_s, trend_confidence, noise_z, frozen_below)").into());
             }
             if matches!(v, toml::Value::Float(f) if !f.is_finite()) {
                 return Err(err(&format!("drift.{k}"), v.to_string(), "a finite number").into());
