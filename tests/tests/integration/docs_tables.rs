@@ -80,7 +80,7 @@ fn continuity(r: &Value) -> bool {
 }
 
 /// A search outcome ("diverged 10.7-11.3 s", "32 % at 30 s", "freezes (99.9 % at 30 s)",
-/// "freezes; with ... diverged at 0.11-0.12 s") against the runs it sums up.
+/// "freezes; with ... lost at 0.11-0.12 s") against the runs it sums up.
 fn search_outcome(cell: &str, runs: &[&Value], what: &str) {
     let diverged: Vec<f64> = runs
         .iter()
@@ -90,8 +90,8 @@ fn search_outcome(cell: &str, runs: &[&Value], what: &str) {
         .iter()
         .filter_map(|r| r["error_end"].as_f64())
         .collect();
-    if let Some((before, after)) = cell.split_once("diverged") {
-        agrees_range(after, &diverged, 1.0, &format!("{what}, diverged"));
+    if let Some((before, after)) = cell.split_once("lost at") {
+        agrees_range(after, &diverged, 1.0, &format!("{what}, lost"));
         if before.starts_with("freezes") {
             // The others come to rest: the whole profile's error, v0, at 30 s.
             assert!(end.iter().all(|e| *e > 0.99), "{what}: {end:?}");

@@ -336,7 +336,7 @@ fn a_departure_handed_between_the_watched_errors_stays_one_drift() {
     let growing: Vec<Watch> = history(20.0, |_| 0.01)
         .into_iter()
         .map(|w| Watch {
-            band_rel: (w.t >= 2.0).then(|| if w.t >= 9.0 { 0.02 } else { 0.0 }),
+            band_rel: (w.t >= 2.0).then_some(if w.t >= 9.0 { 0.02 } else { 0.0 }),
             ..w
         })
         .collect();

@@ -106,8 +106,8 @@ fn linf_at(report: &Value, t: f64) -> Option<f64> {
     r.sample_near(t, 1e-6).map(|s| s.linf_rel)
 }
 
-/// A verdict's numbers against the report's: "drifting from 4.4 s" its onset, "diverged at
-/// 4.79 s" its divergence, and "stable" or "stable about a wrong state" its status.
+/// A verdict's numbers against the report's: "drifting from 4.4 s" its onset, "lost at
+/// 4.79 s" its loss, and its leading word ("steady", "wrong state", "frozen", ...) its status.
 fn verdict_agrees(cell: &str, report: &Value, what: &str) {
     let drift = &report["drift"];
     let cell = cell.replace("**", "");
@@ -119,7 +119,7 @@ fn verdict_agrees(cell: &str, report: &Value, what: &str) {
             &format!("{what}: onset"),
         );
     }
-    if let Some((_, at)) = cell.split_once("diverged at") {
+    if let Some((_, at)) = cell.split_once("lost at") {
         let t = drift["divergence"]["t"].as_f64();
         agrees(at, t, 1.0, &format!("{what}: divergence"));
     }
@@ -134,10 +134,18 @@ fn verdict_agrees(cell: &str, report: &Value, what: &str) {
         assert_eq!(t.map(|t| t.0), Some(end.t), "{what}: v_max at the end");
         agrees(v, Some(end.vmax), 1.0, &format!("{what}: v_max"));
     }
-    if cell.starts_with("stable about a wrong state") {
-        assert_eq!(drift["status"], "stable-wrong-state", "{what}");
-    } else if cell.starts_with("stable") {
-        assert_eq!(drift["status"], "stable", "{what}");
+    let status = drift["status"].as_str().unwrap_or_default();
+    for (words, name) in [
+        ("lost", "lost"),
+        ("frozen", "frozen"),
+        ("wrong state", "wrong-state"),
+        ("drifting", "drifting"),
+        ("steady", "steady"),
+        ("too short", "too-short"),
+    ] {
+        if cell.starts_with(words) {
+            assert_eq!(status, name, "{what}: {cell}");
+        }
     }
 }
 
@@ -165,7 +173,7 @@ fn the_four_runs_table_is_read_from_the_reports() {
         }
         // A divergence is named in the verdict, and the verdict's numbers are the report's.
         if r["drift"]["divergence"]["t"].is_f64() {
-            assert!(row[5].contains("diverged at"), "{label}: {:?}", row[5]);
+            assert!(row[5].contains("lost at"), "{label}: {:?}", row[5]);
         }
         verdict_agrees(&row[5], &r, label);
     }
@@ -282,7 +290,15 @@ fn the_taylor_green_study_table_is_read_from_its_summary() {
                 .unwrap_or_else(|| panic!("{what}: no L1 at {t} s"));
             agrees(&row[k], at[2].as_f64(), 100.0, &format!("{what} at {t} s"));
         }
-        assert_eq!(c["counts"][&row[7]], c["members"], "{what}: {}", row[7]);
+        // Today's verdict name, or the previous detector's in a summary kept from it.
+        let old = match row[7].as_str() {
+            "steady" => "stable",
+            "wrong-state" => "stable-wrong-state",
+            "lost" => "diverged",
+            v => v,
+        };
+        let n = c["counts"].get(&row[7]).or(c["counts"].get(old));
+        assert_eq!(n, Some(&c["members"]), "{what}: {}", row[7]);
     }
 }
 
@@ -361,9 +377,21 @@ fn check_survival_row(row: &[String]) {
     agrees(&row[3], cl["worst_vmax"].as_f64(), 100.0, &what);
     agrees(&row[4], cl["worst_linf"].as_f64(), 100.0, &what);
     agrees(&row[6], c["mean_wall_s"].as_f64(), 1.0, &what);
-    let count = |k: &str| c["counts"][k].as_u64().unwrap();
-    let said = if count("stable") == c["members"].as_u64().unwrap() {
-        format!("{} stable", count("stable"))
+    // A summary of either vocabulary: today's names, else the previous detector's.
+    let count = |k: &str| {
+        let old = match k {
+            "steady" => "stable",
+            "wrong-state" => "stable-wrong-state",
+            "lost" => "diverged",
+            _ => k,
+        };
+        c["counts"][k]
+            .as_u64()
+            .or(c["counts"][old].as_u64())
+            .unwrap()
+    };
+    let said = if count("steady") == c["members"].as_u64().unwrap() {
+        format!("{} steady", count("steady"))
     } else {
         format!("{} drifting", count("drifting"))
     };
@@ -372,9 +400,9 @@ fn check_survival_row(row: &[String]) {
         "{what}: {:?} against {said}",
         row[5]
     );
-    if count("stable") > 0 && count("drifting") > 0 {
+    if count("steady") > 0 && count("drifting") > 0 {
         assert!(
-            row[5].contains(&format!("{} stable", count("stable"))),
+            row[5].contains(&format!("{} steady", count("steady"))),
             "{what}"
         );
     }
@@ -459,7 +487,7 @@ fn the_atlas_tables_are_read_from_the_overnight_summary() {
     let sum = read_json(&root().join("reports/studies/overnight/summary.json"));
     let cells = sum["cells"].as_array().unwrap();
     for axis in ["scheme", "wall"] {
-        let header = format!("| {axis} | members | Table 1's claim held | stable |");
+        let header = format!("| {axis} | members | Table 1's claim held | steady |");
         let rows = table(&doc, &header);
         let mut values: Vec<String> = Vec::new();
         for c in cells {
@@ -484,10 +512,11 @@ fn the_atlas_tables_are_read_from_the_overnight_summary() {
             let want = [
                 total(&|c| c["members"].as_u64().unwrap()),
                 total(&|c| c["claim"]["held"].as_u64().unwrap()),
-                total(&|c| c["counts"]["stable"].as_u64().unwrap()),
-                total(&|c| c["counts"]["stable-wrong-state"].as_u64().unwrap()),
+                total(&|c| c["counts"]["steady"].as_u64().unwrap()),
+                total(&|c| c["counts"]["wrong-state"].as_u64().unwrap()),
                 total(&|c| c["counts"]["drifting"].as_u64().unwrap()),
-                total(&|c| c["counts"]["diverged"].as_u64().unwrap()),
+                total(&|c| c["counts"]["lost"].as_u64().unwrap()),
+                total(&|c| c["counts"]["frozen"].as_u64().unwrap()),
             ];
             assert_eq!(row[1..], want, "{axis} {v}");
         }
@@ -535,7 +564,7 @@ fn the_readme_atlas_line_is_read_from_the_overnight_summary() {
         cells.iter().filter(|c| pick(c)).map(f).sum()
     };
     let held = |c: &Value| c["claim"]["held"].as_u64().unwrap();
-    let stable = |c: &Value| c["counts"]["stable"].as_u64().unwrap();
+    let stable = |c: &Value| c["counts"]["steady"].as_u64().unwrap();
     let scheme = |s: &'static str| move |c: &Value| c["values"]["scheme"] == s;
     assert_eq!(
         sum["members"].as_u64(),

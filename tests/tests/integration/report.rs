@@ -207,6 +207,9 @@ fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
     let path = path.as_path();
     match name.as_str() {
         "bench.json" => read_json::<BenchReport>(path).map(drop),
+        "detector-bench.json" => {
+            read_json::<sph_experiments::analysis::drift_bench::Bench>(path).map(drop)
+        }
         "fig2.json" => read_json::<Fig2>(path).map(drop),
         "fig8.json" => read_json::<Fig8>(path).map(drop),
         "table1.json" => read_json::<Table1>(path).map(drop),

@@ -126,8 +126,8 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         .iter()
         .map(|(_, r)| r["report"]["drift"]["status"].as_str().unwrap())
         .collect();
-    assert!(statuses.contains(&"diverged"), "{statuses:?}");
-    assert!(statuses.contains(&"stable"), "{statuses:?}");
+    assert!(statuses.contains(&"lost"), "{statuses:?}");
+    assert!(statuses.contains(&"steady"), "{statuses:?}");
     // Two shards, merged, equal the unsharded study, summary included.
     let (s1, s2, merged) = (
         tmp.path().join("s1"),

@@ -442,6 +442,10 @@ pub fn rates(scored: &[Scored], spacing_s: f64) -> Rates {
 /// The whole benchmark: every synthetic history at both spacings, and the labelled records.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct Bench {
+    /// The build that scored it (the detector is its code; the records it scores are
+    /// judged again by it).
+    #[serde(flatten)]
+    pub provenance: crate::records::Provenance,
     pub criterion: DriftCriterion,
     pub max_delay_s: f64,
     pub rates: Vec<Rates>,

@@ -211,7 +211,9 @@ fn claim(recs: &[&MemberRecord], horizon: f64, tol: f64) -> Option<Claim> {
             .samples
             .iter()
             .filter(|s| s.t >= CLAIM_FROM_S - 1e-9)
-            .map(|s| s.linf_rel)
+            // A thinned record's largest error since the sample before: the claim is checked
+            // at every sample the run took, not only at those kept.
+            .map(|s| s.linf_max.unwrap_or(s.linf_rel))
             .fold(None::<f64>, |m, x| Some(m.map_or(x, |m| m.max(x))));
         if !lost {
             if let Some(l) = linf {
@@ -997,10 +999,13 @@ fn short_axis(a: &str) -> String {
 }
 
 /// The survival curves and the heat map the study file asks for.
+/// Members steady to the end of their record, and those judged, of a selection.
+type Counter<'a> = dyn Fn(&BTreeMap<String, Value>) -> (usize, usize) + 'a;
+
 fn page_data(
     head: &StudyHeader,
     pick: &dyn Fn(&BTreeMap<String, Value>) -> Vec<Observation>,
-    steady: &dyn Fn(&BTreeMap<String, Value>) -> (usize, usize),
+    steady: &Counter<'_>,
 ) -> PageData {
     let study = &head.study;
     let p = &study.plots;

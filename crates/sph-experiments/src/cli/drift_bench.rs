@@ -1,6 +1,6 @@
 //! `sphx drift-bench`: the drift detector's labelled benchmark (synthetic histories at both
 //! record spacings, and the committed records of `experiments/drift/labels.toml`), scored and
-//! written as `bench.json`, its figure and its page.
+//! written as `detector-bench.json`, its figure and its page.
 
 use crate::analysis::drift_bench::{run_synthetic, score_record, Bench, Labels, MAX_DELAY_S};
 use crate::records::{read_json, write_json, RunReport};
@@ -8,6 +8,9 @@ use anyhow::Context;
 use clap::Args;
 use sph_core::diagnostics::DriftCriterion;
 use std::path::PathBuf;
+
+/// The benchmark's record, beside its page.
+pub const BENCH_FILE: &str = "detector-bench.json";
 
 #[derive(Args, Debug)]
 pub struct DriftBenchArgs {
@@ -34,6 +37,7 @@ pub fn bench(labels: &std::path::Path, root: &std::path::Path) -> anyhow::Result
         records.push(score_record(label, r));
     }
     Ok(Bench {
+        provenance: crate::records::Provenance::current(),
         criterion: c,
         max_delay_s: MAX_DELAY_S,
         rates,
@@ -48,7 +52,7 @@ pub fn run(a: DriftBenchArgs) -> anyhow::Result<()> {
         .out
         .unwrap_or_else(|| super::default_out("drift-detector"));
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    write_json(&out.join("bench.json"), &b)?;
+    write_json(&out.join(BENCH_FILE), &b)?;
     crate::output::drift_page::write(&out, &b)?;
     for r in &b.rates {
         println!(

@@ -432,7 +432,7 @@ fn page(b: &Bench) -> String {
                 "behaviours this harness's runs show; another code's runs may show others."
             }
         }
-        p { a href="bench.json" { "bench.json" } " holds every number on this page." }
+        p { a href="detector-bench.json" { "detector-bench.json" } " holds every number on this page." }
     };
     shell("The drift detector's benchmark", body)
 }

@@ -2318,7 +2318,8 @@ pub fn history_panels_svg(path: &Path, title: &str, panels: &[HistoryPanel]) -> 
     let thick = colour(0).stroke_width(3);
     let grey = NEUTRAL.stroke_width(2);
     // (name, style, dash): a solid line where the dash is None.
-    let entries: [(&str, ShapeStyle, Option<(i32, i32)>); 6] = [
+    type Entry<'a> = (&'a str, ShapeStyle, Option<(i32, i32)>);
+    let entries: [Entry; 6] = [
         ("L∞ error / v0, sampled", thin, None),
         ("its level (running median)", thick, None),
         (

@@ -1207,6 +1207,15 @@ pub fn index_html(
             }
         }
         (choices_table(out))
+        @if out.join("drift-detector").join("index.html").is_file() {
+            h2 { "The drift verdict, validated" }
+            p {
+                "Every verdict on these pages (lost, frozen, wrong state, drifting, steady, too short) is the drift detector's, judged from each run's error against the exact solution. "
+                a href="drift-detector/index.html" { "Its benchmark" }
+                ": synthetic histories of every behaviour it must tell apart and committed records labelled from their error traces, with its false alarms, detections and delays ("
+                code { "sphx drift-bench" } ")."
+            }
+        }
         @if !studies.is_empty() {
             h2 { "Studies" }
             p {
