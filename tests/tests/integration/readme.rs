@@ -385,10 +385,11 @@ fn check_survival_row(row: &[String]) {
             "lost" => "diverged",
             _ => k,
         };
+        // A verdict no member has may be left out of an older summary.
         c["counts"][k]
             .as_u64()
             .or(c["counts"][old].as_u64())
-            .unwrap()
+            .unwrap_or(0)
     };
     let said = if count("steady") == c["members"].as_u64().unwrap() {
         format!("{} steady", count("steady"))

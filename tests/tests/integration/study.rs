@@ -256,8 +256,8 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
             c["recorded"].as_u64().unwrap() - c["errors"].as_u64().unwrap(),
             "{c}"
         );
-        let judged = finished - n("diverged-early") - n("too-short");
-        let accurate = n("early-drift") + n("paper-like") + n("late-drift") + n("accurate");
+        let judged = finished - n("lost") - n("too-short");
+        let accurate = n("leaves-early") + n("paper-like") + n("leaves-late") + n("steady");
         if judged > 0.0 {
             let close = |x: f64, y: f64| (x - y).abs() < 1e-6;
             assert!(
@@ -307,7 +307,7 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
                     .and_then(|(_, v)| *v);
                 assert_eq!(cp["vmax"].as_f64(), want, "{m}");
             }
-            if m["status"] != "diverged" {
+            if m["status"] != "lost" {
                 assert!(
                     at[0]["vmax"].as_f64().is_some(),
                     "a healthy member reaches 1 s: {m}"
@@ -330,7 +330,8 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         .values
         .iter()
         .all(|row| row.len() == h.x_labels.len() && row.iter().all(Option::is_some)));
-    // The shipped comparison: SPH drifts or freezes on the coarse channel, FPM holds.
+    // The shipped comparison: FPM at 8 times its step limit is lost at once, at its stable
+    // step it holds.
     let cmp = &sum["comparisons"][0];
     assert_eq!(cmp["n"], serde_json::json!([2, 2]));
     assert_eq!(cmp["test"]["observed"], serde_json::json!([2, 0]));
@@ -361,10 +362,11 @@ fn quick_study_records_are_the_same_on_one_and_two_threads_and_merged_from_shard
         )),
         "{finding}"
     );
-    // The captions are this study's: its survival axis with its curves and members, its heat
+    // The captions are this study's: its survival axis with its curves and the members on them
+    // (the two SPH members at the stable step, frozen and in a wrong state, are not), its heat
     // map's two axes and cell count, its band cells; the tables of cells and members sort.
     for said in [
-        "one curve per scheme (2 curves, 8 members, each pooled over the seeds and dt factor)",
+        "One curve per scheme (2 curves, 6 members, each pooled over the seeds and dt factor)",
         "for each scheme and dt factor, pooled over the seeds: 4 of 4 cells hold records",
         "for each of the 4 cells",
     ] {

@@ -605,6 +605,16 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             }
             _ => String::new(),
         };
+        // A side none of whose members held an accurate state (all frozen or wrong) has no
+        // time on one to compare.
+        if let Some(side) = c.n.iter().position(|&n| n == 0) {
+            out.push(format!(
+                "{}: no member of {} held an accurate state (frozen or a wrong state), so there is no time on one to compare{lost}",
+                c.name,
+                if side == 0 { "the first side" } else { "the second side" }
+            ));
+            continue;
+        }
         out.push(format!(
             "{}: median onset {} against {}, log-rank p = {}, {verdict}{lost}",
             c.name,
