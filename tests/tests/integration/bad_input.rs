@@ -112,7 +112,7 @@ fn bad_studies() -> Vec<Bad> {
         edit("[axes]", "[axes]\nseed = [3, 4]", "axes.seed", "study.seeds"),
         edit("layout = \"jittered\"", "layout = \"jittered\"\nseed = 3", "base.seed", "study.seeds"),
         edit("[drift]", "[[exclude]]\nkernel = \"gaussian\"\n[drift]", "exclude[0].kernel", "the name of an axis"),
-        edit("a = { scheme = \"sph\", dt_factor = 0.9 }", "a = { kernel = \"gaussian\" }", "compare", ""),
+        edit("a = { scheme = \"fpm\", dt_factor = 8.0 }", "a = { kernel = \"gaussian\" }", "compare", ""),
         edit("survival_by = \"scheme\"", "survival_by = \"kernel\"", "survival_by", ""),
         edit("heatmap_value = \"stable_fraction\"", "heatmap_value = \"colour\"", "heatmap_value", ""),
         edit("[drift]", "[[exclude]]\nscheme = \"sph\"\n[[exclude]]\nscheme = \"fpm\"\n[drift]", "exclude", "at least one member"),
