@@ -567,6 +567,12 @@ impl DriftVerdict {
         self.onset_s.or(self.diverged_at_s())
     }
 
+    /// The drift onset a reader is shown: a frozen or wrong-state run's error may rise too,
+    /// but it never held an accurate state to drift from, so it has none.
+    pub fn shown_onset_s(&self) -> Option<f64> {
+        self.onset_s.filter(|_| self.held_steady())
+    }
+
     /// Whether the run's time as a correct solution is an observation of a survival curve:
     /// drifting or steady (it settled accurate), or lost (its time ends at its loss, or at a
     /// drift before it, however early). Frozen, wrong-state and too-short runs are not: they

@@ -202,6 +202,19 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
+/// `dir` as the folder of records a command reads: refused unless it exists.
+pub fn results_dir(dir: &Path) -> Result<(), ConfigError> {
+    if dir.is_dir() {
+        Ok(())
+    } else {
+        Err(ConfigError {
+            field: "dir",
+            value: dir.display().to_string(),
+            allowed: "a results folder or a study directory that exists",
+        })
+    }
+}
+
 /// The number of jobs: the given one (>= 1), or the machine's cores.
 pub fn jobs(given: Option<usize>) -> Result<usize, ConfigError> {
     match given {

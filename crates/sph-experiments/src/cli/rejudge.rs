@@ -20,14 +20,7 @@ pub struct RejudgeArgs {
 }
 
 pub fn run(a: RejudgeArgs) -> anyhow::Result<()> {
-    if !a.dir.is_dir() {
-        return Err(sph_core::ConfigError {
-            field: "dir",
-            value: a.dir.display().to_string(),
-            allowed: "a results folder or a study directory that exists",
-        }
-        .into());
-    }
+    super::results_dir(&a.dir)?;
     let changes = rejudge_all(&a.dir, a.write)?;
     let mut tally: BTreeMap<&str, usize> = BTreeMap::new();
     let mut changed = 0;

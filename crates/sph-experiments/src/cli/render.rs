@@ -196,8 +196,14 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
                 t.attempt(&name, super::study::summarize_dir(&d).map(|_| ()));
             } else if crate::records::json_form(&d.join("summary.json")).is_file() {
                 // Drawn again from its summary alone: the page says whose verdicts they are.
+                // A summary written without its definition takes it from study.json beside it.
                 let drawn = read_json::<crate::analysis::summary::Summary>(&d.join("summary.json"))
-                    .and_then(|s| crate::output::summary_page::write(&d, &s));
+                    .and_then(|mut s| {
+                        if s.page.head.is_none() {
+                            s.page.head = read_json(&d.join("study.json")).ok();
+                        }
+                        crate::output::summary_page::write(&d, &s)
+                    });
                 t.attempt(&name, drawn);
             }
         }

@@ -42,14 +42,7 @@ pub fn run(a: VerifyArgs) -> anyhow::Result<()> {
         }
         .into());
     }
-    if !a.dir.is_dir() {
-        return Err(sph_core::ConfigError {
-            field: "dir",
-            value: a.dir.display().to_string(),
-            allowed: "a results folder or a study directory that exists",
-        }
-        .into());
-    }
+    super::results_dir(&a.dir)?;
     let found = collect(&a.dir)?;
     let all = found.entries.len();
     let entries: Vec<_> = match a.sample {

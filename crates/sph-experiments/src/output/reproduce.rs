@@ -155,7 +155,7 @@ pub fn draw_figure(
         &out.join("error.svg"),
         &format!("{title}: error against time"),
         &r.samples,
-        r.drift.onset_s,
+        r.drift.shown_onset_s(),
         Some(r.drift.tolerance.unwrap_or(r.drift.criterion.departure_tol)),
     )?;
     let pos = positions_file(which);
@@ -215,7 +215,7 @@ pub fn draw_figure(
         &out.join("consistency.svg"),
         &format!("{title}: consistency and disorder"),
         &r.samples,
-        r.drift.onset_s,
+        r.drift.shown_onset_s(),
     )?;
     Ok(())
 }
@@ -430,7 +430,7 @@ fn run_panel<'a>(r: &'a RunReport, what: &str) -> plot::RunPanel<'a> {
     plot::RunPanel {
         title: format!("{what}: {}", finding::run_outline(r)),
         samples: &r.samples,
-        onset: r.drift.onset_s,
+        onset: r.drift.shown_onset_s(),
         lost: r
             .drift
             .divergence
@@ -1519,7 +1519,7 @@ fn fig3_sides(reports: &[RunReport], out: &Path) -> Markup {
                     td.l { "literal (this page's Fig. 3)" }
                     td.l { (crate::setup::describe(&r.case.config)) }
                     td { (pct(error_at(r, 1.0))) }
-                    td { (r.drift.onset_s.map_or("none".to_string(), |t| format!("{t:.1} s"))) }
+                    td { (r.drift.shown_onset_s().map_or("none".to_string(), |t| format!("{t:.1} s"))) }
                     td { (finding::drift_words(r)) }
                 }
             }

@@ -138,7 +138,7 @@ pub fn draw(r: &RunReport, run: Option<&RunReport>, out: &Path) -> anyhow::Resul
             &out.join("error.svg"),
             &format!("{title}: error against time"),
             &r.samples,
-            r.drift.onset_s,
+            r.drift.shown_onset_s(),
             Some(r.drift.criterion.departure_tol),
         )?;
         figures.push(("error.svg", PARALLEL_ERROR_CAPTION.into()));
