@@ -1,0 +1,181 @@
+//! A heat map over two axes of a study, and its colour scale.
+
+use super::{canvas, finish, legend_text, FONT, GLYPH_W, LABEL_SIZE, TITLE_SIZE};
+use anyhow::Result;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::Path;
+
+/// A heat map over two axes: one cell per (x, y) value pair, shaded from white (0) to dark blue
+/// (`vmax`) and labelled with its value; a cell without a value is grey and says "n/a".
+pub fn heatmap_svg(
+    path: &Path,
+    title: &str,
+    (x_name, x_labels): (&str, &[String]),
+    (y_name, y_labels): (&str, &[String]),
+    values: &[Vec<Option<f64>>],
+    value_fmt: &dyn Fn(f64) -> String,
+    scale: HeatScale,
+) -> Result<()> {
+    let (nx, ny) = (x_labels.len().max(1), y_labels.len().max(1));
+    // Rows of 60 px; of 30 px where there are many (an atlas of combined axes), with room for
+    // their longer labels.
+    // Many rows: 640 px wide, to be shown two side by side at about that width.
+    let (row, width, bar) = if ny > 8 {
+        (30, 640, 90)
+    } else {
+        (60, 900, 110)
+    };
+    let longest = y_labels
+        .iter()
+        .map(|l| l.chars().count())
+        .max()
+        .unwrap_or(0);
+    let y_area = (150.0_f64).max(GLYPH_W * LABEL_SIZE as f64 * longest as f64 + 40.0) as u32;
+    let root = canvas(path, (width, 140 + row * ny as u32))?;
+    let (plot_area, bar_area) = root.split_horizontally(width - bar);
+    let mut chart = ChartBuilder::on(&plot_area)
+        .margin(15)
+        .x_label_area_size(50)
+        .y_label_area_size(y_area)
+        .caption(title, (FONT, TITLE_SIZE))
+        .build_cartesian_2d(0.0..nx as f64, 0.0..ny as f64)?;
+    // A cell's label at its centre (k + 1/2), nothing at the edges.
+    let at_centre = |labels: &[String], v: f64| {
+        let k = (v - 0.5).round();
+        if (v - 0.5 - k).abs() < 1e-6 && k >= 0.0 {
+            labels.get(k as usize).cloned().unwrap_or_default()
+        } else {
+            String::new()
+        }
+    };
+    let xl = |v: &f64| at_centre(x_labels, *v);
+    let yl = |v: &f64| at_centre(y_labels, *v);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(x_name)
+        .y_desc(y_name)
+        .x_labels(2 * nx + 1)
+        .y_labels(2 * ny + 1)
+        .x_label_formatter(&xl)
+        .y_label_formatter(&yl)
+        .label_style((FONT, LABEL_SIZE))
+        .draw()?;
+    for (j, row) in values.iter().enumerate() {
+        for (i, v) in row.iter().enumerate() {
+            let (x, y) = (i as f64, j as f64);
+            let a = v.map(|v| scale.fraction(v));
+            let fill = a.map_or(RGBColor(210, 210, 210), heat_colour);
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x, y), (x + 1.0, y + 1.0)],
+                fill.filled(),
+            )))?;
+            // The cell's white outline: `sphx check-pages` counts these as the drawn cells.
+            chart.draw_series(std::iter::once(Rectangle::new(
+                [(x, y), (x + 1.0, y + 1.0)],
+                WHITE.stroke_width(1),
+            )))?;
+            let text = v
+                .filter(|v| !v.is_nan())
+                .map_or("no record".into(), value_fmt);
+            let dark = a.is_some_and(|a| a > 0.6);
+            chart.draw_series(std::iter::once(Text::new(
+                text,
+                (x + 0.5, y + 0.5),
+                TextStyle::from((FONT, LABEL_SIZE).into_font())
+                    .color(if dark { &WHITE } else { &BLACK })
+                    .pos(Pos::new(HPos::Center, VPos::Center)),
+            )))?;
+        }
+    }
+    // The colour bar, its ends and middle labelled in the values' own format.
+    let (w, h) = bar_area.dim_in_pixel();
+    let (top, bottom) = (60i32, h as i32 - 60);
+    let (x0, x1) = (10i32, 34i32);
+    let steps = 50;
+    for k in 0..steps {
+        let f0 = k as f64 / steps as f64;
+        let y = |f: f64| bottom - ((bottom - top) as f64 * f).round() as i32;
+        bar_area.draw(&Rectangle::new(
+            [(x0, y(f0 + 1.0 / steps as f64)), (x1, y(f0))],
+            heat_colour(f0 + 0.5 / steps as f64).filled(),
+        ))?;
+    }
+    bar_area.draw(&Rectangle::new(
+        [(x0, top), (x1, bottom)],
+        BLACK.stroke_width(1),
+    ))?;
+    for f in [0.0, 0.5, 1.0] {
+        let y = bottom - ((bottom - top) as f64 * f).round() as i32;
+        bar_area.draw(&PathElement::new(
+            vec![(x1, y), (x1 + 4, y)],
+            BLACK.stroke_width(1),
+        ))?;
+        bar_area.draw(&Text::new(
+            value_fmt(scale.value_at(f)),
+            (x1 + 6, y),
+            legend_text(),
+        ))?;
+    }
+    let _ = w;
+    finish(root, path)
+}
+
+/// The colour scale of a heat map: values from `lo` to `hi`, linear or logarithmic; a value
+/// beyond `hi` (an onset never reached, as +inf) takes the top colour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeatScale {
+    pub lo: f64,
+    pub hi: f64,
+    pub log: bool,
+}
+
+impl HeatScale {
+    /// Where `v` falls on the scale, 0 to 1.
+    pub fn fraction(&self, v: f64) -> f64 {
+        let f = if self.log {
+            (v.max(self.lo).ln() - self.lo.ln()) / (self.hi.ln() - self.lo.ln())
+        } else {
+            (v - self.lo) / (self.hi - self.lo)
+        };
+        if v == f64::INFINITY {
+            1.0
+        } else if f.is_finite() {
+            f.clamp(0.0, 1.0)
+        } else {
+            0.0
+        }
+    }
+
+    /// The value at fraction `f` of the scale.
+    pub fn value_at(&self, f: f64) -> f64 {
+        if self.log {
+            (self.lo.ln() + f * (self.hi.ln() - self.lo.ln())).exp()
+        } else {
+            self.lo + f * (self.hi - self.lo)
+        }
+    }
+}
+
+/// A sequential colour from light yellow (0) through green to dark blue (1), after viridis
+/// (readable in grey and to colour-blind readers).
+fn heat_colour(f: f64) -> RGBColor {
+    const STOPS: [(f64, (u8, u8, u8)); 5] = [
+        (0.0, (253, 231, 37)),
+        (0.25, (94, 201, 98)),
+        (0.5, (33, 145, 140)),
+        (0.75, (59, 82, 139)),
+        (1.0, (68, 1, 84)),
+    ];
+    let f = f.clamp(0.0, 1.0);
+    let k = STOPS
+        .iter()
+        .rposition(|(x, _)| *x <= f)
+        .unwrap_or(0)
+        .min(STOPS.len() - 2);
+    let ((fa, a), (fb, b)) = (STOPS[k], STOPS[k + 1]);
+    let t = (f - fa) / (fb - fa);
+    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * t).round() as u8;
+    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
