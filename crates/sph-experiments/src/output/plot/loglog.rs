@@ -1,8 +1,8 @@
 //! Panels on shared log-log axes: Pareto plots of cost against error, convergence plots.
 
 use super::{
-    canvas, caption, colour, finish, fmt_sig, legend_text, log_range, titled, Extent, Pt, Svg,
-    CAPTION_SIZE, FONT, LABEL_SIZE, LIGHT_LINES, NEUTRAL, PAGE_FIGURE_WIDTH, TITLE_SIZE,
+    canvas, caption, colour, finish, fmt_sig, headed_grid, legend_text, log_range, titled, Extent,
+    Pt, Svg, CAPTION_SIZE, FONT, LABEL_SIZE, LIGHT_LINES, NEUTRAL, PAGE_FIGURE_WIDTH, TITLE_SIZE,
 };
 use anyhow::Result;
 use plotters::element::DashedPathElement;
@@ -64,26 +64,20 @@ pub fn loglog_panels_svg(
     }
     let (x0, x1) = log_range(&xs);
     let (y0, y1) = log_range(&ys);
-    let n = panels.len().max(1) as u32;
+    let n = panels.len().max(1);
     // One panel carries its own legend; several share one key above them, and fit the width
     // a page shows a figure at (PAGE_FIGURE_WIDTH), so that their text is read at its size.
     let shared = n > 1;
-    let (root, body) = if shared {
-        let root = canvas(path, (PAGE_FIGURE_WIDTH, 540))?;
-        let (head, body) = root.split_vertically(70);
-        head.draw(&Text::new(
-            title.to_string(),
-            (10, 8),
-            (FONT, TITLE_SIZE).into_font(),
-        ))?;
+    let (root, areas) = if shared {
+        let (root, head, areas) = headed_grid(path, title, PAGE_FIGURE_WIDTH, (70, 470), (n, n))?;
         draw_key(&head, &panels[0].series, 50)?;
-        (root, body)
+        (root, areas)
     } else {
         let root = canvas(path, (560, 600))?;
-        let body = titled(&root, title, TITLE_SIZE)?;
-        (root, body)
+        let areas = titled(&root, title, TITLE_SIZE)?.split_evenly((1, 1));
+        (root, areas)
     };
-    for (panel, area) in panels.iter().zip(body.split_evenly((1, n as usize))) {
+    for (panel, area) in panels.iter().zip(areas) {
         let missing: Vec<String> = panel
             .series
             .iter()

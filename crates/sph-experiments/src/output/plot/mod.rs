@@ -294,6 +294,28 @@ fn finish(root: Svg<'_>, path: &Path) -> Result<()> {
         .with_context(|| format!("writing {}", path.display()))
 }
 
+/// A canvas of `width` px for `n` panels, `cols` a row and `panel_h` px tall each, under a head
+/// of `head_h` px with `title` at its top left: the canvas, the head (where a shared key goes)
+/// and the panels' areas, row by row.
+fn headed_grid<'a>(
+    path: &'a Path,
+    title: &str,
+    width: u32,
+    (head_h, panel_h): (u32, u32),
+    (n, cols): (usize, usize),
+) -> Result<(Svg<'a>, Svg<'a>, Vec<Svg<'a>>)> {
+    let rows = n.div_ceil(cols).max(1);
+    let root = canvas(path, (width, head_h + panel_h * rows as u32))?;
+    let (head, body) = root.split_vertically(head_h);
+    head.draw(&Text::new(
+        title.to_string(),
+        (10, 8),
+        (FONT, TITLE_SIZE).into_font(),
+    ))?;
+    let panels = body.split_evenly((rows, cols));
+    Ok((root, head, panels))
+}
+
 /// The log axis for the positive values `vs`: their range in whole decades, its lower end no
 /// lower than 1e-8 and at least one decade long; `[1e-8, 1]` if there are none.
 fn log_range(vs: &Extent) -> (f64, f64) {

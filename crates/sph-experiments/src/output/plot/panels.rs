@@ -3,8 +3,8 @@
 
 use super::series::Field;
 use super::{
-    canvas, colour, finish, fmt_sig, legend_text, log_chart, log_range, lone_points, stretches,
-    Extent, LogChart, Pt, FONT, LABEL_SIZE, NEUTRAL, PAGE_FIGURE_WIDTH, TITLE_SIZE,
+    colour, finish, fmt_sig, headed_grid, legend_text, log_chart, log_range, lone_points,
+    stretches, Extent, LogChart, Pt, FONT, LABEL_SIZE, NEUTRAL, PAGE_FIGURE_WIDTH,
 };
 use anyhow::Result;
 use plotters::element::DashedPathElement;
@@ -66,15 +66,7 @@ pub fn runs_panels_svg(
     // squash the decades that matter; lower values are drawn on the axis.
     let (lo, hi) = log_range(&vs);
     let lo = lo.max(PANEL_FLOOR).min(hi / 10.0);
-    let cols = 2usize;
-    let rows = panels.len().div_ceil(cols).max(1);
-    let root = canvas(path, (1200, 60 + 380 * rows as u32))?;
-    let (head, body) = root.split_vertically(60);
-    head.draw(&Text::new(
-        title.to_string(),
-        (10, 8),
-        (FONT, TITLE_SIZE).into_font(),
-    ))?;
+    let (root, head, areas) = headed_grid(path, title, 1200, (60, 380), (panels.len(), 2))?;
     // The key, once for every panel.
     let mut x = 10;
     let key_y = 44;
@@ -112,7 +104,7 @@ pub fn runs_panels_svg(
     ))?;
     head.draw(&Text::new("run lost", (x + 30, key_y), legend_text()))?;
 
-    for (p, area) in panels.iter().zip(body.split_evenly((rows, cols))) {
+    for (p, area) in panels.iter().zip(areas) {
         let mut chart = log_chart(&area, Some(&p.title), (t0, t1), (lo, hi), "relative to v0")?;
         for (i, (_, f)) in series.iter().enumerate() {
             let runs = stretches(
@@ -201,15 +193,8 @@ pub fn history_panels_svg(path: &Path, title: &str, panels: &[HistoryPanel]) -> 
     let (t0, t1) = ts.range(0.0, (0.0, 1.0));
     // Room right of the last time for its tick label.
     let t1 = t1 + 0.02 * (t1 - t0);
-    let cols = 2usize;
-    let rows = panels.len().div_ceil(cols).max(1);
-    let root = canvas(path, (PAGE_FIGURE_WIDTH, 70 + 300 * rows as u32))?;
-    let (head, body) = root.split_vertically(70);
-    head.draw(&Text::new(
-        title.to_string(),
-        (10, 8),
-        (FONT, TITLE_SIZE).into_font(),
-    ))?;
+    let (root, head, areas) =
+        headed_grid(path, title, PAGE_FIGURE_WIDTH, (70, 300), (panels.len(), 2))?;
     // The key, once for every panel.
     let key_y = 50;
     let thin = colour(0).mix(0.45).stroke_width(1);
@@ -240,7 +225,7 @@ pub fn history_panels_svg(path: &Path, title: &str, panels: &[HistoryPanel]) -> 
         x += 40 + (name.chars().count() as f64 * 0.56 * LABEL_SIZE as f64) as i32;
     }
 
-    for (p, area) in panels.iter().zip(body.split_evenly((rows, cols))) {
+    for (p, area) in panels.iter().zip(areas) {
         let mut vs = Extent::EMPTY;
         for &(_, v) in [&p.error, &p.level, &p.alarm]
             .into_iter()
