@@ -6,8 +6,9 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 
-/// A heat map over two axes: one cell per (x, y) value pair, shaded from white (0) to dark blue
-/// (`vmax`) and labelled with its value; a cell without a value is grey and says "n/a".
+/// A heat map over two axes: one cell per (x, y) value pair, shaded on `scale` from light yellow
+/// to dark purple ([`heat_colour`]) and labelled with its value, beside a colour bar; a cell
+/// without a value is grey and says "no record".
 pub fn heatmap_svg(
     path: &Path,
     title: &str,
@@ -158,24 +159,10 @@ impl HeatScale {
     }
 }
 
-/// A sequential colour from light yellow (0) through green to dark blue (1), after viridis
-/// (readable in grey and to colour-blind readers).
+/// A sequential colour from light yellow (0) through green and blue to dark purple (1): viridis
+/// reversed (van der Walt & Smith's colour map for matplotlib 2.0, even in lightness, readable in
+/// grey and to colour-blind readers), from colorous's 256-colour table.
 fn heat_colour(f: f64) -> RGBColor {
-    const STOPS: [(f64, (u8, u8, u8)); 5] = [
-        (0.0, (253, 231, 37)),
-        (0.25, (94, 201, 98)),
-        (0.5, (33, 145, 140)),
-        (0.75, (59, 82, 139)),
-        (1.0, (68, 1, 84)),
-    ];
-    let f = f.clamp(0.0, 1.0);
-    let k = STOPS
-        .iter()
-        .rposition(|(x, _)| *x <= f)
-        .unwrap_or(0)
-        .min(STOPS.len() - 2);
-    let ((fa, a), (fb, b)) = (STOPS[k], STOPS[k + 1]);
-    let t = (f - fa) / (fb - fa);
-    let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * t).round() as u8;
-    RGBColor(mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    let c = colorous::VIRIDIS.eval_continuous(1.0 - f.clamp(0.0, 1.0));
+    RGBColor(c.r, c.g, c.b)
 }
