@@ -25,6 +25,17 @@ pub(super) fn read_svg(path: &Path) -> String {
     s
 }
 
+/// The text of the figure's `<text>` elements, one entry each (plotters writes it on a line of
+/// its own).
+pub(super) fn text_lines(svg: &str) -> Vec<String> {
+    let lines: Vec<&str> = svg.lines().collect();
+    lines
+        .windows(2)
+        .filter(|w| w[0].starts_with("<text"))
+        .map(|w| w[1].trim().to_string())
+        .collect()
+}
+
 /// A sample at `t` whose errors and disorder scale with `e`.
 pub(super) fn sample(t: f64, e: f64) -> Sample {
     Sample {

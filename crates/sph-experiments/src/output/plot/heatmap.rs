@@ -166,3 +166,94 @@ fn heat_colour(f: f64) -> RGBColor {
     let c = colorous::VIRIDIS.eval_continuous(1.0 - f.clamp(0.0, 1.0));
     RGBColor(c.r, c.g, c.b)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{read_svg, text_lines};
+    use super::*;
+
+    /// `c` as plotters writes a fill.
+    fn fill(c: RGBColor) -> String {
+        format!("fill=\"#{:02X}{:02X}{:02X}\"", c.0, c.1, c.2)
+    }
+
+    #[test]
+    fn the_scale_runs_from_viridis_yellow_to_its_purple_darkening_all_the_way() {
+        // matplotlib's viridis at 1, 0.5 and 0: #FDE725, #21918C and #440154.
+        let near = |c: RGBColor, (r, g, b): (u8, u8, u8)| {
+            c.0.abs_diff(r) <= 2 && c.1.abs_diff(g) <= 2 && c.2.abs_diff(b) <= 2
+        };
+        assert!(
+            near(heat_colour(0.0), (253, 231, 37)),
+            "{:?}",
+            heat_colour(0.0)
+        );
+        assert!(
+            near(heat_colour(0.5), (33, 145, 140)),
+            "{:?}",
+            heat_colour(0.5)
+        );
+        assert!(
+            near(heat_colour(1.0), (68, 1, 84)),
+            "{:?}",
+            heat_colour(1.0)
+        );
+        // Darker at every step (Rec. 709 luma), so that the map reads in grey as well.
+        let luma = |c: RGBColor| 0.2126 * c.0 as f64 + 0.7152 * c.1 as f64 + 0.0722 * c.2 as f64;
+        for k in 0..20 {
+            let (a, b) = (
+                heat_colour(k as f64 / 20.0),
+                heat_colour((k + 1) as f64 / 20.0),
+            );
+            assert!(luma(b) < luma(a), "{a:?} then {b:?}");
+        }
+        assert_eq!(heat_colour(-1.0), heat_colour(0.0));
+        assert_eq!(heat_colour(2.0), heat_colour(1.0));
+    }
+
+    #[test]
+    fn a_heat_map_draws_one_outlined_cell_per_pair_and_names_a_missing_value() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("heat.svg");
+        let xs: Vec<String> = ["a", "b", "c"].map(String::from).to_vec();
+        let ys: Vec<String> = ["p", "q"].map(String::from).to_vec();
+        let values = [
+            vec![Some(0.0), Some(0.5), Some(1.0)],
+            vec![Some(0.25), None, Some(f64::NAN)],
+        ];
+        let fmt = |v: f64| format!("{:.0} %", 100.0 * v);
+        let scale = HeatScale {
+            lo: 0.0,
+            hi: 1.0,
+            log: false,
+        };
+        heatmap_svg(
+            &path,
+            "steady",
+            ("x", &xs),
+            ("y", &ys),
+            &values,
+            &fmt,
+            scale,
+        )
+        .unwrap();
+        let s = read_svg(&path);
+        // `sphx check-pages` counts the cells by their white outlines: one each, kept apart.
+        let outlines = s
+            .lines()
+            .filter(|l| l.starts_with("<rect") && l.contains("fill=\"none\" stroke=\"#FFFFFF\""))
+            .count();
+        assert_eq!(outlines, 6);
+        // The extremes in the scale's end colours, the missing value grey.
+        for c in [heat_colour(0.0), heat_colour(1.0), RGBColor(210, 210, 210)] {
+            assert!(s.contains(&fill(c)), "no {}", fill(c));
+        }
+        let text = text_lines(&s);
+        assert_eq!(text.iter().filter(|t| *t == "no record").count(), 2);
+        // Each value in its cell, and the bar's ends and middle in the same format.
+        for label in ["0 %", "25 %", "50 %", "100 %"] {
+            assert!(text.iter().filter(|t| *t == label).count() >= 1, "{label}");
+        }
+        assert_eq!(text.iter().filter(|t| *t == "100 %").count(), 2);
+    }
+}

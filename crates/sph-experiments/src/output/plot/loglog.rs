@@ -201,3 +201,75 @@ fn draw_key(head: &Svg<'_>, series: &[LogLogSeries], y: i32) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{read_svg, text_lines};
+    use super::*;
+
+    /// A named series of five points along cost = 1e-3 / error, with a marker.
+    fn series(name: &str, colour: usize, marker: Marker) -> LogLogSeries {
+        LogLogSeries {
+            name: Some(name.to_string()),
+            points: (1..=5)
+                .map(|k| (1e-4 * k as f64, 1e-3 / (1e-4 * k as f64)))
+                .collect(),
+            colour: Some(colour),
+            marker: Some(marker),
+            line: false,
+            dashed: false,
+        }
+    }
+
+    #[test]
+    fn one_panel_has_its_legend_and_names_a_series_with_nothing_to_draw() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("pareto.svg");
+        let mut lost = series("lost runs", 2, Marker::Cross);
+        lost.points = vec![(0.0, 1.0), (f64::NAN, 2.0), (1e-3, -1.0)];
+        let panel = LogLogPanel {
+            caption: "cost against error".to_string(),
+            series: vec![series("SPH", 0, Marker::Circle), lost],
+            ringed: vec![(1e-4, 10.0)],
+        };
+        loglog_panels_svg(&path, "Pareto", ("error", "cost"), &[panel], &[]).unwrap();
+        let s = read_svg(&path);
+        let text = text_lines(&s);
+        assert!(text.contains(&"cost against error (no finite data: lost runs)".to_string()));
+        assert!(text.contains(&"SPH".to_string()), "{text:?}");
+        // The non-dominated point ringed.
+        assert!(s.contains("r=\"9\""));
+    }
+
+    #[test]
+    fn several_panels_share_one_key_above_them() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("panels.svg");
+        let mut guide = series("", 0, Marker::Circle);
+        (guide.name, guide.marker, guide.line) = (None, None, true);
+        let named = vec![
+            series("SPH", 0, Marker::Circle),
+            series("FPM", 1, Marker::Square),
+            guide,
+        ];
+        let panels: Vec<LogLogPanel> = ["lattice", "mesh"]
+            .iter()
+            .map(|c| LogLogPanel {
+                caption: c.to_string(),
+                series: named.clone(),
+                ringed: vec![],
+            })
+            .collect();
+        loglog_panels_svg(&path, "Two layouts", ("error", "cost"), &panels, &[]).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains(&format!("width=\"{PAGE_FIGURE_WIDTH}\"")));
+        let text = text_lines(&s);
+        for name in ["SPH", "FPM", "lattice", "mesh", "Two layouts"] {
+            assert_eq!(
+                text.iter().filter(|t| *t == name).count(),
+                1,
+                "{name}: {text:?}"
+            );
+        }
+    }
+}

@@ -275,3 +275,89 @@ pub fn history_panels_svg(path: &Path, title: &str, panels: &[HistoryPanel]) -> 
     }
     finish(root, path)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{read_svg, sample, text_lines};
+    use super::*;
+
+    #[test]
+    fn run_panels_two_a_row_under_one_key_with_a_loss_in_words() {
+        let dir = tempfile::tempdir().unwrap();
+        let samples: Vec<Sample> = (0..50)
+            .map(|k| sample(0.2 * k as f64, 1e-4 * (0.3 * k as f64).exp()))
+            .collect();
+        let panels: Vec<RunPanel> = (0..3)
+            .map(|k| RunPanel {
+                title: format!("seed {k}"),
+                samples: &samples,
+                onset: Some(4.0),
+                lost: (k == 1).then(|| (8.0, "lost at 8 s (a particle through the wall)".into())),
+            })
+            .collect();
+        let path = dir.path().join("runs.svg");
+        runs_panels_svg(&path, "Three seeds", &panels, Some(0.02)).unwrap();
+        let s = read_svg(&path);
+        // Three panels take two rows of 380 px under the 60 px head.
+        assert!(s.contains("width=\"1200\" height=\"820\""), "{}", &s[..200]);
+        let text = text_lines(&s);
+        for t in [
+            "Three seeds",
+            "seed 0",
+            "seed 2",
+            "drift onset",
+            "departure tolerance (0.02)",
+            "run lost",
+            "lost at 8 s (a particle through the wall)",
+        ] {
+            assert_eq!(text.iter().filter(|x| *x == t).count(), 1, "{t}: {text:?}");
+        }
+        // Without a tolerance, no key entry for it.
+        runs_panels_svg(&path, "One seed", &panels[..1], None).unwrap();
+        let s = read_svg(&path);
+        assert!(s.contains("width=\"1200\" height=\"440\""));
+        assert!(!s.contains("departure tolerance"));
+    }
+
+    #[test]
+    fn history_panels_have_the_six_key_entries_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let line = |v: f64| {
+            (0..30)
+                .map(|k| (k as f64, v * (1.0 + 0.1 * k as f64)))
+                .collect()
+        };
+        let panels: Vec<HistoryPanel> = (0..3)
+            .map(|k| HistoryPanel {
+                title: format!("slide {k}"),
+                error: line(1e-3),
+                level: line(1.1e-3),
+                alarm: (0..30)
+                    .map(|j| (j as f64, if j < 5 { f64::NAN } else { 3e-3 }))
+                    .collect(),
+                truth: Some(10.0),
+                onset: Some(12.0),
+                lost: (k == 2).then_some(25.0),
+            })
+            .collect();
+        let path = dir.path().join("histories.svg");
+        history_panels_svg(&path, "Histories", &panels).unwrap();
+        let s = read_svg(&path);
+        // Two rows of 300 px under the 70 px head, at the page's figure width.
+        assert!(s.contains(&format!("width=\"{PAGE_FIGURE_WIDTH}\" height=\"670\"")));
+        let text = text_lines(&s);
+        for t in [
+            "Histories",
+            "slide 0",
+            "slide 2",
+            "L∞ error / v0, sampled",
+            "its level (running median)",
+            "alarm: lowest level + tolerance",
+            "true onset",
+            "reported onset",
+            "lost",
+        ] {
+            assert_eq!(text.iter().filter(|x| *x == t).count(), 1, "{t}: {text:?}");
+        }
+    }
+}

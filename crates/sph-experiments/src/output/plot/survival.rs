@@ -105,7 +105,7 @@ pub use crate::analysis::summary::Band;
 
 /// The L∞ error's median (line) and 10-90 % band (shaded) against time, one small panel per
 /// group on shared log axes fitted to the data (down to 1e-4 of v0 at most, lower values on
-/// the axis), four panels a row, each titled with its group.
+/// the axis), three panels a row, each titled with its group.
 pub fn bands_svg(path: &Path, title: &str, bands: &[(String, Band)]) -> Result<()> {
     let (mut ts, mut vs) = (Extent::EMPTY, Extent::EMPTY);
     for (_, b) in bands {
@@ -193,4 +193,93 @@ pub fn bands_svg(path: &Path, title: &str, bands: &[(String, Band)]) -> Result<(
         chart.draw_series(lone_points(&median, c))?;
     }
     finish(root, path)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::fixtures::{read_svg, text_lines};
+    use super::*;
+    use crate::analysis::stats::{kaplan_meier, Observation};
+
+    #[test]
+    fn survival_curves_carry_their_counts_and_a_band_each() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("survival.svg");
+        // Six members drifting at 2, 4, ... s, every third censored; a second group of three.
+        let obs: Vec<Observation> = (1..=6)
+            .map(|k| Observation {
+                t: 2.0 * k as f64,
+                event: k % 3 != 0,
+            })
+            .collect();
+        let (all, few) = (kaplan_meier(&obs, 0.95), kaplan_meier(&obs[..3], 0.95));
+        let curves = [("lattice".to_string(), &all), ("mesh".to_string(), &few)];
+        survival_svg(&path, "Onset", &curves, 30.0).unwrap();
+        let s = read_svg(&path);
+        let text = text_lines(&s);
+        assert!(
+            text.contains(&"lattice (6 members, 4 drifted)".to_string()),
+            "{text:?}"
+        );
+        assert!(
+            text.contains(&"mesh (3 members, 2 drifted)".to_string()),
+            "{text:?}"
+        );
+        // Each group's 95 % band, shaded in its colour.
+        assert_eq!(
+            s.lines()
+                .filter(|l| l.starts_with("<polygon") && l.contains("opacity=\"0.15\""))
+                .count(),
+            2
+        );
+    }
+
+    /// A band of quantiles growing linearly from `e` at t = 0.
+    fn band(e: f64) -> Band {
+        (0..40)
+            .map(|k| {
+                let t = 0.5 * k as f64;
+                (t, e * (1.0 + t), 2.0 * e * (1.0 + t), 4.0 * e * (1.0 + t))
+            })
+            .collect()
+    }
+
+    #[test]
+    fn bands_wrap_a_long_cell_label_after_its_commas_and_say_when_empty() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("bands.svg");
+        let label = "scheme fpm, wall repulsive, shifting wall band 0.0, density diffusion 0.0";
+        // Three panels a row, 400 px each: too narrow for the label on one line.
+        let bands = [
+            ("short".to_string(), band(1e-3)),
+            (label.to_string(), band(1e-2)),
+            ("third".to_string(), band(1e-4)),
+        ];
+        bands_svg(&path, "Error bands", &bands).unwrap();
+        let s = read_svg(&path);
+        let text = text_lines(&s);
+        // The long label on lines broken after commas, nothing lost.
+        let k = text
+            .iter()
+            .position(|t| t.starts_with("scheme fpm"))
+            .unwrap();
+        let lines: Vec<&String> = text[k..].iter().take_while(|t| t.ends_with(',')).collect();
+        assert!(!lines.is_empty(), "not wrapped: {text:?}");
+        let mut joined: Vec<&str> = lines.iter().map(|t| t.as_str()).collect();
+        joined.push(&text[k + lines.len()]);
+        assert_eq!(joined.join(" "), label);
+        assert!(text.contains(&"short".to_string()));
+        // One shaded band a panel.
+        assert_eq!(
+            s.lines()
+                .filter(|l| l.starts_with("<polygon") && l.contains("opacity=\"0.25\""))
+                .count(),
+            3
+        );
+        assert!(!s.contains("no samples"));
+
+        let path = dir.path().join("empty.svg");
+        bands_svg(&path, "Error bands", &[]).unwrap();
+        assert!(read_svg(&path).contains("Error bands (no finite data: no samples)"));
+    }
 }

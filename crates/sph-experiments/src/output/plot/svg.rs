@@ -163,3 +163,47 @@ pub fn group_shapes(svg: &str) -> String {
     flush(&mut out, &key, &mut run);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use plotters::prelude::*;
+
+    /// What plotters' SVG backend writes, one shape a line, is what `group_shapes` reads: a
+    /// plotters release that wrote it otherwise would leave the figures ungrouped, several times
+    /// their size, and fail here first.
+    #[test]
+    fn plotters_own_dots_and_grid_lines_are_grouped() {
+        let mut text = String::new();
+        {
+            let root = SVGBackend::with_string(&mut text, (200, 100)).into_drawing_area();
+            root.fill(&WHITE).unwrap();
+            for k in 0..30 {
+                root.draw(&Circle::new((5 + 5 * k, 50), 3, RED.filled()))
+                    .unwrap();
+            }
+            for k in 1..10 {
+                let style = BLACK.mix(0.04).stroke_width(1);
+                root.draw(&PathElement::new(vec![(0, 10 * k), (200, 10 * k)], style))
+                    .unwrap();
+            }
+            root.present().unwrap();
+        }
+        let out = group_shapes(&text);
+        assert!(
+            !out.contains("<circle") && !out.contains("<polyline"),
+            "{out}"
+        );
+        assert!(
+            out.contains("stroke-linecap=\"round\" d=\"M5 50h0M10 50h0M15 50h0"),
+            "{out}"
+        );
+        assert!(out.contains("d=\"M0 10L200 10M0 20L200 20"), "{out}");
+        assert!(
+            out.len() < text.len() / 2,
+            "{} of {} bytes",
+            out.len(),
+            text.len()
+        );
+    }
+}
