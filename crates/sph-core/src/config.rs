@@ -6,7 +6,7 @@ use crate::health::Limits;
 use crate::integrate::StepLimits;
 use crate::kernel::KernelKind;
 use crate::physics::eos::{morris_sound_speed, Eos};
-use crate::scene::{Layout, Scene, SceneKind};
+use crate::scene::{Drive, Layout, Scene, SceneKind};
 pub use crate::terms::Viscosity;
 use crate::terms::{
     self, DensityDiffusion, Optional, PressureGradient, Shifting, TransportVelocity, Xsph,
@@ -174,52 +174,15 @@ impl RunConfig {
             s.nx,
             "width / nx equal to gap / ny (a square lattice)",
         )?;
-        if s.decays() {
-            // The Taylor-Green vortex: one wavelength in a square box, unforced, moving.
-            check(
-                s.u0.is_finite() && s.u0 > 0.0 && s.u0 <= 1e3,
-                "scene.u0",
-                s.u0,
-                "a speed in (0, 1e3] m/s (the vortex's initial amplitude U)",
-            )?;
-            check(
-                (s.width - s.gap).abs() <= 1e-12 * s.gap,
-                "scene.width",
-                s.width,
-                "equal to scene.gap: the Taylor-Green vortex fills a square box",
-            )?;
-            check(
-                s.body_force == 0.0,
-                "scene.body_force",
-                s.body_force,
-                "0: the Taylor-Green vortex decays unforced",
-            )?;
-        } else if s.kind == SceneKind::Couette {
-            // Plane Couette flow: the upper plate moves; nothing else drives the fluid.
-            check(
-                s.u0.is_finite() && s.u0 > 0.0 && s.u0 <= 1e3,
-                "scene.u0",
-                s.u0,
-                "a speed in (0, 1e3] m/s (the upper plate's V0)",
-            )?;
-            check(
-                s.body_force == 0.0,
-                "scene.body_force",
-                s.body_force,
-                "0: plane Couette flow is driven by its plate alone",
-            )?;
+        // What the scene refuses of its own parameters, then what its drive needs of the walls.
+        let flow = s.flow();
+        flow.check(s)?;
+        if flow.drive() == Drive::Plate {
             check(
                 self.wall.treatment.kind() != crate::wall::WallKind::Repulsive,
                 "wall",
                 self.wall.treatment.name(),
                 "morris or adami: the repulsive row shows the fluid no tangential velocity, so it cannot move the plate (no-slip)",
-            )?;
-        } else {
-            check(
-                s.u0 == 0.0,
-                "scene.u0",
-                s.u0,
-                "0: only the Taylor-Green vortex and Couette flow set a velocity; the other scenes start from rest",
             )?;
         }
         if !s.has_walls() {
@@ -376,11 +339,11 @@ impl RunConfig {
 
     /// This configuration with the scene of `kind` at its defaults ([`Scene::of`]), and the
     /// run settings a scene needs where the paper's do not fit its scales
-    /// ([`SceneKind::own_dt`], [`SceneKind::own_skin_ratio`]; Couette flow's walls become
-    /// Morris's rows if they were the repulsive row, which cannot move).
+    /// ([`SceneKind::own_dt`], [`SceneKind::own_skin_ratio`]; a plate-driven flow's walls
+    /// become Morris's rows if they were the repulsive row, which cannot move).
     pub fn with_scene(self, kind: SceneKind) -> RunConfig {
-        // Couette flow needs walls that can move: Morris's rows unless a moving wall is set.
-        let wall = if kind == SceneKind::Couette
+        // A moving plate needs walls that can move: Morris's rows unless such a wall is set.
+        let wall = if kind.flow().drive() == Drive::Plate
             && self.wall.treatment.kind() == crate::wall::WallKind::Repulsive
         {
             self.wall.with_kind(crate::wall::WallKind::Morris)
@@ -392,6 +355,23 @@ impl RunConfig {
             wall,
             dt: kind.own_dt().unwrap_or(self.dt),
             skin_ratio: kind.own_skin_ratio().unwrap_or(self.skin_ratio),
+            ..self
+        }
+    }
+
+    /// This configuration with the run of the scene's reference case ([`crate::scene::Flow::reference_case`]):
+    /// its scheme, kernel, h / dx, equation of state and shifting; the rest is kept.
+    pub fn with_reference_case(self) -> RunConfig {
+        let r = self.scene.flow().reference_case();
+        RunConfig {
+            scheme: r.scheme,
+            kernel: r.kernel,
+            h_ratio: r.h_ratio,
+            eos: r.eos,
+            shifting: Shifting {
+                c: r.shifting,
+                ..self.shifting
+            },
             ..self
         }
     }

@@ -526,3 +526,78 @@ fn each_scheme_has_its_convergence_order_without_walls() {
         "SPH: orders {first}, {second} ({e:?})"
     );
 }
+
+/// `sphx run --scene NAME` alone runs the scene's reference case: the configuration of its
+/// committed reference run in `reports/scenes/NAME/` (the channel's is the paper's literal
+/// SPH). A few steps of each, through the command line.
+#[test]
+fn a_scene_alone_runs_the_setup_of_its_committed_reference_run() {
+    use crate::cli::{read_json, s, sphx};
+    use std::process::ExitCode;
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let dir = tempfile::tempdir().unwrap();
+    for (name, committed) in [
+        ("couette", Some("couette")),
+        ("kolmogorov", Some("kolmogorov")),
+        ("taylor-green", Some("taylor-green")),
+        ("poiseuille", None),
+    ] {
+        let out = dir.path().join(name);
+        let code = sphx(&[
+            "run",
+            "--scene",
+            name,
+            "--t-end",
+            "0.002",
+            "--quiet",
+            "--slim",
+            "--out",
+            s(&out),
+        ]);
+        assert_eq!(code, ExitCode::SUCCESS, "sphx run --scene {name}");
+        let ran = read_json(&out.join("run.json"))["case"]["config"].clone();
+        let want = match committed {
+            Some(c) => read_json(&root.join(format!("reports/scenes/{c}/run.json")))["case"]
+                ["config"]
+                .clone(),
+            None => serde_json::to_value(RunConfig::default()).unwrap(),
+        };
+        assert_eq!(
+            ran, want,
+            "sphx run --scene {name}: not its reference run's setup"
+        );
+    }
+    // The horizon is the reference case's: 2 s for the vortex, 30 s for the steady scenes.
+    let h = |k: SceneKind| k.flow().reference_case().horizon_s;
+    assert_eq!(
+        (
+            h(SceneKind::TaylorGreen),
+            h(SceneKind::Couette),
+            h(SceneKind::Poiseuille)
+        ),
+        (2.0, 30.0, 30.0)
+    );
+}
+
+/// Every scene takes its own defaults, and each `Scene::of` is of its kind.
+#[test]
+fn every_scene_validates_at_its_defaults_and_refuses_a_velocity_it_does_not_set() {
+    for &k in SceneKind::ALL {
+        let cfg = RunConfig::default().with_scene(k).with_reference_case();
+        assert_eq!(cfg.scene.kind, k);
+        cfg.validate()
+            .unwrap_or_else(|e| panic!("{}: {e}", k.name()));
+        // A scene that sets a velocity (the vortex's U, the plate's V0) refuses none; the
+        // others refuse any.
+        let sets_velocity = cfg.scene.u0 != 0.0;
+        let moved = RunConfig {
+            scene: Scene {
+                u0: if sets_velocity { 0.0 } else { 1e-5 },
+                ..cfg.scene
+            },
+            ..cfg
+        };
+        let e = moved.validate().expect_err(k.name());
+        assert_eq!(e.field, "scene.u0", "{}", k.name());
+    }
+}

@@ -336,7 +336,7 @@ fn the_vortex_refuses_what_it_cannot_have() {
     bad(c, "scene.body_force", "unforced");
     let mut c = RunConfig::default();
     c.scene.u0 = 1.0;
-    bad(c, "scene.u0", "start from rest");
+    bad(c, "scene.u0", "from rest");
     bad(
         RunConfig {
             layout: Layout::mesh(1),

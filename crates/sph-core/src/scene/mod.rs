@@ -22,6 +22,7 @@ pub mod mesh;
 pub mod poiseuille;
 pub mod taylor_green;
 
+use crate::error::ConfigError;
 pub use layout::{fluid_layout, layout_stats, min_spacing, Layout, LayoutKind, LayoutStats, Site};
 pub use mesh::{MeshError, MeshParams, Triangle};
 pub use poiseuille::analytic_vx;
@@ -43,39 +44,128 @@ crate::choice! {
     }
 }
 
+/// How a scene's flow is driven, which decides what its parameters may be.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Drive {
+    /// A body force along x, uniform (the channel's F) or varying with y (F sin(2 pi y / L)).
+    BodyForce { uniform: bool },
+    /// The upper plate moving along x at `u0` (plane Couette flow): no body force.
+    Plate,
+    /// Nothing: the flow decays from its initial state at amplitude `u0` (the vortex).
+    Decay,
+}
+
+/// The check every scene without a set velocity makes: it starts from rest.
+fn at_rest(s: &Scene) -> Result<(), ConfigError> {
+    ConfigError::check(
+        s.u0 == 0.0,
+        "scene.u0",
+        s.u0,
+        "0: a forced scene starts from rest (only a decaying or plate-driven scene sets a velocity)",
+    )
+}
+
+/// The check of a set velocity (the vortex's U, the plate's V0): a speed in (0, 1e3] m/s.
+fn set_speed(s: &Scene, allowed: &'static str) -> Result<(), ConfigError> {
+    ConfigError::check(
+        s.u0.is_finite() && s.u0 > 0.0 && s.u0 <= 1e3,
+        "scene.u0",
+        s.u0,
+        allowed,
+    )
+}
+
+/// The check of an unforced scene: no body force.
+fn unforced(s: &Scene, allowed: &'static str) -> Result<(), ConfigError> {
+    ConfigError::check(
+        s.body_force == 0.0,
+        "scene.body_force",
+        s.body_force,
+        allowed,
+    )
+}
+
+/// The run a scene is shown with when nothing else is asked (`sphx run --scene NAME` alone):
+/// the setup of its committed reference run, with its horizon and sampling.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ReferenceCase {
+    pub scheme: crate::correction::Scheme,
+    pub kernel: crate::kernel::KernelKind,
+    /// h / dx.
+    pub h_ratio: f64,
+    pub eos: crate::physics::eos::Eos,
+    /// C of Xu et al.'s (2009) particle shifting; 0 is off.
+    pub shifting: f64,
+    /// The horizon (s).
+    pub horizon_s: f64,
+    /// The sampling interval (s).
+    pub sample_interval_s: f64,
+}
+
+/// What a flow answers, implemented once per scene in the scene's own file; every method is
+/// required, so that a new scene must answer each question. [`SceneKind::flow`] is the one
+/// place a kind becomes its implementation.
+pub trait Flow: Sync {
+    /// The flow in words, for messages ("the Taylor-Green vortex").
+    fn words(&self) -> &'static str;
+    /// Its parameters at their defaults ([`Scene::of`]).
+    fn defaults(&self) -> Scene;
+    /// Plates at y = 0 and y = gap; otherwise the box is periodic in y.
+    fn has_walls(&self) -> bool;
+    /// What drives it.
+    fn drive(&self) -> Drive;
+    /// Is the flow parallel (v_x depending on y alone, v_y = 0)?
+    fn parallel(&self) -> bool;
+    /// The time step (s) where the paper's 1e-4 s does not fit its scales.
+    fn own_dt(&self) -> Option<f64>;
+    /// The neighbour-list skin (in h) where the paper's 0.02 h does not fit its speeds.
+    fn own_skin_ratio(&self) -> Option<f64>;
+    /// The velocity scale v0 (m/s).
+    fn v0(&self, s: &Scene) -> f64;
+    /// The velocity scale at time t (m/s) errors are measured against.
+    fn amplitude(&self, s: &Scene, t: f64) -> f64;
+    /// The exact velocity (v_x, v_y) at (x, y) and time t (m/s), from the state at t = 0.
+    fn velocity(&self, s: &Scene, x: f64, y: f64, t: f64) -> (f64, f64);
+    /// The exact pressure about its mean at (x, y) and time t (Pa).
+    fn pressure(&self, s: &Scene, x: f64, y: f64, t: f64) -> f64;
+    /// The body force per unit mass along x at height y (m/s^2).
+    fn force_at(&self, s: &Scene, y: f64) -> f64;
+    /// The run it is shown with by default.
+    fn reference_case(&self) -> ReferenceCase;
+    /// Refuse the parameters it cannot take (its velocity, force, box); the error names the
+    /// field and what is allowed.
+    fn check(&self, s: &Scene) -> Result<(), ConfigError>;
+}
+
 impl SceneKind {
+    /// The scene's implementation: the one match from a kind to its flow.
+    pub fn flow(self) -> &'static dyn Flow {
+        match self {
+            SceneKind::Poiseuille => &poiseuille::Poiseuille,
+            SceneKind::Kolmogorov => &kolmogorov::Kolmogorov,
+            SceneKind::TaylorGreen => &taylor_green::TaylorGreen,
+            SceneKind::Couette => &couette::Couette,
+        }
+    }
+
     /// Does the scene have walls (plates at y = 0 and y = gap)? Otherwise it is periodic in y.
     pub fn has_walls(self) -> bool {
-        match self {
-            SceneKind::Poiseuille | SceneKind::Couette => true,
-            SceneKind::Kolmogorov | SceneKind::TaylorGreen => false,
-        }
+        self.flow().has_walls()
     }
 
     /// Does the flow decay from an initial state (rather than being driven to a steady one)?
     pub fn decays(self) -> bool {
-        self == SceneKind::TaylorGreen
+        self.flow().drive() == Drive::Decay
     }
 
-    /// The time step (s) a scene takes where the paper's 1e-4 s does not fit its scales: the
-    /// Taylor-Green vortex's 2e-4 s is within the acoustic limit 0.25 h / c of 2.75e-4 s at
-    /// 100 x 100 with h = 1.1 dx and c = 10 U (eq. 17), and half of it at 50 x 50.
+    /// The time step (s) a scene takes where the paper's 1e-4 s does not fit its scales.
     pub fn own_dt(self) -> Option<f64> {
-        match self {
-            SceneKind::TaylorGreen => Some(2e-4),
-            _ => None,
-        }
+        self.flow().own_dt()
     }
 
-    /// The neighbour-list skin (in h) a scene takes where the paper's 0.02 h does not fit its
-    /// speeds: the Taylor-Green particles move 2e-4 m = 0.01 h a step at U = 1 (against 1e-4 dx
-    /// in the channel), so a 0.02 h skin would rebuild the list every step; at 0.2 h it was
-    /// rebuilt every 19 steps (measured: 528 builds in 10 000 steps of FPM with shifting).
+    /// The neighbour-list skin (in h) a scene takes where the paper's 0.02 h does not fit.
     pub fn own_skin_ratio(self) -> Option<f64> {
-        match self {
-            SceneKind::TaylorGreen => Some(0.2),
-            _ => None,
-        }
+        self.flow().own_skin_ratio()
     }
 
     fn is_default(&self) -> bool {
@@ -121,56 +211,21 @@ fn is_zero(x: &f64) -> bool {
 }
 
 impl Default for Scene {
+    /// The paper's channel ([`poiseuille::Poiseuille`]).
     fn default() -> Self {
-        Scene {
-            kind: SceneKind::Poiseuille,
-            gap: 1e-3,
-            width: 5e-4,
-            rho0: 1e3,
-            nu: 1e-6,
-            body_force: 2e-4,
-            nx: 20,
-            ny: 40,
-            u0: 0.0,
-        }
+        poiseuille::Poiseuille.defaults()
     }
 }
 
 impl Scene {
-    /// The scene of this kind with its default parameters. Kolmogorov flow keeps the paper's
-    /// box (L = 1e-3 m high, 5e-4 m wide: the flow does not depend on x, and the same 20 x 40
-    /// particles at the same dx make a step of each comparable), fluid and v0 = 2.5e-5 m/s, so
-    /// F = 4 pi^2 nu v0 / L^2 = 9.87e-4 m/s^2. The Taylor-Green vortex has the standard
-    /// parameters of Adami et al. (2013) and Ramachandran & Puri (2019): a unit box, rho0 = 1,
-    /// U = 1, nu = 0.01 (Re = U L / nu = 100), 50 x 50 particles, no force.
+    /// The scene of this kind with its default parameters ([`Flow::defaults`]).
     pub fn of(kind: SceneKind) -> Scene {
-        let paper = Scene::default();
-        match kind {
-            SceneKind::Poiseuille => paper,
-            SceneKind::Kolmogorov => Scene {
-                kind,
-                body_force: kolmogorov::force_for_peak(paper.gap, paper.nu, paper.v0()),
-                ..paper
-            },
-            SceneKind::TaylorGreen => Scene {
-                kind,
-                gap: 1.0,
-                width: 1.0,
-                rho0: 1.0,
-                nu: 0.01,
-                body_force: 0.0,
-                nx: 50,
-                ny: 50,
-                u0: 1.0,
-            },
-            SceneKind::Couette => Scene {
-                kind,
-                body_force: 0.0,
-                // The paper's v0 (the channel's centreline speed), so that Re is the channel's.
-                u0: 2.5e-5,
-                ..paper
-            },
-        }
+        kind.flow().defaults()
+    }
+
+    /// The scene's flow ([`SceneKind::flow`]).
+    pub fn flow(&self) -> &'static dyn Flow {
+        self.kind.flow()
     }
 
     /// Does the scene have walls? Otherwise it is periodic in y.
@@ -187,19 +242,14 @@ impl Scene {
     /// channel, the steady peak F L^2 / (4 pi^2 nu) of Kolmogorov flow, the initial amplitude
     /// U of the Taylor-Green vortex, the upper plate's speed V0 of Couette flow.
     pub fn v0(&self) -> f64 {
-        match self.kind {
-            SceneKind::Poiseuille => self.body_force * self.gap * self.gap / (8.0 * self.nu),
-            SceneKind::Kolmogorov => kolmogorov::peak(self.gap, self.nu, self.body_force),
-            SceneKind::TaylorGreen | SceneKind::Couette => self.u0,
-        }
+        self.flow().v0(self)
     }
 
-    /// The speed of the upper plate along x (m/s): V0 for Couette flow, 0 otherwise.
+    /// The speed of the upper plate along x (m/s): V0 for a plate-driven flow, 0 otherwise.
     pub fn top_velocity(&self) -> f64 {
-        if self.kind == SceneKind::Couette {
-            self.u0
-        } else {
-            0.0
+        match self.flow().drive() {
+            Drive::Plate => self.u0,
+            Drive::BodyForce { .. } | Drive::Decay => 0.0,
         }
     }
 
@@ -212,10 +262,7 @@ impl Scene {
     /// The velocity scale at time t (m/s) errors are measured against: v0 for the driven
     /// flows, U e^{bt} for the Taylor-Green vortex.
     pub fn amplitude(&self, t: f64) -> f64 {
-        match self.kind {
-            SceneKind::TaylorGreen => taylor_green::amplitude(t, self.gap, self.nu, self.u0),
-            _ => self.v0(),
-        }
+        self.flow().amplitude(self, t)
     }
 
     /// Reynolds number v0 l / nu.
@@ -229,62 +276,45 @@ impl Scene {
     }
 
     /// Analytic v_x at height y and time t of a parallel flow (the channels, Kolmogorov flow),
-    /// starting from rest; NaN for the Taylor-Green vortex, whose velocity depends on x too
-    /// ([`Scene::velocity`]).
+    /// starting from rest; NaN for a flow that is not parallel (the Taylor-Green vortex, whose
+    /// velocity depends on x too: [`Scene::velocity`]).
     pub fn vx(&self, y: f64, t: f64) -> f64 {
-        match self.kind {
-            SceneKind::Poiseuille => analytic_vx(y, t, self.gap, self.nu, self.body_force),
-            SceneKind::Kolmogorov => {
-                kolmogorov::analytic_vx(y, t, self.gap, self.nu, self.body_force)
-            }
-            SceneKind::TaylorGreen => f64::NAN,
-            SceneKind::Couette => couette::analytic_vx(y, t, self.gap, self.nu, self.u0),
+        if self.parallel() {
+            self.flow().velocity(self, 0.0, y, t).0
+        } else {
+            f64::NAN
         }
     }
 
     /// Is the flow parallel (v_x depending on y alone, v_y = 0)?
     pub fn parallel(&self) -> bool {
-        self.kind != SceneKind::TaylorGreen
+        self.flow().parallel()
     }
 
     /// The analytic velocity (v_x, v_y) at (x, y) and time t (m/s).
     pub fn velocity(&self, x: f64, y: f64, t: f64) -> (f64, f64) {
-        match self.kind {
-            SceneKind::TaylorGreen => taylor_green::velocity(x, y, t, self.gap, self.nu, self.u0),
-            _ => (self.vx(y, t), 0.0),
-        }
+        self.flow().velocity(self, x, y, t)
     }
 
     /// The analytic pressure at (x, y) and time t about its mean (Pa): the Taylor-Green
     /// vortex's; 0 for the parallel flows, whose pressure is uniform.
     pub fn pressure(&self, x: f64, y: f64, t: f64) -> f64 {
-        match self.kind {
-            SceneKind::TaylorGreen => {
-                taylor_green::pressure(x, y, t, self.gap, self.nu, self.u0, self.rho0)
-            }
-            _ => 0.0,
-        }
+        self.flow().pressure(self, x, y, t)
     }
 
     /// Is there a body force? (The Taylor-Green vortex decays unforced; Couette flow is
     /// driven by its plate.)
     pub fn forced(&self) -> bool {
-        !matches!(self.kind, SceneKind::TaylorGreen | SceneKind::Couette)
+        matches!(self.flow().drive(), Drive::BodyForce { .. })
     }
 
     /// Is the body force uniform (the channel's F), or does it vary with y?
     pub fn uniform_force(&self) -> bool {
-        self.kind == SceneKind::Poiseuille
+        self.flow().drive() == Drive::BodyForce { uniform: true }
     }
 
     /// The body force per unit mass along x at height y (m/s^2): F, or F sin(2 pi y / L).
     pub fn force_at(&self, y: f64) -> f64 {
-        match self.kind {
-            SceneKind::Poiseuille => self.body_force,
-            SceneKind::Kolmogorov => {
-                self.body_force * (2.0 * std::f64::consts::PI * y / self.gap).sin()
-            }
-            SceneKind::TaylorGreen | SceneKind::Couette => 0.0,
-        }
+        self.flow().force_at(self, y)
     }
 }

@@ -12,8 +12,8 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct RunArgs {
-    /// End time (s) [default: 2 for the Taylor-Green vortex, its standard horizon; 30 for the
-    /// steady scenes, the paper's].
+    /// End time (s) [default: the scene's reference case's: 2 for the Taylor-Green vortex, its
+    /// standard horizon; 30 for the steady scenes, the paper's].
     #[arg(long)]
     pub t_end: Option<f64>,
     /// Output directory [default: out/run-<scene>, or out/run-<scene>-<option>-<value>... with
@@ -43,11 +43,16 @@ fn profile_times(t_end: f64) -> Vec<f64> {
 pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let RunArgs { t_end, out, opts } = a;
     opts.check()?;
-    // The paper's SPH from the lattice, then the options (the scene first).
-    let (cfg, applied) = opts.apply(RunConfig::default())?;
+    // The scene's reference case (the paper's SPH for the channel), then the options.
+    let base = match opts.scene {
+        Some(kind) => RunConfig::default().with_scene(kind).with_reference_case(),
+        None => RunConfig::default(),
+    };
+    let (cfg, applied) = opts.apply(base)?;
     opts.refuse_unused(&applied)?;
     let scene = cfg.scene;
-    let t_end = t_end.unwrap_or(if scene.decays() { 2.0 } else { 30.0 });
+    let case = scene.flow().reference_case();
+    let t_end = t_end.unwrap_or(case.horizon_s);
     let name = format!("{}-{}", scene.kind.name(), cfg.scheme.name());
     let out = out.unwrap_or_else(|| {
         let stem = format!("run-{}", scene.kind.name());
@@ -57,11 +62,9 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         }
     });
     let mut spec = CaseSpec::new(name, cfg, t_end);
-    // The vortex changes on the time scale 1 / (k U) = 0.16 s; the steady scenes keep the
-    // reproductions' 0.1 s.
-    // A short run or a long step samples at what it can: within [dt, t_end].
-    let interval: f64 = if scene.decays() { 0.02 } else { 0.1 };
-    spec.sample_interval = interval.min(t_end).max(cfg.dt);
+    // The scene's own sampling; a short run or a long step samples at what it can: within
+    // [dt, t_end].
+    spec.sample_interval = case.sample_interval_s.min(t_end).max(cfg.dt);
     if scene.parallel() {
         spec.profile_times = profile_times(t_end);
     }
