@@ -457,7 +457,6 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             end_pct(claims[0].1.departure_tol),
             verdict_counts(s)
         ));
-        let worst = |x: Option<f64>| x.map_or("—".to_string(), pct);
         if claims.len() > CLAIM_CELLS_ITEMIZED && claims.iter().any(|(_, cl)| cl.held > 0) {
             let whole: Vec<&str> = claims
                 .iter()
@@ -485,14 +484,25 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             &claims[..]
         };
         for (c, cl) in itemized {
-            let bounds = format!(
-                "v_max at most {} off v0 at 10-30 s, L-inf at most {} from {} s (over the members \
-                 kept to the end); a member's mean wall time {:.0} s",
-                worst(cl.worst_vmax),
-                worst(cl.worst_linf),
-                fmt_s(CLAIM_FROM_S),
-                c.mean_wall_s,
-            );
+            // The bounds over the members that reached the times they are read at; where none
+            // did, say so rather than print an empty bound.
+            let reached = match (cl.worst_vmax, cl.worst_linf) {
+                (None, _) => "no member reached 10 s".to_string(),
+                (Some(v), None) => format!(
+                    "v_max at most {} off v0 at 10-30 s over the members that reached those times; \
+                     none was kept to {} s",
+                    pct(v),
+                    fmt_s(s.horizon_s)
+                ),
+                (Some(v), Some(l)) => format!(
+                    "v_max at most {} off v0 at 10-30 s, L-inf at most {} from {} s (over the \
+                     members kept to the end)",
+                    pct(v),
+                    pct(l),
+                    fmt_s(CLAIM_FROM_S)
+                ),
+            };
+            let bounds = format!("{reached}; a member's mean wall time {:.0} s", c.mean_wall_s);
             out.push(if claims.len() == 1 {
                 bounds
             } else {
@@ -576,7 +586,8 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         out.push(format!(
             "nearest the paper's Fig. 3: {} (median L-inf error at 1 s {}, median onset {})",
             cell_words(&near.cell),
-            near.linf_1s.map_or("—".to_string(), pct),
+            near.linf_1s
+                .map_or("none: its members were lost before 1 s".to_string(), pct),
             near.median_onset.map_or("not reached".to_string(), secs)
         ));
     }
