@@ -1282,3 +1282,47 @@ fn a_shard_given_twice_or_shards_of_two_counts_are_refused_as_overlapping() {
     assert!(said.contains("merged 8 of 8 members into"), "{said}");
     assert_eq!(read_json(&out.join("summary.json"))["partial"], false);
 }
+
+/// Every committed study's member ids are those its study file gives today: the ids are the
+/// hash of a canonical form that a field added with its default leaves alone.
+#[test]
+fn every_committed_studys_member_ids_are_those_of_its_study_file() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut checked = 0;
+    for e in std::fs::read_dir(root.join("experiments")).unwrap() {
+        let path = e.unwrap().path();
+        let Some(name) = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .and_then(|n| n.strip_suffix(".toml"))
+        else {
+            continue;
+        };
+        let summary = root.join(format!("reports/studies/{name}/summary.json"));
+        let gz = summary.with_extension("json.gz");
+        if !summary.exists() && !gz.exists() {
+            continue;
+        }
+        let study = sph_experiments::study::Study::load(&path).unwrap();
+        let expanded: std::collections::BTreeSet<String> =
+            study.members.iter().map(|m| m.id.clone()).collect();
+        let s = read_json(&summary);
+        let committed: std::collections::BTreeSet<String> = s["cells"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|c| c["member_ids"].as_array().unwrap().iter())
+            .map(|v| v.as_str().unwrap().to_string())
+            .collect();
+        let stray: Vec<_> = committed.difference(&expanded).collect();
+        assert!(
+            stray.is_empty(),
+            "{name}: committed ids the file no longer gives: {stray:?}"
+        );
+        if s["partial"] == Value::Bool(false) {
+            assert_eq!(committed.len(), expanded.len(), "{name}");
+        }
+        checked += 1;
+    }
+    assert!(checked >= 15, "only {checked} committed studies found");
+}

@@ -502,7 +502,10 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
                     fmt_s(CLAIM_FROM_S)
                 ),
             };
-            let bounds = format!("{reached}; a member's mean wall time {:.0} s", c.mean_wall_s);
+            let bounds = format!(
+                "{reached}; a member's mean wall time {:.0} s",
+                c.mean_wall_s
+            );
             out.push(if claims.len() == 1 {
                 bounds
             } else {

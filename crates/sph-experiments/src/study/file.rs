@@ -760,12 +760,12 @@ impl Study {
                         allowed: e.allowed,
                     }
                 })?;
-                let id = fnv1a(&serde_json::to_string(&json!({
-                    "config": config,
-                    "horizon_s": self.horizon_s,
-                    "sample_interval_s": self.sample_interval_s,
-                    "drift": self.drift,
-                }))?);
+                let id = fnv1a(&serde_json::to_string(&super::id::canonical(
+                    &config,
+                    self.horizon_s,
+                    self.sample_interval_s,
+                    &self.drift,
+                ))?);
                 let member = Member {
                     entry: MemberEntry {
                         id,

@@ -60,6 +60,7 @@
 
 pub mod dir;
 pub mod file;
+pub mod id;
 pub mod lock;
 pub mod pack;
 pub mod record;
