@@ -89,3 +89,37 @@ fn render_refuses_a_folder_that_is_not_there() {
     assert_eq!(sphx(&["render", s(&missing)]), ExitCode::from(2));
     assert_no_output(&missing, "render of a missing folder");
 }
+
+/// A copy of the committed results drawn from anywhere, under any name, links the literal
+/// Fig. 3 to the runs beside it, as the committed page does.
+#[test]
+fn render_links_the_runs_beside_fig3_wherever_the_folder_is() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../reports");
+    let tmp = tempfile::tempdir().unwrap();
+    let copy = tmp.path().join("a copy elsewhere");
+    let dirs: Vec<&str> = std::iter::once("fig3")
+        .chain(
+            sph_experiments::output::reproduce::FIG3_BESIDE
+                .iter()
+                .map(|b| b.0),
+        )
+        .collect();
+    for d in &dirs {
+        let to = copy.join(d);
+        std::fs::create_dir_all(&to).unwrap();
+        for e in std::fs::read_dir(root.join(d)).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() {
+                std::fs::copy(&p, to.join(p.file_name().unwrap())).unwrap();
+            }
+        }
+    }
+    let committed = std::fs::read_to_string(root.join("fig3/index.html")).unwrap();
+    assert_eq!(sphx(&["render", s(&copy)]), ExitCode::SUCCESS);
+    let drawn = std::fs::read_to_string(copy.join("fig3/index.html")).unwrap();
+    for d in &dirs[1..] {
+        let link = format!("../{d}/index.html");
+        assert!(committed.contains(&link), "the committed page lacks {link}");
+        assert!(drawn.contains(&link), "the copy's page lacks {link}");
+    }
+}

@@ -92,9 +92,9 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
         let positions = page::positions_file(which);
         let slim = !d.join(&positions).exists();
         let drawn = read_json::<RunReport>(&file).and_then(|r| {
-            // As `reproduce` draws it: beside the committed results.
+            // Beside the runs of the folder being drawn, as `reproduce` writes it.
             let beside = if which == Which::Fig3 && !slim {
-                page::fig3_beside(Path::new(super::REFERENCE_ROOT), &d)
+                page::fig3_beside_here_or(Path::new(super::REFERENCE_ROOT), &d)
             } else {
                 Vec::new()
             };

@@ -222,10 +222,10 @@ pub fn reproduce(
                 attempt(
                     w.name(),
                     dir(w).and_then(|d| {
-                        // The literal Fig. 3 is shown beside the committed runs that explain
-                        // it.
+                        // The literal Fig. 3 is shown beside the runs that explain it: those
+                        // of the folder it is written into, else the committed ones.
                         let beside = if w == Which::Fig3 && !slim {
-                            page::fig3_beside(Path::new(super::REFERENCE_ROOT), &d)
+                            page::fig3_beside_here_or(Path::new(super::REFERENCE_ROOT), &d)
                         } else {
                             Vec::new()
                         };

@@ -89,6 +89,21 @@ pub fn fig3_beside(reference: &Path, out: &Path) -> Vec<Beside> {
         .collect()
 }
 
+/// The runs beside the literal Fig. 3 written into `out`: those of the folder `out` is in,
+/// linked, wherever it is and whatever it is called; for a folder without them (a user's
+/// `out/`), those of `reference`, the committed results.
+pub fn fig3_beside_here_or(reference: &Path, out: &Path) -> Vec<Beside> {
+    let here = out
+        .parent()
+        .map(|p| fig3_beside(p, out))
+        .unwrap_or_default();
+    if here.is_empty() {
+        fig3_beside(reference, out)
+    } else {
+        here
+    }
+}
+
 /// Write one run's JSON and figures as Fig. 3, 5, 6 or 7. The JSON leaves the particle
 /// snapshots out (the positions figure draws them; `--vtk` writes them for ParaView); `slim`
 /// also leaves out the per-particle profiles, keeps a sample a second and draws only the
