@@ -13,6 +13,7 @@
 //! (the two crates' sources and manifests, the lock file), and whenever git's own state does
 //! (HEAD, the branch it points to, the index), so that a build from unstaged edits is labelled
 //! dirty and a build of exactly a commit's sources is labelled clean.
+use std::hash::Hasher;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -55,21 +56,18 @@ fn main() {
         commit,
         if dirty { "-dirty" } else { "" }
     );
-    let mut h: u64 = 0xcbf29ce484222325;
+    // The files in turn through one hasher: FNV-1a of their concatenation, as
+    // `records::fnv1a_hex` hashes bytes (the same crate's hasher).
+    let mut h = fnv::FnvHasher::default();
     let mut all = true;
     for golden in GOLDEN {
         match std::fs::read(golden) {
-            Ok(bytes) => {
-                for b in bytes {
-                    h ^= b as u64;
-                    h = h.wrapping_mul(0x100000001b3);
-                }
-            }
+            Ok(bytes) => h.write(&bytes),
             Err(_) => all = false,
         }
     }
     let physics = if all {
-        format!("{h:016x}")
+        format!("{:016x}", h.finish())
     } else {
         "unknown".to_string()
     };

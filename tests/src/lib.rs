@@ -62,14 +62,11 @@ pub fn state_hash(p: &sph_core::particles::Particles) -> u64 {
 /// FNV-1a (64 bits) of the bytes of `files` read in turn, as the build script makes the
 /// physics fingerprint of the golden files: 16 hex digits.
 pub fn fnv_of_files(files: &[std::path::PathBuf]) -> String {
-    let mut h: u64 = 0xcbf29ce484222325;
+    let mut bytes = Vec::new();
     for f in files {
-        for b in std::fs::read(f).unwrap_or_else(|e| panic!("{}: {e}", f.display())) {
-            h ^= b as u64;
-            h = h.wrapping_mul(0x100000001b3);
-        }
+        bytes.extend(std::fs::read(f).unwrap_or_else(|e| panic!("{}: {e}", f.display())));
     }
-    format!("{h:016x}")
+    sph_experiments::records::fnv1a_hex(&bytes)
 }
 
 /// Run the ignored test `exact` of this test binary in a child process with `SPH_SIMD=simd`

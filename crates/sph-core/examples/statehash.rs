@@ -17,18 +17,7 @@ fn main() {
                 for _ in 0..300 {
                     sys.advance();
                 }
-                let mut h = 0xcbf29ce484222325u64;
-                for v in sys
-                    .p
-                    .x
-                    .iter()
-                    .chain(&sys.p.y)
-                    .chain(&sys.p.vx)
-                    .chain(&sys.p.vy)
-                    .chain(&sys.p.rho)
-                {
-                    h = (h ^ v.to_bits()).wrapping_mul(0x100000001b3);
-                }
+                let h = sys.p.state_hash();
                 println!("{scheme} {} {kind}: {h:016x}", layout.name());
                 all ^= h.rotate_left(all.count_ones());
             }

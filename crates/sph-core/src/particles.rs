@@ -59,9 +59,11 @@ impl Particles {
             + self.side.capacity() * std::mem::size_of::<Option<Side>>()
     }
 
-    /// FNV-1a (64 bits) over the bits of every position, velocity and density, fluid and
-    /// walls: the state as the golden hash files and a record's replay hash hold it. Two states
-    /// with the same hash are, for any purpose here, the same bits.
+    /// FNV-1a's step (xor, then multiply by the 64-bit FNV prime) over the 64 bits of every
+    /// position, velocity and density, fluid and walls, a value at a time (not byte by byte,
+    /// as FNV-1a proper and the fingerprint's `fnv` hasher go): the state as the golden hash
+    /// files and a record's replay hash hold it. Two states with the same hash are, for any
+    /// purpose here, the same bits.
     pub fn state_hash(&self) -> u64 {
         let mut h = 0xcbf2_9ce4_8422_2325_u64;
         for v in self

@@ -263,6 +263,55 @@ fn the_physics_fingerprint_is_that_of_every_golden_file() {
     assert_eq!(fp, sph_tests::fnv_of_files(&files));
 }
 
+/// The hash behind the physics fingerprint, the definition hashes and the member ids is FNV-1a
+/// of 64 bits: the published values of its reference test vectors (Fowler, Noll & Vo), which
+/// FNV-1 (multiply before the xor) or another offset basis would not give.
+#[test]
+fn the_fingerprint_and_id_hash_is_fnv1a_64() {
+    use sph_experiments::records::fnv1a_hex;
+    assert_eq!(fnv1a_hex(b""), "cbf29ce484222325");
+    assert_eq!(fnv1a_hex(b"a"), "af63dc4c8601ec8c");
+    assert_eq!(fnv1a_hex(b"foobar"), "85944171f73967e8");
+}
+
+/// Every shipped study whose results are committed expands today to the members it ran as:
+/// the definition hash and every member id of `reports/studies/<name>/study.json` are what
+/// this build computes from `experiments/<name>.toml` (the ids name the records on disk, and
+/// `--resume` and merge find a member by them).
+#[test]
+fn the_shipped_studies_keep_their_committed_ids_and_definition_hashes() {
+    use sph_experiments::study::{Study, StudyHeader};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(root.join("experiments"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut compared = 0;
+    for file in files {
+        let study = Study::load(&file).unwrap_or_else(|e| panic!("{}: {e:#}", file.display()));
+        let committed = root
+            .join("reports/studies")
+            .join(&study.name)
+            .join("study.json");
+        if !sph_experiments::records::json_form(&committed).is_file() {
+            continue;
+        }
+        let head: StudyHeader = sph_experiments::records::read_json(&committed).unwrap();
+        assert_eq!(
+            study.definition_hash, head.study.definition_hash,
+            "{}: definition hash",
+            study.name
+        );
+        let ids: Vec<&str> = study.members.iter().map(|m| m.entry.id.as_str()).collect();
+        let committed_ids: Vec<&str> = head.study.members.iter().map(|m| m.id.as_str()).collect();
+        assert_eq!(ids, committed_ids, "{}: member ids", study.name);
+        compared += 1;
+    }
+    assert!(compared >= 5, "only {compared} committed studies compared");
+}
+
 /// The run configurations inside a JSON document: every object under a key `config` that
 /// reads as one.
 fn configs_in(v: &serde_json::Value, at: &str, out: &mut Vec<(String, RunConfig)>) {

@@ -29,6 +29,16 @@ pub struct Provenance {
 /// Text a build writes from its own constants and a record reads back as its own.
 pub type Text = Cow<'static, str>;
 
+/// FNV-1a, 64 bits (Fowler, Noll & Vo), of `bytes` as 16 hex digits: the stable hash of the
+/// physics fingerprint (the golden files read in turn, in the build script), of a study's
+/// definition and of each member's id. The `fnv` crate's hasher, fed the bytes with `write`.
+pub fn fnv1a_hex(bytes: &[u8]) -> String {
+    use std::hash::Hasher;
+    let mut h = fnv::FnvHasher::default();
+    h.write(bytes);
+    format!("{:016x}", h.finish())
+}
+
 impl Provenance {
     pub fn current() -> Self {
         Provenance {

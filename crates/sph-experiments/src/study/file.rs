@@ -94,14 +94,9 @@ pub struct Study<M = Member> {
     pub members: Vec<M>,
 }
 
-/// FNV-1a, 64 bits (Fowler, Noll & Vo): a stable hash of a canonical text.
+/// FNV-1a, 64 bits: a stable hash of a canonical text (the definition, a member's id).
 fn fnv1a(text: &str) -> String {
-    let mut h: u64 = 0xcbf29ce484222325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x100000001b3);
-    }
-    format!("{h:016x}")
+    crate::records::fnv1a_hex(text.as_bytes())
 }
 
 /// A log-rank comparison: the members whose axis values match `a`, against those matching `b`.
