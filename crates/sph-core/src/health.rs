@@ -231,6 +231,7 @@ crate::simd::dispatched! {
 /// Is every particle's state finite and 0 <= y <= gap? No early exit, so that it vectorises.
 #[inline(always)]
 fn all_sound_for<L: crate::simd::Lanes>(
+    _: L,
     x: &[f64],
     y: &[f64],
     vx: &[f64],
@@ -260,7 +261,7 @@ crate::simd::dispatched! {
 
 /// Is every density within [lo, hi]? No early exit.
 #[inline(always)]
-fn all_within_for<L: crate::simd::Lanes>(rho: &[f64], lo: f64, hi: f64) -> bool {
+fn all_within_for<L: crate::simd::Lanes>(_: L, rho: &[f64], lo: f64, hi: f64) -> bool {
     rho.iter().fold(true, |a, &r| a & (r >= lo) & (r <= hi))
 }
 
@@ -274,6 +275,7 @@ crate::simd::dispatched! {
 /// squares of v + c. No early exit.
 #[inline(always)]
 fn all_steps_fine_for<L: crate::simd::Lanes>(
+    _: L,
     ax: &[f64],
     ay: &[f64],
     h: &[f64],

@@ -153,7 +153,7 @@ dispatched! {
 
 /// pos[i] = [x_i, y_i, h_i, 0].
 #[inline(always)]
-fn pack_positions_for<L: Lanes>(pos: &mut [Quad], x: &[f64], y: &[f64], h: &[f64]) {
+fn pack_positions_for<L: Lanes>(_: L, pos: &mut [Quad], x: &[f64], y: &[f64], h: &[f64]) {
     let n = pos.len();
     let (x, y, h) = (&x[..n], &y[..n], &h[..n]);
     for (q, ((&x, &y), &h)) in pos.iter_mut().zip(x.iter().zip(y).zip(h)) {
@@ -175,6 +175,7 @@ dispatched! {
 /// [`groups_with`], with W or without.
 #[inline(always)]
 fn groups<L: Lanes, K: Kernel>(
+    l: L,
     nl: &NeighbourList,
     pos: &[Quad],
     domain: &Domain,
@@ -183,9 +184,9 @@ fn groups<L: Lanes, K: Kernel>(
     o: Out,
 ) {
     if values {
-        groups_with::<L, K, true>(nl, pos, domain, uniform_inv_h, o)
+        groups_with::<L, K, true>(l, nl, pos, domain, uniform_inv_h, o)
     } else {
-        groups_with::<L, K, false>(nl, pos, domain, uniform_inv_h, o)
+        groups_with::<L, K, false>(l, nl, pos, domain, uniform_inv_h, o)
     }
 }
 
@@ -197,6 +198,7 @@ fn groups<L: Lanes, K: Kernel>(
 /// computed and stored when `V`.
 #[inline(always)]
 fn groups_with<L: Lanes, K: Kernel, const V: bool>(
+    l: L,
     nl: &NeighbourList,
     pos: &[Quad],
     domain: &Domain,
@@ -219,7 +221,7 @@ fn groups_with<L: Lanes, K: Kernel, const V: bool>(
     // built for this split).
     let first = copied_chunks.partition_point(|&c| (c as usize) < base / LANES);
     let last = copied_chunks.partition_point(|&c| (c as usize) < end / LANES);
-    let c = Computing::<L, K>::new(nl, pos, domain, uniform_inv_h);
+    let c = Computing::<L, K>::new(l, nl, pos, domain, uniform_inv_h);
     for g in o.groups.clone() {
         let (gs, glen) = nl.group(g);
         let rows = nl.group_rows(g);
@@ -241,7 +243,7 @@ fn groups_with<L: Lanes, K: Kernel, const V: bool>(
         let min_len = lens[0].min(lens[1]).min(lens[2]).min(lens[3]);
         // SAFETY: r[l] < n_rows <= pos.len() (asserted above).
         let row = unsafe {
-            let [xi, yi, hi, _] = L::transpose4([
+            let [xi, yi, hi, _] = l.transpose4([
                 pos.as_ptr().add(r[0]) as *const f64,
                 pos.as_ptr().add(r[1]) as *const f64,
                 pos.as_ptr().add(r[2]) as *const f64,
@@ -271,7 +273,7 @@ fn groups_with<L: Lanes, K: Kernel, const V: bool>(
             unsafe { c.two::<V>(&row, gs, k, k, base, &mut o) };
         }
     }
-    let zero = L::zero();
+    let zero = l.zero();
     for &ch in &copied_chunks[first..last] {
         let e = LANES * ch as usize;
         // SAFETY: the chunk and its mirrors lie in base..end (as the list's copied chunks were
@@ -286,15 +288,15 @@ fn groups_with<L: Lanes, K: Kernel, const V: bool>(
                 *mp.add(3) as usize - base,
             ];
             let c = e - base;
-            let dx = L::sub(zero, L::gather(o.dx.as_ptr(), mc));
-            let dy = L::sub(zero, L::gather(o.dy.as_ptr(), mc));
-            let f = L::gather(o.f.as_ptr(), mc);
-            L::store(o.dx.as_mut_ptr().add(c), dx);
-            L::store(o.dy.as_mut_ptr().add(c), dy);
+            let dx = l.sub(zero, l.gather(o.dx.as_ptr(), mc));
+            let dy = l.sub(zero, l.gather(o.dy.as_ptr(), mc));
+            let f = l.gather(o.f.as_ptr(), mc);
+            l.store(o.dx.as_mut_ptr().add(c), dx);
+            l.store(o.dy.as_mut_ptr().add(c), dy);
             if V {
-                L::store(o.w.as_mut_ptr().add(c), L::gather(o.w.as_ptr(), mc));
+                l.store(o.w.as_mut_ptr().add(c), l.gather(o.w.as_ptr(), mc));
             }
-            L::store(o.f.as_mut_ptr().add(c), f);
+            l.store(o.f.as_mut_ptr().add(c), f);
         }
     }
 }
@@ -310,6 +312,7 @@ struct RowVectors<L: Lanes> {
 
 /// What computing a chunk needs.
 struct Computing<'a, L: Lanes, K: Kernel> {
+    l: L,
     nl: &'a NeighbourList,
     pos: &'a [Quad],
     uniform_inv_h: Option<f64>,
@@ -325,25 +328,27 @@ struct Computing<'a, L: Lanes, K: Kernel> {
 impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
     #[inline(always)]
     fn new(
+        l: L,
         nl: &'a NeighbourList,
         pos: &'a [Quad],
         domain: &Domain,
         uniform_inv_h: Option<f64>,
     ) -> Self {
         Computing {
+            l,
             nl,
             pos,
             uniform_inv_h,
-            width: L::splat(domain.width),
-            half: L::splat(0.5 * domain.width),
-            neg_width: L::splat(-domain.width),
-            neg_half: L::splat(-0.5 * domain.width),
+            width: l.splat(domain.width),
+            half: l.splat(0.5 * domain.width),
+            neg_width: l.splat(-domain.width),
+            neg_half: l.splat(-0.5 * domain.width),
             y_period: domain.periodic_y.then(|| {
                 [
-                    L::splat(domain.gap),
-                    L::splat(0.5 * domain.gap),
-                    L::splat(-domain.gap),
-                    L::splat(-0.5 * domain.gap),
+                    l.splat(domain.gap),
+                    l.splat(0.5 * domain.gap),
+                    l.splat(-domain.gap),
+                    l.splat(-0.5 * domain.gap),
                 ]
             }),
             k: K::default(),
@@ -357,55 +362,50 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
     /// gs is a group's first slot and k < its length.
     #[inline(always)]
     unsafe fn geometry(&self, row: &RowVectors<L>, gs: usize, k: usize) -> (L::V, L::V, Lane<L>) {
-        let (nl, pos) = (self.nl, self.pos);
+        let (l, nl, pos) = (self.l, self.nl, self.pos);
         // SAFETY: the list's indices are below pos.len() (checked in `groups`).
         unsafe {
             let jp = nl.j().as_ptr().add(gs + LANES * k);
             let pj = |l: usize| pos.as_ptr().add(*jp.add(l) as usize) as *const f64;
-            let [xj, yj, hj, _] = L::transpose4([pj(0), pj(1), pj(2), pj(3)]);
-            let d = L::sub(row.xi, xj);
+            let [xj, yj, hj, _] = l.transpose4([pj(0), pj(1), pj(2), pj(3)]);
+            let d = l.sub(row.xi, xj);
             // Minimum image, to the bit the value of Domain::wrap_dx: d - width, d + width or
             // d - 0.
-            let zero = L::zero();
-            let t = L::select_gt(
+            let zero = l.zero();
+            let t = l.select_gt(
                 d,
                 self.half,
                 self.width,
-                L::select_gt(self.neg_half, d, self.neg_width, zero),
+                l.select_gt(self.neg_half, d, self.neg_width, zero),
             );
-            let mut dx = L::sub(d, t);
+            let mut dx = l.sub(d, t);
             if k >= row.min_len {
                 // Padding entries lie beyond every kernel's support: W = f = 0.
-                let mut a = L::to_array(dx);
+                let mut a = l.to_array(dx);
                 for (v, &n) in a.iter_mut().zip(&row.lens) {
                     if k >= n {
                         *v = PADDING_DX;
                     }
                 }
-                dx = L::from_array(a);
+                dx = l.from_array(a);
             }
             let inv = match self.uniform_inv_h {
-                Some(v) => Lane(L::splat(v)),
+                Some(v) => l.lane(l.splat(v)),
                 None => {
-                    let s = L::to_array(L::add(row.hi, hj));
-                    Lane(L::from_array([
-                        2.0 / s[0],
-                        2.0 / s[1],
-                        2.0 / s[2],
-                        2.0 / s[3],
-                    ]))
+                    let s = l.to_array(l.add(row.hi, hj));
+                    l.lane(l.from_array([2.0 / s[0], 2.0 / s[1], 2.0 / s[2], 2.0 / s[3]]))
                 }
             };
-            let mut dy = L::sub(row.yi, yj);
+            let mut dy = l.sub(row.yi, yj);
             if let Some([period, half, neg_period, neg_half]) = self.y_period {
                 // The same image in y, to the bit the value of Domain::wrap_dy.
-                let t = L::select_gt(
+                let t = l.select_gt(
                     dy,
                     half,
                     period,
-                    L::select_gt(neg_half, dy, neg_period, zero),
+                    l.select_gt(neg_half, dy, neg_period, zero),
                 );
-                dy = L::sub(dy, t);
+                dy = l.sub(dy, t);
             }
             (dx, dy, inv)
         }
@@ -426,25 +426,26 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
         base: usize,
         o: &mut Out,
     ) {
+        let l = self.l;
         unsafe {
             let (dxa, dya, inva) = self.geometry(row, gs, ka);
             let (dxb, dyb, invb) = self.geometry(row, gs, kb);
             // Both chunks side by side (eight lanes where the backend has them).
-            let (dx, dy) = (L::join(dxa, dxb), L::join(dya, dyb));
+            let (dx, dy) = (l.join(dxa, dxb), l.join(dya, dyb));
             let r = (dx * dx + dy * dy).sqrt();
-            let (w, f) = self.k.pair_r(r, L::join(inva.0, invb.0));
-            let (fa, fb) = L::split(f);
+            let (w, f) = self.k.pair_r(r, l.join(inva.v, invb.v));
+            let (fa, fb) = l.split(f);
             let (ca, cb) = (gs + LANES * ka - base, gs + LANES * kb - base);
-            L::store(o.dx.as_mut_ptr().add(ca), dxa);
-            L::store(o.dy.as_mut_ptr().add(ca), dya);
-            L::store(o.f.as_mut_ptr().add(ca), fa);
-            L::store(o.dx.as_mut_ptr().add(cb), dxb);
-            L::store(o.dy.as_mut_ptr().add(cb), dyb);
-            L::store(o.f.as_mut_ptr().add(cb), fb);
+            l.store(o.dx.as_mut_ptr().add(ca), dxa);
+            l.store(o.dy.as_mut_ptr().add(ca), dya);
+            l.store(o.f.as_mut_ptr().add(ca), fa);
+            l.store(o.dx.as_mut_ptr().add(cb), dxb);
+            l.store(o.dy.as_mut_ptr().add(cb), dyb);
+            l.store(o.f.as_mut_ptr().add(cb), fb);
             if V {
-                let (wa, wb) = L::split(w);
-                L::store(o.w.as_mut_ptr().add(ca), wa);
-                L::store(o.w.as_mut_ptr().add(cb), wb);
+                let (wa, wb) = l.split(w);
+                l.store(o.w.as_mut_ptr().add(ca), wa);
+                l.store(o.w.as_mut_ptr().add(cb), wb);
             }
         }
     }

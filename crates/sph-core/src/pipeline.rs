@@ -189,7 +189,7 @@ struct Chunk<L: Lanes> {
 /// # Safety
 /// `check_lengths` passed for these `nl` and `pairs`, and e is a chunk of a group.
 #[inline(always)]
-unsafe fn chunk<L: Lanes>(nl: &NeighbourList, pairs: &Pairs, e: usize) -> Chunk<L> {
+unsafe fn chunk<L: Lanes>(l: L, nl: &NeighbourList, pairs: &Pairs, e: usize) -> Chunk<L> {
     unsafe {
         let js = nl.j().as_ptr().add(e);
         Chunk {
@@ -199,10 +199,10 @@ unsafe fn chunk<L: Lanes>(nl: &NeighbourList, pairs: &Pairs, e: usize) -> Chunk<
                 *js.add(2) as usize,
                 *js.add(3) as usize,
             ],
-            dx: L::load(pairs.dx.as_ptr().add(e)),
-            dy: L::load(pairs.dy.as_ptr().add(e)),
-            w: L::load(pairs.w.as_ptr().add(e)),
-            f: L::load(pairs.f.as_ptr().add(e)),
+            dx: l.load(pairs.dx.as_ptr().add(e)),
+            dy: l.load(pairs.dy.as_ptr().add(e)),
+            w: l.load(pairs.w.as_ptr().add(e)),
+            f: l.load(pairs.f.as_ptr().add(e)),
         }
     }
 }
@@ -233,7 +233,7 @@ dispatched! {
 
 /// The equation of state at every density (eq. 15).
 #[inline(always)]
-fn pressures_for<L: Lanes>(pres: &mut [f64], rho: &[f64], eos: Eos, c2: f64, rho0: f64) {
+fn pressures_for<L: Lanes>(_: L, pres: &mut [f64], rho: &[f64], eos: Eos, c2: f64, rho0: f64) {
     let rho = &rho[..pres.len()];
     match eos {
         Eos::Linear => {
@@ -263,6 +263,7 @@ dispatched! {
 /// V = m / rho, and pass 1's record [v_x, v_y, V, m].
 #[inline(always)]
 fn volumes_for<L: Lanes>(
+    _: L,
     vol: &mut [f64],
     pack1: &mut [Quad],
     mass: &[f64],
@@ -289,7 +290,13 @@ dispatched! {
 
 /// Eq. 12-13 at every row.
 #[inline(always)]
-fn stresses_for<L: Lanes>(stress: &mut [Stress], grad: &[VelocityGradient], pres: &[f64], mu: f64) {
+fn stresses_for<L: Lanes>(
+    _: L,
+    stress: &mut [Stress],
+    grad: &[VelocityGradient],
+    pres: &[f64],
+    mu: f64,
+) {
     let n = stress.len();
     let (grad, pres) = (&grad[..n], &pres[..n]);
     for ((s, g), &p) in stress.iter_mut().zip(grad).zip(pres) {
@@ -313,6 +320,7 @@ dispatched! {
 /// the corrected one.
 #[inline(always)]
 fn pack_stress_for<L: Lanes>(
+    _: L,
     s_rho2: &mut [Stress],
     pack2: &mut [Quad],
     stress: &[Stress],
@@ -577,6 +585,7 @@ fn lanes_of(nl: &NeighbourList, g: usize) -> ([usize; 4], usize) {
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn density_groups<L: Lanes, C: Correction>(
+    l: L,
     p: &Particles,
     nl: &NeighbourList,
     pairs: &Pairs,
@@ -587,7 +596,7 @@ fn density_groups<L: Lanes, C: Correction>(
     out: &mut [f64],
 ) {
     let corrected = C::VALUE_CORRECTED;
-    let z = L::zero();
+    let z = l.zero();
     let first_row = LANES * g0;
     let n_groups = out.len().div_ceil(LANES);
     for g in g0..g0 + n_groups {
@@ -600,30 +609,30 @@ fn density_groups<L: Lanes, C: Correction>(
         for k in 0..glen {
             // SAFETY: check_lengths passed (in density_summation).
             let (c, m, v) = unsafe {
-                let c = chunk::<L>(nl, pairs, gs + LANES * k);
-                let m = L::gather(p.mass.as_ptr(), c.j);
-                let v = L::gather(vol.as_ptr(), c.j);
+                let c = chunk(l, nl, pairs, gs + LANES * k);
+                let m = l.gather(p.mass.as_ptr(), c.j);
+                let v = l.gather(vol.as_ptr(), c.j);
                 (c, m, v)
             };
-            b0 = L::acc(b0, m, c.w);
+            b0 = l.acc(b0, m, c.w);
             if corrected {
-                let mf = L::mul(m, c.f);
-                b1 = L::acc(b1, mf, c.dx);
-                b2 = L::acc(b2, mf, c.dy);
-                let om = L::mul(v, c.w);
-                let vf = L::mul(v, c.f);
-                let (gx, gy) = (L::mul(vf, c.dx), L::mul(vf, c.dy));
-                m00 = L::add(m00, om);
-                m01x = L::dec(m01x, om, c.dx);
-                m01y = L::dec(m01y, om, c.dy);
-                m10x = L::add(m10x, gx);
-                m10y = L::add(m10y, gy);
-                axx = L::dec(axx, gx, c.dx);
-                axy = L::dec(axy, gx, c.dy);
-                ayy = L::dec(ayy, gy, c.dy);
+                let mf = l.mul(m, c.f);
+                b1 = l.acc(b1, mf, c.dx);
+                b2 = l.acc(b2, mf, c.dy);
+                let om = l.mul(v, c.w);
+                let vf = l.mul(v, c.f);
+                let (gx, gy) = (l.mul(vf, c.dx), l.mul(vf, c.dy));
+                m00 = l.add(m00, om);
+                m01x = l.dec(m01x, om, c.dx);
+                m01y = l.dec(m01y, om, c.dy);
+                m10x = l.add(m10x, gx);
+                m10y = l.add(m10y, gy);
+                axx = l.dec(axx, gx, c.dx);
+                axy = l.dec(axy, gx, c.dy);
+                ayy = l.dec(ayy, gy, c.dy);
             }
         }
-        let a = |v: L::V| L::to_array(v);
+        let a = |v: L::V| l.to_array(v);
         let (b0, b1, b2) = (a(b0), a(b1), a(b2));
         let (m00, m01x, m01y, m10x, m10y) = (a(m00), a(m01x), a(m01y), a(m10x), a(m10y));
         let (axx, axy, ayy) = (a(axx), a(axy), a(ayy));
@@ -670,6 +679,7 @@ fn fluid_chunks<W: WallModel>(
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
+    l: L,
     wall: &W,
     p: &Particles,
     nl: &NeighbourList,
@@ -686,7 +696,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
     ops: &mut [C::Op],
 ) {
     let nf = p.n_fluid;
-    let z = L::zero();
+    let z = l.zero();
     let first_row = LANES * g0;
     let n_groups = grad.len().div_ceil(LANES);
     // Walls that show their own velocities are read as the fluid is.
@@ -701,8 +711,8 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
                 wall.own_velocity(i)
             }
         });
-        let vxi = L::from_array(vi.map(|v| v.0));
-        let vyi = L::from_array(vi.map(|v| v.1));
+        let vxi = l.from_array(vi.map(|v| v.0));
+        let vyi = l.from_array(vi.map(|v| v.1));
         let (mut sxx, mut sxy, mut syx, mut syy) = (z, z, z, z);
         let (mut tx, mut ty, mut cont) = (z, z, z);
         let (mut m00, mut m01x, mut m01y, mut m10x, mut m10y) = (z, z, z, z, z);
@@ -715,52 +725,52 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
                 let e = gs + LANES * k;
                 // SAFETY: check_lengths passed (in pass1); indices are below the particle count.
                 let (c, v, m, vx, vy) = unsafe {
-                    let c = chunk::<L>(nl, pairs, e);
+                    let c = chunk(l, nl, pairs, e);
                     let [vx, vy, v, m] =
-                        L::transpose4(c.j.map(|j| pack1.as_ptr().add(j) as *const f64));
+                        l.transpose4(c.j.map(|j| pack1.as_ptr().add(j) as *const f64));
                     // The neighbours' velocities as each row sees them (a padding entry points at
                     // a row of the group and has zero weights).
                     let (vx, vy) = if WALLS_AS_FLUID {
                         (vx, vy)
                     } else {
-                        let (mut ax, mut ay) = (L::to_array(vx), L::to_array(vy));
+                        let (mut ax, mut ay) = (l.to_array(vx), l.to_array(vy));
                         for l in 0..nr {
                             let j = c.j[l];
                             if j >= nf && k < nl.row_len(r[l]).0 {
                                 (ax[l], ay[l]) = wall.velocity(p, r[l], j, vi[l]);
                             }
                         }
-                        (L::from_array(ax), L::from_array(ay))
+                        (l.from_array(ax), l.from_array(ay))
                     };
                     (c, v, m, vx, vy)
                 };
-                let vf = L::mul(v, c.f);
-                let (gx, gy) = (L::mul(vf, c.dx), L::mul(vf, c.dy));
-                let (dvx, dvy) = (L::sub(vx, vxi), L::sub(vy, vyi));
-                sxx = L::acc(sxx, dvx, gx);
-                sxy = L::acc(sxy, dvx, gy);
-                syx = L::acc(syx, dvy, gx);
-                syy = L::acc(syy, dvy, gy);
+                let vf = l.mul(v, c.f);
+                let (gx, gy) = (l.mul(vf, c.dx), l.mul(vf, c.dy));
+                let (dvx, dvy) = (l.sub(vx, vxi), l.sub(vy, vyi));
+                sxx = l.acc(sxx, dvx, gx);
+                sxy = l.acc(sxy, dvx, gy);
+                syx = l.acc(syx, dvy, gx);
+                syy = l.acc(syy, dvy, gy);
                 if C::A {
-                    axx = L::dec(axx, gx, c.dx);
+                    axx = l.dec(axx, gx, c.dx);
                     if C::A_XY {
-                        axy = L::dec(axy, gx, c.dy);
+                        axy = l.dec(axy, gx, c.dy);
                     }
-                    ayy = L::dec(ayy, gy, c.dy);
+                    ayy = l.dec(ayy, gy, c.dy);
                 }
                 if C::VALUE {
-                    let om = L::mul(v, c.w);
-                    m00 = L::add(m00, om);
-                    m01x = L::dec(m01x, om, c.dx);
-                    m01y = L::dec(m01y, om, c.dy);
-                    m10x = L::add(m10x, gx);
-                    m10y = L::add(m10y, gy);
-                    tx = L::acc(tx, dvx, om);
-                    ty = L::acc(ty, dvy, om);
+                    let om = l.mul(v, c.w);
+                    m00 = l.add(m00, om);
+                    m01x = l.dec(m01x, om, c.dx);
+                    m01y = l.dec(m01y, om, c.dy);
+                    m10x = l.add(m10x, gx);
+                    m10y = l.add(m10y, gy);
+                    tx = l.acc(tx, dvx, om);
+                    ty = l.acc(ty, dvy, om);
                 }
                 if C::SPH_FORMS {
-                    let dot = L::add(L::mul(dvx, c.dx), L::mul(dvy, c.dy));
-                    cont = L::acc(cont, L::mul(m, c.f), dot);
+                    let dot = l.add(l.mul(dvx, c.dx), l.mul(dvy, c.dy));
+                    cont = l.acc(cont, l.mul(m, c.f), dot);
                 }
             }};
         }
@@ -770,7 +780,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
         for k in fluid_k..glen {
             chunk_body!(k, false);
         }
-        let a = |v: L::V| L::to_array(v);
+        let a = |v: L::V| l.to_array(v);
         let (sxx, sxy, syx, syy) = (a(sxx), a(sxy), a(syx), a(syy));
         let (tx, ty, cont) = (a(tx), a(ty), a(cont));
         let (m00, m01x, m01y, m10x, m10y) = (a(m00), a(m01x), a(m01y), a(m10x), a(m10y));
@@ -960,6 +970,7 @@ fn pass2_row<C: Correction, W: WallModel>(
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
+    l: L,
     wall: &W,
     p: &Particles,
     nl: &NeighbourList,
@@ -972,7 +983,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
     g0: usize,
     out: &mut [[f64; 2]],
 ) {
-    let z = L::zero();
+    let z = l.zero();
     let first_row = LANES * g0;
     let n_groups = out.len().div_ceil(LANES);
     let nf = p.n_fluid;
@@ -993,9 +1004,9 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
         let field = if C::SPH_FORMS { sf.s_rho2 } else { sf.stress };
         let si = r.map(|i| field[i]);
         let s_i = [
-            L::from_array(si.map(|s| s.xx)),
-            L::from_array(si.map(|s| s.xy)),
-            L::from_array(si.map(|s| s.yy)),
+            l.from_array(si.map(|s| s.xx)),
+            l.from_array(si.map(|s| s.xy)),
+            l.from_array(si.map(|s| s.yy)),
         ];
         let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = (z, z, z, z, z, z);
         let (mut txx, mut txy, mut tyy) = (z, z, z);
@@ -1007,10 +1018,10 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
                 let e = gs + LANES * k;
                 // SAFETY: check_lengths passed (in pass2); indices are below the particle count.
                 let (c, sj, aux) = unsafe {
-                    let c = chunk::<L>(nl, pairs, e);
+                    let c = chunk(l, nl, pairs, e);
                     // The packed [s, a] of the neighbours, where a = m (eq. 14) or V (corrected).
                     let [xx, xy, yy, a] =
-                        L::transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
+                        l.transpose4(c.j.map(|j| pack2.as_ptr().add(j) as *const f64));
                     if WALLS_AS_FLUID {
                         (c, [xx, xy, yy], a)
                     } else {
@@ -1018,10 +1029,10 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
                         // (a wall that is no row has no packed slot); padding entries have zero
                         // weights.
                         let mut q = [
-                            L::to_array(xx),
-                            L::to_array(xy),
-                            L::to_array(yy),
-                            L::to_array(a),
+                            l.to_array(xx),
+                            l.to_array(xy),
+                            l.to_array(yy),
+                            l.to_array(a),
                         ];
                         for l in 0..nr {
                             let (i, j) = (r[l], c.j[l]);
@@ -1034,39 +1045,39 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
                                 (q[0][l], q[1][l], q[2][l], q[3][l]) = (s.xx, s.xy, s.yy, aux);
                             }
                         }
-                        let v = q.map(|x| L::from_array(x));
+                        let v = q.map(|x| l.from_array(x));
                         (c, [v[0], v[1], v[2]], v[3])
                     }
                 };
                 if C::SPH_FORMS {
                     // Eq. 14: sum_j m_j (s_i + s_j) . grad_i W_ij with s = sigma / rho^2.
-                    let t = L::mul(aux, c.f);
+                    let t = l.mul(aux, c.f);
                     let (xx, xy, yy) = (
-                        L::add(sj[0], s_i[0]),
-                        L::add(sj[1], s_i[1]),
-                        L::add(sj[2], s_i[2]),
+                        l.add(sj[0], s_i[0]),
+                        l.add(sj[1], s_i[1]),
+                        l.add(sj[2], s_i[2]),
                     );
-                    a0 = L::acc(a0, t, L::add(L::mul(xx, c.dx), L::mul(xy, c.dy)));
-                    a1 = L::acc(a1, t, L::add(L::mul(xy, c.dx), L::mul(yy, c.dy)));
+                    a0 = l.acc(a0, t, l.add(l.mul(xx, c.dx), l.mul(xy, c.dy)));
+                    a1 = l.acc(a1, t, l.add(l.mul(xy, c.dx), l.mul(yy, c.dy)));
                 } else {
-                    let vf = L::mul(aux, c.f);
-                    let (gx, gy) = (L::mul(vf, c.dx), L::mul(vf, c.dy));
+                    let vf = l.mul(aux, c.f);
+                    let (gx, gy) = (l.mul(vf, c.dx), l.mul(vf, c.dy));
                     let (dxx, dxy, dyy) = (
-                        L::sub(sj[0], s_i[0]),
-                        L::sub(sj[1], s_i[1]),
-                        L::sub(sj[2], s_i[2]),
+                        l.sub(sj[0], s_i[0]),
+                        l.sub(sj[1], s_i[1]),
+                        l.sub(sj[2], s_i[2]),
                     );
-                    a0 = L::acc(a0, dxx, gx);
-                    a1 = L::acc(a1, dxx, gy);
-                    a2 = L::acc(a2, dxy, gx);
-                    a3 = L::acc(a3, dxy, gy);
-                    a4 = L::acc(a4, dyy, gx);
-                    a5 = L::acc(a5, dyy, gy);
+                    a0 = l.acc(a0, dxx, gx);
+                    a1 = l.acc(a1, dxx, gy);
+                    a2 = l.acc(a2, dxy, gx);
+                    a3 = l.acc(a3, dxy, gy);
+                    a4 = l.acc(a4, dyy, gx);
+                    a5 = l.acc(a5, dyy, gy);
                     if C::VALUE {
-                        let om = L::mul(aux, c.w);
-                        txx = L::acc(txx, dxx, om);
-                        txy = L::acc(txy, dxy, om);
-                        tyy = L::acc(tyy, dyy, om);
+                        let om = l.mul(aux, c.w);
+                        txx = l.acc(txx, dxx, om);
+                        txy = l.acc(txy, dxy, om);
+                        tyy = l.acc(tyy, dyy, om);
                     }
                 }
             }};
@@ -1077,7 +1088,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
         for k in fluid_k..glen {
             chunk_body!(k, false);
         }
-        let a = |v: L::V| L::to_array(v);
+        let a = |v: L::V| l.to_array(v);
         let (a0, a1, a2, a3, a4, a5) = (a(a0), a(a1), a(a2), a(a3), a(a4), a(a5));
         let (txx, txy, tyy) = (a(txx), a(txy), a(tyy));
         for l in 0..nr {

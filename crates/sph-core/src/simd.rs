@@ -7,58 +7,72 @@
 //! a multiply with an add or approximates a division or a square root, so the rounding is the
 //! same in all. [`Real`] lets a formula (a kernel) be written once for one value, four lanes or
 //! eight.
+//!
+//! Sound by construction: a backend is a value, a zero-sized token, and every operation takes
+//! it. The tokens of the intrinsic backends ([`Avx2`], [`Avx512`]) have private fields and one
+//! constructor each, which returns one only where the CPU has the instruction set, so no safe
+//! code can run an AVX2 or AVX-512 instruction on a CPU without it: holding the token is the
+//! proof. The lane values built from a token ([`Lane`], and `Eight`, the eight lanes of
+//! AVX-512) carry it. `dispatched!` takes the token of the backend in force ([`Backend`]) and
+//! hands it to an entry point compiled for its instruction set (`#[target_feature]`, called in
+//! an `unsafe` block whose one obligation, the features, the token discharges).
 
-/// A backend of four f64 lanes. Crate-private: the AVX2 backend may only run where the
-/// feature test passed, which only `dispatched!` and [`wide`] ensure.
+/// A backend of four f64 lanes, its operations taking the backend's token (`self`).
+/// Crate-private.
 pub(crate) trait Lanes: Copy + 'static {
     type V: Copy;
-    fn zero() -> Self::V;
-    fn splat(x: f64) -> Self::V;
+    fn zero(self) -> Self::V;
+    fn splat(self, x: f64) -> Self::V;
     /// Lanes p[0..4].
     ///
     /// # Safety
     /// p points at four readable f64.
-    unsafe fn load(p: *const f64) -> Self::V;
+    unsafe fn load(self, p: *const f64) -> Self::V;
     /// Lanes base[idx[l]].
     ///
     /// # Safety
     /// Every base + idx[l] is readable.
-    unsafe fn gather(base: *const f64, idx: [usize; 4]) -> Self::V;
+    unsafe fn gather(self, base: *const f64, idx: [usize; 4]) -> Self::V;
     /// Lanes from an array.
-    fn from_array(a: [f64; 4]) -> Self::V;
-    fn add(a: Self::V, b: Self::V) -> Self::V;
-    fn sub(a: Self::V, b: Self::V) -> Self::V;
-    fn mul(a: Self::V, b: Self::V) -> Self::V;
-    fn to_array(a: Self::V) -> [f64; 4];
+    fn from_array(self, a: [f64; 4]) -> Self::V;
+    fn add(self, a: Self::V, b: Self::V) -> Self::V;
+    fn sub(self, a: Self::V, b: Self::V) -> Self::V;
+    fn mul(self, a: Self::V, b: Self::V) -> Self::V;
+    fn to_array(self, a: Self::V) -> [f64; 4];
     /// Four records of four f64, transposed: lane l of output k is p[l][k].
     ///
     /// # Safety
     /// Every p[l] points at four readable f64.
-    unsafe fn transpose4(p: [*const f64; 4]) -> [Self::V; 4];
+    unsafe fn transpose4(self, p: [*const f64; 4]) -> [Self::V; 4];
     /// Lane-wise: x where a > b, else y (false where either is NaN).
-    fn select_gt(a: Self::V, b: Self::V, x: Self::V, y: Self::V) -> Self::V;
-    fn div(a: Self::V, b: Self::V) -> Self::V;
-    fn sqrt(a: Self::V) -> Self::V;
+    fn select_gt(self, a: Self::V, b: Self::V, x: Self::V, y: Self::V) -> Self::V;
+    fn div(self, a: Self::V, b: Self::V) -> Self::V;
+    fn sqrt(self, a: Self::V) -> Self::V;
     /// Store the lanes at p[0..4].
     ///
     /// # Safety
     /// p points at four writable f64.
-    unsafe fn store(p: *mut f64, a: Self::V);
+    unsafe fn store(self, p: *mut f64, a: Self::V);
     /// Two chunks side by side, for a formula evaluated on both at once (the pair pass's
     /// kernel): one register of eight lanes where the backend has it, else the two chunks in
     /// turn. Lane for lane the same IEEE operations, so the same bits.
     type Pair: Real;
-    fn join(a: Self::V, b: Self::V) -> Self::Pair;
-    fn split(p: Self::Pair) -> (Self::V, Self::V);
+    fn join(self, a: Self::V, b: Self::V) -> Self::Pair;
+    fn split(self, p: Self::Pair) -> (Self::V, Self::V);
     /// a + x y (a multiply, then an add: not fused).
     #[inline(always)]
-    fn acc(a: Self::V, x: Self::V, y: Self::V) -> Self::V {
-        Self::add(a, Self::mul(x, y))
+    fn acc(self, a: Self::V, x: Self::V, y: Self::V) -> Self::V {
+        self.add(a, self.mul(x, y))
     }
     /// a - x y.
     #[inline(always)]
-    fn dec(a: Self::V, x: Self::V, y: Self::V) -> Self::V {
-        Self::sub(a, Self::mul(x, y))
+    fn dec(self, a: Self::V, x: Self::V, y: Self::V) -> Self::V {
+        self.sub(a, self.mul(x, y))
+    }
+    /// The lanes as a [`Real`].
+    #[inline(always)]
+    fn lane(self, v: Self::V) -> Lane<Self> {
+        Lane { l: self, v }
     }
 }
 
@@ -70,51 +84,51 @@ impl Lanes for Portable {
     type V = [f64; 4];
     type Pair = Two<Portable>;
     #[inline(always)]
-    fn join(a: [f64; 4], b: [f64; 4]) -> Two<Portable> {
-        Two(Lane(a), Lane(b))
+    fn join(self, a: [f64; 4], b: [f64; 4]) -> Two<Portable> {
+        Two(self.lane(a), self.lane(b))
     }
     #[inline(always)]
-    fn split(p: Two<Portable>) -> ([f64; 4], [f64; 4]) {
-        (p.0 .0, p.1 .0)
+    fn split(self, p: Two<Portable>) -> ([f64; 4], [f64; 4]) {
+        (p.0.v, p.1.v)
     }
     #[inline(always)]
-    fn zero() -> [f64; 4] {
+    fn zero(self) -> [f64; 4] {
         [0.0; 4]
     }
     #[inline(always)]
-    fn splat(x: f64) -> [f64; 4] {
+    fn splat(self, x: f64) -> [f64; 4] {
         [x; 4]
     }
     #[inline(always)]
-    unsafe fn load(p: *const f64) -> [f64; 4] {
+    unsafe fn load(self, p: *const f64) -> [f64; 4] {
         unsafe { std::ptr::read_unaligned(p as *const [f64; 4]) }
     }
     #[inline(always)]
-    unsafe fn gather(b: *const f64, i: [usize; 4]) -> [f64; 4] {
+    unsafe fn gather(self, b: *const f64, i: [usize; 4]) -> [f64; 4] {
         unsafe { [*b.add(i[0]), *b.add(i[1]), *b.add(i[2]), *b.add(i[3])] }
     }
     #[inline(always)]
-    fn from_array(a: [f64; 4]) -> [f64; 4] {
+    fn from_array(self, a: [f64; 4]) -> [f64; 4] {
         a
     }
     #[inline(always)]
-    fn add(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn add(self, a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] + b[0], a[1] + b[1], a[2] + b[2], a[3] + b[3]]
     }
     #[inline(always)]
-    fn sub(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn sub(self, a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] - b[0], a[1] - b[1], a[2] - b[2], a[3] - b[3]]
     }
     #[inline(always)]
-    fn mul(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn mul(self, a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] * b[0], a[1] * b[1], a[2] * b[2], a[3] * b[3]]
     }
     #[inline(always)]
-    fn to_array(a: [f64; 4]) -> [f64; 4] {
+    fn to_array(self, a: [f64; 4]) -> [f64; 4] {
         a
     }
     #[inline(always)]
-    unsafe fn transpose4(p: [*const f64; 4]) -> [[f64; 4]; 4] {
+    unsafe fn transpose4(self, p: [*const f64; 4]) -> [[f64; 4]; 4] {
         let r = unsafe { p.map(|q| std::ptr::read_unaligned(q as *const [f64; 4])) };
         [
             [r[0][0], r[1][0], r[2][0], r[3][0]],
@@ -124,87 +138,96 @@ impl Lanes for Portable {
         ]
     }
     #[inline(always)]
-    fn select_gt(a: [f64; 4], b: [f64; 4], x: [f64; 4], y: [f64; 4]) -> [f64; 4] {
+    fn select_gt(self, a: [f64; 4], b: [f64; 4], x: [f64; 4], y: [f64; 4]) -> [f64; 4] {
         let s = |l: usize| if a[l] > b[l] { x[l] } else { y[l] };
         [s(0), s(1), s(2), s(3)]
     }
     #[inline(always)]
-    unsafe fn store(p: *mut f64, a: [f64; 4]) {
+    unsafe fn store(self, p: *mut f64, a: [f64; 4]) {
         unsafe { std::ptr::write_unaligned(p as *mut [f64; 4], a) }
     }
     #[inline(always)]
-    fn div(a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
+    fn div(self, a: [f64; 4], b: [f64; 4]) -> [f64; 4] {
         [a[0] / b[0], a[1] / b[1], a[2] / b[2], a[3] / b[3]]
     }
     #[inline(always)]
-    fn sqrt(a: [f64; 4]) -> [f64; 4] {
+    fn sqrt(self, a: [f64; 4]) -> [f64; 4] {
         a.map(f64::sqrt)
     }
 }
 
-/// AVX2 intrinsics. Its functions may only run on a CPU with AVX2: [`dispatch`] uses it only
-/// inside functions compiled for AVX2, after the feature test.
+/// AVX2 intrinsics: the token that this CPU has AVX2. Made only by [`Avx2::new`].
 #[cfg(target_arch = "x86_64")]
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Avx2;
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Avx2(());
+
+#[cfg(target_arch = "x86_64")]
+impl Avx2 {
+    /// The token, if this CPU has AVX2 (std's cached feature test).
+    #[inline]
+    pub(crate) fn new() -> Option<Avx2> {
+        std::arch::is_x86_feature_detected!("avx2").then_some(Avx2(()))
+    }
+}
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use super::{Avx2, Lanes};
     use std::arch::x86_64::*;
 
-    // SAFETY (every function): reached only through `dispatch`, on a CPU with AVX2.
+    // SAFETY (every intrinsic below): `self` is an `Avx2`, which exists only where the CPU
+    // has AVX2 (`Avx2::new`), the one requirement of these intrinsics besides their pointers'.
     impl Lanes for Avx2 {
         type V = __m256d;
         type Pair = super::Two<Avx2>;
         #[inline(always)]
-        fn join(a: __m256d, b: __m256d) -> super::Two<Avx2> {
-            super::Two(super::Lane(a), super::Lane(b))
+        fn join(self, a: __m256d, b: __m256d) -> super::Two<Avx2> {
+            super::Two(self.lane(a), self.lane(b))
         }
         #[inline(always)]
-        fn split(p: super::Two<Avx2>) -> (__m256d, __m256d) {
-            (p.0 .0, p.1 .0)
+        fn split(self, p: super::Two<Avx2>) -> (__m256d, __m256d) {
+            (p.0.v, p.1.v)
         }
         #[inline(always)]
-        fn zero() -> __m256d {
+        fn zero(self) -> __m256d {
             unsafe { _mm256_setzero_pd() }
         }
         #[inline(always)]
-        fn splat(x: f64) -> __m256d {
+        fn splat(self, x: f64) -> __m256d {
             unsafe { _mm256_set1_pd(x) }
         }
         #[inline(always)]
-        unsafe fn load(p: *const f64) -> __m256d {
+        unsafe fn load(self, p: *const f64) -> __m256d {
             unsafe { _mm256_loadu_pd(p) }
         }
         #[inline(always)]
-        unsafe fn gather(b: *const f64, i: [usize; 4]) -> __m256d {
+        unsafe fn gather(self, b: *const f64, i: [usize; 4]) -> __m256d {
             unsafe { _mm256_set_pd(*b.add(i[3]), *b.add(i[2]), *b.add(i[1]), *b.add(i[0])) }
         }
         #[inline(always)]
-        fn from_array(a: [f64; 4]) -> __m256d {
+        fn from_array(self, a: [f64; 4]) -> __m256d {
             unsafe { _mm256_loadu_pd(a.as_ptr()) }
         }
         #[inline(always)]
-        fn add(a: __m256d, b: __m256d) -> __m256d {
+        fn add(self, a: __m256d, b: __m256d) -> __m256d {
             unsafe { _mm256_add_pd(a, b) }
         }
         #[inline(always)]
-        fn sub(a: __m256d, b: __m256d) -> __m256d {
+        fn sub(self, a: __m256d, b: __m256d) -> __m256d {
             unsafe { _mm256_sub_pd(a, b) }
         }
         #[inline(always)]
-        fn mul(a: __m256d, b: __m256d) -> __m256d {
+        fn mul(self, a: __m256d, b: __m256d) -> __m256d {
             unsafe { _mm256_mul_pd(a, b) }
         }
         #[inline(always)]
-        fn to_array(a: __m256d) -> [f64; 4] {
+        fn to_array(self, a: __m256d) -> [f64; 4] {
             let mut out = [0.0; 4];
             unsafe { _mm256_storeu_pd(out.as_mut_ptr(), a) };
             out
         }
         #[inline(always)]
-        unsafe fn transpose4(p: [*const f64; 4]) -> [__m256d; 4] {
+        unsafe fn transpose4(self, p: [*const f64; 4]) -> [__m256d; 4] {
             unsafe {
                 let (r0, r1) = (_mm256_loadu_pd(p[0]), _mm256_loadu_pd(p[1]));
                 let (r2, r3) = (_mm256_loadu_pd(p[2]), _mm256_loadu_pd(p[3]));
@@ -219,122 +242,140 @@ mod avx2 {
             }
         }
         #[inline(always)]
-        fn select_gt(a: __m256d, b: __m256d, x: __m256d, y: __m256d) -> __m256d {
+        fn select_gt(self, a: __m256d, b: __m256d, x: __m256d, y: __m256d) -> __m256d {
             unsafe { _mm256_blendv_pd(y, x, _mm256_cmp_pd::<_CMP_GT_OQ>(a, b)) }
         }
         #[inline(always)]
-        unsafe fn store(p: *mut f64, a: __m256d) {
+        unsafe fn store(self, p: *mut f64, a: __m256d) {
             unsafe { _mm256_storeu_pd(p, a) }
         }
         #[inline(always)]
-        fn div(a: __m256d, b: __m256d) -> __m256d {
+        fn div(self, a: __m256d, b: __m256d) -> __m256d {
             unsafe { _mm256_div_pd(a, b) }
         }
         #[inline(always)]
-        fn sqrt(a: __m256d) -> __m256d {
+        fn sqrt(self, a: __m256d) -> __m256d {
             unsafe { _mm256_sqrt_pd(a) }
         }
     }
 }
 
-/// AVX2's four lanes, plus eight lanes of AVX-512 for [`Lanes::Pair`]. Its functions may only
-/// run on a CPU with AVX-512F and VL: `dispatched!` uses it only inside functions compiled for
-/// them, after the feature test.
+/// AVX2's four lanes, plus eight lanes of AVX-512 for [`Lanes::Pair`]: the token that this CPU
+/// has AVX-512F, AVX-512VL and AVX2. Made only by [`Avx512::new`].
 #[cfg(target_arch = "x86_64")]
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct Avx512;
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Avx512(Avx2);
+
+#[cfg(target_arch = "x86_64")]
+impl Avx512 {
+    /// The token, if this CPU has AVX-512F, AVX-512VL and AVX2.
+    #[inline]
+    pub(crate) fn new() -> Option<Avx512> {
+        if std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+        {
+            Avx2::new().map(Avx512)
+        } else {
+            None
+        }
+    }
+}
 
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
-    use super::{Avx2, Avx512, Lanes, Real};
+    use super::{Avx512, Lanes, Real};
     use std::arch::x86_64::*;
 
-    // The four-lane operations are AVX2's, compiled here with AVX-512's registers.
+    // The four-lane operations are AVX2's (through the AVX2 token this one holds), compiled
+    // here with AVX-512's registers.
     impl Lanes for Avx512 {
         type V = __m256d;
         type Pair = Eight;
         #[inline(always)]
-        fn join(a: __m256d, b: __m256d) -> Eight {
-            // SAFETY (here and below): reached only on a CPU with AVX-512F and VL.
-            unsafe { Eight(_mm512_insertf64x4::<1>(_mm512_castpd256_pd512(a), b)) }
+        fn join(self, a: __m256d, b: __m256d) -> Eight {
+            // SAFETY (here and below): `self` is an `Avx512`, which exists only where the CPU
+            // has AVX-512F and VL (`Avx512::new`).
+            unsafe { Eight(self, _mm512_insertf64x4::<1>(_mm512_castpd256_pd512(a), b)) }
         }
         #[inline(always)]
-        fn split(p: Eight) -> (__m256d, __m256d) {
+        fn split(self, p: Eight) -> (__m256d, __m256d) {
             unsafe {
                 (
-                    _mm512_castpd512_pd256(p.0),
-                    _mm512_extractf64x4_pd::<1>(p.0),
+                    _mm512_castpd512_pd256(p.1),
+                    _mm512_extractf64x4_pd::<1>(p.1),
                 )
             }
         }
         #[inline(always)]
-        fn zero() -> __m256d {
-            Avx2::zero()
+        fn zero(self) -> __m256d {
+            self.0.zero()
         }
         #[inline(always)]
-        fn splat(x: f64) -> __m256d {
-            Avx2::splat(x)
+        fn splat(self, x: f64) -> __m256d {
+            self.0.splat(x)
         }
         #[inline(always)]
-        unsafe fn load(p: *const f64) -> __m256d {
-            unsafe { Avx2::load(p) }
+        unsafe fn load(self, p: *const f64) -> __m256d {
+            unsafe { self.0.load(p) }
         }
         #[inline(always)]
-        unsafe fn gather(b: *const f64, i: [usize; 4]) -> __m256d {
-            unsafe { Avx2::gather(b, i) }
+        unsafe fn gather(self, b: *const f64, i: [usize; 4]) -> __m256d {
+            unsafe { self.0.gather(b, i) }
         }
         #[inline(always)]
-        fn from_array(a: [f64; 4]) -> __m256d {
-            Avx2::from_array(a)
+        fn from_array(self, a: [f64; 4]) -> __m256d {
+            self.0.from_array(a)
         }
         #[inline(always)]
-        fn add(a: __m256d, b: __m256d) -> __m256d {
-            Avx2::add(a, b)
+        fn add(self, a: __m256d, b: __m256d) -> __m256d {
+            self.0.add(a, b)
         }
         #[inline(always)]
-        fn sub(a: __m256d, b: __m256d) -> __m256d {
-            Avx2::sub(a, b)
+        fn sub(self, a: __m256d, b: __m256d) -> __m256d {
+            self.0.sub(a, b)
         }
         #[inline(always)]
-        fn mul(a: __m256d, b: __m256d) -> __m256d {
-            Avx2::mul(a, b)
+        fn mul(self, a: __m256d, b: __m256d) -> __m256d {
+            self.0.mul(a, b)
         }
         #[inline(always)]
-        fn to_array(a: __m256d) -> [f64; 4] {
-            Avx2::to_array(a)
+        fn to_array(self, a: __m256d) -> [f64; 4] {
+            self.0.to_array(a)
         }
         #[inline(always)]
-        unsafe fn transpose4(p: [*const f64; 4]) -> [__m256d; 4] {
-            unsafe { Avx2::transpose4(p) }
+        unsafe fn transpose4(self, p: [*const f64; 4]) -> [__m256d; 4] {
+            unsafe { self.0.transpose4(p) }
         }
         #[inline(always)]
-        fn select_gt(a: __m256d, b: __m256d, x: __m256d, y: __m256d) -> __m256d {
-            Avx2::select_gt(a, b, x, y)
+        fn select_gt(self, a: __m256d, b: __m256d, x: __m256d, y: __m256d) -> __m256d {
+            self.0.select_gt(a, b, x, y)
         }
         #[inline(always)]
-        unsafe fn store(p: *mut f64, a: __m256d) {
-            unsafe { Avx2::store(p, a) }
+        unsafe fn store(self, p: *mut f64, a: __m256d) {
+            unsafe { self.0.store(p, a) }
         }
         #[inline(always)]
-        fn div(a: __m256d, b: __m256d) -> __m256d {
-            Avx2::div(a, b)
+        fn div(self, a: __m256d, b: __m256d) -> __m256d {
+            self.0.div(a, b)
         }
         #[inline(always)]
-        fn sqrt(a: __m256d) -> __m256d {
-            Avx2::sqrt(a)
+        fn sqrt(self, a: __m256d) -> __m256d {
+            self.0.sqrt(a)
         }
     }
 
-    /// Eight f64 lanes of one AVX-512 register, as a [`Real`]: IEEE operations lane for lane,
-    /// so the same bits as four lanes twice.
+    /// Eight f64 lanes of one AVX-512 register, as a [`Real`], with the token that made them:
+    /// IEEE operations lane for lane, so the same bits as four lanes twice.
     #[derive(Clone, Copy)]
-    pub(crate) struct Eight(__m512d);
+    pub(crate) struct Eight(Avx512, __m512d);
 
+    // SAFETY (every intrinsic below): an `Eight` holds an `Avx512`, which exists only where
+    // the CPU has AVX-512F and VL (`Avx512::new`).
     impl std::ops::Add for Eight {
         type Output = Self;
         #[inline(always)]
         fn add(self, o: Self) -> Self {
-            unsafe { Eight(_mm512_add_pd(self.0, o.0)) }
+            unsafe { Eight(self.0, _mm512_add_pd(self.1, o.1)) }
         }
     }
 
@@ -342,7 +383,7 @@ mod avx512 {
         type Output = Self;
         #[inline(always)]
         fn sub(self, o: Self) -> Self {
-            unsafe { Eight(_mm512_sub_pd(self.0, o.0)) }
+            unsafe { Eight(self.0, _mm512_sub_pd(self.1, o.1)) }
         }
     }
 
@@ -350,7 +391,7 @@ mod avx512 {
         type Output = Self;
         #[inline(always)]
         fn mul(self, o: Self) -> Self {
-            unsafe { Eight(_mm512_mul_pd(self.0, o.0)) }
+            unsafe { Eight(self.0, _mm512_mul_pd(self.1, o.1)) }
         }
     }
 
@@ -358,48 +399,46 @@ mod avx512 {
         type Output = Self;
         #[inline(always)]
         fn div(self, o: Self) -> Self {
-            unsafe { Eight(_mm512_div_pd(self.0, o.0)) }
+            unsafe { Eight(self.0, _mm512_div_pd(self.1, o.1)) }
         }
     }
 
     impl Real for Eight {
         #[inline(always)]
-        fn c(x: f64) -> Self {
-            unsafe { Eight(_mm512_set1_pd(x)) }
+        fn c(self, x: f64) -> Self {
+            unsafe { Eight(self.0, _mm512_set1_pd(x)) }
         }
         #[inline(always)]
         fn sqrt(self) -> Self {
-            unsafe { Eight(_mm512_sqrt_pd(self.0)) }
+            unsafe { Eight(self.0, _mm512_sqrt_pd(self.1)) }
         }
         #[inline(always)]
         fn max0(self) -> Self {
             // self where self > 0 (ordered: false for NaN), else 0.
             unsafe {
                 let z = _mm512_setzero_pd();
-                Eight(_mm512_mask_blend_pd(
-                    _mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.0, z),
-                    z,
+                Eight(
                     self.0,
-                ))
+                    _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(self.1, z), z, self.1),
+                )
             }
         }
         #[inline(always)]
         fn select_lt(a: Self, b: Self, x: Self, y: Self) -> Self {
             // x where a < b (ordered), else y.
             unsafe {
-                Eight(_mm512_mask_blend_pd(
-                    _mm512_cmp_pd_mask::<_CMP_LT_OQ>(a.0, b.0),
-                    y.0,
-                    x.0,
-                ))
+                Eight(
+                    a.0,
+                    _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(a.1, b.1), y.1, x.1),
+                )
             }
         }
         #[inline(always)]
         fn exp(self) -> Self {
             let mut a = [0.0; 8];
             unsafe {
-                _mm512_storeu_pd(a.as_mut_ptr(), self.0);
-                Eight(_mm512_loadu_pd(a.map(f64::exp).as_ptr()))
+                _mm512_storeu_pd(a.as_mut_ptr(), self.1);
+                Eight(self.0, _mm512_loadu_pd(a.map(f64::exp).as_ptr()))
             }
         }
     }
@@ -415,7 +454,9 @@ pub trait Real:
     + std::ops::Mul<Output = Self>
     + std::ops::Div<Output = Self>
 {
-    fn c(x: f64) -> Self;
+    /// The constant x in every lane of `self`'s kind (lanes are made from lanes: a constant of
+    /// a formula over `r` is `r.c(x)`).
+    fn c(self, x: f64) -> Self;
     fn sqrt(self) -> Self;
     /// self where self > 0, else 0 (0 for NaN).
     fn max0(self) -> Self;
@@ -426,7 +467,7 @@ pub trait Real:
 
 impl Real for f64 {
     #[inline(always)]
-    fn c(x: f64) -> f64 {
+    fn c(self, x: f64) -> f64 {
         x
     }
     #[inline(always)]
@@ -455,15 +496,18 @@ impl Real for f64 {
     }
 }
 
-/// Four lanes of a backend as a [`Real`].
+/// Four lanes of a backend as a [`Real`], with the backend's token.
 #[derive(Clone, Copy)]
-pub(crate) struct Lane<L: Lanes>(pub L::V);
+pub(crate) struct Lane<L: Lanes> {
+    pub l: L,
+    pub v: L::V,
+}
 
 impl<L: Lanes> std::ops::Add for Lane<L> {
     type Output = Self;
     #[inline(always)]
     fn add(self, o: Self) -> Self {
-        Lane(L::add(self.0, o.0))
+        self.l.lane(self.l.add(self.v, o.v))
     }
 }
 
@@ -471,7 +515,7 @@ impl<L: Lanes> std::ops::Sub for Lane<L> {
     type Output = Self;
     #[inline(always)]
     fn sub(self, o: Self) -> Self {
-        Lane(L::sub(self.0, o.0))
+        self.l.lane(self.l.sub(self.v, o.v))
     }
 }
 
@@ -479,7 +523,7 @@ impl<L: Lanes> std::ops::Mul for Lane<L> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, o: Self) -> Self {
-        Lane(L::mul(self.0, o.0))
+        self.l.lane(self.l.mul(self.v, o.v))
     }
 }
 
@@ -487,31 +531,32 @@ impl<L: Lanes> std::ops::Div for Lane<L> {
     type Output = Self;
     #[inline(always)]
     fn div(self, o: Self) -> Self {
-        Lane(L::div(self.0, o.0))
+        self.l.lane(self.l.div(self.v, o.v))
     }
 }
 
 impl<L: Lanes> Real for Lane<L> {
     #[inline(always)]
-    fn c(x: f64) -> Self {
-        Lane(L::splat(x))
+    fn c(self, x: f64) -> Self {
+        self.l.lane(self.l.splat(x))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
-        Lane(L::sqrt(self.0))
+        self.l.lane(self.l.sqrt(self.v))
     }
     #[inline(always)]
     fn max0(self) -> Self {
-        let z = L::zero();
-        Lane(L::select_gt(self.0, z, self.0, z))
+        let z = self.l.zero();
+        self.l.lane(self.l.select_gt(self.v, z, self.v, z))
     }
     #[inline(always)]
     fn select_lt(a: Self, b: Self, x: Self, y: Self) -> Self {
-        Lane(L::select_gt(b.0, a.0, x.0, y.0))
+        a.l.lane(a.l.select_gt(b.v, a.v, x.v, y.v))
     }
     #[inline(always)]
     fn exp(self) -> Self {
-        Lane(L::from_array(L::to_array(self.0).map(f64::exp)))
+        let l = self.l;
+        l.lane(l.from_array(l.to_array(self.v).map(f64::exp)))
     }
 }
 
@@ -554,8 +599,8 @@ impl<L: Lanes> std::ops::Div for Two<L> {
 
 impl<L: Lanes> Real for Two<L> {
     #[inline(always)]
-    fn c(x: f64) -> Self {
-        Two(Lane::c(x), Lane::c(x))
+    fn c(self, x: f64) -> Self {
+        Two(self.0.c(x), self.1.c(x))
     }
     #[inline(always)]
     fn sqrt(self) -> Self {
@@ -608,13 +653,10 @@ impl Isa {
     pub fn best() -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512f")
-                && std::arch::is_x86_feature_detected!("avx512vl")
-                && std::arch::is_x86_feature_detected!("avx2")
-            {
+            if Avx512::new().is_some() {
                 return Isa::Avx512;
             }
-            if std::arch::is_x86_feature_detected!("avx2") {
+            if Avx2::new().is_some() {
                 return Isa::Avx2;
             }
         }
@@ -630,12 +672,41 @@ impl Isa {
     }
 }
 
+/// The backend in force ([`Isa::detect`]) as its token, for `dispatched!`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Backend {
+    #[cfg(target_arch = "x86_64")]
+    Avx512(Avx512),
+    #[cfg(target_arch = "x86_64")]
+    Avx2(Avx2),
+    Portable(Portable),
+}
+
+impl Backend {
+    /// The token of [`Isa::detect`]'s backend, made by its constructor (so by the feature test).
+    #[inline]
+    pub(crate) fn detect() -> Backend {
+        static CHOSEN: std::sync::OnceLock<Backend> = std::sync::OnceLock::new();
+        *CHOSEN.get_or_init(|| {
+            let portable = Backend::Portable(Portable);
+            match Isa::detect() {
+                #[cfg(target_arch = "x86_64")]
+                Isa::Avx512 => Avx512::new().map_or(portable, Backend::Avx512),
+                #[cfg(target_arch = "x86_64")]
+                Isa::Avx2 => Avx2::new().map_or(portable, Backend::Avx2),
+                _ => portable,
+            }
+        })
+    }
+}
+
 /// Declare `fn name<G...>(args) -> R` that runs the `#[inline(always)]` function
-/// `body::<L, G...>(args)`, generic over `L: Lanes` first, with the widest backend the CPU has.
-/// Each backend gets an entry point compiled for its instruction set that calls the body
-/// directly, so the body and the intrinsics in it are inlined there (a closure handed to such
-/// an entry point would be compiled apart from it). The same arithmetic in each, so the same
-/// bits. Per-particle loops are such bodies as well as the passes.
+/// `body::<L, G...>(token, args)`, generic over `L: Lanes` first and taking its token, with the
+/// backend in force ([`Backend::detect`]). Each backend gets an entry point compiled for its
+/// instruction set (`#[target_feature]`) that calls the body directly, so the body and the
+/// intrinsics in it are inlined there (a closure handed to such an entry point would be
+/// compiled apart from it). The same arithmetic in each, so the same bits. Per-particle loops
+/// are such bodies as well as the passes.
 macro_rules! dispatched {
     (
         $(#[$meta:meta])*
@@ -649,24 +720,28 @@ macro_rules! dispatched {
             {
                 #[target_feature(enable = "avx512f,avx512vl,avx2")]
                 #[allow(clippy::too_many_arguments)]
-                unsafe fn wide<$($g: $b),*>($($a: $t),*) $(-> $r)? {
-                    $body::<$crate::simd::Avx512, $($g),*>($($a),*)
+                fn wide<$($g: $b),*>(token: $crate::simd::Avx512, $($a: $t),*) $(-> $r)? {
+                    $body::<$crate::simd::Avx512, $($g),*>(token, $($a),*)
                 }
                 #[target_feature(enable = "avx2")]
                 #[allow(clippy::too_many_arguments)]
-                unsafe fn avx2<$($g: $b),*>($($a: $t),*) $(-> $r)? {
-                    $body::<$crate::simd::Avx2, $($g),*>($($a),*)
+                fn avx2<$($g: $b),*>(token: $crate::simd::Avx2, $($a: $t),*) $(-> $r)? {
+                    $body::<$crate::simd::Avx2, $($g),*>(token, $($a),*)
                 }
-                match $crate::simd::Isa::detect() {
-                    // SAFETY: the CPU has the features (tested in detect).
-                    $crate::simd::Isa::Avx512 => unsafe { wide::<$($g),*>($($a),*) },
-                    $crate::simd::Isa::Avx2 => unsafe { avx2::<$($g),*>($($a),*) },
-                    $crate::simd::Isa::Portable => $body::<$crate::simd::Portable, $($g),*>($($a),*),
+                match $crate::simd::Backend::detect() {
+                    // SAFETY: the entry point needs the CPU features it is compiled for, and
+                    // the token proves them: it is made only where the CPU has them.
+                    $crate::simd::Backend::Avx512(token) => unsafe { wide::<$($g),*>(token, $($a),*) },
+                    // SAFETY: as above, for AVX2.
+                    $crate::simd::Backend::Avx2(token) => unsafe { avx2::<$($g),*>(token, $($a),*) },
+                    $crate::simd::Backend::Portable(token) => {
+                        $body::<$crate::simd::Portable, $($g),*>(token, $($a),*)
+                    }
                 }
             }
             #[cfg(not(target_arch = "x86_64"))]
             {
-                $body::<$crate::simd::Portable, $($g),*>($($a),*)
+                $body::<$crate::simd::Portable, $($g),*>($crate::simd::Portable, $($a),*)
             }
         }
     };

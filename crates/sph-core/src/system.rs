@@ -717,6 +717,7 @@ crate::simd::dispatched! {
 /// a = div sigma / rho plus the scene's body force.
 #[inline(always)]
 fn accelerations_for<L: crate::simd::Lanes>(
+    _: L,
     ax: &mut [f64],
     ay: &mut [f64],
     div: &[[f64; 2]],

@@ -171,6 +171,7 @@ crate::simd::dispatched! {
 /// [`update`] for the step's kind, its loops compiled for the backend's instruction set.
 #[inline(always)]
 fn update_for<L: crate::simd::Lanes>(
+    _: L,
     c: Chunk,
     dt: f64,
     domain: &Domain,

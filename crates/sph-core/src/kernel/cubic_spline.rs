@@ -47,15 +47,15 @@ impl Kernel for CubicSpline {
     #[inline(always)]
     fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         let q = r * inv_h;
-        let s = R::c(SIGMA_2D) * inv_h * inv_h;
-        let t = (R::c(2.0) - q).max0();
-        let inner_w = s * (R::c(1.0) - R::c(1.5) * q * q + R::c(0.75) * q * q * q);
-        let outer_w = s * R::c(0.25) * t * t * t;
+        let s = r.c(SIGMA_2D) * inv_h * inv_h;
+        let t = (r.c(2.0) - q).max0();
+        let inner_w = s * (r.c(1.0) - r.c(1.5) * q * q + r.c(0.75) * q * q * q);
+        let outer_w = s * r.c(0.25) * t * t * t;
         // (1/r) dW/dr: inner piece s / h^2 (-3 + 9/4 q), finite at r = 0; outer piece
         // -3/4 s t^2 / (h r), selected only for q >= 1 (r > 0).
-        let inner_f = s * inv_h * inv_h * (R::c(-3.0) + R::c(2.25) * q);
-        let outer_f = R::c(-0.75) * s * inv_h * t * t / r;
-        let one = R::c(1.0);
+        let inner_f = s * inv_h * inv_h * (r.c(-3.0) + r.c(2.25) * q);
+        let outer_f = r.c(-0.75) * s * inv_h * t * t / r;
+        let one = r.c(1.0);
         (
             R::select_lt(q, one, inner_w, outer_w),
             R::select_lt(q, one, inner_f, outer_f),

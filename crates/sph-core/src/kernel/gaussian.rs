@@ -42,9 +42,9 @@ impl Kernel for Gaussian {
     #[inline(always)]
     fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         let q = r * inv_h;
-        let s = R::c(SIGMA_2D) * inv_h * inv_h;
-        let e = R::select_lt(q, R::c(3.0), (R::c(0.0) - q * q).exp(), R::c(0.0));
+        let s = r.c(SIGMA_2D) * inv_h * inv_h;
+        let e = R::select_lt(q, r.c(3.0), (r.c(0.0) - q * q).exp(), r.c(0.0));
         // (1/r) dW/dr = -2 s e / h^2, finite at r = 0.
-        (s * e, R::c(-2.0) * s * inv_h * inv_h * e)
+        (s * e, r.c(-2.0) * s * inv_h * inv_h * e)
     }
 }

@@ -55,17 +55,17 @@ impl Kernel for QuinticSpline {
     fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         let q = r * inv_h;
         let (t3, t2, t1) = (
-            (R::c(3.0) - q).max0(),
-            (R::c(2.0) - q).max0(),
-            (R::c(1.0) - q).max0(),
+            (r.c(3.0) - q).max0(),
+            (r.c(2.0) - q).max0(),
+            (r.c(1.0) - q).max0(),
         );
-        let s = R::c(SIGMA_2D) * inv_h * inv_h;
-        let w = s * (p5(t3) - R::c(6.0) * p5(t2) + R::c(15.0) * p5(t1));
+        let s = r.c(SIGMA_2D) * inv_h * inv_h;
+        let w = s * (p5(t3) - r.c(6.0) * p5(t2) + r.c(15.0) * p5(t1));
         // (1/r) dW/dr = (1 / (h^2 q)) dW/dq: the polynomial form on q < 1 (finite at r = 0),
         // the general form divided by q beyond (q >= 1, no division by zero there).
         let inner_f =
-            s * inv_h * inv_h * (R::c(-120.0) + R::c(120.0) * q * q - R::c(50.0) * q * q * q);
-        let outer_f = R::c(-5.0) * s * inv_h * (p4(t3) - R::c(6.0) * p4(t2)) / r;
-        (w, R::select_lt(q, R::c(1.0), inner_f, outer_f))
+            s * inv_h * inv_h * (r.c(-120.0) + r.c(120.0) * q * q - r.c(50.0) * q * q * q);
+        let outer_f = r.c(-5.0) * s * inv_h * (p4(t3) - r.c(6.0) * p4(t2)) / r;
+        (w, R::select_lt(q, r.c(1.0), inner_f, outer_f))
     }
 }

@@ -40,12 +40,12 @@ impl Kernel for WendlandC2 {
     fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
         // t = 0 beyond the support, so both values vanish there without a branch.
         let q = r * inv_h;
-        let t = (R::c(1.0) - R::c(0.5) * q).max0();
-        let s = R::c(SIGMA_2D) * inv_h * inv_h;
+        let t = (r.c(1.0) - r.c(0.5) * q).max0();
+        let s = r.c(SIGMA_2D) * inv_h * inv_h;
         let t3 = t * t * t;
         (
-            s * t3 * t * (R::c(1.0) + R::c(2.0) * q),
-            s * inv_h * inv_h * (R::c(-5.0) * t3),
+            s * t3 * t * (r.c(1.0) + r.c(2.0) * q),
+            s * inv_h * inv_h * (r.c(-5.0) * t3),
         )
     }
 }

@@ -43,15 +43,15 @@ impl Kernel for WendlandC4 {
 
     #[inline(always)]
     fn pair_r<R: Real>(&self, r: R, inv_h: R) -> (R, R) {
-        let u = R::c(0.5) * r * inv_h;
-        let t = (R::c(1.0) - u).max0();
+        let u = r.c(0.5) * r * inv_h;
+        let t = (r.c(1.0) - u).max0();
         let t2 = t * t;
         let t5 = t2 * t2 * t;
-        let s = R::c(SIGMA_2D) * inv_h * inv_h;
+        let s = r.c(SIGMA_2D) * inv_h * inv_h;
         // (1/r) dW/dr = (1 / (2h r)) dW/du, and u / r = 1 / (2h): -s 14/3 (1 + 5u) t^5 / h^2.
         (
-            s * t5 * t * (R::c(1.0) + R::c(6.0) * u + R::c(35.0 / 3.0) * u * u),
-            R::c(0.0) - s * inv_h * inv_h * R::c(14.0 / 3.0) * (R::c(1.0) + R::c(5.0) * u) * t5,
+            s * t5 * t * (r.c(1.0) + r.c(6.0) * u + r.c(35.0 / 3.0) * u * u),
+            r.c(0.0) - s * inv_h * inv_h * r.c(14.0 / 3.0) * (r.c(1.0) + r.c(5.0) * u) * t5,
         )
     }
 }

@@ -369,6 +369,7 @@ crate::simd::dispatched! {
 /// Has any particle moved more than sqrt(lim2) from (x0, y0) (a NaN counts as moved)?
 #[inline(always)]
 fn any_moved_for<L: crate::simd::Lanes>(
+    _: L,
     x: &[f64],
     y: &[f64],
     x0: &[f64],
