@@ -273,6 +273,7 @@ crate::simd::dispatched! {
 /// Is every particle's stable step at least s? Squared forms, no roots: 0.25 sqrt(h / a) < s
 /// <=> a > h / (16 s^2), and 0.25 h / (c + v) < s <=> (c + v) > h / (4 s), compared as
 /// squares of v + c. No early exit.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn all_steps_fine_for<L: crate::simd::Lanes>(
     _: L,

@@ -387,13 +387,13 @@ impl<'a, L: Lanes, K: Kernel> Computing<'a, L, K> {
                         *v = PADDING_DX;
                     }
                 }
-                dx = l.from_array(a);
+                dx = l.of_array(a);
             }
             let inv = match self.uniform_inv_h {
                 Some(v) => l.lane(l.splat(v)),
                 None => {
                     let s = l.to_array(l.add(row.hi, hj));
-                    l.lane(l.from_array([2.0 / s[0], 2.0 / s[1], 2.0 / s[2], 2.0 / s[3]]))
+                    l.lane(l.of_array([2.0 / s[0], 2.0 / s[1], 2.0 / s[2], 2.0 / s[3]]))
                 }
             };
             let mut dy = l.sub(row.yi, yj);

@@ -318,6 +318,7 @@ dispatched! {
 
 /// sigma / rho^2, and pass 2's record: [sigma / rho^2, m] for eq. 14's form, [sigma, V] for
 /// the corrected one.
+#[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn pack_stress_for<L: Lanes>(
     _: L,
@@ -711,8 +712,8 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
                 wall.own_velocity(i)
             }
         });
-        let vxi = l.from_array(vi.map(|v| v.0));
-        let vyi = l.from_array(vi.map(|v| v.1));
+        let vxi = l.of_array(vi.map(|v| v.0));
+        let vyi = l.of_array(vi.map(|v| v.1));
         let (mut sxx, mut sxy, mut syx, mut syy) = (z, z, z, z);
         let (mut tx, mut ty, mut cont) = (z, z, z);
         let (mut m00, mut m01x, mut m01y, mut m10x, mut m10y) = (z, z, z, z, z);
@@ -740,7 +741,7 @@ fn pass1_groups<L: Lanes, C: Correction, W: WallModel>(
                                 (ax[l], ay[l]) = wall.velocity(p, r[l], j, vi[l]);
                             }
                         }
-                        (l.from_array(ax), l.from_array(ay))
+                        (l.of_array(ax), l.of_array(ay))
                     };
                     (c, v, m, vx, vy)
                 };
@@ -1004,9 +1005,9 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
         let field = if C::SPH_FORMS { sf.s_rho2 } else { sf.stress };
         let si = r.map(|i| field[i]);
         let s_i = [
-            l.from_array(si.map(|s| s.xx)),
-            l.from_array(si.map(|s| s.xy)),
-            l.from_array(si.map(|s| s.yy)),
+            l.of_array(si.map(|s| s.xx)),
+            l.of_array(si.map(|s| s.xy)),
+            l.of_array(si.map(|s| s.yy)),
         ];
         let (mut a0, mut a1, mut a2, mut a3, mut a4, mut a5) = (z, z, z, z, z, z);
         let (mut txx, mut txy, mut tyy) = (z, z, z);
@@ -1045,7 +1046,7 @@ fn pass2_groups<L: Lanes, C: Correction, W: WallModel>(
                                 (q[0][l], q[1][l], q[2][l], q[3][l]) = (s.xx, s.xy, s.yy, aux);
                             }
                         }
-                        let v = q.map(|x| l.from_array(x));
+                        let v = q.map(|x| l.of_array(x));
                         (c, [v[0], v[1], v[2]], v[3])
                     }
                 };

@@ -34,7 +34,7 @@ pub(crate) trait Lanes: Copy + 'static {
     /// Every base + idx[l] is readable.
     unsafe fn gather(self, base: *const f64, idx: [usize; 4]) -> Self::V;
     /// Lanes from an array.
-    fn from_array(self, a: [f64; 4]) -> Self::V;
+    fn of_array(self, a: [f64; 4]) -> Self::V;
     fn add(self, a: Self::V, b: Self::V) -> Self::V;
     fn sub(self, a: Self::V, b: Self::V) -> Self::V;
     fn mul(self, a: Self::V, b: Self::V) -> Self::V;
@@ -108,7 +108,7 @@ impl Lanes for Portable {
         unsafe { [*b.add(i[0]), *b.add(i[1]), *b.add(i[2]), *b.add(i[3])] }
     }
     #[inline(always)]
-    fn from_array(self, a: [f64; 4]) -> [f64; 4] {
+    fn of_array(self, a: [f64; 4]) -> [f64; 4] {
         a
     }
     #[inline(always)]
@@ -205,7 +205,7 @@ mod avx2 {
             unsafe { _mm256_set_pd(*b.add(i[3]), *b.add(i[2]), *b.add(i[1]), *b.add(i[0])) }
         }
         #[inline(always)]
-        fn from_array(self, a: [f64; 4]) -> __m256d {
+        fn of_array(self, a: [f64; 4]) -> __m256d {
             unsafe { _mm256_loadu_pd(a.as_ptr()) }
         }
         #[inline(always)]
@@ -323,8 +323,8 @@ mod avx512 {
             unsafe { self.0.gather(b, i) }
         }
         #[inline(always)]
-        fn from_array(self, a: [f64; 4]) -> __m256d {
-            self.0.from_array(a)
+        fn of_array(self, a: [f64; 4]) -> __m256d {
+            self.0.of_array(a)
         }
         #[inline(always)]
         fn add(self, a: __m256d, b: __m256d) -> __m256d {
@@ -556,7 +556,7 @@ impl<L: Lanes> Real for Lane<L> {
     #[inline(always)]
     fn exp(self) -> Self {
         let l = self.l;
-        l.lane(l.from_array(l.to_array(self.v).map(f64::exp)))
+        l.lane(l.of_array(l.to_array(self.v).map(f64::exp)))
     }
 }
 
