@@ -87,10 +87,9 @@ study-shards NAME N:
     seq 1 {{N}} | parallel -j {{N}} --line-buffer target/release/sphx study experiments/{{NAME}}.toml --shard {}/{{N}} --jobs 1 --quiet --out ${SPHX_OUT:-out}/studies/{{NAME}}-shard-{}-of-{{N}}
     target/release/sphx merge ${SPHX_OUT:-out}/studies/{{NAME}}-shard-*-of-{{N}} --out ${SPHX_OUT:-out}/studies/{{NAME}}
 
-# Load every page under DIR in headless Chromium (links, images, no script errors)
-check-pages DIR="reports":
-    cargo build --release -p sph-experiments
-    target/release/sphx check-pages {{DIR}}
+# Check every page under DIR, statically and in headless Chromium (links, images, the finding on the first screen, no overflow, figure text at least 10 px): the developer tool tools/check-pages
+check-pages DIR="reports" *ARGS:
+    cargo run --release -p check-pages -- {{DIR}} {{ARGS}}
 
 # Formatting, lints and tests, as CI runs them
 check:
@@ -128,7 +127,7 @@ regenerate:
     SPHX_OUT=reports target/release/sphx pareto --t-end 30 --quiet
     SPHX_OUT=reports target/release/sphx reproduce all --quiet
     target/release/sphx verify reports --quiet
-    target/release/sphx check-pages reports
+    cargo run --release -p check-pages -- reports
 
 # FPM on the lattice to t = 300 s: stable, with memory flat per step (5-8 minutes)
 long-horizon:

@@ -17,12 +17,11 @@
 //! | [`run`] | a case, the runner and the ensemble, progress |
 //! | [`records`] | the report types (both ways through serde) and the study directory's on-disk format |
 //!
-//! [`devtools`] holds the page checker (`sphx check-pages`), developer tooling that reads the
-//! pages the output layer writes.
+//! The page checker, developer tooling that reads the pages the output layer writes, is a
+//! crate of its own (`tools/check-pages`), no part of this library or of `sphx`.
 
 pub mod analysis;
 pub mod cli;
-pub mod devtools;
 pub mod output;
 pub mod records;
 pub mod run;

@@ -349,7 +349,7 @@ fn reproduce_all_writes_every_figure_the_table_and_an_index() {
     }
     // Every page passes the static checks (each reachable from the index) and leads with its
     // finding.
-    let pages = sph_experiments::devtools::check_pages::check_pages_static(&out).unwrap();
+    let pages = check_pages::check_pages_static(&out).unwrap();
     assert!(pages.passed(), "{pages}");
     assert!(pages.pages.len() >= 8, "{pages}");
     for p in &pages.pages {

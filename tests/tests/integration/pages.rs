@@ -1,15 +1,46 @@
-//! `sphx check-pages`: a small report tree whose good page passes and whose broken pages each
-//! fail naming the element (a missing image, a missing link target, a missing fragment, an
-//! external resource; in the browser, an image that does not render and a script that throws),
-//! the exit codes, and a page a quick study writes. The browser parts need a headless Chromium
-//! (Debian package `chromium`, or `SPHX_BROWSER`); without one they say so and return.
+//! The page checker (`tools/check-pages`): a small report tree whose good page passes and whose
+//! broken pages each fail naming the element (a missing image, a missing link target, a missing
+//! fragment, an external resource; in the browser, an image that does not render and a script
+//! that throws), the exit codes, and a page a quick study writes. The browser parts need a
+//! headless Chromium (Debian package `chromium-headless-shell` or `chromium`, which `.ci/run`
+//! installs, or `SPHX_BROWSER`); without one they fail, unless `SPHX_SKIP_BROWSER_TESTS=1` says
+//! to skip them.
 
-use crate::cli::{s, sphx};
-use sph_experiments::devtools::check_pages::{
-    check_pages, check_pages_static, find_browser, PageReport,
-};
+use crate::cli::s;
+use check_pages::{check_pages, check_pages_static, find_browser, PageReport};
+use std::ffi::OsString;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+
+/// The variable that lets the browser tests pass without a browser, and its one value.
+const SKIP: (&str, &str) = ("SPHX_SKIP_BROWSER_TESTS", "1");
+
+/// The browser the browser tests load pages in. Without one the test fails, naming what to
+/// install, unless `SPHX_SKIP_BROWSER_TESTS=1`: then `None`, with a line saying the test was
+/// skipped and why.
+fn browser_or_skip() -> Option<PathBuf> {
+    if let Some(b) = find_browser() {
+        return Some(b);
+    }
+    let (var, value) = SKIP;
+    if std::env::var_os(var).is_some_and(|v| v == value) {
+        println!("skipped: no headless Chromium, and {var}={value} says to skip the browser tests");
+        return None;
+    }
+    panic!(
+        "no headless Chromium found (looked for SPHX_BROWSER, then {:?} on PATH): install the Debian package chromium-headless-shell (as .ci/run does) or chromium, or set SPHX_BROWSER; {var}={value} skips the browser tests",
+        check_pages::BROWSERS
+    );
+}
+
+/// `check-pages ARGS` in process: its exit code.
+fn check(args: &[&str]) -> ExitCode {
+    check_pages::main_with(
+        std::iter::once("check-pages")
+            .chain(args.iter().copied())
+            .map(OsString::from),
+    )
+}
 
 /// A 10 x 10 red square: an image with an intrinsic size.
 const SVG: &str = r#"<svg xmlns="http://www.w3.org/2000/svg" width="10" height="10"><rect width="10" height="10" fill="red"/></svg>"#;
@@ -195,8 +226,7 @@ fn static_checks_pass_the_good_page_and_name_each_broken_reference() {
 
 #[test]
 fn headless_chromium_renders_the_good_page_and_catches_an_unrendered_image_and_a_script_error() {
-    let Some(browser) = find_browser() else {
-        println!("skipped: no headless Chromium (set SPHX_BROWSER)");
+    let Some(browser) = browser_or_skip() else {
         return;
     };
     let tmp = tempfile::tempdir().unwrap();
@@ -283,35 +313,31 @@ fn every_page_must_be_reachable_from_the_index() {
 fn check_pages_exit_codes() {
     let tmp = tempfile::tempdir().unwrap();
     let missing = tmp.path().join("missing");
-    assert_eq!(sphx(&["check-pages", s(&missing)]), ExitCode::from(2));
+    assert_eq!(check(&[s(&missing)]), ExitCode::from(2));
     // A directory without pages is bad input as well.
     let empty = tmp.path().join("empty");
     std::fs::create_dir_all(&empty).unwrap();
-    assert_eq!(sphx(&["check-pages", s(&empty)]), ExitCode::from(2));
+    assert_eq!(check(&[s(&empty)]), ExitCode::from(2));
+    // So is an unknown option.
+    assert_eq!(check(&[s(&empty), "--no-such-option"]), ExitCode::from(2));
     // A broken page fails with or without a browser.
     let bad = tmp.path().join("bad");
     write(
         &bad.join("index.html"),
         &page(r#"<a href="nothing.json">x</a>"#),
     );
-    assert_eq!(
-        sphx(&["check-pages", s(&bad), "--allow-no-browser"]),
-        ExitCode::from(1)
-    );
+    assert_eq!(check(&[s(&bad), "--allow-no-browser"]), ExitCode::from(1));
     // A good page passes: in the browser if there is one, statically if allowed.
     let good = tmp.path().join("good");
     write(&good.join("plot.svg"), SVG);
     write(&good.join("index.html"), &page(r#"<img src="plot.svg">"#));
-    assert_eq!(
-        sphx(&["check-pages", s(&good), "--allow-no-browser"]),
-        ExitCode::SUCCESS
-    );
+    assert_eq!(check(&[s(&good), "--allow-no-browser"]), ExitCode::SUCCESS);
     let strict = if find_browser().is_some() {
         ExitCode::SUCCESS
     } else {
         ExitCode::from(3)
     };
-    assert_eq!(sphx(&["check-pages", s(&good)]), strict);
+    assert_eq!(check(&[s(&good)]), strict);
 }
 
 #[test]
@@ -320,8 +346,7 @@ fn a_quick_study_page_passes() {
     let r = check_pages_static(out).unwrap();
     assert!(r.passed(), "{r}");
     assert!(r.page("index.html").is_some(), "{r}");
-    let Some(browser) = find_browser() else {
-        println!("skipped: no headless Chromium (set SPHX_BROWSER)");
+    let Some(browser) = browser_or_skip() else {
         return;
     };
     let r = check_pages(out, &browser).unwrap();

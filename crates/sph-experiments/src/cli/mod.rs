@@ -114,17 +114,12 @@ pub enum Command {
     /// must tell apart and the committed records of experiments/drift/labels.toml, scored
     /// (false alarms, detection, delay) into bench.json and a page.
     DriftBench(drift_bench::DriftBenchArgs),
-    /// Check the report pages under DIR: every relative link and image resolves, no external
-    /// request, and each page loads in headless Chromium with every image rendered and no
-    /// script error. Exit 1 if a page fails, 3 if no browser is found.
-    CheckPages(crate::devtools::check_pages::CheckPagesArgs),
 }
 
 /// Why `sphx` stopped: the exit code and the message it prints on standard error.
 #[derive(Debug)]
 pub struct Failure {
-    /// 2: the input was refused (nothing ran, nothing was written); 1: a run or a write failed;
-    /// the page check's own codes (1, 3) for `check-pages`.
+    /// 2: the input was refused (nothing ran, nothing was written); 1: a run or a write failed.
     pub code: u8,
     pub message: String,
 }
@@ -156,11 +151,6 @@ pub fn try_main_with(args: impl IntoIterator<Item = std::ffi::OsString>) -> Resu
             refused(se.to_string())
         } else if let Some(se) = e.downcast_ref::<crate::study::StudyError>() {
             refused(se.to_string())
-        } else if let Some(f) = e.downcast_ref::<crate::devtools::check_pages::CheckFailed>() {
-            Failure {
-                code: f.code,
-                message: format!("sphx: {f}"),
-            }
         } else {
             Failure {
                 code: 1,
@@ -198,7 +188,6 @@ fn execute(cli: Cli) -> anyhow::Result<()> {
         Command::Rejudge(a) => rejudge::run(a),
         Command::Drift(a) => drift::run(a),
         Command::DriftBench(a) => drift_bench::run(a),
-        Command::CheckPages(a) => crate::devtools::check_pages::command(&a),
     }
 }
 

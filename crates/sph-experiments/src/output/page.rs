@@ -19,8 +19,9 @@ section.finding{border-left:4px solid #2b6cb0;background:#f2f6fb;padding:.1em 1e
 section.finding p,section.finding div.found{margin:.5em 0}\
 section.finding ul{margin:.3em 0;padding-left:1.5em}";
 
-/// The page's finding, first on every page (`<section class="finding">`, which `sphx
-/// check-pages` looks for on the first screen): what was asked, and the answer with its numbers.
+/// The page's finding, first on every page (`<section class="finding">`, which the page checker,
+/// `tools/check-pages`, looks for on the first screen): what was asked, and the answer with its
+/// numbers.
 pub fn finding(asked: &str, found: Markup) -> Markup {
     finding_as("Asked", asked, found)
 }

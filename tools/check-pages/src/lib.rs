@@ -1,20 +1,24 @@
-//! `sphx check-pages`: every report page under a directory, checked statically and in a real
-//! browser (headless Chromium).
+//! `check-pages`: every report page under a directory, checked statically and in a real browser
+//! (headless Chromium). A developer tool: it reads the pages `sphx` writes and builds none of
+//! them; it is no part of the `sphx` binary.
 //!
-//! **Static checks** (here, in Rust) of every `*.html` under the root (recursively; the
-//! `members/` and `vtk/` folders are skipped: they hold records and snapshots, not pages):
+//! **Static checks** of every `*.html` under the root (recursively; the `members/` and `vtk/`
+//! folders are skipped: they hold records and snapshots, not pages), each page and each SVG it
+//! shows parsed by html5ever (through `scraper`), as a browser parses them, and their CSS (the
+//! `<style>` elements and `style` attributes) tokenised by `cssparser`:
 //! - every relative `href` / `src` (query and fragment stripped, percent-decoded) names a file
 //!   or folder that exists inside the root; a fragment names an `id` (or an `<a name>`) of its
 //!   page, this page for `#id`, the target page for `page.html#id`;
 //! - the pages make no external request: no `http(s)://` or protocol-relative `//` URL in the
 //!   `src` or `href` of any element other than `<a>` / `<area>`, in a CSS `url(...)` or an
-//!   `@import` (in `<style>` or a `style` attribute), and no absolute path or other scheme
-//!   (`file:`, `javascript:`) in any of them; `data:` URLs are allowed (they request nothing);
+//!   `@import`, and no absolute path or other scheme (`file:`, `javascript:`) in any of them;
+//!   `data:` URLs are allowed (they request nothing);
 //! - external `<a href="https://...">` links are allowed: following one is the reader's
 //!   navigation, not a request the page makes (a page may cite a paper by its DOI);
 //! - every SVG shown with `<img>` has the same properties (its `href`s, `xlink:href`s and CSS);
 //! - if the root has an `index.html`, every page is reachable from it by a chain of links (a
-//!   page no reader can find is a result nobody sees).
+//!   page no reader can find is a result nobody sees);
+//! - a study page's heat map draws one cell per pair of values of its two axes (`study.json`).
 //!
 //! **Browser checks**: an instrumented copy of the page is written next to it (so that its
 //! relative paths resolve the same) under a hidden name, `.check-<pid>-<n>-<name>`, and deleted
@@ -39,23 +43,39 @@
 //! page has no `<section class="finding">` or it does not end within the first 900 px (a
 //! reader's first screen), the page is wider than the window (horizontal overflow), or an SVG
 //! figure is shown so much smaller than it was drawn that its smallest text reads under 10 px
-//! (the text's `font-size` in the file times the width shown over the width drawn). A study
-//! page's heat map must draw one cell per pair of values of its two axes (`study.json`).
+//! (the text's `font-size` in the file times the width shown over the width drawn).
+//!
+//! Exit codes ([`main_with`]): 0 every page passed, 1 a page failed (or a file could not be
+//! read), 2 invalid input (DIR is not a directory of pages, or a bad argument), 3 no browser
+//! was found (unless `--allow-no-browser`).
 
 use anyhow::{anyhow, Context};
-use sph_core::ConfigError;
-use std::collections::HashMap;
+use clap::Parser as _;
+use cssparser::{Parser, Token};
+use scraper::{ElementRef, Html, Selector};
+use std::collections::{HashMap, HashSet};
+use std::ffi::OsString;
 use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+use std::process::{Command, ExitCode, Stdio};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
 /// Folders whose contents are not pages (member records, ParaView snapshots).
 const SKIPPED_DIRS: [&str; 2] = ["members", "vtk"];
-/// Browsers looked for on `PATH`, in order, after `SPHX_BROWSER`.
-const BROWSERS: [&str; 3] = ["chromium", "chromium-browser", "google-chrome"];
+/// Browsers looked for on `PATH`, in order, after `SPHX_BROWSER`: the headless shells first
+/// (Chromium's browser without its windows, made for this and some 2.5 times as fast over the
+/// reference pages), Debian's `chromium-headless-shell` (the package of that name) and Chrome
+/// for Testing's `chrome-headless-shell`; then the full browser, Debian's `chromium`, other
+/// distributions' `chromium-browser`, and Google Chrome.
+pub const BROWSERS: [&str; 5] = [
+    "chromium-headless-shell",
+    "chrome-headless-shell",
+    "chromium",
+    "chromium-browser",
+    "google-chrome",
+];
 /// The browser is killed after this long on one page.
 const BROWSER_TIMEOUT: Duration = Duration::from_secs(60);
 /// The browser window (px): a reader's first screen, as wide as the page must fit.
@@ -85,7 +105,7 @@ pub struct PageResult {
     pub images: usize,
     /// Other references checked (`href`, `src`, CSS `url()` and `@import`).
     pub links: usize,
-    /// What failed, each naming the element (and its line) or the browser's finding.
+    /// What failed, each naming the element or the browser's finding.
     pub failures: Vec<String>,
 }
 
@@ -141,35 +161,12 @@ impl fmt::Display for PageReport {
 }
 
 /// A headless Chromium: `SPHX_BROWSER` (a path, or a name on `PATH`) if set, else the first of
-/// chromium, chromium-browser, google-chrome on `PATH`.
+/// [`BROWSERS`] on `PATH`.
 pub fn find_browser() -> Option<PathBuf> {
     if let Some(b) = std::env::var_os("SPHX_BROWSER").filter(|b| !b.is_empty()) {
-        return which(Path::new(&b));
+        return which::which(b).ok();
     }
-    BROWSERS.iter().find_map(|b| which(Path::new(b)))
-}
-
-/// A program given as a path (with a separator) if it is executable, else looked up on `PATH`.
-fn which(program: &Path) -> Option<PathBuf> {
-    if program.components().count() > 1 || program.is_absolute() {
-        return is_executable(program).then(|| program.to_path_buf());
-    }
-    std::env::split_paths(&std::env::var_os("PATH")?)
-        .map(|dir| dir.join(program))
-        .find(|p| is_executable(p))
-}
-
-fn is_executable(p: &Path) -> bool {
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        p.metadata()
-            .is_ok_and(|m| m.is_file() && m.permissions().mode() & 0o111 != 0)
-    }
-    #[cfg(not(unix))]
-    {
-        p.is_file()
-    }
+    BROWSERS.iter().find_map(|b| which::which(b).ok())
 }
 
 /// Check every page under `root`, statically and in `browser` (headless).
@@ -207,7 +204,7 @@ fn check(root: &Path, browser: Option<&Path>) -> anyhow::Result<PageReport> {
     // Every page reachable from the root's index by links, if the root has one.
     let index = canon.join("index.html");
     if index.is_file() {
-        let mut reached = std::collections::HashSet::from([index.clone()]);
+        let mut reached = HashSet::from([index.clone()]);
         let mut queue = vec![index];
         while let Some(p) = queue.pop() {
             for t in checker.links.get(&p).into_iter().flatten() {
@@ -267,154 +264,116 @@ fn find_pages(dir: &Path, out: &mut Vec<PathBuf>) -> anyhow::Result<()> {
 // ---------------------------------------------------------------------------------------------
 // Static checks
 
-/// One start tag: its name (lower case), attributes (names lower case, values decoded) and
-/// byte offset.
-struct Tag {
-    name: String,
-    attrs: Vec<(String, String)>,
-    at: usize,
-}
-
-/// CSS text of a document: `<style>` contents and `style` attributes, with their offsets.
+/// A parsed page or SVG: its elements in document order, and its CSS (the text of each
+/// `<style>` element and each `style` attribute).
 struct Markup {
-    tags: Vec<Tag>,
-    css: Vec<(usize, String)>,
+    doc: Html,
 }
 
-/// A tolerant scan of HTML (or SVG) start tags: comments, declarations and end tags are skipped,
-/// `<script>` and `<style>` contents are raw text (the latter kept as CSS).
-fn scan(text: &str) -> Markup {
-    let b = text.as_bytes();
-    let lower = text.to_ascii_lowercase();
-    let mut tags = Vec::new();
-    let mut css = Vec::new();
-    let mut i = 0;
-    while let Some(rel) = text[i..].find('<') {
-        let at = i + rel;
-        let rest = &text[at..];
-        if rest.starts_with("<!--") {
-            i = rest.find("-->").map_or(b.len(), |e| at + e + 3);
-            continue;
+impl Markup {
+    fn parse(text: &str) -> Markup {
+        Markup {
+            doc: Html::parse_document(text),
         }
-        if rest.starts_with("<!") || rest.starts_with("<?") || rest.starts_with("</") {
-            i = rest.find('>').map_or(b.len(), |e| at + e + 1);
-            continue;
-        }
-        if !b.get(at + 1).is_some_and(u8::is_ascii_alphabetic) {
-            i = at + 1;
-            continue;
-        }
-        // The tag name.
-        let mut j = at + 1;
-        while j < b.len() && (b[j].is_ascii_alphanumeric() || b[j] == b':' || b[j] == b'-') {
-            j += 1;
-        }
-        let name = lower[at + 1..j].to_string();
-        // Attributes up to the closing '>'.
-        let mut attrs = Vec::new();
-        loop {
-            while j < b.len() && (b[j].is_ascii_whitespace() || b[j] == b'/') {
-                j += 1;
-            }
-            if j >= b.len() || b[j] == b'>' {
-                j += 1;
-                break;
-            }
-            let start = j;
-            while j < b.len() && !b[j].is_ascii_whitespace() && !b"=>/".contains(&b[j]) {
-                j += 1;
-            }
-            let key = lower[start..j].to_string();
-            while j < b.len() && b[j].is_ascii_whitespace() {
-                j += 1;
-            }
-            let mut value = String::new();
-            if j < b.len() && b[j] == b'=' {
-                j += 1;
-                while j < b.len() && b[j].is_ascii_whitespace() {
-                    j += 1;
-                }
-                if j < b.len() && (b[j] == b'"' || b[j] == b'\'') {
-                    let q = b[j];
-                    let end = text[j + 1..].find(q as char).map_or(b.len(), |e| j + 1 + e);
-                    value = text[j + 1..end].to_string();
-                    j = (end + 1).min(b.len());
+    }
+
+    /// Every element, in document order.
+    fn elements(&self) -> impl Iterator<Item = ElementRef<'_>> {
+        self.doc
+            .root_element()
+            .descendants()
+            .filter_map(ElementRef::wrap)
+    }
+
+    /// The CSS of the document: `<style>` contents, then `style` attributes, in document order.
+    fn css(&self) -> Vec<String> {
+        self.elements()
+            .filter_map(|e| {
+                if e.value().name() == "style" {
+                    Some(e.text().collect())
                 } else {
-                    let start = j;
-                    while j < b.len() && !b[j].is_ascii_whitespace() && b[j] != b'>' {
-                        j += 1;
-                    }
-                    value = text[start..j].to_string();
+                    e.value().attr("style").map(str::to_string)
                 }
-            }
-            if key.is_empty() {
-                // A stray character (e.g. '=' without a name): step over it.
-                j += 1;
-                continue;
-            }
-            let value = decode_entities(&value);
-            if key == "style" {
-                css.push((at, value.clone()));
-            }
-            attrs.push((key, value));
-        }
-        let end_of_tag = j.min(b.len());
-        i = end_of_tag;
-        if name == "script" || name == "style" {
-            let close = format!("</{name}");
-            let end = lower[end_of_tag..]
-                .find(&close)
-                .map_or(b.len(), |e| end_of_tag + e);
-            if name == "style" {
-                css.push((end_of_tag, text[end_of_tag..end].to_string()));
-            }
-            i = end;
-        }
-        tags.push(Tag { name, attrs, at });
+            })
+            .collect()
     }
-    Markup { tags, css }
+
+    /// The targets of `#fragment` links: every `id`, and the `name` of `<a>` elements.
+    fn ids(&self) -> Vec<String> {
+        self.elements()
+            .flat_map(|e| {
+                let v = e.value();
+                let name = (v.name() == "a").then(|| v.attr("name")).flatten();
+                v.id().into_iter().chain(name).map(str::to_string)
+            })
+            .collect()
+    }
 }
 
-/// `&amp;`, `&lt;`, `&gt;`, `&quot;`, `&apos;`, `&#N;` and `&#xH;` (enough for URLs).
-fn decode_entities(s: &str) -> String {
-    if !s.contains('&') {
-        return s.to_string();
+/// What the CSS tokeniser finds in a style sheet: a reference and its form (`url()` or
+/// `@import`), or a `font-size` given in px or as a plain number.
+#[derive(Clone, Debug, PartialEq)]
+enum Css {
+    Ref(&'static str, String),
+    FontSize(f64),
+}
+
+/// The references and font sizes of CSS text, in order.
+fn css_items(css: &str) -> Vec<Css> {
+    let mut parser = Parser::new(css);
+    let mut out = Vec::new();
+    css_walk(&mut parser, &mut out);
+    out
+}
+
+/// [`css_items`] of one block, descending into nested blocks and functions.
+fn css_walk(p: &mut Parser<'_>, out: &mut Vec<Css>) {
+    // What the previous tokens ask of the next one.
+    enum Want {
+        Nothing,
+        Import,
+        FontSizeColon,
+        FontSize,
     }
-    let mut out = String::with_capacity(s.len());
-    let mut rest = s;
-    while let Some(p) = rest.find('&') {
-        out.push_str(&rest[..p]);
-        rest = &rest[p..];
-        let decoded = rest.find(';').filter(|&e| e <= 10).and_then(|e| {
-            let ent = &rest[1..e];
-            let c = match ent {
-                "amp" => Some('&'),
-                "lt" => Some('<'),
-                "gt" => Some('>'),
-                "quot" => Some('"'),
-                "apos" => Some('\''),
-                _ => ent
-                    .strip_prefix("#x")
-                    .or_else(|| ent.strip_prefix("#X"))
-                    .map(|h| u32::from_str_radix(h, 16).ok())
-                    .unwrap_or_else(|| ent.strip_prefix('#').and_then(|d| d.parse().ok()))
-                    .and_then(char::from_u32),
-            };
-            c.map(|c| (c, e + 1))
-        });
-        match decoded {
-            Some((c, len)) => {
-                out.push(c);
-                rest = &rest[len..];
+    let mut want = Want::Nothing;
+    while let Ok(token) = p.next().cloned() {
+        let wanted = std::mem::replace(&mut want, Want::Nothing);
+        match token {
+            Token::UnquotedUrl(u) => out.push(Css::Ref("url()", u.to_string())),
+            Token::Function(name) if name.eq_ignore_ascii_case("url") => {
+                let _ = p.parse_nested_block(|p| {
+                    if let Ok(s) = p.expect_string() {
+                        out.push(Css::Ref("url()", s.to_string()));
+                    }
+                    Ok::<(), cssparser::ParseError<()>>(())
+                });
             }
-            None => {
-                out.push('&');
-                rest = &rest[1..];
+            Token::QuotedString(s) if matches!(wanted, Want::Import) => {
+                out.push(Css::Ref("@import", s.to_string()))
             }
+            Token::AtKeyword(k) if k.eq_ignore_ascii_case("import") => want = Want::Import,
+            Token::Ident(n) if n.eq_ignore_ascii_case("font-size") => want = Want::FontSizeColon,
+            Token::Colon if matches!(wanted, Want::FontSizeColon) => want = Want::FontSize,
+            Token::Number { value, .. } if matches!(wanted, Want::FontSize) => {
+                out.push(Css::FontSize(value as f64))
+            }
+            Token::Dimension { value, unit, .. }
+                if matches!(wanted, Want::FontSize) && unit.eq_ignore_ascii_case("px") =>
+            {
+                out.push(Css::FontSize(value as f64))
+            }
+            Token::Function(_)
+            | Token::ParenthesisBlock
+            | Token::SquareBracketBlock
+            | Token::CurlyBracketBlock => {
+                let _ = p.parse_nested_block(|p| {
+                    css_walk(p, out);
+                    Ok::<(), cssparser::ParseError<()>>(())
+                });
+            }
+            _ => {}
         }
     }
-    out.push_str(rest);
-    out
 }
 
 /// `%XX` escapes of a URL path, as UTF-8.
@@ -437,38 +396,6 @@ fn percent_decode(s: &str) -> String {
     String::from_utf8_lossy(&out).into_owned()
 }
 
-/// The `url(...)` and `@import "..."` references of CSS text, with their offsets in it.
-fn css_refs(css: &str) -> Vec<(usize, &'static str, String)> {
-    let lower = css.to_ascii_lowercase();
-    let mut out = Vec::new();
-    let unquote = |s: &str| {
-        s.trim()
-            .trim_matches(|c| c == '"' || c == '\'')
-            .trim()
-            .to_string()
-    };
-    let mut i = 0;
-    while let Some(p) = lower[i..].find("url(") {
-        let start = i + p + 4;
-        let end = css[start..].find(')').map_or(css.len(), |e| start + e);
-        out.push((i + p, "url()", unquote(&css[start..end])));
-        i = end.max(start);
-    }
-    let mut i = 0;
-    while let Some(p) = lower[i..].find("@import") {
-        let start = i + p + 7;
-        let rest = css[start..].trim_start();
-        // `@import url(...)` is found above; here the string form.
-        if let Some(q) = rest.chars().next().filter(|c| *c == '"' || *c == '\'') {
-            let body = &rest[1..];
-            let end = body.find(q).unwrap_or(body.len());
-            out.push((i + p, "@import", body[..end].to_string()));
-        }
-        i = start;
-    }
-    out
-}
-
 /// Whether a reference is navigation (an `<a>` or `<area>` link) or a resource the page loads.
 #[derive(Clone, Copy, PartialEq, Eq)]
 enum Use {
@@ -476,63 +403,40 @@ enum Use {
     Resource,
 }
 
-/// Line numbers of byte offsets.
-struct Lines(Vec<usize>);
-
-impl Lines {
-    fn new(text: &str) -> Lines {
-        Lines(
-            std::iter::once(0)
-                .chain(text.match_indices('\n').map(|(i, _)| i + 1))
-                .collect(),
-        )
-    }
-    fn of(&self, at: usize) -> usize {
-        self.0.partition_point(|&s| s <= at)
-    }
-}
-
 /// A study page's heat map must draw one cell per pair of its two sides' entries: the cells
 /// of `heatmap.svg` (its white cell outlines, on a grid) counted against the product of the
 /// sides' values (for axes joined by '+', their combinations that some member has) in the
-/// `study.json` beside the page. `None` where the page shows no heat map
-/// of a study, or the counts agree.
+/// `study.json` beside the page. `None` where the page shows no heat map of a study, or the
+/// counts agree.
 fn heatmap_cells(dir: &Path, markup: &Markup) -> anyhow::Result<Option<String>> {
-    let shown = markup.tags.iter().any(|t| {
-        t.name == "img"
-            && t.attrs
-                .iter()
-                .any(|(k, v)| k == "src" && v == "heatmap.svg")
-    });
+    let shown = markup
+        .elements()
+        .any(|e| e.value().name() == "img" && e.value().attr("src") == Some("heatmap.svg"));
     let (svg, study) = (dir.join("heatmap.svg"), dir.join("study.json"));
-    if !shown || !svg.is_file() || !crate::records::json_form(&study).is_file() {
+    if !shown || !svg.is_file() || !sph_experiments::records::json_form(&study).is_file() {
         return Ok(None);
     }
-    let header: crate::study::StudyHeader = crate::records::read_json(&study)?;
+    let header: sph_experiments::study::StudyHeader = sph_experiments::records::read_json(&study)?;
     let Some((xa, ya)) = &header.study.plots.heatmap else {
         return Ok(None);
     };
-    let values = |a: &str| crate::analysis::summary::heat_side(&header.study, a).len();
+    let values = |a: &str| sph_experiments::analysis::summary::heat_side(&header.study, a).len();
     let (nx, ny) = (values(xa), values(ya));
     let text = std::fs::read_to_string(&svg).with_context(|| format!("{}", svg.display()))?;
-    let attr = |t: &Tag, k: &str| {
-        t.attrs
-            .iter()
-            .find(|(key, _)| key == k)
-            .map(|(_, v)| v.clone())
-    };
-    let cells: Vec<(String, String)> = scan(&text)
-        .tags
-        .iter()
-        .filter(|t| {
-            t.name == "rect"
-                && attr(t, "fill").as_deref() == Some("none")
-                && attr(t, "stroke").is_some_and(|s| s.eq_ignore_ascii_case("#ffffff"))
+    let drawn = Markup::parse(&text);
+    let cells: Vec<(String, String)> = drawn
+        .elements()
+        .map(|e| e.value())
+        .filter(|e| {
+            e.name() == "rect"
+                && e.attr("fill") == Some("none")
+                && e.attr("stroke")
+                    .is_some_and(|s| s.eq_ignore_ascii_case("#ffffff"))
         })
-        .map(|t| {
+        .map(|e| {
             (
-                attr(t, "x").unwrap_or_default(),
-                attr(t, "y").unwrap_or_default(),
+                e.attr("x").unwrap_or_default().to_string(),
+                e.attr("y").unwrap_or_default().to_string(),
             )
         })
         .collect();
@@ -566,9 +470,8 @@ impl Static {
     /// Every reference of the page at `file` (an absolute path inside the root).
     fn page(&mut self, file: &Path) -> anyhow::Result<PageResult> {
         let text = std::fs::read_to_string(file).with_context(|| format!("{}", file.display()))?;
-        let markup = scan(&text);
-        let lines = Lines::new(&text);
-        let own_ids = ids_of(&markup);
+        let markup = Markup::parse(&text);
+        let own_ids = markup.ids();
         let dir = file.parent().unwrap_or(&self.root).to_path_buf();
         let mut page = PageResult {
             path: file.to_path_buf(),
@@ -576,27 +479,24 @@ impl Static {
             links: 0,
             failures: Vec::new(),
         };
-        for tag in &markup.tags {
-            for (key, value) in &tag.attrs {
+        for el in markup.elements() {
+            let tag = el.value().name();
+            for (key, value) in el.value().attrs() {
                 if key != "href" && key != "src" {
                     continue;
                 }
-                let image = tag.name == "img" && key == "src";
+                let image = tag == "img" && key == "src";
                 if image {
                     page.images += 1;
                 } else {
                     page.links += 1;
                 }
-                let how = if matches!(tag.name.as_str(), "a" | "area") && key == "href" {
+                let how = if matches!(tag, "a" | "area") && key == "href" {
                     Use::Navigation
                 } else {
                     Use::Resource
                 };
-                let element = format!(
-                    "<{} {key}=\"{value}\"> (line {})",
-                    tag.name,
-                    lines.of(tag.at)
-                );
+                let element = format!("<{tag} {key}=\"{value}\">");
                 match self.reference(value, how, &dir, &own_ids) {
                     Err(why) => page.failures.push(format!("{element}: {why}")),
                     Ok(Some(target)) if how == Use::Navigation => {
@@ -624,14 +524,14 @@ impl Static {
         if let Some(why) = heatmap_cells(&dir, &markup)? {
             page.failures.push(why);
         }
-        for (at, css) in &markup.css {
-            for (off, what, url) in css_refs(css) {
+        for css in markup.css() {
+            for item in css_items(&css) {
+                let Css::Ref(what, url) = item else {
+                    continue;
+                };
                 page.links += 1;
                 if let Err(why) = self.reference(&url, Use::Resource, &dir, &own_ids) {
-                    // A `style` attribute's offset is its tag's; a `<style>` block's, its text's.
-                    let line = lines.of(at + off.min(css.len()));
-                    page.failures
-                        .push(format!("CSS {what} \"{url}\" (line {line}): {why}"));
+                    page.failures.push(format!("CSS {what} \"{url}\": {why}"));
                 }
             }
         }
@@ -644,38 +544,35 @@ impl Static {
             return Ok(found.clone());
         }
         let text = std::fs::read_to_string(file).with_context(|| format!("{}", file.display()))?;
-        let markup = scan(&text);
-        let lines = Lines::new(&text);
-        let own_ids = ids_of(&markup);
+        let markup = Markup::parse(&text);
+        let own_ids = markup.ids();
         let dir = file.parent().unwrap_or(&self.root).to_path_buf();
         let name = file.strip_prefix(&self.root).unwrap_or(file).display();
         let mut found = Vec::new();
-        for tag in &markup.tags {
-            for (key, value) in &tag.attrs {
-                if key != "href" && key != "src" && !key.ends_with(":href") {
+        for el in markup.elements() {
+            let tag = el.value().name();
+            // `xlink:href` is an `href` in the XLink namespace: its local name is `href`.
+            for (key, value) in el.value().attrs() {
+                if key != "href" && key != "src" {
                     continue;
                 }
-                let how = if tag.name == "a" {
+                let how = if tag == "a" {
                     Use::Navigation
                 } else {
                     Use::Resource
                 };
                 if let Err(why) = self.reference(value, how, &dir, &own_ids) {
-                    found.push(format!(
-                        "in {name}, <{} {key}=\"{value}\"> (line {}): {why}",
-                        tag.name,
-                        lines.of(tag.at)
-                    ));
+                    found.push(format!("in {name}, <{tag} {key}=\"{value}\">: {why}"));
                 }
             }
         }
-        for (at, css) in &markup.css {
-            for (_, what, url) in css_refs(css) {
+        for css in markup.css() {
+            for item in css_items(&css) {
+                let Css::Ref(what, url) = item else {
+                    continue;
+                };
                 if let Err(why) = self.reference(&url, Use::Resource, &dir, &own_ids) {
-                    found.push(format!(
-                        "in {name}, CSS {what} \"{url}\" (line {}): {why}",
-                        lines.of(*at)
-                    ));
+                    found.push(format!("in {name}, CSS {what} \"{url}\": {why}"));
                 }
             }
         }
@@ -750,7 +647,7 @@ impl Static {
     /// The ids of another page (read once).
     fn ids_in(&mut self, file: &Path) -> &[String] {
         self.ids.entry(file.to_path_buf()).or_insert_with(|| {
-            std::fs::read_to_string(file).map_or(Vec::new(), |t| ids_of(&scan(&t)))
+            std::fs::read_to_string(file).map_or(Vec::new(), |t| Markup::parse(&t).ids())
         })
     }
 }
@@ -767,19 +664,6 @@ fn scheme_of(v: &str) -> Option<String> {
         (true, 1) => Some("file".into()),
         (true, _) => Some(scheme.to_ascii_lowercase()),
     }
-}
-
-/// The targets of `#fragment` links: every `id`, and the `name` of `<a>` elements.
-fn ids_of(m: &Markup) -> Vec<String> {
-    m.tags
-        .iter()
-        .flat_map(|t| {
-            t.attrs
-                .iter()
-                .filter(|(k, _)| k == "id" || (k == "name" && t.name == "a"))
-                .map(|(_, v)| v.clone())
-        })
-        .collect()
 }
 
 fn is_svg(p: &Path) -> bool {
@@ -824,8 +708,9 @@ function report(){
 window.addEventListener('load',function(){setTimeout(report,200);});
 })();</script>"#;
 
-/// The page with the probe right after `<head ...>`, else after `<!DOCTYPE ...>` (to keep the
-/// page in standards mode), else at the very top.
+/// The page with the probe right after its `<head ...>` start tag, else after `<!DOCTYPE ...>`
+/// (to keep the page in standards mode), else at the very top. A text insertion, not a parse:
+/// the page's own bytes (and so the line numbers of its errors) stay as they are.
 fn instrument(html: &str) -> String {
     let lower = html.to_ascii_lowercase();
     let head = lower.match_indices("<head").find(|(i, _)| {
@@ -899,27 +784,41 @@ struct ProbeImage {
     display_width: f64,
 }
 
-/// The smallest `font-size` (px) in an SVG's text, as an attribute or in a style.
-pub fn smallest_font_px(svg: &str) -> Option<f64> {
-    let mut smallest: Option<f64> = None;
-    for pat in ["font-size=\"", "font-size:"] {
-        for (i, _) in svg.match_indices(pat) {
-            let rest = svg[i + pat.len()..].trim_start();
-            let end = rest
-                .find(|c: char| !(c.is_ascii_digit() || c == '.'))
-                .unwrap_or(rest.len());
-            if let Ok(v) = rest[..end].parse::<f64>() {
-                smallest = Some(smallest.map_or(v, |m: f64| m.min(v)));
-            }
-        }
-    }
-    smallest
-}
-
 #[derive(serde::Deserialize)]
 struct ProbeError {
     kind: String,
     message: String,
+}
+
+/// The smallest `font-size` (px) in an SVG's text: a `font-size` attribute, or a `font-size`
+/// declaration in a `style` attribute or a `<style>` element.
+pub fn smallest_font_px(svg: &str) -> Option<f64> {
+    let markup = Markup::parse(svg);
+    let attributes = markup
+        .elements()
+        .filter_map(|e| e.value().attr("font-size"))
+        .filter_map(|v| {
+            let v = v.trim();
+            v.strip_suffix("px").unwrap_or(v).trim().parse::<f64>().ok()
+        });
+    let declared = markup
+        .css()
+        .into_iter()
+        .flat_map(|css| css_items(&css))
+        .filter_map(|item| match item {
+            Css::FontSize(v) => Some(v),
+            Css::Ref(..) => None,
+        });
+    attributes.chain(declared).reduce(f64::min)
+}
+
+/// The JSON the probe wrote into the dumped DOM, read through the parser.
+fn probe_json(dom: &str) -> Option<String> {
+    let selector = Selector::parse(&format!("pre#{RESULT_ID}")).expect("a valid selector");
+    Html::parse_document(dom)
+        .select(&selector)
+        .next()
+        .map(|pre| pre.text().collect())
 }
 
 /// Load the page's instrumented copy in the browser; the failures found.
@@ -1000,12 +899,7 @@ fn in_browser(file: &Path, browser: &Path) -> anyhow::Result<Vec<String>> {
             BROWSER_TIMEOUT.as_secs()
         )]);
     };
-    let marker = format!("<pre id=\"{RESULT_ID}\">");
-    let Some(json) = dom
-        .find(&marker)
-        .map(|i| &dom[i + marker.len()..])
-        .and_then(|rest| rest.find("</pre>").map(|e| &rest[..e]))
-    else {
+    let Some(json) = probe_json(&dom) else {
         // The browser's last words (its stderr is mostly noise about D-Bus and the GPU).
         let tail: Vec<&str> = stderr.lines().rev().take(3).collect();
         return Ok(vec![format!(
@@ -1013,7 +907,7 @@ fn in_browser(file: &Path, browser: &Path) -> anyhow::Result<Vec<String>> {
             tail.into_iter().rev().collect::<Vec<_>>().join(" | ")
         )]);
     };
-    let probe: Probe = serde_json::from_str(json)
+    let probe: Probe = serde_json::from_str(&json)
         .with_context(|| format!("the check result of {}: {json}", file.display()))?;
     let mut failures = Vec::new();
     for img in &probe.images {
@@ -1098,18 +992,13 @@ fn in_browser(file: &Path, browser: &Path) -> anyhow::Result<Vec<String>> {
 // ---------------------------------------------------------------------------------------------
 // The command line
 
-/// Exit codes of `sphx check-pages` other than 0 and 2: 1 a page failed, 3 no browser (and no
-/// `--allow-no-browser`). `main_with` prints the message and exits with the code.
-#[derive(Debug, thiserror::Error)]
-#[error("{message}")]
-pub struct CheckFailed {
-    pub code: u8,
-    pub message: String,
-}
-
-/// `sphx check-pages [DIR] [--allow-no-browser]`.
-#[derive(clap::Args, Debug, Clone)]
-pub struct CheckPagesArgs {
+/// `check-pages [DIR] [--allow-no-browser]`.
+#[derive(clap::Parser, Debug, Clone)]
+#[command(
+    name = "check-pages",
+    about = "Check the report pages under DIR: every relative link and image resolves, no external request, and each page loads in headless Chromium with every image rendered, no script error, its finding on the first screen, no horizontal overflow and no figure text under 10 px. Exit 1 if a page fails, 2 for invalid input, 3 if no browser is found."
+)]
+pub struct Args {
     /// The directory whose pages (`*.html`, recursively, outside members/ and vtk/) to check.
     #[arg(default_value = "reports")]
     pub dir: PathBuf,
@@ -1119,39 +1008,66 @@ pub struct CheckPagesArgs {
     pub allow_no_browser: bool,
 }
 
-/// Run `sphx check-pages`: print the report; exit 1 if a page failed, 2 if DIR is not a
-/// directory of pages, 3 if no browser was found (unless allowed).
-pub fn command(args: &CheckPagesArgs) -> anyhow::Result<()> {
+/// Why the check stopped: its exit code and the message for standard error.
+#[derive(Debug)]
+pub struct Failure {
+    /// 1: a page failed, or a file could not be read; 2: invalid input; 3: no browser.
+    pub code: u8,
+    pub message: String,
+}
+
+/// Parse `args` (the program's name first) and run: print the report; `Err` with the exit code
+/// 1 if a page failed, 2 if DIR is not a directory of pages, 3 if no browser was found (unless
+/// allowed). Help is printed here.
+pub fn try_main_with(args: impl IntoIterator<Item = OsString>) -> Result<(), Failure> {
+    let args = match Args::try_parse_from(args) {
+        Ok(a) => a,
+        Err(e) if e.use_stderr() => {
+            return Err(Failure {
+                code: 2,
+                message: e.render().to_string().trim_end().to_string(),
+            })
+        }
+        Err(e) => {
+            let _ = e.print();
+            return Ok(());
+        }
+    };
+    let refused = |allowed: &str| Failure {
+        code: 2,
+        message: format!(
+            "check-pages: error: invalid dir = {}: allowed {allowed}",
+            args.dir.display()
+        ),
+    };
     let dir = &args.dir;
     if !dir.is_dir() {
-        return Err(ConfigError {
-            field: "dir",
-            value: dir.display().to_string(),
-            allowed: "an existing directory of report pages",
-        }
-        .into());
+        return Err(refused("an existing directory of report pages"));
     }
     let browser = find_browser();
     let report = match &browser {
-        Some(b) => check_pages(dir, b)?,
-        None => check_pages_static(dir)?,
-    };
+        Some(b) => check_pages(dir, b),
+        None => check_pages_static(dir),
+    }
+    .map_err(|e| Failure {
+        code: 1,
+        message: format!("check-pages: error: {e:#}"),
+    })?;
     if report.pages.is_empty() {
-        return Err(ConfigError {
-            field: "dir",
-            value: dir.display().to_string(),
-            allowed: "a directory with *.html pages (outside members/ and vtk/)",
-        }
-        .into());
+        return Err(refused(
+            "a directory with *.html pages (outside members/ and vtk/)",
+        ));
     }
     println!("{report}");
     let failed = report.failed().count();
     if failed > 0 {
-        return Err(CheckFailed {
+        return Err(Failure {
             code: 1,
-            message: format!("{failed} of {} pages failed", report.pages.len()),
-        }
-        .into());
+            message: format!(
+                "check-pages: {failed} of {} pages failed",
+                report.pages.len()
+            ),
+        });
     }
     if browser.is_none() {
         let asked = std::env::var_os("SPHX_BROWSER")
@@ -1160,17 +1076,83 @@ pub fn command(args: &CheckPagesArgs) -> anyhow::Result<()> {
                 format!(" (SPHX_BROWSER={} is not executable)", b.to_string_lossy())
             });
         let message = format!(
-            "no headless Chromium found{asked}: the static checks passed, the browser checks were skipped; install the Debian package chromium, or set SPHX_BROWSER to a Chromium or Chrome binary"
+            "no headless Chromium found{asked}: the static checks passed, the browser checks were skipped; install the Debian package chromium-headless-shell (or chromium), or set SPHX_BROWSER to a Chromium or Chrome binary"
         );
         if args.allow_no_browser {
             println!("{message}");
         } else {
-            return Err(CheckFailed {
+            return Err(Failure {
                 code: 3,
-                message: format!("{message}, or pass --allow-no-browser"),
-            }
-            .into());
+                message: format!("check-pages: {message}, or pass --allow-no-browser"),
+            });
         }
     }
     Ok(())
+}
+
+/// [`try_main_with`], its failure printed on standard error and turned into the exit code.
+pub fn main_with(args: impl IntoIterator<Item = OsString>) -> ExitCode {
+    match try_main_with(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => {
+            eprintln!("{}", f.message);
+            ExitCode::from(f.code)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn css_references_and_font_sizes_are_found_as_the_tokeniser_reads_them() {
+        let css = r#"@import "a.css"; @import url(b.css);
+            /* url(in-a-comment.png) is no reference */
+            body { background: url("c.svg") , URL( d.png ); content: "url(e.png)" }
+            @media print { p { background-image: url(f.png) } }
+            text { font-size: 12px } .small { font-size:9 } .em { font-size: 2em }"#;
+        assert_eq!(
+            css_items(css),
+            vec![
+                Css::Ref("@import", "a.css".into()),
+                Css::Ref("url()", "b.css".into()),
+                Css::Ref("url()", "c.svg".into()),
+                Css::Ref("url()", "d.png".into()),
+                Css::Ref("url()", "f.png".into()),
+                Css::FontSize(12.0),
+                Css::FontSize(9.0),
+            ]
+        );
+    }
+
+    #[test]
+    fn the_smallest_font_is_read_from_attributes_styles_and_style_sheets() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><style>.t { font-size: 11px }</style>
+            <text font-size="14">a</text><text style="font-size: 13px">b</text></svg>"#;
+        assert_eq!(smallest_font_px(svg), Some(11.0));
+        let svg = r#"<svg><text font-size="8.5">a</text><text font-size="20">b</text></svg>"#;
+        assert_eq!(smallest_font_px(svg), Some(8.5));
+        assert_eq!(smallest_font_px("<svg><rect/></svg>"), None);
+    }
+
+    #[test]
+    fn an_svg_link_in_the_xlink_namespace_is_an_href() {
+        let svg = r#"<svg xmlns="http://www.w3.org/2000/svg" xmlns:xlink="http://www.w3.org/1999/xlink"><image xlink:href="https://example.com/x.png"/></svg>"#;
+        let m = Markup::parse(svg);
+        let hrefs: Vec<(String, String)> = m
+            .elements()
+            .flat_map(|e| {
+                e.value()
+                    .attrs()
+                    .map(|(k, v)| (k.to_string(), v.to_string()))
+                    .collect::<Vec<_>>()
+            })
+            .filter(|(k, _)| k == "href")
+            .collect();
+        assert_eq!(
+            hrefs,
+            vec![("href".to_string(), "https://example.com/x.png".to_string())]
+        );
+    }
 }
