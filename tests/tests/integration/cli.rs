@@ -193,7 +193,7 @@ fn check_fig6(t_end: &str) {
         &r["perf"]["particle_steps_per_s"],
         "perf.particle_steps_per_s",
     );
-    // The figures (plot.rs): SVG documents.
+    // The figures (output/plot/): SVG documents.
     for f in ["fig6.svg", "fig6-positions.svg", "error.svg"] {
         let text = std::fs::read_to_string(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(

@@ -72,7 +72,7 @@ pub fn heatmap_svg(
                 [(x, y), (x + 1.0, y + 1.0)],
                 fill.filled(),
             )))?;
-            // The cell's white outline: `sphx check-pages` counts these as the drawn cells.
+            // The cell's white outline: the page checker (`just check-pages`) counts these as the drawn cells.
             chart.draw_series(std::iter::once(Rectangle::new(
                 [(x, y), (x + 1.0, y + 1.0)],
                 WHITE.stroke_width(1),
@@ -238,7 +238,7 @@ mod tests {
         )
         .unwrap();
         let s = read_svg(&path);
-        // `sphx check-pages` counts the cells by their white outlines: one each, kept apart.
+        // the page checker (`just check-pages`) counts the cells by their white outlines: one each, kept apart.
         let outlines = s
             .lines()
             .filter(|l| l.starts_with("<rect") && l.contains("fill=\"none\" stroke=\"#FFFFFF\""))
