@@ -586,11 +586,14 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         }
     }
     if let Some(near) = s.nearest_fig3.first() {
+        let at_1s = near
+            .linf_1s
+            .map_or("its members were lost before 1 s".to_string(), |e| {
+                format!("median L-inf error at 1 s {}", pct(e))
+            });
         out.push(format!(
-            "nearest the paper's Fig. 3: {} (median L-inf error at 1 s {}, median onset {})",
+            "nearest the paper's Fig. 3: {} ({at_1s}, median onset {})",
             cell_words(&near.cell),
-            near.linf_1s
-                .map_or("none: its members were lost before 1 s".to_string(), pct),
             near.median_onset.map_or("not reached".to_string(), secs)
         ));
     }
