@@ -454,7 +454,13 @@ fn the_study_files_table_is_read_from_the_files_and_their_records() {
                 .as_array()
                 .unwrap()
                 .iter()
-                .map(|c| c["counts"]["diverged"].as_u64().unwrap())
+                .map(|c| {
+                    // Today's name, else the previous detector's.
+                    c["counts"]["lost"]
+                        .as_u64()
+                        .or(c["counts"]["diverged"].as_u64())
+                        .unwrap()
+                })
                 .sum();
             assert_eq!(
                 numbers(head).last().map(|n| n.0),

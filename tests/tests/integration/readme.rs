@@ -391,21 +391,22 @@ fn check_survival_row(row: &[String]) {
             .or(c["counts"][old].as_u64())
             .unwrap_or(0)
     };
-    let said = if count("steady") == c["members"].as_u64().unwrap() {
-        format!("{} steady", count("steady"))
-    } else {
-        format!("{} drifting", count("drifting"))
-    };
-    assert!(
-        row[5].starts_with(&said),
-        "{what}: {:?} against {said}",
-        row[5]
-    );
-    if count("steady") > 0 && count("drifting") > 0 {
-        assert!(
-            row[5].contains(&format!("{} steady", count("steady"))),
-            "{what}"
-        );
+    // Every verdict the cell's members have, by its count, but the lost, which the row names
+    // by mesh and time below.
+    for (k, word) in [
+        ("steady", "steady"),
+        ("drifting", "drifting"),
+        ("wrong-state", "wrong state"),
+        ("frozen", "frozen"),
+    ] {
+        let n = count(k);
+        if n > 0 {
+            assert!(
+                row[5].contains(&format!("{n} {word}")),
+                "{what}: {:?} lacks {n} {word}",
+                row[5]
+            );
+        }
     }
     if let Some((_, onset)) = row[5].split_once("median onset") {
         let m = &c["median_onset"];
@@ -438,7 +439,7 @@ fn check_survival_row(row: &[String]) {
         }
         None => assert!(lost.is_empty(), "{what}: lost {lost:?}"),
     }
-    assert_eq!(lost.len() as u64, count("diverged"), "{what}");
+    assert_eq!(lost.len() as u64, count("lost"), "{what}");
 }
 
 #[test]

@@ -9,7 +9,7 @@ use crate::setup::resolve::{
 };
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
-use serde_json::{json, Value};
+use serde_json::Value;
 use sph_core::diagnostics::DriftCriterion;
 use sph_core::RunConfig;
 use std::collections::BTreeMap;
