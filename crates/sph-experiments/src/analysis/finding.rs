@@ -538,10 +538,20 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             low: 0.0,
             high: 1.0,
         });
+        // An onset is a time an accurate state was left: a cell none of whose members held one
+        // has none, rather than one "not reached".
+        let held = ["steady", "drifting", "lost"]
+            .iter()
+            .map(|k| c.count(k))
+            .sum::<usize>();
+        let onset = if held == 0 {
+            "no member held an accurate state (frozen or a wrong state)".to_string()
+        } else {
+            format!("median onset {}", median_words(&c.median_onset))
+        };
         format!(
-            "steady {}, median onset {}",
+            "steady {}, {onset}",
             fraction_words(c.count("steady"), judged(c), &i),
-            median_words(&c.median_onset)
         )
     };
     let describe = |c: &Cell| format!("{}: {}", cell_words(&c.cell), stats(c));
@@ -574,9 +584,9 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
         if cells.len() > 1 && alike {
             // No cell outlives another: name none as the longest-lived.
             out.push(format!(
-                "all {} cells alike, {}",
+                "all {} cells alike: each {}",
                 cells.len(),
-                describe(first)
+                stats(first)
             ));
         } else if cells.len() > 1 {
             out.push(end("longest-lived", first));
