@@ -195,8 +195,9 @@ fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
         bench::BenchReport, pareto::ParetoReport, search::SearchReport, spectrum::SpectrumReport,
         summary::Summary,
     };
-    use sph_experiments::output::reproduce::{Fig2, Fig8};
-    use sph_experiments::records::{read_json, RunReport, Table1};
+    use sph_experiments::output::reproduce::{table1_record, Kind, REPRODUCTIONS};
+    use sph_experiments::records::{read_json, Fig2, Fig8, RunReport, Table1};
+    use sph_experiments::setup::Run;
     use sph_experiments::study::{SessionsFile, StudyHeader};
     // A compressed file (`NAME.json.gz`) is read through its plain name.
     let name = path.file_name().unwrap().to_string_lossy().into_owned();
@@ -205,14 +206,23 @@ fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
         None => (name, path.to_path_buf()),
     };
     let path = path.as_path();
+    // A reproduction's record, by the registry's kind; Table 1's runs' records beside it.
+    if let Some(e) = REPRODUCTIONS.iter().find(|e| e.record == name) {
+        return match e.kind {
+            Kind::Layouts => read_json::<Fig2>(path).map(drop),
+            Kind::Profiles(_) => read_json::<RunReport>(path).map(drop),
+            Kind::Vectors(_) => read_json::<Fig8>(path).map(drop),
+            Kind::Table => read_json::<Table1>(path).map(drop),
+        };
+    }
+    if Run::ALL.iter().any(|&r| table1_record(r) == name) {
+        return read_json::<RunReport>(path).map(drop);
+    }
     match name.as_str() {
         "bench.json" => read_json::<BenchReport>(path).map(drop),
         "detector-bench.json" => {
             read_json::<sph_experiments::analysis::drift_bench::Bench>(path).map(drop)
         }
-        "fig2.json" => read_json::<Fig2>(path).map(drop),
-        "fig8.json" => read_json::<Fig8>(path).map(drop),
-        "table1.json" => read_json::<Table1>(path).map(drop),
         "pareto.json" => read_json::<ParetoReport>(path).map(drop),
         "search.json" => read_json::<SearchReport>(path).map(drop),
         "spectrum.json" => read_json::<SpectrumReport>(path).map(drop),
@@ -220,9 +230,6 @@ fn load_committed(path: &std::path::Path) -> anyhow::Result<()> {
         "study.json" => read_json::<StudyHeader>(path).map(drop),
         "sessions.json" => read_json::<SessionsFile>(path).map(drop),
         "run.json" => read_json::<RunReport>(path).map(drop),
-        n if n.starts_with("fig") || n.starts_with("table1-") => {
-            read_json::<RunReport>(path).map(drop)
-        }
         n => anyhow::bail!("{n}: no type is known for this committed file"),
     }
 }

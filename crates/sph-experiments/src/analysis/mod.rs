@@ -3,6 +3,7 @@
 pub mod bench;
 pub mod classify;
 pub mod drift_bench;
+pub mod figures;
 pub mod finding;
 pub mod pareto;
 pub mod scene;

@@ -796,7 +796,7 @@ pub fn summary_of(
         (held, ds.len())
     };
     let page = page_data(head, &pick, &steady);
-    let mut nearest_fig3: Vec<Nearest> = if study.reproduction == "fig3" {
+    let mut nearest_fig3: Vec<Nearest> = if study.reproduction == crate::setup::Which::Fig3 {
         cells
             .iter()
             .filter(|c| c.fig3_method)

@@ -12,10 +12,8 @@
 //! are).
 
 use crate::analysis::pareto::ParetoReport;
-use crate::analysis::table1::table1;
-use crate::output::reproduce::{self as page, Fig2, Fig8};
+use crate::output::reproduce::{self as page, Reproduction};
 use crate::records::{read_json, RunReport};
-use crate::setup::{Run, Which};
 use clap::Args;
 use sph_core::ConfigError;
 use std::path::{Path, PathBuf};
@@ -25,12 +23,6 @@ pub struct RenderArgs {
     /// The results folder [default: the output root, $SPHX_OUT or out; the committed
     /// reference results are in reports].
     pub dir: Option<PathBuf>,
-}
-
-/// The reproduction a results folder holds, by its name: `fig3`, or a variant `fig3-...`.
-fn reproduction_of(name: &str) -> Option<Which> {
-    let stem = name.split('-').next()?;
-    crate::setup::paper::reproduction(stem).map(|(w, _)| w)
 }
 
 /// The folders directly under `root`, sorted by name.
@@ -76,111 +68,25 @@ pub fn run(a: RenderArgs) -> anyhow::Result<()> {
         .into());
     }
     let mut t = Tally::default();
-    let record = |dir: &str, stem: &str| read_json::<RunReport>(&root.join(dir).join(stem));
-    // The reproductions and their variants; the literal Fig. 3 reads its neighbours' records,
-    // which drawing does not change.
+    // Every folder of a reproduction, or of a variant of one (`fig3-morris-offset-summation`),
+    // drawn again by its registry entry from its record.
+    let reference = Path::new(super::REFERENCE_ROOT);
     for d in folders(&root)? {
         let name = name_of(&d);
-        let Some(which) = reproduction_of(&name) else {
+        let Some(e) = Reproduction::of_folder(&name) else {
             continue;
         };
-        let file = d.join(format!("{}.json", which.name()));
-        if !file.is_file() {
-            continue;
-        }
-        // A slim run (a variant) has no positions figure.
-        let positions = page::positions_file(which);
-        let slim = !d.join(&positions).exists();
-        let drawn = read_json::<RunReport>(&file).and_then(|r| {
-            // Beside the runs of the folder being drawn, as `reproduce` writes it.
-            let beside = if which == Which::Fig3 && !slim {
-                page::fig3_beside_here_or(Path::new(super::REFERENCE_ROOT), &d)
-            } else {
-                Vec::new()
-            };
-            page::draw_figure(which, &r, None, &d, slim, &beside)
-        });
-        t.attempt(&name, drawn);
-        t.left.push(if slim {
-            format!(
-                "{name}/{}.svg (from the profiles its slim record leaves out)",
-                which.name()
-            )
-        } else {
-            format!("{name}/{positions} (from particle snapshots)")
-        });
-    }
-    let fig2 = root.join("fig2").join("fig2.json");
-    let mut layouts: Option<Fig2> = None;
-    if fig2.is_file() {
-        let drawn = read_json::<Fig2>(&fig2).and_then(|f| {
-            let configs: Vec<_> = f.layouts.iter().map(|l| l.config).collect();
-            let again = page::fig2_layouts(&configs)?;
-            page::draw_fig2(&again, &root.join("fig2"))?;
-            layouts = Some(again);
-            Ok(())
-        });
-        t.attempt("fig2", drawn);
-    }
-    let fig8 = root.join("fig8").join("fig8.json");
-    if fig8.is_file() {
-        match read_json::<Fig8>(&fig8) {
-            Ok(f) if f.snapshot_t.is_some() && f.vx_max.is_none() => t.left.push(
-                "fig8 (its record predates the velocities its page compares: reproduce fig8 writes them)"
-                    .to_string(),
-            ),
-            Ok(f) => {
-                let drawn = record("fig7", "fig7.json")
-                    .and_then(|r| page::draw_fig8_page(&r, &f, &root.join("fig8")));
-                t.attempt("fig8", drawn);
-                t.left.push("fig8/fig8.svg (from a particle snapshot)".to_string());
+        match page::draw_again(e, &root, &d, reference) {
+            None => {}
+            Some(Ok(left)) => {
+                t.drawn.push(name);
+                t.left.extend(left);
             }
-            Err(e) => t.failed.push(format!("fig8: {e:#}")),
+            Some(Err(err)) => t.failed.push(format!("{name}: {err:#}")),
         }
-    }
-    // Table 1 from its own run records, or from Fig. 6's and 7's as `reproduce all` writes it.
-    let mut table = None;
-    let t1 = root.join("table1");
-    if t1.join("table1.json").is_file() {
-        let drawn = (|| -> anyhow::Result<()> {
-            let mut runs = Vec::new();
-            for (run, fig) in [(Run::FpmLattice, "fig6"), (Run::FpmMesh, "fig7")] {
-                let own = format!("table1-{}.json", run.name());
-                if t1.join(&own).is_file() {
-                    runs.push((record("table1", &own)?, own));
-                } else {
-                    let f = format!("{fig}.json");
-                    runs.push((record(fig, &f)?, format!("../{fig}/{f}")));
-                }
-            }
-            let refs: Vec<(&RunReport, String)> =
-                runs.iter().map(|(r, f)| (r, f.clone())).collect();
-            let made = table1(&refs);
-            page::draw_table1(&made, &t1)?;
-            table = Some(made);
-            Ok(())
-        })();
-        t.attempt("table1", drawn);
     }
     if root.join("index.html").is_file() {
-        let drawn = (|| -> anyhow::Result<()> {
-            let reports: Vec<RunReport> = Run::ALL
-                .iter()
-                .map(|run| {
-                    let fig = match run {
-                        Run::SphLattice => "fig3",
-                        Run::SphMesh => "fig5",
-                        Run::FpmLattice => "fig6",
-                        Run::FpmMesh => "fig7",
-                    };
-                    record(fig, &format!("{fig}.json"))
-                })
-                .collect::<anyhow::Result<_>>()?;
-            let html = page::index_html(&reports, layouts.as_ref(), table.as_ref(), &root);
-            crate::records::write_atomic(&root.join("index.html"), html.as_bytes())?;
-            Ok(())
-        })();
-        t.attempt("index.html", drawn);
+        t.attempt("index.html", page::index::write(&root));
     }
     let pareto = root.join("pareto").join("pareto.json");
     if pareto.is_file() {

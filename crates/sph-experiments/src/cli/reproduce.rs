@@ -2,11 +2,11 @@
 //! JSON, SVG and HTML files.
 
 use super::case_opts::{Applied, CaseOpts};
-use crate::analysis::table1::table1;
 use crate::output::reproduce as page;
 use crate::output::vtk::VtkOutput;
-use crate::records::{write_atomic, write_json, RunReport, Table1};
+use crate::records::RunReport;
 use crate::run::{run_ensemble_with, CaseSpec, Progress, Sink};
+use crate::setup::paper::FIG2_LAYOUTS;
 use crate::setup::{Run, SetupError, Which};
 use anyhow::Context;
 use clap::Args;
@@ -51,7 +51,7 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
         opts,
     } = a;
     opts.check()?;
-    if let (Some(every), []) = (vtk, which.runs()) {
+    if let (Some(every), []) = (vtk, which.runs().as_slice()) {
         return Err(ConfigError {
             field: "vtk",
             value: every.to_string(),
@@ -167,116 +167,49 @@ pub fn reproduce(
         s.validate()?;
     }
     // Fig. 2's two layouts, only where they are drawn (a scene without walls has no mesh).
-    let fig2_configs = if matches!(which, Which::Fig2 | Which::All) {
-        let c = [
-            adjust(Run::SphLattice.config())?,
-            adjust(Run::SphMesh.config())?,
-        ];
+    let layouts = if which
+        .entries()
+        .iter()
+        .any(|e| e.kind == page::Kind::Layouts)
+    {
+        let c = FIG2_LAYOUTS
+            .iter()
+            .map(|r| adjust(r.config()))
+            .collect::<Result<Vec<_>, _>>()?;
         for c in &c {
             c.validate()?;
         }
-        c.to_vec()
+        c
     } else {
         Vec::new()
     };
     std::fs::create_dir_all(out)
         .with_context(|| format!("creating output directory {}", out.display()))?;
     let reports = run_ensemble_with(&specs, progress, sink.as_ref().map(|s| s as &dyn Sink))?;
-    let get = |run: Run| runs.iter().position(|&r| r == run).map(|i| &reports[i]);
+    let by_run: Vec<(Run, RunReport)> = runs.iter().copied().zip(reports.clone()).collect();
+    let written = page::Written {
+        out,
+        all: which == Which::All,
+        reports: &by_run,
+        layouts: &layouts,
+        slim,
+        reference: Path::new(super::REFERENCE_ROOT),
+    };
     // Each output is written on its own: one that fails (a full disk, a path that is not a
-    // directory) is reported at the end, after every other has been written.
+    // directory) is reported at the end, after every other has been written. Fig. 3 last: its
+    // page reads Fig. 6's record beside it, this run's when both are written.
+    let mut entries = which.entries();
+    entries.sort_by_key(|e| e.which == Which::Fig3);
     let mut failures: Vec<String> = Vec::new();
-    let mut attempt = |what: &str, r: anyhow::Result<()>| {
-        if let Err(e) = r {
-            failures.push(format!("{what}: {e:#}"));
+    for e in entries {
+        if let Err(err) = page::write(e, &written) {
+            failures.push(format!("{}: {err:#}", e.name));
         }
-    };
-    let dir = |w: Which| -> anyhow::Result<PathBuf> {
-        let d = if which == Which::All {
-            out.join(w.name())
-        } else {
-            out.to_path_buf()
-        };
-        std::fs::create_dir_all(&d)
-            .with_context(|| format!("creating output directory {}", d.display()))?;
-        Ok(d)
-    };
-    let mut fig2 = None;
-    if matches!(which, Which::Fig2 | Which::All) {
-        attempt(
-            "fig2",
-            dir(Which::Fig2)
-                .and_then(|d| page::write_fig2(&fig2_configs, &d))
-                .map(|f| fig2 = Some(f)),
-        );
-    }
-    // Fig. 3 last: its page reads Fig. 6's record beside it, this run's when both are written.
-    for (w, run) in [
-        (Which::Fig5, Run::SphMesh),
-        (Which::Fig6, Run::FpmLattice),
-        (Which::Fig7, Run::FpmMesh),
-        (Which::Fig3, Run::SphLattice),
-    ] {
-        if which == w || which == Which::All {
-            if let Some(r) = get(run) {
-                attempt(
-                    w.name(),
-                    dir(w).and_then(|d| {
-                        // The literal Fig. 3 is shown beside the runs that explain it: those
-                        // of the folder it is written into, else the committed ones.
-                        let beside = if w == Which::Fig3 && !slim {
-                            page::fig3_beside_here_or(Path::new(super::REFERENCE_ROOT), &d)
-                        } else {
-                            Vec::new()
-                        };
-                        page::write_figure(w, r, &d, slim, &beside)
-                    }),
-                );
-            }
-        }
-    }
-    if matches!(which, Which::Fig8 | Which::All) {
-        if let Some(r) = get(Run::FpmMesh) {
-            attempt(
-                "fig8",
-                dir(Which::Fig8).and_then(|d| page::write_fig8(r, &d)),
-            );
-        }
-    }
-    let mut table = None;
-    if matches!(which, Which::Table1 | Which::All) {
-        let written = (|| -> anyhow::Result<Table1> {
-            let d = dir(Which::Table1)?;
-            let mut files = Vec::new();
-            for run in [Run::FpmLattice, Run::FpmMesh] {
-                if let Some(r) = get(run) {
-                    let file = if which == Which::All {
-                        let fig = if run == Run::FpmLattice {
-                            "fig6"
-                        } else {
-                            "fig7"
-                        };
-                        format!("../{fig}/{fig}.json")
-                    } else {
-                        let f = format!("table1-{}.json", run.name());
-                        write_json(&d.join(&f), r)?;
-                        f
-                    };
-                    files.push((r, file));
-                }
-            }
-            let t = table1(&files);
-            page::write_table1(&t, &d)?;
-            Ok(t)
-        })();
-        attempt("table1", written.map(|t| table = Some(t)));
     }
     if which == Which::All {
-        let html = page::index_html(&reports, fig2.as_ref(), table.as_ref(), out);
-        attempt(
-            "index.html",
-            write_atomic(&out.join("index.html"), html.as_bytes()).map_err(Into::into),
-        );
+        if let Err(err) = page::index::write(out) {
+            failures.push(format!("index.html: {err:#}"));
+        }
     }
     if !failures.is_empty() {
         anyhow::bail!(

@@ -137,8 +137,7 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
                 }
                 .into());
             }
-            let (_, run) = crate::setup::paper::reproduction(&study.reproduction)
-                .unwrap_or((crate::setup::Which::Fig3, crate::setup::Run::SphLattice));
+            let run = study.reproduction.starting_run();
             let spec = run.spec(sph_core::RunConfig::default(), study.horizon_s);
             Some((spec.profile_times, spec.snapshot_times))
         }
@@ -160,12 +159,11 @@ pub fn run(a: StudyArgs) -> anyhow::Result<()> {
     );
     let reports = ran?;
     if let Some(id) = &a.only {
-        let (which, _) = crate::setup::paper::reproduction(&study.reproduction)
-            .unwrap_or((crate::setup::Which::Fig3, crate::setup::Run::SphLattice));
+        let e = study.reproduction.starting_run().figure();
         let dir = out.join("members").join(id);
         std::fs::create_dir_all(&dir)?;
         for r in &reports {
-            crate::output::reproduce::write_figure(which, r, &dir, false, &[])?;
+            crate::output::reproduce::run::write_figure(e, r, &dir, false, &[])?;
         }
         println!(
             "{}: member {id}: {}; wrote {}/index.html",

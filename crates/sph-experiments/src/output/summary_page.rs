@@ -9,6 +9,7 @@ use crate::analysis::summary::{
     Cell, Summary, VortexCell, BAND_CELLS, CHECKPOINTS_S, PAPER_ONSET_S,
 };
 use crate::records::write_atomic;
+use crate::setup::Which;
 use maud::html;
 use std::path::Path;
 
@@ -646,13 +647,12 @@ fn axis_words(axis: &str) -> String {
 }
 
 /// The paper's setup a study's members start from, in words.
-fn setup_words(reproduction: &str) -> &'static str {
-    match reproduction {
-        "fig3" => "the paper's Fig. 3 setup (conventional SPH from the lattice)",
-        "fig5" => "the paper's Fig. 5 setup (conventional SPH from the mesh)",
-        "fig6" => "the paper's Fig. 6 setup (FPM from the lattice)",
-        "fig7" => "the paper's Fig. 7 setup (FPM from the mesh)",
-        _ => "the paper's channel",
+fn setup_words(reproduction: Option<Which>) -> String {
+    match reproduction.and_then(Which::entry) {
+        Some(e) if e.starting_run().is_some() => {
+            format!("the paper's {} setup ({})", e.label, e.about)
+        }
+        _ => "the paper's channel".to_string(),
     }
 }
 
@@ -661,7 +661,7 @@ fn setup_words(reproduction: &str) -> &'static str {
 /// heat map shows over which axes, which cells the bands show.
 fn captions(s: &Summary) -> Vec<(&'static str, String)> {
     let study = s.page.head.as_ref().map(|h| &h.study);
-    let reproduction = study.map_or("", |st| st.reproduction.as_str());
+    let reproduction = study.map(|st| st.reproduction);
     // A base on another scene than the paper's channel starts from that scene, not the paper.
     let own_scene = study
         .and_then(|st| st.base.get("scene"))
@@ -698,7 +698,7 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
                 .iter()
                 .any(|k| changed(k))
         });
-        let paper = if reproduction == "fig3" && keeps_fig3 {
+        let paper = if reproduction == Some(Which::Fig3) && keeps_fig3 {
             " The paper's Fig. 3 is one such member: its profile leaves the analytic one between 1 and 10 s."
         } else {
             ""
@@ -725,7 +725,7 @@ fn captions(s: &Summary) -> Vec<(&'static str, String)> {
                 others(&[axis.as_str()]),
                 match own_scene {
                     Some(scene) => format!("the {scene} scene's own setup (its step and neighbour skin)"),
-                    None => setup_words(reproduction).to_string(),
+                    None => setup_words(reproduction),
                 },
             ),
         ));

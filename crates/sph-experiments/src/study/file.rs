@@ -3,7 +3,7 @@
 //! seeds, stable member ids).
 
 use crate::run::CaseSpec;
-use crate::setup::paper::base_config;
+use crate::setup::paper::{Reproduction, Which, STARTING_NAMES};
 use crate::setup::resolve::{
     label, resolve, toml_to_json as to_json, unused_error, Override, SetupError,
 };
@@ -67,7 +67,8 @@ pub struct Study<M = Member> {
     pub name: String,
     pub description: String,
     pub stage: String,
-    pub reproduction: String,
+    /// The figure whose run its members start from (fig3, fig5, fig6 or fig7).
+    pub reproduction: Which,
     pub horizon_s: f64,
     pub sample_interval_s: f64,
     /// Interval of the samples kept in a member's record (s), a multiple of
@@ -462,14 +463,11 @@ impl Study {
             )
             .into());
         }
-        let reproduction = meta.reproduction.unwrap_or_else(|| "fig3".into());
-        let base_cfg = base_config(&reproduction).ok_or_else(|| {
-            err(
-                "study.reproduction",
-                reproduction.clone(),
-                "fig3, fig5, fig6 or fig7",
-            )
-        })?;
+        let named = meta.reproduction.unwrap_or_else(|| "fig3".into());
+        let (start, run) = Reproduction::starting(&named)
+            .ok_or_else(|| err("study.reproduction", named.clone(), STARTING_NAMES))?;
+        let reproduction = start.which;
+        let base_cfg = run.config();
         let horizon_s = meta
             .horizon_s
             .ok_or_else(|| err("study.horizon_s", "(missing)".into(), "required"))?;
