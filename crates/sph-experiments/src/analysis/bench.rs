@@ -10,8 +10,9 @@
 //! and the process's peak resident set (reset before each case) less what it held before.
 
 use crate::records::Provenance;
+use crate::setup::resolve::{resolve_strict, Override, SetupError};
 use serde::Serialize;
-use sph_core::scene::{Scene, SceneKind};
+use sph_core::scene::SceneKind;
 use sph_core::{RunConfig, Scheme, System};
 use std::time::Instant;
 
@@ -188,10 +189,13 @@ pub fn bench(
     let mut out = Vec::new();
     for &kind in scenes {
         for &scheme in schemes {
-            let cfg = RunConfig {
-                scheme,
-                ..base.with_scene(kind)
-            };
+            let cfg = resolve_strict(
+                base,
+                &[
+                    Override::new("scene", kind.name()),
+                    Override::new("scheme", scheme.name()),
+                ],
+            )?;
             out.push(pool.install(|| measure(cfg, steps, repeats))?);
         }
     }
@@ -237,21 +241,20 @@ fn reset_peak() {
 /// The fig3 scene refined k times (nx, ny doubled each time), dt scaled with its limits (the
 /// viscous one, as dx^2): the paper's 1e-4 s at k = 0, so that the first row is the case the
 /// plain bench times, and the same fraction of the limit at every refinement.
-pub fn refined(base: RunConfig, k: u32, scheme: Scheme) -> RunConfig {
+pub fn refined(base: RunConfig, k: u32, scheme: Scheme) -> Result<RunConfig, SetupError> {
     let s = base.scene;
-    let scene = Scene {
-        nx: s.nx << k,
-        ny: s.ny << k,
-        ..s
+    let with = |extra: &[Override]| {
+        let mut o = vec![
+            Override::new("scheme", scheme.name()),
+            Override::new("scene.nx", s.nx << k),
+            Override::new("scene.ny", s.ny << k),
+        ];
+        o.extend_from_slice(extra);
+        resolve_strict(base, &o)
     };
-    let mut c = RunConfig {
-        scene,
-        scheme,
-        ..base
-    };
-    let base = RunConfig { scheme, ..base };
-    c.dt = base.dt * (c.step_limits().min() / base.step_limits().min());
-    c
+    let coarse = resolve_strict(base, &[Override::new("scheme", scheme.name())])?;
+    let ratio = with(&[])?.step_limits().min() / coarse.step_limits().min();
+    with(&[Override::new("dt", base.dt * ratio)])
 }
 
 /// Steps of SPH and FPM on the refinements of `base` up to `max` fluid particles.
@@ -264,7 +267,7 @@ pub fn scale(base: RunConfig, max: usize, log: &dyn Fn(&str)) -> anyhow::Result<
     let mut rows = Vec::new();
     for scheme in [Scheme::Sph, Scheme::Fpm] {
         for k in 0..8 {
-            let cfg = refined(base, k, scheme);
+            let cfg = refined(base, k, scheme)?;
             let n = cfg.scene.nx * cfg.scene.ny;
             if n > max {
                 break;

@@ -480,12 +480,19 @@ pub fn budget_configs() -> Vec<(String, &'static str, RunConfig)> {
             .expect("the named setup is valid"),
     ));
     for res in [(10, 20), (40, 80)] {
-        let mut c = with(vec![
-            Override::new("scene.nx", res.0),
-            Override::new("scene.ny", res.1),
-        ]);
+        let at = |extra: Vec<Override>| {
+            let mut o = vec![
+                Override::new("scene.nx", res.0),
+                Override::new("scene.ny", res.1),
+            ];
+            o.extend(extra);
+            with(o)
+        };
         // The paper's dt, or less where the finer scene's limits ask for it.
-        c.dt = base.dt.min(DT_FRACTION * c.step_limits().min());
+        let dt = base
+            .dt
+            .min(DT_FRACTION * at(Vec::new()).step_limits().min());
+        let c = at(vec![Override::new("dt", dt)]);
         v.push((
             format!("{} x {} (dt {:.2e} s)", res.0, res.1, c.dt),
             "resolution",

@@ -106,10 +106,10 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if member_horizon > 0.0 {
         let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
         for scheme in [Scheme::Sph, Scheme::Fpm] {
-            let cfg = RunConfig {
-                scheme,
-                ..RunConfig::default()
-            };
+            let cfg = crate::setup::resolve_strict(
+                RunConfig::default(),
+                &[crate::setup::Override::new("scheme", scheme.name())],
+            )?;
             let m = members_per_hour(cfg, threads, member_horizon)?;
             println!(
                 "members per hour, the paper's case with {} to {} s: {:.0} ({} at once, one per thread; the slowest took {:.1} s)",

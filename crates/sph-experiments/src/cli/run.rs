@@ -44,7 +44,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let RunArgs { t_end, out, opts } = a;
     opts.check()?;
     // The scene's reference case (the paper's SPH for the channel), then the options.
-    let base = match opts.scene {
+    let base = match opts.scene() {
         Some(kind) => RunConfig::default().with_scene(kind).with_reference_case(),
         None => RunConfig::default(),
     };
