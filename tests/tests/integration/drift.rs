@@ -423,3 +423,31 @@ fn a_loss_keeps_an_earlier_drift_onset_and_says_its_cause() {
     assert!(v.held_steady());
     assert_eq!(v.summary, "lost at 11 s (a particle through the wall)");
 }
+
+/// A study file's `[drift]` and `sphx drift --set` change a criterion by its own field names:
+/// every parameter of `DriftCriterion::FIELDS`, and not `decaying`, which follows the scene.
+#[test]
+fn every_parameter_and_only_those_can_be_changed_by_name() {
+    use sph_core::diagnostics::{DriftChanges, DriftCriterion};
+    let base = DriftCriterion::for_scene(sph_core::scene::SceneKind::TaylorGreen);
+    assert!(base.decaying);
+    assert_eq!(DriftChanges::default().over(base), base);
+    for (k, f) in DriftCriterion::FIELDS.iter().enumerate() {
+        let x = 100.0 + k as f64;
+        let mut c = DriftChanges::default();
+        assert!(c.set(f, x), "{f}");
+        let changed = c.over(base);
+        assert!(changed.decaying, "{f}");
+        assert_eq!(serde_json::to_value(changed).unwrap()[f], x, "{f}");
+        // The serde form (a study file's) takes the same name.
+        let doc = serde_json::json!({ *f: x });
+        assert_eq!(
+            serde_json::from_value::<DriftChanges>(doc).unwrap(),
+            c,
+            "{f}"
+        );
+    }
+    assert!(!DriftChanges::default().set("decaying", 1.0));
+    let doc = serde_json::json!({ "decaying": true });
+    assert!(serde_json::from_value::<DriftChanges>(doc).is_err());
+}

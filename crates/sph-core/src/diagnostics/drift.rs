@@ -102,6 +102,63 @@ pub struct DriftCriterion {
     pub frozen_below: f64,
 }
 
+/// Changes to a criterion over a scene's own ([`DriftCriterion::for_scene`]), in the
+/// criterion's field names: a study file's `[drift]` and `sphx drift --set` (an unknown field
+/// is refused by name; `decaying` is not among them, as it follows the scene).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DriftChanges {
+    pub developed_s: Option<f64>,
+    pub reference_from_s: Option<f64>,
+    pub reference_to_s: Option<f64>,
+    pub accuracy_tol: Option<f64>,
+    pub departure_tol: Option<f64>,
+    pub return_fraction: Option<f64>,
+    pub persist_s: Option<f64>,
+    pub trend_confidence: Option<f64>,
+    pub noise_z: Option<f64>,
+    pub frozen_below: Option<f64>,
+}
+
+impl DriftChanges {
+    /// `base` with these changes over it (not validated: [`DriftCriterion::validate`]).
+    pub fn over(&self, base: DriftCriterion) -> DriftCriterion {
+        DriftCriterion {
+            developed_s: self.developed_s.unwrap_or(base.developed_s),
+            reference_from_s: self.reference_from_s.unwrap_or(base.reference_from_s),
+            reference_to_s: self.reference_to_s.unwrap_or(base.reference_to_s),
+            accuracy_tol: self.accuracy_tol.unwrap_or(base.accuracy_tol),
+            departure_tol: self.departure_tol.unwrap_or(base.departure_tol),
+            return_fraction: self.return_fraction.unwrap_or(base.return_fraction),
+            persist_s: self.persist_s.unwrap_or(base.persist_s),
+            trend_confidence: self.trend_confidence.unwrap_or(base.trend_confidence),
+            noise_z: self.noise_z.unwrap_or(base.noise_z),
+            frozen_below: self.frozen_below.unwrap_or(base.frozen_below),
+            decaying: base.decaying,
+        }
+    }
+
+    /// Set the parameter `field` of [`DriftCriterion::FIELDS`] to `value`; `false` for another
+    /// name.
+    pub fn set(&mut self, field: &str, value: f64) -> bool {
+        let slot = match field {
+            "developed_s" => &mut self.developed_s,
+            "reference_from_s" => &mut self.reference_from_s,
+            "reference_to_s" => &mut self.reference_to_s,
+            "accuracy_tol" => &mut self.accuracy_tol,
+            "departure_tol" => &mut self.departure_tol,
+            "return_fraction" => &mut self.return_fraction,
+            "persist_s" => &mut self.persist_s,
+            "trend_confidence" => &mut self.trend_confidence,
+            "noise_z" => &mut self.noise_z,
+            "frozen_below" => &mut self.frozen_below,
+            _ => return false,
+        };
+        *slot = Some(value);
+        true
+    }
+}
+
 impl Default for DriftCriterion {
     fn default() -> Self {
         DriftCriterion {

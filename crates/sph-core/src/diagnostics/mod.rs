@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 
 pub use drift::{
     assess, loss_words, pct, running_median, secs, sig3, Accuracy, Assessment, Divergence,
-    DriftCriterion, DriftRise, DriftStatus, DriftVerdict, Trend, Watch,
+    DriftChanges, DriftCriterion, DriftRise, DriftStatus, DriftVerdict, Trend, Watch,
 };
 
 /// One diagnostic sample at time t. For the parallel flows (the channel, Kolmogorov flow) the

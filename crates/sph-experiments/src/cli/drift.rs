@@ -5,7 +5,7 @@
 
 use anyhow::Context;
 use clap::Args;
-use sph_core::diagnostics::{assess, DriftCriterion, Watch};
+use sph_core::diagnostics::{assess, DriftChanges, DriftCriterion, Watch};
 use sph_core::scene::SceneKind;
 use sph_core::ConfigError;
 use std::path::PathBuf;
@@ -31,7 +31,7 @@ pub struct DriftArgs {
 
 /// The criterion of the scene with the `--set` fields over it, validated.
 fn criterion(a: &DriftArgs) -> anyhow::Result<DriftCriterion> {
-    let mut v = serde_json::to_value(DriftCriterion::for_scene(a.scene))?;
+    let mut changes = DriftChanges::default();
     for s in &a.set {
         let (k, x) = s.split_once('=').ok_or_else(|| ConfigError {
             field: "set",
@@ -43,8 +43,7 @@ fn criterion(a: &DriftArgs) -> anyhow::Result<DriftCriterion> {
             value: s.clone(),
             allowed: "a number as VALUE",
         })?;
-        let obj = v.as_object_mut().expect("the criterion is an object");
-        if !DriftCriterion::FIELDS.contains(&k) {
+        if !changes.set(k.trim(), x) {
             return Err(ConfigError {
                 field: "set",
                 value: s.clone(),
@@ -52,9 +51,8 @@ fn criterion(a: &DriftArgs) -> anyhow::Result<DriftCriterion> {
             }
             .into());
         }
-        obj.insert(k.to_string(), serde_json::json!(x));
     }
-    let c: DriftCriterion = serde_json::from_value(v)?;
+    let c = changes.over(DriftCriterion::for_scene(a.scene));
     c.validate()?;
     Ok(c)
 }

@@ -10,7 +10,7 @@ use crate::setup::resolve::{
 use anyhow::Context;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
-use sph_core::diagnostics::DriftCriterion;
+use sph_core::diagnostics::{DriftChanges, DriftCriterion};
 use sph_core::RunConfig;
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -247,7 +247,8 @@ pub struct StudyDoc {
     pub axes: toml::Table,
     pub one_at_a_time: toml::Table,
     pub exclude: Vec<toml::Table>,
-    pub drift: toml::Table,
+    /// `[drift]`: the criterion's own fields over the base scene's defaults.
+    pub drift: DriftChanges,
     pub compare: Vec<CompareDoc>,
     pub plots: PlotsDoc,
 }
@@ -379,6 +380,13 @@ impl StudyDoc {
                     "" => allowed_at(""),
                     "study" => format!("a known key: {}", MetaDoc::FIELDS.join(", ")),
                     "plots" => "survival_by, heatmap or heatmap_value".into(),
+                    "drift" if unknown.as_deref() == Some("decaying") => {
+                        "not a study's to set: it follows the base's scene".into()
+                    }
+                    "drift" => format!(
+                        "a field of the drift criterion ({})",
+                        DriftCriterion::FIELDS.join(", ")
+                    ),
                     t if t.starts_with("compare[") => "name, a or b".into(),
                     _ => "a known key".into(),
                 },
@@ -591,28 +599,8 @@ impl Study {
             .and_then(|v| v.as_str())
             .and_then(|k| k.parse::<sph_core::scene::SceneKind>().ok())
             .unwrap_or_default();
-        let mut crit = serde_json::to_value(DriftCriterion::for_scene(base_scene))?;
-        for (k, v) in &drift_doc {
-            let obj = crit.as_object_mut().expect("a struct");
-            if k == "decaying" {
-                return Err(err(
-                    &format!("drift.{k}"),
-                    v.to_string(),
-                    "not a study's to set: it follows the base's scene",
-                )
-                .into());
-            }
-            if !DriftCriterion::FIELDS.contains(&k.as_str()) {
-                return Err(err(&format!("drift.{k}"), v.to_string(), "a field of the drift criterion (developed_s, reference_from_s, reference_to_s, accuracy_tol, departure_tol, return_fraction, persist_s, trend_confidence, noise_z, frozen_below)").into());
-            }
-            if matches!(v, toml::Value::Float(f) if !f.is_finite()) {
-                return Err(err(&format!("drift.{k}"), v.to_string(), "a finite number").into());
-            }
-            obj.insert(k.clone(), to_json(v));
-        }
         let axes_names: Vec<String> = all_axes.iter().map(|(k, _)| k.clone()).collect();
-        let drift: DriftCriterion = serde_json::from_value(crit.clone())
-            .map_err(|e| err("drift", crit.to_string(), &format!("numbers ({e})")))?;
+        let drift = drift_doc.over(DriftCriterion::for_scene(base_scene));
         drift
             .validate()
             .map_err(|e| err(e.field, e.value, e.allowed))?;
