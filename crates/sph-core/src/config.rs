@@ -129,6 +129,28 @@ fn positive(x: f64) -> bool {
 impl RunConfig {
     /// Check every field against its allowed range.
     pub fn validate(&self) -> Result<(), ConfigError> {
+        self.validate_box()?;
+        self.validate_scene_needs()?;
+        self.validate_layout()?;
+        let cx = self.context();
+        for t in self.optional() {
+            t.validate(&cx)?;
+        }
+        self.validate_numerics()?;
+        self.validate_walls()?;
+        // Both set the velocity of the position update; one run takes one of them.
+        check(
+            self.transport_velocity.is_off() || self.xsph.eps == 0.0,
+            "transport_velocity",
+            self.transport_velocity.pb,
+            "0 with xsph > 0 (both set the position update's velocity)",
+        )?;
+        self.limits.validate()?;
+        Ok(())
+    }
+
+    /// The box, the fluid and the forcing: finite and positive, a square lattice.
+    fn validate_box(&self) -> Result<(), ConfigError> {
         let s = &self.scene;
         check(positive(s.gap), "scene.gap", s.gap, "a finite length > 0 m")?;
         check(
@@ -174,6 +196,12 @@ impl RunConfig {
             s.nx,
             "width / nx equal to gap / ny (a square lattice)",
         )?;
+        Ok(())
+    }
+
+    /// What the scene refuses of its own parameters, of the walls and of the layout.
+    fn validate_scene_needs(&self) -> Result<(), ConfigError> {
+        let s = &self.scene;
         // What the scene refuses of its own parameters, then what its drive needs of the walls.
         let flow = s.flow();
         flow.check(s)?;
@@ -201,6 +229,12 @@ impl RunConfig {
                 "the default (unset): a scene periodic in y (kolmogorov, taylor-green) has no walls",
             )?;
         }
+        Ok(())
+    }
+
+    /// The layout's parameters: the jitter's amplitude, the mesh's refinement (meshed here).
+    fn validate_layout(&self) -> Result<(), ConfigError> {
+        let s = &self.scene;
         if let Layout::Jittered { amplitude, .. } = self.layout {
             check(
                 amplitude.is_finite() && (0.0..=0.5).contains(&amplitude),
@@ -246,10 +280,11 @@ impl RunConfig {
                 });
             }
         }
-        let cx = self.context();
-        for t in self.optional() {
-            t.validate(&cx)?;
-        }
+        Ok(())
+    }
+
+    /// The smoothing length, sound speed, step, skin and the corrected schemes' limits.
+    fn validate_numerics(&self) -> Result<(), ConfigError> {
         check(
             self.h_ratio.is_finite() && (0.5..=3.0).contains(&self.h_ratio),
             "h_ratio",
@@ -278,6 +313,11 @@ impl RunConfig {
             self.cond_limit,
             ">= 1",
         )?;
+        Ok(())
+    }
+
+    /// The wall rows' placement and the treatment's own parameters.
+    fn validate_walls(&self) -> Result<(), ConfigError> {
         let w = &self.wall;
         check(
             w.x_offset.is_finite() && (-1.0..=1.0).contains(&w.x_offset),
@@ -292,14 +332,6 @@ impl RunConfig {
             "0.1..=4 (in units of dx)",
         )?;
         w.treatment.validate()?;
-        // Both set the velocity of the position update; one run takes one of them.
-        check(
-            self.transport_velocity.is_off() || self.xsph.eps == 0.0,
-            "transport_velocity",
-            self.transport_velocity.pb,
-            "0 with xsph > 0 (both set the position update's velocity)",
-        )?;
-        self.limits.validate()?;
         Ok(())
     }
 

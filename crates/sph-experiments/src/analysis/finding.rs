@@ -424,6 +424,20 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
     let mut out = Vec::new();
     let stable: usize = s.cells.iter().map(|c| c.count("steady")).sum();
     let n: usize = s.cells.iter().map(judged).sum();
+    out.extend(claim_items(s, stable, n));
+    // The vortex's own measures first, where the study is of it.
+    out.extend(vortex_items(s));
+    out.extend(cell_ends(s));
+    out.extend(nearest_item(s));
+    out.extend(s.comparisons.iter().map(comparison_item));
+    let head = out.remove(0);
+    (format!("{head}."), out)
+}
+
+/// The answer's headline and Table 1's items: the claim member by member where the study
+/// judges it (the paper's own measure first), then the detector's steady count.
+fn claim_items(s: &Summary, stable: usize, n: usize) -> Vec<String> {
+    let mut out = Vec::new();
     let claims: Vec<(&Cell, &Claim)> = s
         .cells
         .iter()
@@ -517,8 +531,13 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             });
         }
     }
-    // The vortex's own measures first, where the study is of it.
-    out.extend(vortex_items(s));
+    out
+}
+
+/// The longest- and shortest-lived cells by their median onset and steady fraction, or the
+/// cells all alike.
+fn cell_ends(s: &Summary) -> Vec<String> {
+    let mut out = Vec::new();
     // Longest-lived first: the median onset (not reached is longest), then the stable
     // fraction; a cell with one stable member among early drifts is not the longest-lived.
     let key = |c: &Cell| {
@@ -595,63 +614,66 @@ pub fn study_answer(s: &Summary) -> (String, Vec<String>) {
             out.push(describe(first));
         }
     }
-    if let Some(near) = s.nearest_fig3.first() {
-        let at_1s = near
-            .linf_1s
-            .map_or("its members were lost before 1 s".to_string(), |e| {
-                format!("median L-inf error at 1 s {}", pct(e))
-            });
-        out.push(format!(
-            "nearest the paper's Fig. 3: {} ({at_1s}, median onset {})",
-            cell_words(&near.cell),
-            near.median_onset.map_or("not reached".to_string(), secs)
-        ));
-    }
-    for c in &s.comparisons {
-        let p = c.test.p_value;
-        let verdict = if p < 1.0 - CONFIDENCE {
-            "the onsets differ"
-        } else {
-            "no difference shown"
-        };
-        // Where a side lost members, when: the answer a stability question asks first.
-        let lost = match &c.lost {
-            Some(l) if l.iter().any(|x| x.lost > 0) => {
-                let side = |x: &crate::analysis::summary::Losses| match (x.median_s, x.range_s) {
-                    (Some(m), Some((lo, hi))) => format!(
-                        "{} of {} (median {}, {}-{})",
-                        x.lost,
-                        x.finished,
-                        secs(m),
-                        sig3(lo),
-                        secs(hi)
-                    ),
-                    _ => format!("{} of {}", x.lost, x.finished),
-                };
-                format!("; lost {} against {}", side(&l[0]), side(&l[1]))
-            }
-            _ => String::new(),
-        };
-        // A side none of whose members held an accurate state (all frozen or wrong) has no
-        // time on one to compare.
-        if let Some(side) = c.n.iter().position(|&n| n == 0) {
-            out.push(format!(
+    out
+}
+
+/// The cell nearest the paper's Fig. 3, where the study has one.
+fn nearest_item(s: &Summary) -> Option<String> {
+    let near = s.nearest_fig3.first()?;
+    let at_1s = near
+        .linf_1s
+        .map_or("its members were lost before 1 s".to_string(), |e| {
+            format!("median L-inf error at 1 s {}", pct(e))
+        });
+    Some(format!(
+        "nearest the paper's Fig. 3: {} ({at_1s}, median onset {})",
+        cell_words(&near.cell),
+        near.median_onset.map_or("not reached".to_string(), secs)
+    ))
+}
+
+/// A comparison's item: its log-rank test on the onsets, each side's losses.
+fn comparison_item(c: &crate::analysis::summary::Comparison) -> String {
+    let p = c.test.p_value;
+    let verdict = if p < 1.0 - CONFIDENCE {
+        "the onsets differ"
+    } else {
+        "no difference shown"
+    };
+    // Where a side lost members, when: the answer a stability question asks first.
+    let lost = match &c.lost {
+        Some(l) if l.iter().any(|x| x.lost > 0) => {
+            let side = |x: &crate::analysis::summary::Losses| match (x.median_s, x.range_s) {
+                (Some(m), Some((lo, hi))) => format!(
+                    "{} of {} (median {}, {}-{})",
+                    x.lost,
+                    x.finished,
+                    secs(m),
+                    sig3(lo),
+                    secs(hi)
+                ),
+                _ => format!("{} of {}", x.lost, x.finished),
+            };
+            format!("; lost {} against {}", side(&l[0]), side(&l[1]))
+        }
+        _ => String::new(),
+    };
+    // A side none of whose members held an accurate state (all frozen or wrong) has no
+    // time on one to compare.
+    if let Some(side) = c.n.iter().position(|&n| n == 0) {
+        return format!(
                 "{}: no member of {} held an accurate state (frozen or a wrong state), so there is no time on one to compare{lost}",
                 c.name,
                 if side == 0 { "the first side" } else { "the second side" }
-            ));
-            continue;
-        }
-        out.push(format!(
-            "{}: median onset {} against {}, log-rank p = {}, {verdict}{lost}",
-            c.name,
-            median_words(&c.median_onset[0]),
-            median_words(&c.median_onset[1]),
-            p_words(p)
-        ));
+            );
     }
-    let head = out.remove(0);
-    (format!("{head}."), out)
+    format!(
+        "{}: median onset {} against {}, log-rank p = {}, {verdict}{lost}",
+        c.name,
+        median_words(&c.median_onset[0]),
+        median_words(&c.median_onset[1]),
+        p_words(p)
+    )
 }
 
 /// A Taylor-Green study's items: the cells with the lowest and the highest L1 error of the speed
