@@ -120,10 +120,18 @@ pub fn axes(cfg: &RunConfig) -> Result<Vec<(&'static str, String)>, ConfigError>
     Ok(out)
 }
 
-/// The default of `cfg`'s scene and wall treatment: what a field is set away from.
-fn reference(cfg: &RunConfig) -> RunConfig {
+/// The defaults of `cfg`'s scene and wall treatment (the paper's lattice layout): what a
+/// field is set away from, here and in a study member's canonical id.
+pub fn scene_and_wall_defaults(cfg: &RunConfig) -> RunConfig {
     let mut r = RunConfig::default().with_scene(cfg.scene.kind);
     r.wall = r.wall.with_kind(cfg.wall.treatment.kind());
+    r
+}
+
+/// The default of `cfg`'s scene and wall treatment, with `cfg`'s own seeded layout: what a
+/// field is set away from.
+fn reference(cfg: &RunConfig) -> RunConfig {
+    let mut r = scene_and_wall_defaults(cfg);
     r.layout = match cfg.layout.kind() {
         LayoutKind::Lattice => Layout::Lattice,
         _ => cfg.layout,

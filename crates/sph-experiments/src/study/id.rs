@@ -81,8 +81,7 @@ pub const ID_PATHS: &[&str] = &[
 /// The default setup of `cfg`'s scene, wall treatment and layout kind: what a field added
 /// since [`ID_PATHS`] is compared with.
 fn reference(cfg: &RunConfig) -> RunConfig {
-    let mut r = RunConfig::default().with_scene(cfg.scene.kind);
-    r.wall = r.wall.with_kind(cfg.wall.treatment.kind());
+    let mut r = crate::setup::paths::scene_and_wall_defaults(cfg);
     r.layout = match cfg.layout {
         Layout::Lattice => Layout::Lattice,
         Layout::Jittered { .. } => Layout::Jittered {
