@@ -286,6 +286,14 @@ pub struct PlotsDoc {
     pub heatmap_value: Option<String>,
 }
 
+/// The ranges of `[study]`'s fields, as a refusal states them: one place for the check's
+/// message and for what a value of the wrong type is told.
+const NAME_ALLOWED: &str = "a non-empty name of letters, digits, - and _";
+const HORIZON_ALLOWED: &str = "0 < horizon_s <= 10000 s";
+const SAMPLE_ALLOWED: &str = "0 < sample_interval_s <= horizon_s";
+const RECORD_ALLOWED: &str = "a whole multiple of sample_interval_s, at most horizon_s";
+const SEEDS_ALLOWED: &str = "an integer, 1 <= seeds <= 10000";
+
 /// What a field of the file allows, as its refusal says it (for a value of the wrong type and
 /// for an unknown key, by the path serde reports).
 fn allowed_at(path: &str) -> String {
@@ -295,13 +303,11 @@ fn allowed_at(path: &str) -> String {
         "study" | "base" | "axes" | "one_at_a_time" | "drift" | "plots" => "a table".into(),
         "exclude" => "an array of tables ([[exclude]])".into(),
         "compare" => "an array of tables ([[compare]]) with name, a and b".into(),
-        "study.name" => "a string: a non-empty name of letters, digits, - and _".into(),
-        "study.horizon_s" => "a number, 0 < horizon_s <= 10000 s".into(),
-        "study.sample_interval_s" => "a number, 0 < sample_interval_s <= horizon_s".into(),
-        "study.record_interval_s" => {
-            "a number, a whole multiple of sample_interval_s, at most horizon_s".into()
-        }
-        "study.seeds" => "an integer, 1 <= seeds <= 10000".into(),
+        "study.name" => format!("a string: {NAME_ALLOWED}"),
+        "study.horizon_s" => format!("a number, {HORIZON_ALLOWED}"),
+        "study.sample_interval_s" => format!("a number, {SAMPLE_ALLOWED}"),
+        "study.record_interval_s" => format!("a number, {RECORD_ALLOWED}"),
+        "study.seeds" => SEEDS_ALLOWED.into(),
         "study.stop_on_drift" => "true or false".into(),
         p if p.starts_with("study.") => "a string".into(),
         "plots.survival_by" => "the name of an axis".into(),
@@ -464,12 +470,7 @@ impl Study {
                 .chars()
                 .all(|c| c.is_ascii_alphanumeric() || c == '-' || c == '_')
         {
-            return Err(err(
-                "study.name",
-                format!("{name:?}"),
-                "a non-empty name of letters, digits, - and _",
-            )
-            .into());
+            return Err(err("study.name", format!("{name:?}"), NAME_ALLOWED).into());
         }
         let named = meta.reproduction.unwrap_or_else(|| "fig3".into());
         let (start, run) = Reproduction::starting(&named)
@@ -480,12 +481,7 @@ impl Study {
             .horizon_s
             .ok_or_else(|| err("study.horizon_s", "(missing)".into(), "required"))?;
         if !(horizon_s.is_finite() && horizon_s > 0.0 && horizon_s <= 1e4) {
-            return Err(err(
-                "study.horizon_s",
-                horizon_s.to_string(),
-                "0 < horizon_s <= 10000 s",
-            )
-            .into());
+            return Err(err("study.horizon_s", horizon_s.to_string(), HORIZON_ALLOWED).into());
         }
         let sample_interval_s = meta.sample_interval_s.unwrap_or(0.1);
         if !(sample_interval_s.is_finite()
@@ -495,7 +491,7 @@ impl Study {
             return Err(err(
                 "study.sample_interval_s",
                 sample_interval_s.to_string(),
-                "0 < sample_interval_s <= horizon_s",
+                SAMPLE_ALLOWED,
             )
             .into());
         }
@@ -511,18 +507,13 @@ impl Study {
             return Err(err(
                 "study.record_interval_s",
                 record_interval_s.to_string(),
-                "a whole multiple of sample_interval_s, at most horizon_s",
+                RECORD_ALLOWED,
             )
             .into());
         }
         let seeds = meta.seeds.unwrap_or(1);
         if !(1..=10_000).contains(&seeds) {
-            return Err(err(
-                "study.seeds",
-                seeds.to_string(),
-                "an integer, 1 <= seeds <= 10000",
-            )
-            .into());
+            return Err(err("study.seeds", seeds.to_string(), SEEDS_ALLOWED).into());
         }
         let stop_on_drift = meta.stop_on_drift;
         let base: BTreeMap<String, Value> =
