@@ -469,3 +469,28 @@ fn every_committed_record_has_the_current_physics_from_a_clean_commit() {
         wrong.join("\n")
     );
 }
+
+/// A field that only later samples carry (the banded error, from its reference window's end)
+/// keeps its column: the record keeps every channel the verdict was judged on, so that its
+/// verdict can be judged again from it.
+#[test]
+fn a_field_the_first_samples_leave_out_keeps_its_column() {
+    let cfg = RunConfig {
+        scheme: Scheme::Fpm,
+        ..jittered(0.1, 3)
+    };
+    let mut spec = CaseSpec::new("report-band", cfg, 0.05);
+    spec.sample_interval = 0.01;
+    let mut r = run_case(&spec, &Progress::new(true)).unwrap();
+    for (k, s) in r.samples.iter_mut().enumerate() {
+        s.band_rel = (k >= 2).then_some(1e-3 * k as f64);
+    }
+    assert!(r.samples.len() > 3);
+    let read: RunReport = from_json_text(&json_text(&r).unwrap()).unwrap();
+    for (k, (s, b)) in r.samples.iter().zip(&read.samples).enumerate() {
+        assert_eq!(b.band_rel.is_some(), s.band_rel.is_some(), "sample {k}");
+        if let (Some(x), Some(y)) = (s.band_rel, b.band_rel) {
+            assert!((x - y).abs() <= 1e-9 * x, "sample {k}: {y} against {x}");
+        }
+    }
+}

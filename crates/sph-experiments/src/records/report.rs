@@ -439,17 +439,32 @@ fn compact_tree(v: &mut serde_json::Value, exact: bool) {
     }
 }
 
-/// An array of objects with the same keys, as one array per key; None for anything else.
+/// An array of objects as one array per key: every key any row has (a field a row leaves out,
+/// such as the banded error before its reference window ends, is `null` in that row's place,
+/// which reads back as the field left out); None for anything but an array of objects.
 fn columns(v: &serde_json::Value) -> Option<serde_json::Value> {
     let rows = v.as_array()?;
-    let keys: Vec<&String> = rows.first()?.as_object()?.keys().collect();
+    rows.first()?;
+    let mut keys: Vec<&String> = Vec::new();
+    for r in rows {
+        for k in r.as_object()?.keys() {
+            if !keys.contains(&k) {
+                keys.push(k);
+            }
+        }
+    }
     let mut out = serde_json::Map::new();
     for k in keys {
-        let col: Option<Vec<serde_json::Value>> = rows
+        let col: Vec<serde_json::Value> = rows
             .iter()
-            .map(|r| r.as_object().and_then(|o| o.get(k)).cloned())
+            .map(|r| {
+                r.as_object()
+                    .and_then(|o| o.get(k))
+                    .cloned()
+                    .unwrap_or(serde_json::Value::Null)
+            })
             .collect();
-        out.insert(k.clone(), serde_json::Value::Array(col?));
+        out.insert(k.clone(), serde_json::Value::Array(col));
     }
     Some(serde_json::Value::Object(out))
 }
