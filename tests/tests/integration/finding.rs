@@ -230,9 +230,9 @@ fn an_atlas_answer_counts_the_cells_where_the_claim_held_in_one_item() {
     let mut cells = cells;
     for c in &mut cells[..3] {
         c["median_onset"]["estimate"] = serde_json::Value::Null;
-        c["fractions"]["stable"]["estimate"] = 1.0.into();
-        c["counts"]["stable"] = 5.into();
-        c["counts"]["diverged"] = 0.into();
+        c["fractions"]["steady"]["estimate"] = 1.0.into();
+        c["counts"]["steady"] = 5.into();
+        c["counts"]["lost"] = 0.into();
     }
     cells[11]["median_onset"]["estimate"] = 0.5.into();
     v["cells"] = cells.clone().into();
